@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.22)
+project(devre VERSION 0.1.0 LANGUAGES CXX)
+
+# DEVRE: Distributed Environment for Virtual and/or Real Experiments for underwater robots.
+# One build from the root; see README.md for the set-up and docs/ARCHITECTURE.md for the layout.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(DEVRE_BUILD_TESTS "Build the test suite" ON)
+option(DEVRE_BUILD_BENCHMARKS "Build the benchmarks under tests/bench" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(DevreWarnings)
+include(DevreIdl)
+include(DevreEmbed)
+
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+include(DevreOpenCV)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+# The topic contract: C++ type support generated from idl/*.idl into the build tree.
+file(GLOB DEVRE_IDL_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/idl/*.idl)
+devre_generate_idl(devre_idl ${DEVRE_IDL_FILES})
+
+# The IDL texts and the QoS profiles are embedded in the binaries, so that a deployed `devre`
+# needs no source tree: the introspection (echo, recorder) reads the same IDL the build used.
+devre_embed_files(devre_embedded
+  NAMESPACE devre::embedded
+  FILES ${DEVRE_IDL_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/idl/qos/profiles.xml)
+
+add_subdirectory(components)
+
+if(DEVRE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,69 @@
+#include <iostream>
+
+#include "commands.h"
+
+namespace devre::cli {
+
+Action add_run(CLI::App& app) {
+  struct Options {
+    std::string scenario;
+    double duration_s = -1.0;
+    BusOptions bus;
+  };
+  auto o = std::make_shared<Options>();
+  app.add_option("scenario", o->scenario, "scenario file")->required()->check(CLI::ExistingFile);
+  app.add_option("--duration", o->duration_s, "stop after this many seconds (default: the scenario's duration_s; 0 = until Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
+  o->bus.add_to(app);
+  app.footer("Every component of the scenario runs in this process, each its own DDS participant\n"
+             "(the embedded default: all sites on this machine). Ctrl-C or SIGTERM stops them all.");
+  return [o] {
+    auto scenario = load_scenario(o->scenario);
+    if (!scenario) return 2;
+    const double duration = o->duration_s >= 0 ? o->duration_s : scenario->duration_s();
+    return run_instances(*scenario, {}, duration, o->bus);
+  };
+}
+
+Action add_node(CLI::App& app) {
+  struct Options {
+    std::string scenario;
+    std::vector<std::string> components;
+    std::string site;
+    double duration_s = 0.0;
+    BusOptions bus;
+  };
+  auto o = std::make_shared<Options>();
+  app.add_option("--scenario", o->scenario, "scenario file")->required()->check(CLI::ExistingFile);
+  auto* comp = app.add_option("--component", o->components, "component instance to host (repeatable)");
+  auto* site = app.add_option("--site", o->site, "host every component the scenario deploys on this site");
+  comp->excludes(site);
+  app.add_option("--duration", o->duration_s, "stop after this many seconds (0 = until SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  o->bus.add_to(app);
+  app.footer("The daemon that deployment scripts (deploy/) start on each machine of a lab. Each hosted\n"
+             "component is its own DDS participant. SIGTERM stops it cleanly.");
+  return [o] {
+    auto scenario = load_scenario(o->scenario);
+    if (!scenario) return 2;
+    std::vector<std::string> names = o->components;
+    if (!o->site.empty()) {
+      const Site* s = scenario->site(o->site);
+      if (s == nullptr) {
+        std::vector<std::string> all;
+        for (const auto& x : scenario->sites()) all.push_back(x.name);
+        std::cerr << scenario->file().string() << ":1:1: deploy.sites." << o->site
+                  << ": no such site (allowed: " << join(all) << ")\n";
+        return 2;
+      }
+      names = s->components;
+    }
+    if (names.empty()) {
+      std::cerr << "devre node: name at least one --component or a --site\n";
+      return 2;
+    }
+    return run_instances(*scenario, names, o->duration_s, o->bus);
+  };
+}
+
+}  // namespace devre::cli

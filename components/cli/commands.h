@@ -1,0 +1,41 @@
+#pragma once
+// Subcommands of the devre executable. Each add_* function declares its options on `app` and
+// returns the action to run when that subcommand is chosen. Actions return the exit code:
+// 0 success, 1 runtime failure, 2 bad input (configuration or usage).
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+#include "devre/runtime/bus.h"
+#include "devre/runtime/scenario.h"
+
+namespace devre::cli {
+
+using Action = std::function<int()>;
+
+Action add_check(CLI::App& app);
+Action add_run(CLI::App& app);
+Action add_node(CLI::App& app);
+Action add_topics(CLI::App& app);
+Action add_echo(CLI::App& app);
+
+// Options every bus-facing subcommand shares.
+struct BusOptions {
+  int domain_id = -1;           // -1: from DEVRE_DOMAIN_ID, else the scenario, else 0
+  std::string network;          // "": from DEVRE_NETWORK, else the scenario, else local
+  void add_to(CLI::App& sub);
+  int resolve_domain(const Scenario* scenario) const;
+  Network resolve_network(const Scenario* scenario) const;
+};
+
+// Loads a scenario, printing a configuration error as one line on stderr. nullptr on error.
+std::shared_ptr<Scenario> load_scenario(const std::string& path);
+
+// Runs the named instances of `scenario` (all if empty) until SIGINT/SIGTERM or `duration_s`
+// (0 = forever). Returns the exit code.
+int run_instances(Scenario& scenario, const std::vector<std::string>& names, double duration_s,
+                  const BusOptions& bus);
+
+}  // namespace devre::cli

@@ -1,0 +1,58 @@
+// devre: the DEVRE command line. See `devre --help` and README.md.
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+#include <map>
+
+#include "commands.h"
+#include "devre/runtime/host.h"
+
+int main(int argc, char** argv) {
+  // Before any thread exists: SIGINT/SIGTERM become a stop request received by the main loop.
+  devre::StopSignal::install();
+  auto logger = spdlog::stderr_color_mt("devre");
+  logger->set_pattern("%H:%M:%S.%e %^%l%$ %v");
+  spdlog::set_default_logger(logger);
+
+  CLI::App app{
+      "DEVRE: Distributed Environment for Virtual and/or Real Experiments for underwater robots.\n"
+      "Every sensor, actuator, the dynamics engine, the world service and each control layer is\n"
+      "its own DDS participant; a scenario file says which run, where, and from which source."};
+  app.require_subcommand(1);
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "log debug messages");
+  std::map<CLI::App*, devre::cli::Action> actions;
+  auto add = [&](const char* name, const char* help, devre::cli::Action (*make)(CLI::App&)) {
+    CLI::App* sub = app.add_subcommand(name, help);
+    actions[sub] = make(*sub);
+  };
+  add("check", "validate scenarios and every file they include", devre::cli::add_check);
+  add("run", "run every component of a scenario on this machine", devre::cli::add_run);
+  add("node", "host some components of a scenario (the daemon deployment scripts start)", devre::cli::add_node);
+  add("topics", "list the topics seen on the bus with their types, writers and readers", devre::cli::add_topics);
+  add("echo", "print the samples of a topic", devre::cli::add_echo);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  if (verbose) spdlog::set_level(spdlog::level::debug);
+  for (auto& [sub, action] : actions) {
+    if (sub->parsed()) {
+      try {
+        return action();
+      } catch (const std::exception& e) {
+        std::cerr << "devre " << sub->get_name() << ": " << e.what() << '\n';
+        return 1;
+      }
+    }
+  }
+  return 2;
+}

@@ -1,0 +1,135 @@
+#pragma once
+// The component model. A component is a small core (no DDS) plus this thin shell, hosted by a
+// ComponentHost that gives it its own DDS participant and its own thread:
+//
+//   configure(section)  read and validate the component's own scenario section; no DDS.
+//                       Throws ConfigError naming the file, line and key.
+//   activate(ctx)       create readers and writers on ctx.bus(); start publishing.
+//   step(ctx)           one iteration of the loop, at rate_hz(); reads inputs with take(),
+//                       rejects and counts bad samples (never throws for them), writes outputs.
+//   deactivate(ctx)     stop acting (e.g. command zero thrust); entities still exist.
+//   shutdown()          release readers and writers; the host then deletes the participant.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "devre/runtime/bus.h"
+#include "devre/runtime/config.h"
+
+namespace devre {
+
+class Scenario;
+
+// What a component is in the system. It decides the scenario section an instance lives in and
+// the header.source of what it writes.
+enum class Role {
+  kControl,   // control software, the same in real and virtual runs (writes SOURCE_REAL)
+  kModel,     // part of the simulator: dynamics, world service (writes SOURCE_VIRTUAL)
+  kSensor,    // a sensor; real or virtual publisher chosen per scenario
+  kActuator,  // an actuator; real or virtual chosen per scenario
+};
+const char* to_string(Role role);
+
+// The source selected for a sensor or actuator instance.
+enum class SourceMode { kOff, kReal, kVirtual };
+const char* to_string(SourceMode mode);
+
+// Everything a component gets to configure itself.
+struct ComponentConfig {
+  std::string name;          // instance name, unique in the scenario ("compass1")
+  std::string kind;          // registered kind ("compass")
+  Role role = Role::kControl;
+  SourceMode source = SourceMode::kVirtual;  // sensors and actuators only
+  ConfigNode section;        // the instance's own section (reserved keys already accepted)
+  const Scenario* scenario = nullptr;
+};
+
+class Context;
+
+class Component {
+ public:
+  virtual ~Component() = default;
+  virtual void configure(const ComponentConfig& config) = 0;
+  virtual void activate(Context& ctx) = 0;
+  virtual void step(Context& ctx) = 0;
+  virtual void deactivate(Context& ctx) { (void)ctx; }
+  virtual void shutdown() {}
+  // Loop rate [Hz]; fixed after configure().
+  virtual double rate_hz() const = 0;
+};
+
+// Per-component counters and the latest error, published on system/health.
+class HealthBook {
+ public:
+  void reject(const std::string& what);
+  void error(const std::string& what);
+  std::uint64_t rejected() const { return rejected_.load(); }
+  std::uint64_t errors() const { return errors_.load(); }
+  std::string last_error() const;
+  // Degraded (FAULT) while `fault` holds; `why` becomes last_error. Not counted as an error.
+  void set_fault(bool fault, const std::string& why = "");
+  bool fault() const { return fault_.load(); }
+
+ private:
+  std::atomic<std::uint64_t> rejected_{0};
+  std::atomic<std::uint64_t> errors_{0};
+  std::atomic<bool> fault_{false};
+  mutable std::mutex mutex_;
+  std::string last_error_;
+};
+
+// The component's view of the running system.
+class Context {
+ public:
+  Context(const ComponentConfig& config, Participant& bus, HealthBook& health, Wakeup& wakeup)
+      : config_(config), bus_(bus), health_(health), wakeup_(wakeup) {}
+  const std::string& name() const { return config_.name; }
+  const ComponentConfig& config() const { return config_; }
+  Participant& bus() { return bus_; }
+  const Clock& clock() const { return bus_.clock(); }
+  // The header identity of what this component writes: its name, and REAL or VIRTUAL by role
+  // and selected source.
+  WriterIdentity identity() const;
+  // Pass to Participant::reader() to run step() as soon as a sample arrives, not only at rate_hz.
+  Wakeup& wakeup() { return wakeup_; }
+  std::int64_t now_ns() const { return bus_.clock().now_ns(); }
+  // A bad input sample: counted, reported in health, logged at most once a second.
+  void reject(const std::string& topic, const std::string& field, const std::string& why);
+  // A recoverable error in the loop.
+  void error(const std::string& what);
+  HealthBook& health() { return health_; }
+
+ private:
+  const ComponentConfig& config_;
+  Participant& bus_;
+  HealthBook& health_;
+  Wakeup& wakeup_;
+};
+
+// Kind name -> factory. The devre executable registers every kind it can host.
+class ComponentRegistry {
+ public:
+  using Factory = std::function<std::unique_ptr<Component>()>;
+  struct Entry {
+    std::string kind;
+    Role role;
+    std::string summary;
+    Factory make;
+  };
+
+  void add(std::string kind, Role role, std::string summary, Factory make);
+  const Entry* find(const std::string& kind) const;
+  std::vector<std::string> kinds(Role role) const;
+  const std::map<std::string, Entry>& entries() const { return entries_; }
+
+ private:
+  std::map<std::string, Entry> entries_;
+};
+
+}  // namespace devre

@@ -1,0 +1,104 @@
+#pragma once
+// A scenario: one experiment, as a YAML file (scenarios/*.yaml). The loader knows only the
+// scenario's own keys; each component validates its own section when it is configured.
+//
+//   name: virtual_depth                 # required, [a-z0-9_-]
+//   description: ...
+//   domain_id: 0                        # DDS domain [0, 232]
+//   network: local | lab                # participant profile (idl/qos/profiles.xml)
+//   seed: 42                            # random seed; each component derives its own stream
+//   clock: {mode: realtime}
+//   duration_s: 60                      # default run length for `devre run` (0 = until Ctrl-C)
+//   mode: virtual | real | hybrid       # default source of sensors and actuators
+//   world: ../worlds/dock.yaml          # files resolve relative to this file
+//   vehicle: vehicles/garbi.yaml
+//   mission: missions/depth.yaml
+//   sensors:   {compass1: {source: virtual, ...}, ...}
+//   actuators: {thrusters: {source: virtual, ...}}
+//   components: {dynamics: {...}, navigation: {...}, ...}
+//   deploy: {sites: {onboard: {host: garbi.local, components: [navigation, lowlevel]}, ...}}
+//
+// An instance's kind is its `kind` key, else its name, else its name without trailing digits
+// (compass1 -> compass).
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "devre/runtime/component.h"
+#include "devre/runtime/config.h"
+
+namespace devre {
+
+struct Site {
+  std::string name;
+  std::string host;
+  std::vector<std::string> components;
+};
+
+class Scenario {
+ public:
+  // Loads and validates the scenario's own keys and the structure of its sections.
+  // Throws ConfigError.
+  static std::shared_ptr<Scenario> load(const std::filesystem::path& file,
+                                        const ComponentRegistry& registry);
+
+  const std::filesystem::path& file() const { return file_; }
+  const std::string& name() const { return name_; }
+  const std::string& description() const { return description_; }
+  int domain_id() const { return domain_id_; }
+  void set_domain_id(int domain_id) { domain_id_ = domain_id; }
+  Network network() const { return network_; }
+  std::uint64_t seed() const { return seed_; }
+  double duration_s() const { return duration_s_; }
+  const std::string& mode() const { return mode_; }
+  const std::string& clock_mode() const { return clock_mode_; }
+
+  // Included files, parsed; nullopt if the scenario names none.
+  const std::optional<ConfigNode>& world() const { return world_; }
+  const std::optional<ConfigNode>& vehicle() const { return vehicle_; }
+  const std::optional<ConfigNode>& mission() const { return mission_; }
+  // Fails at the scenario's top level if the file is absent (for components that need it).
+  const ConfigNode& require_vehicle(const std::string& who) const;
+  const ConfigNode& require_world(const std::string& who) const;
+  const ConfigNode& require_mission(const std::string& who) const;
+
+  const std::vector<ComponentConfig>& instances() const { return instances_; }
+  const ComponentConfig* instance(const std::string& name) const;
+  const std::vector<Site>& sites() const { return sites_; }
+  const Site* site(const std::string& name) const;
+  const ConfigNode& root() const { return root_; }
+
+  // Seed of an instance's own random stream: depends on the scenario seed and the id only, so
+  // adding a component does not change the others' streams.
+  std::uint64_t seed_for(const std::string& id) const;
+
+ private:
+  void load_instances(const ConfigNode& section, Role section_role, const ComponentRegistry& registry);
+  void load_deploy(const ConfigNode& deploy);
+
+  std::filesystem::path file_;
+  ConfigNode root_;
+  std::string name_;
+  std::string description_;
+  int domain_id_ = 0;
+  Network network_ = Network::kLocal;
+  std::uint64_t seed_ = 1;
+  double duration_s_ = 0.0;
+  std::string mode_;
+  std::string clock_mode_ = "realtime";
+  std::optional<ConfigNode> world_, vehicle_, mission_;
+  std::vector<ComponentConfig> instances_;
+  std::vector<Site> sites_;
+};
+
+// Creates and configures the named instances (all if `names` is empty). Each component
+// validates its own section: this is what `devre check` runs. Throws ConfigError.
+std::vector<std::pair<const ComponentConfig*, std::unique_ptr<Component>>> instantiate(
+    const Scenario& scenario, const ComponentRegistry& registry,
+    const std::vector<std::string>& names = {});
+
+}  // namespace devre

@@ -1,0 +1,97 @@
+#pragma once
+// The topic contract in code: every DEVRE topic is declared here exactly once, with its name,
+// its IDL type and its QoS profile (idl/qos/profiles.xml). Code reaches topics through these
+// typed handles only; no topic name appears as a string anywhere else (tests/runtime/
+// topic_literals_test.cc enforces it).
+
+#include <string_view>
+#include <vector>
+
+#include "actuators.h"
+#include "actuatorsPubSubTypes.h"
+#include "control.h"
+#include "controlPubSubTypes.h"
+#include "mission.h"
+#include "missionPubSubTypes.h"
+#include "nav.h"
+#include "navPubSubTypes.h"
+#include "sensors.h"
+#include "sensorsPubSubTypes.h"
+#include "sim.h"
+#include "simPubSubTypes.h"
+#include "system.h"
+#include "systemPubSubTypes.h"
+#include "world.h"
+#include "worldPubSubTypes.h"
+
+namespace devre {
+
+// QoS profile names, as in idl/qos/profiles.xml.
+namespace qos {
+inline constexpr std::string_view kSensor = "sensor";
+inline constexpr std::string_view kState = "state";
+inline constexpr std::string_view kCommand = "command";
+inline constexpr std::string_view kEvent = "event";
+inline constexpr std::string_view kLatched = "latched";
+inline constexpr std::string_view kSafety = "safety";
+}  // namespace qos
+
+// Untyped description of a topic, for tools that handle every topic alike (echo, recorder).
+struct TopicInfo {
+  std::string_view name;
+  std::string_view type_name;  // scoped IDL name, e.g. "devre::sensors::Heading"
+  std::string_view profile;
+  std::string_view summary;    // one line for `devre topics` and the docs
+};
+
+// A typed topic handle.
+template <typename T, typename PubSubT>
+struct Topic {
+  using Type = T;
+  using PubSubType = PubSubT;
+  TopicInfo info;
+};
+
+namespace topics {
+
+// clang-format off
+// Simulator (MMVVE)
+extern const Topic<sim::State, sim::StatePubSubType>                          kSimState;
+extern const Topic<sim::AppliedThrusters, sim::AppliedThrustersPubSubType>    kSimThrusters;
+extern const Topic<system::Clock, system::ClockPubSubType>                    kSimClock;
+// Sensors, real or virtual
+extern const Topic<sensors::Heading, sensors::HeadingPubSubType>              kCompass;
+extern const Topic<sensors::WaterSpeed, sensors::WaterSpeedPubSubType>        kWaterSpeed;
+extern const Topic<sensors::Pressure, sensors::PressurePubSubType>            kDepthPressure;
+extern const Topic<sensors::BottlePressure, sensors::BottlePressurePubSubType> kBottlePressure;
+extern const Topic<sensors::SonarRange, sensors::SonarRangePubSubType>        kSonar;
+// Actuators
+extern const Topic<actuators::ThrusterCommand, actuators::ThrusterCommandPubSubType> kThrusterCommand;
+// Navigation (sensor subsystem)
+extern const Topic<nav::NavState, nav::NavStatePubSubType>                    kNavState;
+extern const Topic<nav::Calibration, nav::CalibrationPubSubType>              kNavCalibration;
+// Control layers
+extern const Topic<control::Setpoint, control::SetpointPubSubType>            kSetpoint;
+extern const Topic<control::BehaviorCommand, control::BehaviorCommandPubSubType> kBehaviors;
+extern const Topic<control::BehaviorStatus, control::BehaviorStatusPubSubType> kBehaviorStatus;
+extern const Topic<mission::MissionPlan, mission::MissionPlanPubSubType>      kMissionPlan;
+extern const Topic<mission::MissionStatus, mission::MissionStatusPubSubType>  kMissionStatus;
+extern const Topic<mission::MissionEvent, mission::MissionEventPubSubType>    kMissionEvents;
+extern const Topic<mission::MissionRequest, mission::MissionRequestPubSubType> kMissionRequest;
+// World
+extern const Topic<world::LocalMap, world::LocalMapPubSubType>                kLocalMap;
+// Operator console (HMI)
+extern const Topic<control::Teleop, control::TeleopPubSubType>                kTeleop;
+extern const Topic<nav::Calibration, nav::CalibrationPubSubType>              kCalibrationCommand;
+// System
+extern const Topic<system::SourceSelection, system::SourceSelectionPubSubType> kSources;
+extern const Topic<system::Health, system::HealthPubSubType>                  kHealth;
+// clang-format on
+
+// Every topic above, in declaration order.
+const std::vector<TopicInfo>& all();
+// The topic of that name, or nullptr.
+const TopicInfo* find(std::string_view name);
+
+}  // namespace topics
+}  // namespace devre

@@ -1,0 +1,215 @@
+#include "devre/runtime/scenario.h"
+
+#include <cctype>
+#include <map>
+#include <set>
+
+namespace devre {
+namespace {
+
+bool valid_name(const std::string& s) {
+  if (s.empty() || s.size() > 63) return false;
+  for (char c : s) {
+    if (!(std::islower(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) ||
+          c == '_' || c == '-')) {
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string strip_digits(const std::string& s) {
+  std::size_t end = s.size();
+  while (end > 0 && std::isdigit(static_cast<unsigned char>(s[end - 1]))) --end;
+  return s.substr(0, end);
+}
+
+SourceMode parse_source(const std::string& s) {
+  if (s == "real") return SourceMode::kReal;
+  if (s == "virtual") return SourceMode::kVirtual;
+  return SourceMode::kOff;
+}
+
+// splitmix64: a good 64-bit mixer for deriving independent seeds.
+std::uint64_t mix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file,
+                                         const ComponentRegistry& registry) {
+  auto s = std::make_shared<Scenario>();
+  s->file_ = file;
+  s->root_ = ConfigNode::load_file(file);
+  const ConfigNode& root = s->root_;
+  if (!root.is_map()) root.fail("", "a scenario must be a map of keys");
+  root.allow_keys({"name", "description", "domain_id", "network", "seed", "clock", "duration_s", "mode",
+                   "world", "vehicle", "mission", "sensors", "actuators", "components", "deploy"});
+
+  s->name_ = root.string("name");
+  if (!valid_name(s->name_)) {
+    root.fail("name", "'" + s->name_ + "' is not a valid name (allowed: 1-63 of a-z 0-9 _ -)");
+  }
+  s->description_ = root.string_or("description", "");
+  s->domain_id_ = static_cast<int>(root.integer_or("domain_id", 0, Range::between(0, 232)));
+  s->network_ = parse_network(root.choice_or("network", "local", {"local", "lab"}));
+  s->seed_ = static_cast<std::uint64_t>(root.integer_or("seed", 1, Range::between(0, 9.0e15)));
+  s->duration_s_ = root.number_or("duration_s", 0.0, Range::at_least(0.0));
+  s->mode_ = root.choice_or("mode", "", {"real", "virtual", "hybrid"});
+  if (auto clock = root.find("clock")) {
+    clock->allow_keys({"mode"});
+    s->clock_mode_ = clock->choice_or("mode", "realtime", {"realtime"});
+  }
+  if (root.has("world")) s->world_ = root.include("world");
+  if (root.has("vehicle")) s->vehicle_ = root.include("vehicle");
+  if (root.has("mission")) s->mission_ = root.include("mission");
+
+  if (auto c = root.find("components")) s->load_instances(*c, Role::kControl, registry);
+  if (auto c = root.find("sensors")) s->load_instances(*c, Role::kSensor, registry);
+  if (auto c = root.find("actuators")) s->load_instances(*c, Role::kActuator, registry);
+  if (s->instances_.empty()) root.fail("components", "a scenario must run at least one component");
+  if (auto d = root.find("deploy")) s->load_deploy(*d);
+  for (auto& inst : s->instances_) inst.scenario = s.get();
+  return s;
+}
+
+void Scenario::load_instances(const ConfigNode& section, Role section_role,
+                              const ComponentRegistry& registry) {
+  const bool sourced = section_role == Role::kSensor || section_role == Role::kActuator;
+  for (auto& [name, node] : section.entries()) {
+    if (!valid_name(name)) {
+      section.fail(name, "'" + name + "' is not a valid instance name (allowed: 1-63 of a-z 0-9 _ -)");
+    }
+    for (const auto& other : instances_) {
+      if (other.name == name) section.fail(name, "duplicate component name (also at " + other.section.path() + ")");
+    }
+    if (node.defined() && !node.is_map()) node.fail("", "expected a map of parameters");
+    ComponentConfig cfg;
+    cfg.name = name;
+    cfg.kind = node.string_or("kind", "");
+    if (cfg.kind.empty()) cfg.kind = registry.find(name) ? name : strip_digits(name);
+    const ComponentRegistry::Entry* entry = registry.find(cfg.kind);
+    std::vector<std::string> allowed = registry.kinds(section_role);
+    if (section_role == Role::kControl) {
+      for (const auto& k : registry.kinds(Role::kModel)) allowed.push_back(k);
+    }
+    const bool role_ok = entry != nullptr && (entry->role == section_role ||
+                                              (section_role == Role::kControl && entry->role == Role::kModel));
+    if (!role_ok) {
+      node.fail(node.has("kind") ? "kind" : "", "unknown " + std::string(to_string(section_role)) +
+                                                     " kind '" + cfg.kind + "' (allowed: " + join(allowed) + ")");
+    }
+    cfg.role = entry->role;
+    std::vector<std::string> reserved{"kind"};
+    if (sourced) {
+      reserved.push_back("source");
+      std::string source = node.choice_or("source", "", {"real", "virtual", "off"});
+      if (source.empty()) {
+        if (mode_ == "virtual") source = "virtual";
+        else if (mode_ == "real") source = "real";
+        else if (mode_ == "hybrid" && section_role == Role::kActuator) source = "real";
+        else if (mode_ == "hybrid") {
+          node.fail("source", "hybrid mode needs an explicit source for each sensor (allowed: real, virtual, off)");
+        } else {
+          node.fail("source", "no source given and the scenario has no mode (allowed: real, virtual, off)");
+        }
+      }
+      cfg.source = parse_source(source);
+    }
+    cfg.section = node.reserve(reserved);
+    instances_.push_back(std::move(cfg));
+  }
+}
+
+void Scenario::load_deploy(const ConfigNode& deploy) {
+  deploy.allow_keys({"sites"});
+  std::map<std::string, std::string> placed;  // component -> site
+  for (auto& [site_name, node] : deploy.child("sites").entries()) {
+    node.allow_keys({"host", "components"});
+    Site site;
+    site.name = site_name;
+    site.host = node.string("host");
+    if (site.host.empty()) node.fail("host", "must not be empty");
+    const ConfigNode list = node.child("components");
+    for (const auto& item : list.items()) {
+      const std::string c = item.as_string();
+      if (instance(c) == nullptr) {
+        std::vector<std::string> names;
+        for (const auto& i : instances_) names.push_back(i.name);
+        item.fail("", "unknown component '" + c + "' (allowed: " + join(names) + ")");
+      }
+      auto [it, fresh] = placed.emplace(c, site_name);
+      if (!fresh) item.fail("", "component '" + c + "' is already deployed on site '" + it->second + "'");
+      site.components.push_back(c);
+    }
+    sites_.push_back(std::move(site));
+  }
+  for (const auto& i : instances_) {
+    if (placed.count(i.name) == 0) deploy.fail("sites", "component '" + i.name + "' is not deployed on any site");
+  }
+}
+
+const ComponentConfig* Scenario::instance(const std::string& name) const {
+  for (const auto& i : instances_) {
+    if (i.name == name) return &i;
+  }
+  return nullptr;
+}
+
+const Site* Scenario::site(const std::string& name) const {
+  for (const auto& s : sites_) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+const ConfigNode& Scenario::require_vehicle(const std::string& who) const {
+  if (!vehicle_) root_.fail("vehicle", "component '" + who + "' needs a vehicle file");
+  return *vehicle_;
+}
+const ConfigNode& Scenario::require_world(const std::string& who) const {
+  if (!world_) root_.fail("world", "component '" + who + "' needs a world file");
+  return *world_;
+}
+const ConfigNode& Scenario::require_mission(const std::string& who) const {
+  if (!mission_) root_.fail("mission", "component '" + who + "' needs a mission file");
+  return *mission_;
+}
+
+std::uint64_t Scenario::seed_for(const std::string& id) const {
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a of the id
+  for (unsigned char c : id) h = (h ^ c) * 1099511628211ULL;
+  return mix64(mix64(seed_) ^ h);
+}
+
+std::vector<std::pair<const ComponentConfig*, std::unique_ptr<Component>>> instantiate(
+    const Scenario& scenario, const ComponentRegistry& registry, const std::vector<std::string>& names) {
+  std::vector<std::pair<const ComponentConfig*, std::unique_ptr<Component>>> out;
+  std::vector<const ComponentConfig*> chosen;
+  if (names.empty()) {
+    for (const auto& i : scenario.instances()) chosen.push_back(&i);
+  } else {
+    for (const auto& n : names) {
+      const ComponentConfig* c = scenario.instance(n);
+      if (c == nullptr) {
+        std::vector<std::string> all;
+        for (const auto& i : scenario.instances()) all.push_back(i.name);
+        throw ConfigError(scenario.file().string(), 1, 1, "components." + n,
+                          "no such component in the scenario (allowed: " + join(all) + ")");
+      }
+      chosen.push_back(c);
+    }
+  }
+  for (const ComponentConfig* c : chosen) {
+    auto component = registry.find(c->kind)->make();
+    component->configure(*c);
+    out.emplace_back(c, std::move(component));
+  }
+  return out;
+}
+
+}  // namespace devre
