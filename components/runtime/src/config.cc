@@ -85,8 +85,8 @@ ConfigNode ConfigNode::load_string(const std::string& text, const std::filesyste
   }
 }
 
-int ConfigNode::line() const { return node_.Mark().is_null() ? 1 : node_.Mark().line + 1; }
-int ConfigNode::column() const { return node_.Mark().is_null() ? 1 : node_.Mark().column + 1; }
+int ConfigNode::line() const { return own_mark().is_null() ? 1 : own_mark().line + 1; }
+int ConfigNode::column() const { return own_mark().is_null() ? 1 : own_mark().column + 1; }
 
 std::string ConfigNode::child_path(std::string_view key) const {
   if (key.empty()) return key_path_;
@@ -102,15 +102,17 @@ void ConfigNode::fail_at(const YAML::Mark& mark, const std::string& key,
 }
 
 YAML::Mark ConfigNode::mark_of(std::string_view key) const {
+  // The key's own position: for a block map value the value starts on the next line.
   if (!key.empty() && node_.IsMap()) {
-    const YAML::Node value = node_[std::string(key)];
-    if (value.IsDefined() && !value.Mark().is_null()) return value.Mark();
+    for (const auto& kv : node_) {
+      if (kv.first.IsScalar() && kv.first.Scalar() == key && !kv.first.Mark().is_null()) return kv.first.Mark();
+    }
   }
   return node_.Mark();
 }
 
 void ConfigNode::fail(std::string_view key, const std::string& problem) const {
-  fail_at(mark_of(key), child_path(key), problem);
+  fail_at(key.empty() ? own_mark() : mark_of(key), child_path(key), problem);
 }
 
 bool ConfigNode::has(std::string_view key) const {
@@ -120,7 +122,14 @@ bool ConfigNode::has(std::string_view key) const {
 }
 
 ConfigNode ConfigNode::at(std::string_view key, const YAML::Node& value) const {
-  return ConfigNode(value, file_, child_path(key), nullptr);
+  ConfigNode c(value, file_, child_path(key), nullptr);
+  c.key_mark_ = mark_of(key);
+  return c;
+}
+
+YAML::Mark ConfigNode::own_mark() const {
+  if (!key_mark_.is_null() && !node_.IsScalar()) return key_mark_;
+  return node_.Mark();
 }
 
 std::optional<ConfigNode> ConfigNode::find(std::string_view key) const {
@@ -130,7 +139,7 @@ std::optional<ConfigNode> ConfigNode::find(std::string_view key) const {
 
 ConfigNode ConfigNode::child(std::string_view key) const {
   if (!node_.IsMap()) fail("", "expected a map with key '" + std::string(key) + "'");
-  if (!has(key)) fail_at(node_.Mark(), child_path(key), "missing required key");
+  if (!has(key)) fail_at(own_mark(), child_path(key), "missing required key");
   return at(key, node_[std::string(key)]);
 }
 
@@ -141,7 +150,9 @@ std::vector<std::pair<std::string, ConfigNode>> ConfigNode::entries() const {
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
     if (!seen.insert(key).second) fail_at(kv.first.Mark(), child_path(key), "duplicate key");
-    out.emplace_back(key, at(key, kv.second));
+    ConfigNode c(kv.second, file_, child_path(key), nullptr);
+    c.key_mark_ = kv.first.Mark();
+    out.emplace_back(key, std::move(c));
   }
   return out;
 }

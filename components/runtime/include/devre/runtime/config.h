@@ -118,12 +118,16 @@ class ConfigNode {
   ConfigNode(YAML::Node node, std::shared_ptr<const std::filesystem::path> file,
              std::string key_path, std::shared_ptr<const std::vector<std::string>> reserved);
   ConfigNode at(std::string_view key, const YAML::Node& value) const;
+  // The position errors about this node itself point at: its key for a map or list (whose
+  // value starts on a later line), else the value.
+  YAML::Mark own_mark() const;
   std::string child_path(std::string_view key) const;
   [[noreturn]] void fail_at(const YAML::Mark& mark, const std::string& key,
                             const std::string& problem) const;
   YAML::Mark mark_of(std::string_view key) const;
 
   YAML::Node node_;
+  YAML::Mark key_mark_ = YAML::Mark::null_mark();  // where this node's key is, if it has one
   std::shared_ptr<const std::filesystem::path> file_;
   std::string key_path_;
   std::shared_ptr<const std::vector<std::string>> reserved_;

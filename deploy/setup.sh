@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# DEVRE set-up on Debian 12: installs what is missing, builds, then runs the main job or the tests.
+#
+#   deploy/setup.sh main    install + build + run the main job (the embedded default: every
+#                           component on this machine, virtual mode)
+#   deploy/setup.sh test    install + build + run the whole test suite
+#   deploy/setup.sh deps    install only        deploy/setup.sh build   install + build only
+#
+# Idempotent: packages already installed and an up-to-date build cost a few seconds.
+# Environment: BUILD_DIR (default build), JOBS (default: number of cores).
+set -euo pipefail
+
+cd "$(dirname "$0")/.."
+ROOT=$(pwd)
+BUILD_DIR=${BUILD_DIR:-build}
+JOBS=${JOBS:-$(nproc)}
+
+# Debian 12 packages the build, the tools and the tests need.
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
+  libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+usage() {
+  sed -n "2,10p" "$0" | sed "s/^# \{0,1\}//"
+}
+
+install_packages() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+      missing+=("$p")
+    fi
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    echo "setup: all ${#PACKAGES[@]} Debian packages present"
+    return
+  fi
+  echo "setup: installing ${#missing[@]} Debian packages: ${missing[*]}"
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "setup: installing packages needs root (run as root, or: sudo $0 $*)" >&2
+    exit 1
+  fi
+  apt-get update -q
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+build() {
+  echo "setup: building in $BUILD_DIR with $JOBS jobs"
+  cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  cmake --build "$BUILD_DIR" -j "$JOBS"
+}
+
+main_job() {
+  # The embedded default: all components on this machine. Today the smoke scenario; the paper's
+  # virtual depth experiment replaces it once it exists.
+  "$BUILD_DIR/bin/devre" check scenarios/*.yaml
+  "$BUILD_DIR/bin/devre" run scenarios/smoke.yaml --duration 10
+}
+
+run_tests() {
+  ctest --test-dir "$BUILD_DIR" -j 2 --output-on-failure
+}
+
+case "${1:-}" in
+  main) install_packages; build; main_job ;;
+  test) install_packages; build; run_tests ;;
+  deps) install_packages ;;
+  build) install_packages; build ;;
+  -h|--help|help) usage ;;
+  *) usage >&2; exit 2 ;;
+esac

@@ -1,0 +1,5 @@
+# expect: 3 mode
+name: smoke
+mode: simulated
+components:
+  clock: {}

@@ -1,0 +1,4 @@
+# expect: 2 name
+name: Smoke Test
+components:
+  clock: {}

@@ -1,0 +1,5 @@
+# expect: 5 yaml
+name: smoke
+components:
+  clock: {rate_hz: 10
+  monitor: {}

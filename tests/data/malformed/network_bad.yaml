@@ -1,0 +1,5 @@
+# expect: 3 network
+name: smoke
+network: internet
+components:
+  clock: {}

@@ -1,0 +1,3 @@
+# expect: 2 components
+name: smoke
+description: nothing to run

@@ -1,0 +1,5 @@
+# expect: 5 components.clock.rate_hz
+name: smoke
+components:
+  clock:
+    rate_hz: .nan

@@ -1,0 +1,5 @@
+# expect: 3 seed
+name: smoke
+seed: forty-two
+components:
+  clock: {}

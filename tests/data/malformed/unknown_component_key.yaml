@@ -1,0 +1,5 @@
+# expect: 5 components.clock.rate
+name: smoke
+components:
+  clock:
+    rate: 10

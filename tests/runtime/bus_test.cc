@@ -1,0 +1,216 @@
+// Real DDS participants on the test's own domain: typed exchange with header stamping, raw
+// (introspected) reading, latched topics, the component host, and recovery from a crash that
+// leaves shared-memory files behind.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <filesystem>
+#include <thread>
+
+#include "devre/runtime/host.h"
+#include "devre/runtime/introspect.h"
+#include "devre/runtime/shm.h"
+#include "process.h"
+#include "registry.h"
+#include "system/monitor_component.h"
+
+namespace devre {
+namespace {
+
+using namespace std::chrono_literals;
+const int kDomain = std::stoi(test::domain());
+
+template <typename Pred>
+bool eventually(Pred&& pred, std::chrono::milliseconds timeout = 5s) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return pred();
+}
+
+TEST(Bus, TwoParticipantsExchangeStampedSamples) {
+  ManualClock clock(1'000'000'000);
+  Participant a(kDomain, "writer-side", Network::kLocal, &clock);
+  Participant b(kDomain, "reader-side");
+  auto writer = a.writer(topics::kSetpoint, {common::SOURCE_REAL, "reactive"});
+  auto reader = b.reader(topics::kSetpoint);
+  ASSERT_TRUE(eventually([&] { return writer.matched() == 1 && reader.matched() == 1; }));
+  for (int i = 0; i < 10; ++i) {
+    control::Setpoint sp;
+    sp.depth_active(true);
+    sp.depth_m(1.0 + i);
+    clock.advance_ns(100'000'000);
+    ASSERT_TRUE(writer.write(sp));
+  }
+  std::vector<control::Setpoint> got;
+  ASSERT_TRUE(eventually([&] {
+    for (auto& s : reader.take()) got.push_back(s);
+    return got.size() == 10;
+  }));
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].header().seq(), i + 1);
+    EXPECT_EQ(got[i].header().stamp_ns(), 1'000'000'000 + static_cast<std::int64_t>(i + 1) * 100'000'000);
+    EXPECT_EQ(got[i].header().source(), common::SOURCE_REAL);
+    EXPECT_EQ(got[i].header().source_id(), "reactive");
+    EXPECT_DOUBLE_EQ(got[i].depth_m(), 1.0 + static_cast<double>(i));
+  }
+  EXPECT_EQ(reader.latest()->depth_m(), 10.0);
+  EXPECT_EQ(a.counters().samples_out.load(), 10u);
+  EXPECT_EQ(b.counters().samples_in.load(), 10u);
+}
+
+TEST(Bus, RawReaderDecodesWhatATypedWriterSent) {
+  Participant a(kDomain, "typed");
+  Participant b(kDomain, "raw");
+  auto writer = a.writer(topics::kCompass, {common::SOURCE_VIRTUAL, "compass2"});
+  auto reader = b.raw_reader(topics::kCompass.info);
+  ASSERT_TRUE(eventually([&] { return writer.matched() == 1; }));
+  std::vector<RawSample> got;
+  ASSERT_TRUE(eventually([&] {
+    sensors::Heading h;
+    h.heading_deg(271.5);
+    writer.write(h);  // best effort: repeat until one arrives
+    for (auto& s : reader.take()) got.push_back(s);
+    return !got.empty();
+  }));
+  const auto* type = introspect::TypeLibrary::embedded().find(topics::kCompass.info.type_name);
+  const auto j = introspect::decode(*type, got[0].bytes.data(), got[0].bytes.size());
+  EXPECT_EQ(j["heading_deg"], 271.5);
+  EXPECT_EQ(j["header"]["source"], "SOURCE_VIRTUAL");
+  EXPECT_EQ(j["header"]["source_id"], "compass2");
+}
+
+TEST(Bus, LatchedTopicReachesALateReader) {
+  Participant a(kDomain, "latched-writer");
+  auto writer = a.writer(topics::kSources, {common::SOURCE_REAL, "console"});
+  system::SourceSelection sel;
+  sel.mode("hybrid");
+  system::SourceEntry e;
+  e.device_id("compass1");
+  e.mode(system::SOURCE_MODE_REAL);
+  sel.entries().push_back(e);
+  ASSERT_TRUE(writer.write(sel));
+  Participant b(kDomain, "late-reader");
+  auto reader = b.reader(topics::kSources);
+  std::vector<system::SourceSelection> got;
+  ASSERT_TRUE(eventually([&] {
+    for (auto& s : reader.take()) got.push_back(s);
+    return !got.empty();
+  }));
+  EXPECT_EQ(got[0].mode(), "hybrid");
+  ASSERT_EQ(got[0].entries().size(), 1u);
+  EXPECT_EQ(got[0].entries()[0].mode(), system::SOURCE_MODE_REAL);
+}
+
+// A component whose step fails every other time: it must keep running, with errors counted.
+class FlakyComponent final : public Component {
+ public:
+  void configure(const ComponentConfig&) override {}
+  void activate(Context&) override {}
+  void step(Context& ctx) override {
+    ++steps;
+    if (steps % 2 == 0) throw std::runtime_error("flaky");
+    ctx.reject("test/input", "value", "out of range");
+  }
+  double rate_hz() const override { return 50.0; }
+  std::atomic<int> steps{0};
+};
+
+TEST(Host, ComponentsExchangeSamplesAndReportHealth) {
+  const auto scenario = Scenario::load(std::filesystem::path(DEVRE_SOURCE_DIR) / "scenarios/smoke.yaml",
+                                       builtin_registry());
+  auto instances = instantiate(*scenario, builtin_registry());
+  MonitorComponent* monitor = nullptr;
+  for (auto& [cfg, c] : instances) {
+    if (cfg->name == "monitor") monitor = dynamic_cast<MonitorComponent*>(c.get());
+  }
+  ASSERT_NE(monitor, nullptr);
+  ComponentHost host(std::move(instances), {kDomain, Network::kLocal, 0.2});
+  host.start();
+  ASSERT_FALSE(host.failed());
+  EXPECT_TRUE(eventually([&] { return monitor->clock_samples() >= 10; }));
+  EXPECT_TRUE(eventually([&] {
+    const auto beats = monitor->heartbeats();
+    auto it = beats.find("clock");
+    return it != beats.end() && it->second.state == "ACTIVE" && it->second.samples_out >= 10;
+  }));
+  EXPECT_TRUE(monitor->problems().empty());
+  host.request_stop();
+  host.join();
+}
+
+TEST(Host, MonitorFaultsWhenAnExpectedComponentIsSilent) {
+  // Run the monitor alone: the clock it expects never speaks.
+  const auto scenario = Scenario::load(std::filesystem::path(DEVRE_SOURCE_DIR) / "scenarios/smoke.yaml",
+                                       builtin_registry());
+  auto instances = instantiate(*scenario, builtin_registry(), {"monitor"});
+  auto* monitor = dynamic_cast<MonitorComponent*>(instances[0].second.get());
+  ComponentHost host(std::move(instances), {kDomain, Network::kLocal, 0.2});
+  host.start();
+  EXPECT_TRUE(eventually([&] { return !monitor->problems().empty(); }, 6s));
+  EXPECT_EQ(monitor->problems().at(0), "clock: no heartbeat");
+}
+
+TEST(Host, AFailingStepIsCountedNotFatal) {
+  ComponentConfig cfg;
+  cfg.name = "flaky";
+  cfg.kind = "flaky";
+  ComponentHost::Instances instances;
+  auto flaky = std::make_unique<FlakyComponent>();
+  FlakyComponent* raw = flaky.get();
+  instances.emplace_back(&cfg, std::move(flaky));
+  Participant observer(kDomain, "observer");
+  auto health = observer.reader(topics::kHealth, 256);
+  ComponentHost host(std::move(instances), {kDomain, Network::kLocal, 0.1});
+  host.start();
+  std::optional<system::Health> last;
+  EXPECT_TRUE(eventually([&] {
+    for (auto& h : health.take()) {
+      if (h.header().source_id() == "flaky") last = h;
+    }
+    return last && last->errors() >= 3 && last->rejected() >= 3;
+  }));
+  EXPECT_GE(raw->steps.load(), 6);
+  host.request_stop();
+  host.join();
+  EXPECT_TRUE(eventually([&] {
+    for (auto& h : health.take()) {
+      if (h.header().source_id() == "flaky") last = h;
+    }
+    return last->state() == system::STATE_FINISHED;
+  }));
+  EXPECT_NE(last->last_error().find("flaky"), std::string::npos);
+}
+
+// A process killed with SIGKILL leaves Fast DDS shared-memory files; the next start must clean
+// them and work.
+TEST(SharedMemory, StaleFilesFromACrashNeverBreakALaterStart) {
+  const std::string domain = test::domain();
+  {
+    test::Process crashed({DEVRE_EXECUTABLE, "run", std::string(DEVRE_SOURCE_DIR) + "/scenarios/smoke.yaml",
+                           "--domain", domain});
+    std::this_thread::sleep_for(1500ms);
+    ASSERT_TRUE(crashed.running()) << crashed.err();
+    crashed.signal(SIGKILL);
+    ASSERT_TRUE(crashed.wait(5s));
+  }
+  const ShmCleanReport report = clean_stale_shm();
+  EXPECT_FALSE(report.removed.empty()) << "the killed process left no shared-memory files to clean";
+  for (const auto& f : report.removed) EXPECT_EQ(f.rfind("fastrtps_", 0) == 0 || f.rfind("sem.fastrtps_", 0) == 0, true) << f;
+  // A new run on the same domain works: the echo sees the clock.
+  test::Process again({DEVRE_EXECUTABLE, "run", std::string(DEVRE_SOURCE_DIR) + "/scenarios/smoke.yaml", "--domain",
+                       domain, "--duration", "6"});
+  const auto echo = test::run({DEVRE_EXECUTABLE, "echo", std::string(topics::kSimClock.info.name), "--count", "3",
+                               "--timeout", "5", "--domain", domain},
+                              10s);
+  EXPECT_EQ(echo.exit_code, 0) << echo.err;
+  again.signal(SIGTERM);
+  EXPECT_TRUE(again.wait(5s));
+  EXPECT_EQ(again.exit_code(), 0) << again.err();
+}
+
+}  // namespace
+}  // namespace devre

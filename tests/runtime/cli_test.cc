@@ -1,0 +1,120 @@
+// The devre executable as a user runs it: run, stop with SIGTERM, echo and topics on the
+// smoke scenario's live traffic.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "devre/runtime/topics.h"
+#include "process.h"
+
+namespace devre {
+namespace {
+
+using namespace std::chrono_literals;
+const std::string kSmoke = std::string(DEVRE_SOURCE_DIR) + "/scenarios/smoke.yaml";
+
+TEST(Cli, SigtermStopsEveryComponentWithinTwoSeconds) {
+  test::Process run({DEVRE_EXECUTABLE, "run", kSmoke, "--domain", test::domain()});
+  std::this_thread::sleep_for(2s);
+  ASSERT_TRUE(run.running()) << run.err();
+  const auto t0 = std::chrono::steady_clock::now();
+  run.signal(SIGTERM);
+  ASSERT_TRUE(run.wait(2s)) << "still running 2 s after SIGTERM\n" << run.err();
+  const auto elapsed = std::chrono::steady_clock::now() - t0;
+  EXPECT_EQ(run.exit_code(), 0) << run.err();
+  EXPECT_LT(elapsed, 2s);
+  const std::string err = run.err();
+  EXPECT_NE(err.find("clock stopped"), std::string::npos) << err;
+  EXPECT_NE(err.find("monitor stopped"), std::string::npos) << err;
+}
+
+TEST(Cli, SigintStopsToo) {
+  test::Process run({DEVRE_EXECUTABLE, "run", kSmoke, "--domain", test::domain()});
+  std::this_thread::sleep_for(1500ms);
+  run.signal(SIGINT);
+  ASSERT_TRUE(run.wait(2s));
+  EXPECT_EQ(run.exit_code(), 0) << run.err();
+}
+
+TEST(Cli, DurationEndsTheRun) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = test::run({DEVRE_EXECUTABLE, "run", kSmoke, "--domain", test::domain(), "--duration", "1.5"}, 10s);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 1500ms);
+}
+
+TEST(Cli, EchoAndTopicsShowTheSmokeTraffic) {
+  test::Process run({DEVRE_EXECUTABLE, "run", kSmoke, "--domain", test::domain()});
+  const auto echo = test::run({DEVRE_EXECUTABLE, "echo", std::string(topics::kSimClock.info.name), "--count", "3",
+                               "--json", "--timeout", "8", "--domain", test::domain()},
+                              15s);
+  ASSERT_EQ(echo.exit_code, 0) << echo.err;
+  std::istringstream lines(echo.out);
+  std::string line;
+  std::vector<nlohmann::json> samples;
+  while (std::getline(lines, line)) samples.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(samples.size(), 3u) << echo.out;
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    EXPECT_EQ(samples[i]["header"]["seq"].get<std::uint64_t>(), samples[i - 1]["header"]["seq"].get<std::uint64_t>() + 1);
+    EXPECT_GT(samples[i]["scenario_time_ns"].get<std::int64_t>(), samples[i - 1]["scenario_time_ns"].get<std::int64_t>());
+  }
+  EXPECT_EQ(samples[0]["header"]["source_id"], "clock");
+
+  const auto health = test::run({DEVRE_EXECUTABLE, "echo", std::string(topics::kHealth.info.name), "--count", "1",
+                                 "--from", "monitor", "--timeout", "8", "--domain", test::domain()},
+                                15s);
+  ASSERT_EQ(health.exit_code, 0) << health.err;
+  EXPECT_NE(health.out.find("kind: \"monitor\""), std::string::npos) << health.out;
+  EXPECT_NE(health.out.find("state: \"STATE_ACTIVE\""), std::string::npos) << health.out;
+
+  const auto list = test::run({DEVRE_EXECUTABLE, "topics", "--wait", "2", "--domain", test::domain()}, 15s);
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  std::istringstream table(list.out);
+  bool clock_row = false, health_row = false;
+  while (std::getline(table, line)) {
+    if (line.rfind(std::string(topics::kSimClock.info.name) + " ", 0) == 0) {
+      clock_row = true;
+      EXPECT_NE(line.find(std::string(topics::kSimClock.info.type_name)), std::string::npos) << line;
+      EXPECT_NE(line.find("1 (clock) | 1 (monitor)"), std::string::npos) << line;
+    }
+    if (line.rfind(std::string(topics::kHealth.info.name) + " ", 0) == 0) health_row = true;
+  }
+  EXPECT_TRUE(clock_row) << list.out;
+  EXPECT_TRUE(health_row) << list.out;
+  run.signal(SIGTERM);
+  EXPECT_TRUE(run.wait(3s));
+  EXPECT_EQ(run.exit_code(), 0);
+}
+
+TEST(Cli, EchoRejectsAnUnknownTopic) {
+  const auto r = test::run({DEVRE_EXECUTABLE, "echo", "no/such_topic", "--domain", test::domain()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown topic 'no/such_topic'"), std::string::npos) << r.err;
+}
+
+TEST(Cli, EchoTimesOutWhenNothingIsPublished) {
+  const auto r = test::run({DEVRE_EXECUTABLE, "echo", std::string(topics::kNavState.info.name), "--count", "1",
+                            "--timeout", "1", "--domain", test::domain()},
+                           10s);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("0 of 1 samples"), std::string::npos) << r.err;
+}
+
+TEST(Cli, NodeHostsOneSiteOfADeployment) {
+  test::Process node({DEVRE_EXECUTABLE, "node", "--scenario", kSmoke, "--component", "clock", "--domain",
+                      test::domain(), "--duration", "4"});
+  const auto echo = test::run({DEVRE_EXECUTABLE, "echo", std::string(topics::kSimClock.info.name), "--count", "2",
+                               "--timeout", "6", "--domain", test::domain()},
+                              10s);
+  EXPECT_EQ(echo.exit_code, 0) << echo.err;
+  ASSERT_TRUE(node.wait(8s));
+  EXPECT_EQ(node.exit_code(), 0) << node.err();
+  EXPECT_EQ(node.err().find("monitor (monitor) active"), std::string::npos) << "node hosted more than asked";
+}
+
+}  // namespace
+}  // namespace devre
