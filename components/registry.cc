@@ -1,7 +1,11 @@
 #include "registry.h"
 
+#include "devre/runtime/scenario.h"
+
+#include "sensors/state_sensor_component.h"
 #include "system/clock_component.h"
 #include "system/monitor_component.h"
+#include "system/sources_component.h"
 
 namespace devre {
 
@@ -10,6 +14,17 @@ void register_builtin_components(ComponentRegistry& registry) {
                [] { return std::make_unique<ClockComponent>(); });
   registry.add("monitor", Role::kControl, "watches every component's heartbeat and reports",
                [] { return std::make_unique<MonitorComponent>(); });
+  using Sensor = StateSensorComponent;
+  registry.add("compass", Role::kSensor, "virtual compass: yaw + Table 1 error on sensors/compass",
+               [] { return std::make_unique<Sensor>(Sensor::Kind::kCompass); });
+  registry.add("speed", Role::kSensor, "virtual water-speed sensor with dead zone on sensors/water_speed",
+               [] { return std::make_unique<Sensor>(Sensor::Kind::kSpeed); });
+  registry.add("depth", Role::kSensor, "virtual depth (pressure) sensor on sensors/depth",
+               [] { return std::make_unique<Sensor>(Sensor::Kind::kDepth); });
+  registry.add("bottle", Role::kSensor, "virtual air-bottle pressure sensor on sensors/bottle",
+               [] { return std::make_unique<Sensor>(Sensor::Kind::kBottle); });
+  registry.add(kSourcesKind, Role::kControl, "keeps the real / virtual / off selection on system/sources",
+               [] { return std::make_unique<SourcesComponent>(); });
 }
 
 const ComponentRegistry& builtin_registry() {

@@ -20,6 +20,7 @@ Action add_run(CLI::App& app);
 Action add_node(CLI::App& app);
 Action add_topics(CLI::App& app);
 Action add_echo(CLI::App& app);
+Action add_source(CLI::App& app);
 
 // Options every bus-facing subcommand shares.
 struct BusOptions {

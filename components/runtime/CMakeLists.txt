@@ -9,6 +9,7 @@ add_library(devre_runtime STATIC
   src/raw.cc
   src/scenario.cc
   src/shm.cc
+  src/sources.cc
   src/topics.cc)
 target_include_directories(devre_runtime PUBLIC include)
 target_link_libraries(devre_runtime

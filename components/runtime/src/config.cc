@@ -108,7 +108,7 @@ YAML::Mark ConfigNode::mark_of(std::string_view key) const {
       if (kv.first.IsScalar() && kv.first.Scalar() == key && !kv.first.Mark().is_null()) return kv.first.Mark();
     }
   }
-  return node_.Mark();
+  return own_mark();  // an absent key: where the map that lacks it is named
 }
 
 void ConfigNode::fail(std::string_view key, const std::string& problem) const {

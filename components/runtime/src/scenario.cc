@@ -1,5 +1,6 @@
 #include "devre/runtime/scenario.h"
 
+#include <algorithm>
 #include <cctype>
 #include <map>
 #include <set>
@@ -72,6 +73,22 @@ std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file,
   if (auto c = root.find("sensors")) s->load_instances(*c, Role::kSensor, registry);
   if (auto c = root.find("actuators")) s->load_instances(*c, Role::kActuator, registry);
   if (s->instances_.empty()) root.fail("components", "a scenario must run at least one component");
+  // A scenario with sensors or actuators gets the keeper of the source selection unless it
+  // names one itself.
+  const bool has_devices = std::any_of(s->instances_.begin(), s->instances_.end(), [](const ComponentConfig& c) {
+    return c.role == Role::kSensor || c.role == Role::kActuator;
+  });
+  if (has_devices && registry.find(kSourcesKind) != nullptr &&
+      std::none_of(s->instances_.begin(), s->instances_.end(),
+                   [](const ComponentConfig& c) { return c.kind == kSourcesKind; })) {
+    ComponentConfig keeper;
+    keeper.name = kSourcesKind;
+    keeper.kind = kSourcesKind;
+    keeper.role = registry.find(kSourcesKind)->role;
+    keeper.section = ConfigNode();
+    s->instances_.push_back(std::move(keeper));
+    s->implicit_.push_back(kSourcesKind);
+  }
   if (auto d = root.find("deploy")) s->load_deploy(*d);
   for (auto& inst : s->instances_) inst.scenario = s.get();
   return s;
@@ -99,6 +116,11 @@ void Scenario::load_instances(const ConfigNode& section, Role section_role,
     }
     const bool role_ok = entry != nullptr && (entry->role == section_role ||
                                               (section_role == Role::kControl && entry->role == Role::kModel));
+    if (entry != nullptr && !role_ok) {
+      const char* where = entry->role == Role::kSensor ? "sensors" : entry->role == Role::kActuator ? "actuators" : "components";
+      node.fail(node.has("kind") ? "kind" : "", "'" + cfg.kind + "' is a " + to_string(entry->role) +
+                                                     " kind: declare it under " + where + ":");
+    }
     if (!role_ok) {
       node.fail(node.has("kind") ? "kind" : "", "unknown " + std::string(to_string(section_role)) +
                                                      " kind '" + cfg.kind + "' (allowed: " + join(allowed) + ")");
@@ -149,7 +171,10 @@ void Scenario::load_deploy(const ConfigNode& deploy) {
     sites_.push_back(std::move(site));
   }
   for (const auto& i : instances_) {
-    if (placed.count(i.name) == 0) deploy.fail("sites", "component '" + i.name + "' is not deployed on any site");
+    if (placed.count(i.name) != 0) continue;
+    const bool implicit = std::find(implicit_.begin(), implicit_.end(), i.name) != implicit_.end();
+    if (!implicit || sites_.empty()) deploy.fail("sites", "component '" + i.name + "' is not deployed on any site");
+    sites_.front().components.push_back(i.name);  // implicit services go with the first site
   }
 }
 

@@ -39,6 +39,10 @@ struct Site {
   std::vector<std::string> components;
 };
 
+// The kind of the source-selection keeper, added to every scenario that has sensors or
+// actuators (on the first deploy site unless a site names it).
+inline constexpr const char* kSourcesKind = "sources";
+
 class Scenario {
  public:
   // Loads and validates the scenario's own keys and the structure of its sections.
@@ -92,6 +96,7 @@ class Scenario {
   std::string clock_mode_ = "realtime";
   std::optional<ConfigNode> world_, vehicle_, mission_;
   std::vector<ComponentConfig> instances_;
+  std::vector<std::string> implicit_;  // instances the loader added (the sources keeper)
   std::vector<Site> sites_;
 };
 

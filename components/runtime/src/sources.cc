@@ -1,0 +1,59 @@
+#include "devre/runtime/sources.h"
+
+#include "devre/runtime/scenario.h"
+
+namespace devre {
+
+SourceMode from_idl(system::SourceMode mode) {
+  switch (mode) {
+    case system::SOURCE_MODE_REAL: return SourceMode::kReal;
+    case system::SOURCE_MODE_VIRTUAL: return SourceMode::kVirtual;
+    case system::SOURCE_MODE_OFF: return SourceMode::kOff;
+  }
+  return SourceMode::kOff;
+}
+
+system::SourceMode to_idl(SourceMode mode) {
+  switch (mode) {
+    case SourceMode::kReal: return system::SOURCE_MODE_REAL;
+    case SourceMode::kVirtual: return system::SOURCE_MODE_VIRTUAL;
+    case SourceMode::kOff: return system::SOURCE_MODE_OFF;
+  }
+  return system::SOURCE_MODE_OFF;
+}
+
+std::optional<SourceMode> parse_source_mode(const std::string& text) {
+  if (text == "real") return SourceMode::kReal;
+  if (text == "virtual") return SourceMode::kVirtual;
+  if (text == "off") return SourceMode::kOff;
+  return std::nullopt;
+}
+
+bool SourceFollower::apply(const system::SourceSelection& selection) {
+  if (selection.header().stamp_ns() <= newest_stamp_ns_) return false;
+  newest_stamp_ns_ = selection.header().stamp_ns();
+  for (const auto& e : selection.entries()) {
+    if (e.device_id() == device_id_) {
+      const SourceMode m = from_idl(e.mode());
+      const bool changed = m != mode_;
+      mode_ = m;
+      return changed;
+    }
+  }
+  return false;
+}
+
+system::SourceSelection selection_of(const Scenario& scenario) {
+  system::SourceSelection sel;
+  sel.mode(scenario.mode().empty() ? "custom" : scenario.mode());
+  for (const auto& i : scenario.instances()) {
+    if (i.role != Role::kSensor && i.role != Role::kActuator) continue;
+    system::SourceEntry e;
+    e.device_id(i.name);
+    e.mode(to_idl(i.source));
+    sel.entries().push_back(e);
+  }
+  return sel;
+}
+
+}  // namespace devre

@@ -1,0 +1,175 @@
+#include "sensors/state_sensor_component.h"
+
+#include <spdlog/spdlog.h>
+
+#include "devre/runtime/scenario.h"
+
+namespace devre {
+namespace {
+
+struct Defaults {
+  const char* unit;       // suffix of the error keys
+  double mean, sigma;     // Table 1
+  double rate_hz;
+};
+
+// Table 1 of the paper. Compass 2 has its own line; any other compass gets compass 1's.
+Defaults defaults_for(StateSensorComponent::Kind kind, const std::string& name) {
+  using K = StateSensorComponent::Kind;
+  switch (kind) {
+    case K::kCompass:
+      if (name == "compass2") return {"deg", -2.14, 4.14, 10.0};
+      return {"deg", 2.9, 2.7133, 10.0};
+    case K::kSpeed: return {"mps", -0.02357, 0.02765, 10.0};
+    case K::kDepth: return {"m", 0.06767, 0.03336, 10.0};
+    case K::kBottle: return {"bar", 0.006767, 0.003336, 1.0};
+  }
+  return {"", 0, 0, 1};
+}
+
+}  // namespace
+
+void StateSensorComponent::configure(const ComponentConfig& config) {
+  const ConfigNode& s = config.section;
+  const Defaults d = defaults_for(kind_, config.name);
+  const std::string mean_key = std::string("error_mean_") + d.unit;
+  const std::string sigma_key = std::string("error_sigma_") + d.unit;
+  std::vector<std::string> keys{"rate_hz", mean_key, sigma_key, "driver"};
+  if (kind_ == Kind::kSpeed) keys.push_back("dead_zone_mps");
+  if (kind_ == Kind::kDepth || kind_ == Kind::kBottle) {
+    keys.insert(keys.end(), {"atmospheric_pressure_bar", "water_density_kgm3", "gravity_mps2"});
+  }
+  if (kind_ == Kind::kBottle) keys.insert(keys.end(), {"hull_volume_m3", "bottle_volume_m3", "initial_pressure_bar"});
+  s.allow_keys(keys);
+
+  rate_hz_ = s.number_or("rate_hz", d.rate_hz, {0.0, 1000.0, true});
+  error_mean_ = s.number_or(mean_key, d.mean);
+  error_sigma_ = s.number_or(sigma_key, d.sigma, Range::at_least(0.0));
+  dead_zone_mps_ = s.number_or("dead_zone_mps", 0.05, Range::at_least(0.0));
+  hydro_.atmospheric_pressure_bar = s.number_or("atmospheric_pressure_bar", 1.01325, {0.0, 10.0, true});
+  hydro_.water_density_kgm3 = s.number_or("water_density_kgm3", 1000.0, Range::between(900.0, 1100.0));
+  hydro_.gravity_mps2 = s.number_or("gravity_mps2", 9.80665, Range::between(9.7, 9.9));
+  if (kind_ == Kind::kBottle) {
+    // The volumes belong to the vehicle; the sensor section may override them.
+    std::optional<ConfigNode> hull, bottle;
+    if (config.scenario != nullptr && config.scenario->vehicle()) {
+      hull = config.scenario->vehicle()->find("hull");
+      bottle = config.scenario->vehicle()->find("bottle");
+    }
+    auto value = [&](const char* key, const std::optional<ConfigNode>& vehicle_section, const char* section,
+                     const char* vehicle_key) {
+      if (s.has(key)) return s.number(key, Range::positive());
+      if (vehicle_section && vehicle_section->has(vehicle_key)) return vehicle_section->number(vehicle_key, Range::positive());
+      s.fail(key, std::string("missing: give it here or as ") + section + "." + vehicle_key + " in the vehicle file");
+    };
+    hull_volume_m3_ = value("hull_volume_m3", hull, "hull", "volume_m3");
+    bottle_volume_m3_ = value("bottle_volume_m3", bottle, "bottle", "volume_m3");
+    initial_bottle_bar_ = value("initial_pressure_bar", bottle, "bottle", "initial_pressure_bar");
+  }
+  if (config.source == SourceMode::kReal && !s.has("driver")) {
+    s.fail("source", "source real needs a driver for the physical sensor (add driver: {...})");
+  }
+  if (s.has("driver")) {
+    s.fail("driver", "no hardware driver is built for " + config.kind + " sensors yet (allowed: none)");
+  }
+  seed_ = config.scenario != nullptr ? config.scenario->seed_for(config.name) : 1;
+  source_.emplace(config.name, config.source);
+}
+
+void StateSensorComponent::activate(Context& ctx) {
+  error_.emplace(error_mean_, error_sigma_, seed_);
+  if (kind_ == Kind::kBottle) bottle_.emplace(hull_volume_m3_, bottle_volume_m3_, initial_bottle_bar_);
+  state_ = ctx.bus().reader(topics::kSimState, 512);
+  sources_ = ctx.bus().reader(topics::kSources, 16, &ctx.wakeup());
+  const WriterIdentity id{common::SOURCE_VIRTUAL, ctx.name()};
+  switch (kind_) {
+    case Kind::kCompass: compass_out_ = ctx.bus().writer(topics::kCompass, id); break;
+    case Kind::kSpeed: speed_out_ = ctx.bus().writer(topics::kWaterSpeed, id); break;
+    case Kind::kDepth: depth_out_ = ctx.bus().writer(topics::kDepthPressure, id); break;
+    case Kind::kBottle: bottle_out_ = ctx.bus().writer(topics::kBottlePressure, id); break;
+  }
+  period_ns_ = s_to_ns(1.0 / rate_hz_);
+  activated_ns_ = ctx.now_ns();
+  next_publish_ns_ = activated_ns_;
+}
+
+void StateSensorComponent::step(Context& ctx) {
+  for (const auto& sel : sources_.take()) {
+    if (source_->apply(sel)) spdlog::info("{}: source now {}", ctx.name(), to_string(source_->mode()));
+  }
+  const auto states = state_.take();
+  for (const auto& st : states) {
+    const auto& p = st.position_E_m();
+    const auto& o = st.orientation();
+    if (!std::isfinite(p.z()) || !std::isfinite(o.yaw_rad()) || !std::isfinite(st.linear_velocity_G_mps().x())) {
+      ctx.reject(std::string(topics::kSimState.info.name), "position_E_m/orientation/velocity", "not finite");
+      continue;
+    }
+    // The bottle integrates every pressure rise, so it sees every state, not only published ones.
+    if (bottle_) bottle_->update(sensors_core::pressure_bar(hydro_, p.z()));
+  }
+  const std::int64_t now = ctx.now_ns();
+  if (source_->mode() != SourceMode::kVirtual || now < next_publish_ns_) return;
+  const auto& latest = state_.latest();
+  if (!latest) {
+    if (!stale_reported_ && now - activated_ns_ > 2'000'000'000) {
+      ctx.health().set_fault(true, "no sim/state received: is the dynamics engine running?");
+      stale_reported_ = true;
+    }
+    return;
+  }
+  if (stale_reported_) {
+    ctx.health().set_fault(false);
+    stale_reported_ = false;
+  }
+  publish(ctx, *latest);
+  next_publish_ns_ += period_ns_;
+  if (next_publish_ns_ <= now) next_publish_ns_ = now + period_ns_;
+}
+
+void StateSensorComponent::publish(Context& ctx, const sim::State& st) {
+  (void)ctx;
+  const std::int64_t stamp = st.header().stamp_ns();  // measured at the simulated instant
+  switch (kind_) {
+    case Kind::kCompass: {
+      sensors::Heading m;
+      m.heading_deg(sensors_core::compass_heading_deg(st.orientation().yaw_rad(), error_->sample()));
+      compass_out_.write_stamped(m, stamp);
+      break;
+    }
+    case Kind::kSpeed: {
+      const auto& o = st.orientation();
+      const auto& c = st.water_current_E_mps();
+      const double rel = sensors_core::relative_surge_mps(
+          {st.linear_velocity_G_mps().x(), o.roll_rad(), o.pitch_rad(), o.yaw_rad(), c.x(), c.y(), c.z()});
+      const double err = error_->sample();  // drawn always, so the stream does not depend on speed
+      sensors::WaterSpeed m;
+      m.speed_mps(sensors_core::water_speed_reading_mps(rel, dead_zone_mps_, err));
+      speed_out_.write_stamped(m, stamp);
+      break;
+    }
+    case Kind::kDepth: {
+      sensors::Pressure m;
+      m.pressure_bar(sensors_core::pressure_bar(hydro_, st.position_E_m().z() + error_->sample()));
+      depth_out_.write_stamped(m, stamp);
+      break;
+    }
+    case Kind::kBottle: {
+      sensors::BottlePressure m;
+      m.pressure_bar(bottle_->bottle_bar() + error_->sample());
+      bottle_out_.write_stamped(m, stamp);
+      break;
+    }
+  }
+}
+
+void StateSensorComponent::shutdown() {
+  state_.reset();
+  sources_.reset();
+  compass_out_.reset();
+  speed_out_.reset();
+  depth_out_.reset();
+  bottle_out_.reset();
+}
+
+}  // namespace devre

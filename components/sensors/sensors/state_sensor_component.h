@@ -1,0 +1,73 @@
+#pragma once
+// The virtual state sensors of Table 1, one component (and one DDS participant) per sensor.
+//
+//   kind      writes               model
+//   compass   sensors/compass      heading = yaw + error                      [deg]
+//   speed     sensors/water_speed  speed through water along x, dead zone      [m/s]
+//   depth     sensors/depth        absolute pressure of depth + error          [bar]
+//   bottle    sensors/bottle       servo-pressurised hull's bottle + error     [bar]
+//
+//   reads   sim/state (the simulator's truth), system/sources (the selection in force)
+//   params  rate_hz            publication rate [Hz] (compass, speed, depth 10; bottle 1)
+//           error_mean_<unit>  error mean (Table 1 defaults; unit deg, mps or bar as the kind)
+//           error_sigma_<unit> error standard deviation, >= 0
+//           error_mean_m / error_sigma_m (depth: an error in metres of depth)
+//           dead_zone_mps      speed: no response below this true speed, default 0.05
+//           atmospheric_pressure_bar, water_density_kgm3, gravity_mps2 (depth, bottle)
+//           hull_volume_m3, bottle_volume_m3, initial_pressure_bar (bottle; default: the
+//                              vehicle file's hull and bottle sections)
+//           driver             the real sensor's driver, required for source: real
+// Each sensor draws its errors from its own stream, seeded from the scenario seed and its name.
+// It publishes only while its source in force is `virtual`; samples say SOURCE_VIRTUAL and the
+// sensor's name.
+
+#include <optional>
+
+#include "devre/runtime/component.h"
+#include "devre/runtime/sources.h"
+#include "sensors/sensor_models.h"
+
+namespace devre {
+
+class StateSensorComponent final : public Component {
+ public:
+  enum class Kind { kCompass, kSpeed, kDepth, kBottle };
+  explicit StateSensorComponent(Kind kind) : kind_(kind) {}
+
+  void configure(const ComponentConfig& config) override;
+  void activate(Context& ctx) override;
+  void step(Context& ctx) override;
+  void shutdown() override;
+  double rate_hz() const override { return rate_hz_; }
+
+  double error_mean() const { return error_mean_; }
+  double error_sigma() const { return error_sigma_; }
+
+ private:
+  void publish(Context& ctx, const sim::State& state);
+
+  Kind kind_;
+  double rate_hz_ = 10.0;
+  double error_mean_ = 0.0;
+  double error_sigma_ = 0.0;
+  double dead_zone_mps_ = 0.05;
+  sensors_core::Hydrostatics hydro_;
+  double hull_volume_m3_ = 0.0, bottle_volume_m3_ = 0.0, initial_bottle_bar_ = 0.0;
+  std::uint64_t seed_ = 0;
+
+  std::optional<sensors_core::ErrorSource> error_;
+  std::optional<sensors_core::BottleModel> bottle_;
+  std::optional<SourceFollower> source_;
+  Reader<sim::State> state_;
+  Reader<system::SourceSelection> sources_;
+  Writer<sensors::Heading> compass_out_;
+  Writer<sensors::WaterSpeed> speed_out_;
+  Writer<sensors::Pressure> depth_out_;
+  Writer<sensors::BottlePressure> bottle_out_;
+  std::int64_t next_publish_ns_ = 0;
+  std::int64_t period_ns_ = 0;
+  std::int64_t activated_ns_ = 0;
+  bool stale_reported_ = false;
+};
+
+}  // namespace devre

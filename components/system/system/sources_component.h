@@ -1,0 +1,31 @@
+#pragma once
+// sources: keeper of the source selection (system/sources, latched).
+//   writes  system/sources: the scenario's selection at activation, and every newer selection
+//           another writer (the console, `devre source`) publishes, so that a late joiner
+//           always finds the one in force with this long-lived writer
+//   reads   system/sources
+//   params  rate_hz  loop rate [Hz], default 10
+// Added by the scenario loader to every scenario with sensors or actuators.
+
+#include "devre/runtime/component.h"
+#include "devre/runtime/sources.h"
+
+namespace devre {
+
+class SourcesComponent final : public Component {
+ public:
+  void configure(const ComponentConfig& config) override;
+  void activate(Context& ctx) override;
+  void step(Context& ctx) override;
+  void shutdown() override;
+  double rate_hz() const override { return rate_hz_; }
+
+ private:
+  double rate_hz_ = 10.0;
+  system::SourceSelection current_;
+  std::int64_t current_stamp_ns_ = 0;
+  Writer<system::SourceSelection> writer_;
+  Reader<system::SourceSelection> reader_;
+};
+
+}  // namespace devre

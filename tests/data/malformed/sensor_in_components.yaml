@@ -1,0 +1,4 @@
+# expect: 4 components.compass1
+name: sensors
+components:
+  compass1: {}
