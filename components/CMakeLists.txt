@@ -1,15 +1,25 @@
 add_subdirectory(runtime)
 add_subdirectory(system)
 add_subdirectory(sensors)
-foreach(dir dynamics world)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+add_subdirectory(dynamics)
+add_subdirectory(actuators)
+add_subdirectory(control/navigation)
+add_subdirectory(control/lowlevel)
+add_subdirectory(control/setpoints)
+add_subdirectory(experiment)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/world/CMakeLists.txt)
+  add_subdirectory(world)
+endif()
+
+# The dynamics engine's component (the core library is components/dynamics).
+add_library(devre_dynamics STATIC dynamics/node/dynamics_component.cc)
+target_include_directories(devre_dynamics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dynamics/node)
+target_link_libraries(devre_dynamics PUBLIC devre_runtime devre_dynamics_core PRIVATE spdlog::spdlog devre_warnings)
 
 # Every component kind the devre executable can host.
 add_library(devre_components STATIC registry.cc)
 target_include_directories(devre_components PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(devre_components PUBLIC devre_runtime devre_system devre_sensors PRIVATE devre_warnings)
+target_link_libraries(devre_components PUBLIC devre_runtime devre_system devre_sensors devre_dynamics devre_actuators
+  devre_navigation devre_lowlevel devre_setpoints devre_experiment PRIVATE devre_warnings)
 
 add_subdirectory(cli)

@@ -2,7 +2,13 @@
 
 #include "devre/runtime/scenario.h"
 
+#include "actuators/thrusters_component.h"
+#include "dynamics_component.h"
+#include "experiment/depth_log_component.h"
+#include "lowlevel/lowlevel_component.h"
+#include "navigation/navigation_component.h"
 #include "sensors/state_sensor_component.h"
+#include "setpoints/setpoints_component.h"
 #include "system/clock_component.h"
 #include "system/monitor_component.h"
 #include "system/sources_component.h"
@@ -14,6 +20,18 @@ void register_builtin_components(ComponentRegistry& registry) {
                [] { return std::make_unique<ClockComponent>(); });
   registry.add("monitor", Role::kControl, "watches every component's heartbeat and reports",
                [] { return std::make_unique<MonitorComponent>(); });
+  registry.add("dynamics", Role::kModel, "the vehicle's 6-DOF dynamics (eq. 1-5): sim/thrusters -> sim/state",
+               [] { return std::make_unique<DynamicsComponent>(); });
+  registry.add("thrusters", Role::kActuator, "virtual propellers: actuators/thrusters -> sim/thrusters",
+               [] { return std::make_unique<ThrustersComponent>(); });
+  registry.add("navigation", Role::kControl, "logical sensors: compasses, speed, depth -> nav/state",
+               [] { return std::make_unique<NavigationComponent>(); });
+  registry.add("lowlevel", Role::kControl, "PID depth/heading/surge and thrust allocation -> actuators/thrusters",
+               [] { return std::make_unique<LowLevelComponent>(); });
+  registry.add("setpoints", Role::kControl, "a timed list of depth set points -> control/setpoint",
+               [] { return std::make_unique<SetpointsComponent>(); });
+  registry.add("depth_log", Role::kControl, "records a depth experiment: CSV and figure at the end",
+               [] { return std::make_unique<DepthLogComponent>(); });
   using Sensor = StateSensorComponent;
   registry.add("compass", Role::kSensor, "virtual compass: yaw + Table 1 error on sensors/compass",
                [] { return std::make_unique<Sensor>(Sensor::Kind::kCompass); });

@@ -55,10 +55,11 @@ build() {
 }
 
 main_job() {
-  # The embedded default: all components on this machine. Today the smoke scenario; the paper's
-  # virtual depth experiment replaces it once it exists.
+  # The embedded default: every component on this machine, virtual mode: the paper's experiment 1
+  # (alternate depths 1, 3, 4 m; 160 s in real time). It leaves out/virtual_depth/depth.png.
   "$BUILD_DIR/bin/devre" check scenarios/*.yaml
-  "$BUILD_DIR/bin/devre" run scenarios/smoke.yaml --duration 10
+  "$BUILD_DIR/bin/devre" run scenarios/virtual_depth.yaml
+  echo "setup: figure and data in $ROOT/out/virtual_depth/ (depth.png, depth.csv)"
 }
 
 run_tests() {

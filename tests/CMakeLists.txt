@@ -26,7 +26,7 @@ function(devre_add_test name)
   endif()
 endfunction()
 
-foreach(dir runtime sensors dynamics world)
+foreach(dir runtime sensors dynamics control world)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

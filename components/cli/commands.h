@@ -21,6 +21,7 @@ Action add_node(CLI::App& app);
 Action add_topics(CLI::App& app);
 Action add_echo(CLI::App& app);
 Action add_source(CLI::App& app);
+Action add_pub(CLI::App& app);
 
 // Options every bus-facing subcommand shares.
 struct BusOptions {

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   add("node", "host some components of a scenario (the daemon deployment scripts start)", devre::cli::add_node);
   add("topics", "list the topics seen on the bus with their types, writers and readers", devre::cli::add_topics);
   add("echo", "print the samples of a topic", devre::cli::add_echo);
+  add("pub", "publish a sample given as JSON, once or at a rate", devre::cli::add_pub);
   add("source", "switch one sensor or actuator to real, virtual or off while running", devre::cli::add_source);
   try {
     app.parse(argc, argv);

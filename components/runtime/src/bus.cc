@@ -103,6 +103,13 @@ eprosima::fastdds::dds::Topic* Participant::topic(const TopicInfo& info,
 
 namespace devre {
 
+eprosima::fastdds::dds::DataWriter* Participant::raw_writer(const TopicInfo& info) {
+  auto* t = topic(info, eprosima::fastdds::dds::TypeSupport(new RawPubSubType(std::string(info.type_name))));
+  auto* w = publisher_->create_datawriter_with_profile(t, std::string(info.profile));
+  if (w == nullptr) throw BusError("cannot create raw writer for " + std::string(info.name));
+  return w;
+}
+
 Reader<RawSample> Participant::raw_reader(const TopicInfo& info, std::size_t capacity, Wakeup* wakeup) {
   auto* t = topic(info, eprosima::fastdds::dds::TypeSupport(new RawPubSubType(std::string(info.type_name))));
   auto inbox = std::make_unique<detail::Inbox<RawSample>>(capacity, counters_, wakeup);

@@ -101,6 +101,9 @@ class Participant {
   // `capacity` bounds the inbox; the oldest sample is dropped (and counted) when full.
   template <typename T, typename P>
   Reader<T> reader(const Topic<T, P>& topic, std::size_t capacity = 64, Wakeup* wakeup = nullptr);
+  // A writer of serialized samples (RawSample) of any declared topic; deleted with the
+  // participant. Its samples must carry their own header (see introspect::encode).
+  eprosima::fastdds::dds::DataWriter* raw_writer(const TopicInfo& topic);
   // A reader of serialized samples of any declared topic (see raw.h).
   Reader<RawSample> raw_reader(const TopicInfo& topic, std::size_t capacity = 256, Wakeup* wakeup = nullptr);
 

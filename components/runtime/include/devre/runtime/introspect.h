@@ -77,6 +77,16 @@ class TypeLibrary {
 // enumerator names. Throws DecodeError naming the field where the data ran out or was invalid.
 nlohmann::ordered_json decode(const Type& type, const std::uint8_t* data, std::size_t size);
 
+// Encodes a JSON object as a serialized sample (plain CDR, little endian, with its encapsulation
+// header). Absent fields take their zero value (0, "", the first enumerator, empty sequence);
+// unknown fields, wrong types, out-of-range integers, unknown enumerators, wrong array lengths
+// and sequences beyond their bound throw EncodeError naming the field.
+class EncodeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+std::vector<std::uint8_t> encode(const Type& type, const nlohmann::ordered_json& value);
+
 // A readable, YAML-like multi-line rendering of a decoded sample.
 std::string to_text(const nlohmann::ordered_json& value);
 

@@ -1,0 +1,47 @@
+#pragma once
+// thrusters: the virtual actuators (paper section 5.2.2): the propellers of the vehicle file.
+//
+//   reads   actuators/thrusters (set points, safety profile), system/sources
+//   writes  sim/thrusters (applied propeller speeds, to the dynamics engine)
+//   params  rate_hz             [Hz], default 50
+//           command_timeout_s   set points older than this stop the propellers [s], default 0.25
+//                               (the safety profile's deadline)
+// Each propeller follows its set point within max_omega_radps and at most max_slew_radps2
+// (vehicle file); `limited` says where a set point was clipped. When set points stop arriving,
+// the targets go to zero and health says why. Publishes only while its source is `virtual`.
+
+#include <optional>
+
+#include "devre/runtime/component.h"
+#include "devre/runtime/sources.h"
+
+namespace devre {
+
+class ThrustersComponent final : public Component {
+ public:
+  void configure(const ComponentConfig& config) override;
+  void activate(Context& ctx) override;
+  void step(Context& ctx) override;
+  void shutdown() override;
+  double rate_hz() const override { return rate_hz_; }
+
+ private:
+  struct Limits {
+    double max_omega_radps, max_slew_radps2;
+  };
+  double rate_hz_ = 50.0;
+  std::int64_t timeout_ns_ = 250'000'000;
+  std::vector<Limits> limits_;
+  std::vector<double> target_, applied_;
+  std::vector<bool> limited_;
+  std::int64_t target_seen_ns_ = 0;
+  std::int64_t last_ns_ = 0;
+  bool stopped_ = true;
+  std::optional<SourceFollower> source_;
+
+  Reader<actuators::ThrusterCommand> in_;
+  Reader<system::SourceSelection> sources_;
+  Writer<sim::AppliedThrusters> out_;
+};
+
+}  // namespace devre

@@ -1,0 +1,91 @@
+#include "actuators/thrusters_component.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "devre/runtime/scenario.h"
+#include "dynamics/vehicle_params.h"
+
+namespace devre {
+
+void ThrustersComponent::configure(const ComponentConfig& config) {
+  const ConfigNode& s = config.section;
+  s.allow_keys({"rate_hz", "command_timeout_s", "driver"});
+  rate_hz_ = s.number_or("rate_hz", 50.0, {0.0, 1000.0, true});
+  timeout_ns_ = s_to_ns(s.number_or("command_timeout_s", 0.25, Range::positive()));
+  if (config.source == SourceMode::kReal && !s.has("driver")) {
+    s.fail("source", "source real needs a driver for the physical thrusters (add driver: {...})");
+  }
+  if (s.has("driver")) s.fail("driver", "no hardware driver is built for thrusters yet (allowed: none)");
+  if (config.scenario == nullptr) throw std::logic_error("thrusters needs its scenario");
+  const auto vehicle = dynamics::load_vehicle(config.scenario->require_vehicle(config.name));
+  limits_.clear();
+  for (const auto& t : vehicle.thrusters) limits_.push_back({t.max_omega_radps, t.max_slew_radps2});
+  source_.emplace(config.name, config.source);
+}
+
+void ThrustersComponent::activate(Context& ctx) {
+  target_.assign(limits_.size(), 0.0);
+  applied_.assign(limits_.size(), 0.0);
+  limited_.assign(limits_.size(), false);
+  in_ = ctx.bus().reader(topics::kThrusterCommand, 16);
+  sources_ = ctx.bus().reader(topics::kSources, 16, &ctx.wakeup());
+  out_ = ctx.bus().writer(topics::kSimThrusters, {common::SOURCE_VIRTUAL, ctx.name()});
+  last_ns_ = ctx.now_ns();
+}
+
+void ThrustersComponent::step(Context& ctx) {
+  for (const auto& sel : sources_.take()) {
+    if (source_->apply(sel)) spdlog::info("{}: source now {}", ctx.name(), to_string(source_->mode()));
+  }
+  const std::int64_t now = ctx.now_ns();
+  const double dt = ns_to_s(now - last_ns_);
+  last_ns_ = now;
+  const std::string topic(topics::kThrusterCommand.info.name);
+  for (const auto& c : in_.take()) {
+    if (c.omega_radps().size() != limits_.size()) {
+      ctx.reject(topic, "omega_radps", "has " + std::to_string(c.omega_radps().size()) + " entries for " +
+                                           std::to_string(limits_.size()) + " thrusters");
+      continue;
+    }
+    if (!std::all_of(c.omega_radps().begin(), c.omega_radps().end(), [](double w) { return std::isfinite(w); })) {
+      ctx.reject(topic, "omega_radps", "not finite");
+      continue;
+    }
+    for (std::size_t i = 0; i < limits_.size(); ++i) {
+      const double m = limits_[i].max_omega_radps;
+      target_[i] = std::clamp(c.omega_radps()[i], -m, m);
+      limited_[i] = target_[i] != c.omega_radps()[i];
+    }
+    target_seen_ns_ = now;
+  }
+  const bool stopped = now - target_seen_ns_ > timeout_ns_;
+  if (stopped) std::fill(target_.begin(), target_.end(), 0.0);
+  if (stopped != stopped_) {
+    if (stopped) spdlog::warn("{}: no set point on {} for {:.0f} ms: propellers to zero", ctx.name(), topic,
+                              static_cast<double>(timeout_ns_) / 1e6);
+    else spdlog::info("{}: set points arriving", ctx.name());
+    stopped_ = stopped;
+  }
+  ctx.health().set_fault(stopped && target_seen_ns_ != 0, "set points stopped: propellers commanded to zero");
+  for (std::size_t i = 0; i < limits_.size(); ++i) {
+    const double max_step = limits_[i].max_slew_radps2 * std::max(dt, 0.0);
+    const double delta = std::clamp(target_[i] - applied_[i], -max_step, max_step);
+    applied_[i] += delta;
+  }
+  if (source_->mode() != SourceMode::kVirtual) return;
+  sim::AppliedThrusters out;
+  out.omega_radps(applied_);
+  out.limited(limited_);
+  out_.write(out);
+}
+
+void ThrustersComponent::shutdown() {
+  in_.reset();
+  sources_.reset();
+  out_.reset();
+}
+
+}  // namespace devre

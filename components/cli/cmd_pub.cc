@@ -1,0 +1,96 @@
+#include <iostream>
+#include <thread>
+
+#include "commands.h"
+#include "devre/runtime/host.h"
+#include "devre/runtime/introspect.h"
+
+namespace devre::cli {
+
+Action add_pub(CLI::App& app) {
+  struct Options {
+    std::string topic;
+    std::string json;
+    double rate_hz = 0.0;
+    std::size_t count = 1;
+    double duration_s = 0.0;
+    std::string source_id = "devre-pub";
+    BusOptions bus;
+  };
+  auto o = std::make_shared<Options>();
+  app.add_option("topic", o->topic, "topic name (see `devre echo --help` for the list)")->required();
+  app.add_option("sample", o->json, "the sample as JSON; absent fields are zero, the header is filled in")->required();
+  app.add_option("-r,--rate", o->rate_hz, "publish repeatedly at this rate [Hz] until Ctrl-C, --count or --duration")
+      ->check(CLI::Range(0.01, 1000.0));
+  app.add_option("-n,--count", o->count, "number of samples (with --rate: 0 = unlimited)")->capture_default_str();
+  app.add_option("--duration", o->duration_s, "with --rate: stop after this many seconds")->check(CLI::NonNegativeNumber);
+  app.add_option("--from", o->source_id, "header.source_id of the samples")->capture_default_str();
+  o->bus.add_to(app);
+  app.footer("Example: devre pub actuators/thrusters '{\"omega_radps\": [120, 120, 0, 0]}' --rate 20\n"
+             "Fields are those of the topic's IDL type (idl/*.idl); enumerators by name.");
+  return [o] {
+    const TopicInfo* info = topics::find(o->topic);
+    if (info == nullptr) {
+      std::vector<std::string> names;
+      for (const auto& t : topics::all()) names.emplace_back(t.name);
+      std::cerr << "devre pub: unknown topic '" << o->topic << "' (allowed: " << join(names) << ")\n";
+      return 2;
+    }
+    nlohmann::ordered_json sample;
+    try {
+      sample = nlohmann::ordered_json::parse(o->json);
+    } catch (const nlohmann::json::parse_error& e) {
+      std::cerr << "devre pub: sample: not JSON: " << e.what() << '\n';
+      return 2;
+    }
+    const introspect::Type* type = introspect::TypeLibrary::embedded().find(info->type_name);
+    if (type == nullptr) throw std::logic_error("type " + std::string(info->type_name) + " missing from the IDL");
+    RealTimeClock clock;
+    auto encoded = [&](std::uint64_t seq) {
+      nlohmann::ordered_json s = sample;
+      auto& h = s["header"];
+      if (!h.is_object()) h = nlohmann::ordered_json::object();
+      h["stamp_ns"] = clock.now_ns();
+      h["seq"] = seq;
+      if (!h.contains("source")) h["source"] = "SOURCE_REAL";
+      if (!h.contains("source_id")) h["source_id"] = o->source_id;
+      return introspect::encode(*type, s);
+    };
+    try {
+      encoded(1);  // a bad sample is a usage error before anything is on the bus
+    } catch (const introspect::EncodeError& e) {
+      std::cerr << "devre pub: " << info->name << ": " << e.what() << '\n';
+      return 2;
+    }
+    Participant p(o->bus.resolve_domain(nullptr), o->source_id, o->bus.resolve_network(nullptr));
+    auto* writer = p.raw_writer(*info);
+    // Give discovery a moment so that the first samples are not lost.
+    eprosima::fastdds::dds::PublicationMatchedStatus matched;
+    for (int i = 0; i < 100; ++i) {
+      writer->get_publication_matched_status(matched);
+      if (matched.current_count > 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    const bool repeat = o->rate_hz > 0.0;
+    const std::size_t count = repeat ? o->count : std::max<std::size_t>(o->count, 1);
+    const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(repeat ? 1.0 / o->rate_hz : 0.05));
+    const auto end = o->duration_s > 0 ? std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                                              std::chrono::duration<double>(o->duration_s))
+                                       : std::chrono::steady_clock::time_point::max();
+    auto next = std::chrono::steady_clock::now();
+    std::uint64_t seq = 0;
+    while ((count == 0 || seq < count) && std::chrono::steady_clock::now() < end) {
+      RawSample raw{encoded(++seq)};
+      writer->write(&raw);
+      next += period;
+      const auto wait = next - std::chrono::steady_clock::now();
+      if (StopSignal::wait_for(std::chrono::duration_cast<std::chrono::milliseconds>(std::max(wait, decltype(wait)::zero()))) != 0) break;
+    }
+    writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+    std::cerr << "devre pub: " << seq << " samples on " << info->name << '\n';
+    return 0;
+  };
+}
+
+}  // namespace devre::cli

@@ -1,0 +1,66 @@
+#pragma once
+// lowlevel: the low-level controller (paper sections 5.2 and 6).
+//
+//   reads   control/setpoint, nav/state, hmi/teleop
+//   writes  actuators/thrusters (safety profile: if it stops, the thrusters stop)
+//   params  rate_hz              loop and command rate [Hz], default 20
+//           depth:   {kp, ki, kd, integral_band}  heave force per metre of depth error;
+//                                  paper: kp 200, ki 1, kd 0
+//           heading: {kp, ki, kd, integral_band}  yaw moment per degree of heading error;
+//                                  default 3, 0.05, 6, band 10 deg
+//           surge:   {kp, ki, kd}  surge force per m/s of speed error
+//           sway:    {kp, ki, kd}  sway force per m/s (only with a lateral thruster)
+//           mode                 auto (set points; a fresh teleop with deadman overrides) or
+//                                teleop (set points ignored)
+//           teleop_timeout_s     teleop older than this is no teleop [s], default 0.3
+//           setpoint_timeout_s   set point older than this is none [s], default 2
+//           nav_timeout_s        navigation older than this: zero thrust and FAULT [s], 0.5
+// Thrusters come from the scenario's vehicle file (dynamics `thrusters:` list).
+//
+// Teleop: while teleop samples keep coming (younger than teleop_timeout_s) they command the
+// thrust, each axis demand in [-1, 1] of that axis' full force; with the deadman released, or
+// when they stop coming in teleop mode, the command is zero thrust.
+
+#include <optional>
+
+#include "devre/runtime/component.h"
+#include "lowlevel/controller.h"
+
+namespace devre {
+
+class LowLevelComponent final : public Component {
+ public:
+  void configure(const ComponentConfig& config) override;
+  void activate(Context& ctx) override;
+  void step(Context& ctx) override;
+  void deactivate(Context& ctx) override;
+  void shutdown() override;
+  double rate_hz() const override { return rate_hz_; }
+
+ private:
+  void command(const Eigen::VectorXd& omega);
+
+  double rate_hz_ = 20.0;
+  bool teleop_only_ = false;
+  lowlevel_core::PidGains depth_g_{200.0, 1.0, 0.0}, heading_g_{}, surge_g_{}, sway_g_{};
+  std::int64_t teleop_timeout_ns_ = 300'000'000, setpoint_timeout_ns_ = 2'000'000'000, nav_timeout_ns_ = 500'000'000;
+  std::vector<lowlevel_core::Thruster> thrusters_;
+
+  std::optional<lowlevel_core::Allocator> allocator_;
+  lowlevel_core::Pid depth_pid_, heading_pid_, surge_pid_, sway_pid_;
+  std::optional<control::Setpoint> setpoint_;
+  std::int64_t setpoint_seen_ns_ = 0;
+  std::optional<control::Teleop> teleop_;
+  std::int64_t teleop_seen_ns_ = 0;
+  std::optional<nav::NavState> nav_;
+  std::int64_t nav_seen_ns_ = 0;
+  std::int64_t last_ns_ = 0;
+  std::string why_zero_;
+
+  Reader<control::Setpoint> setpoint_in_;
+  Reader<nav::NavState> nav_in_;
+  Reader<control::Teleop> teleop_in_;
+  Writer<actuators::ThrusterCommand> out_;
+};
+
+}  // namespace devre

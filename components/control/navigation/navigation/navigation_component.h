@@ -1,0 +1,71 @@
+#pragma once
+// navigation: the sensor subsystem (paper section 5.2.1). Physical sensors are grouped into the
+// logical sensors the behaviours use. It never reads sim/state: the same code runs on the real
+// vehicle and on the simulated one.
+//
+//   reads   sensors/compass, sensors/water_speed, sensors/depth, hmi/calibration
+//   writes  nav/state (rate_hz), nav/calibration (latched: the calibration in force)
+//   params  rate_hz                 nav/state rate [Hz], default 20
+//           compasses: {ID: {bias_deg, sigma_deg}}   default compass1, compass2 of Table 1
+//           speed_sensors: {ID: {bias_mps, sigma_mps}} default speed1, speed2 of Table 1
+//           depth: {sensor, bias_m, sigma_m, water_density_kgm3, gravity_mps2,
+//                   zero_depth_pressure_bar}             default: depth, Table 1, fresh water
+//           heading_process_noise_deg2ps3, depth_process_noise_m2ps3   filter tuning
+//           stale_after_s           a sensor silent this long is dropped from the fusion, 1.0
+// Bad samples (not finite, heading outside [0, 360), pressure <= 0, unknown sensor id) are
+// rejected and counted.
+
+#include <map>
+#include <optional>
+
+#include "devre/runtime/component.h"
+#include "navigation/filters.h"
+
+namespace devre {
+
+class NavigationComponent final : public Component {
+ public:
+  void configure(const ComponentConfig& config) override;
+  void activate(Context& ctx) override;
+  void step(Context& ctx) override;
+  void shutdown() override;
+  double rate_hz() const override { return rate_hz_; }
+
+ private:
+  struct Noise {
+    double bias, sigma;
+  };
+  struct SpeedState {
+    Noise noise;
+    double value = 0.0;
+    std::int64_t stamp_ns = 0;
+    bool seen = false;
+  };
+  void publish_calibration(Context& ctx);
+
+  double rate_hz_ = 20.0;
+  std::map<std::string, Noise> compasses_;
+  std::map<std::string, SpeedState> speeds_;
+  std::string depth_sensor_ = "depth";
+  Noise depth_noise_{0.06767, 0.03336};
+  double density_kgm3_ = 1000.0, gravity_mps2_ = 9.80665;
+  double zero_depth_bar_ = 1.01325;
+  bool calibrated_ = false;
+  double heading_q_ = 4.0, depth_q_ = 0.05;
+  std::int64_t stale_after_ns_ = 1'000'000'000;
+
+  std::optional<nav_core::HeadingFilter> heading_;
+  std::optional<nav_core::DepthFilter> depth_;
+  nav_core::DeadReckoning position_;
+  std::optional<double> last_pressure_bar_;
+  std::int64_t last_step_ns_ = 0;
+
+  Reader<sensors::Heading> compass_in_;
+  Reader<sensors::WaterSpeed> speed_in_;
+  Reader<sensors::Pressure> depth_in_;
+  Reader<nav::Calibration> calibration_in_;
+  Writer<nav::NavState> state_out_;
+  Writer<nav::Calibration> calibration_out_;
+};
+
+}  // namespace devre

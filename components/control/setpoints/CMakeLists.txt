@@ -1,0 +1,3 @@
+add_library(devre_setpoints STATIC core/setpoints_component.cc)
+target_include_directories(devre_setpoints PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(devre_setpoints PUBLIC devre_runtime PRIVATE devre_warnings)

@@ -1,0 +1,133 @@
+#include "dynamics_component.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+#include "devre/runtime/scenario.h"
+
+namespace devre {
+
+void DynamicsComponent::configure(const ComponentConfig& config) {
+  const ConfigNode& s = config.section;
+  s.allow_keys({"publish_rate_hz", "command_timeout_s", "initial_position_m", "initial_orientation_deg"});
+  if (config.scenario == nullptr) throw std::logic_error("dynamics needs its scenario");
+  params_ = dynamics::load_vehicle(config.scenario->require_vehicle(config.name));
+  publish_rate_hz_ = s.number_or("publish_rate_hz", 50.0, {0.0, 1.0 / params_->dt_s, true});
+  command_timeout_ns_ = s_to_ns(s.number_or("command_timeout_s", 0.5, Range::positive()));
+  if (s.has("initial_position_m")) {
+    const auto p = s.numbers("initial_position_m", 3);
+    eta0_.head<3>() << p[0], p[1], p[2];
+  }
+  if (s.has("initial_orientation_deg")) {
+    const auto o = s.numbers("initial_orientation_deg", 3, Range::between(-180, 360));
+    if (std::abs(o[1]) >= 89.0) s.child("initial_orientation_deg").fail("", "pitch must be within (-89, 89) deg");
+    eta0_.tail<3>() << o[0] * M_PI / 180.0, o[1] * M_PI / 180.0, o[2] * M_PI / 180.0;
+  }
+  model_.emplace(*params_);  // validates once more; load_vehicle has named any bad key
+}
+
+void DynamicsComponent::activate(Context& ctx) {
+  state_ = model_->make_state(eta0_);
+  thrusters_in_ = ctx.bus().reader(topics::kSimThrusters, 64);
+  state_out_ = ctx.bus().writer(topics::kSimState, ctx.identity());
+  clock_out_ = ctx.bus().writer(topics::kSimClock, ctx.identity());
+  dt_ns_ = s_to_ns(params_->dt_s);
+  start_ns_ = ctx.now_ns();
+  next_publish_ns_ = start_ns_;
+  publish(ctx);
+}
+
+void DynamicsComponent::step(Context& ctx) {
+  const std::int64_t now = ctx.now_ns();
+  const std::string topic(topics::kSimThrusters.info.name);
+  for (const auto& t : thrusters_in_.take()) {
+    if (static_cast<int>(t.omega_radps().size()) != model_->thruster_count()) {
+      ctx.reject(topic, "omega_radps", "has " + std::to_string(t.omega_radps().size()) + " entries, the vehicle has " +
+                                           std::to_string(model_->thruster_count()) + " thrusters");
+      continue;
+    }
+    dynamics::ThrusterVector cmd = dynamics::ThrusterVector::Zero();
+    for (std::size_t i = 0; i < t.omega_radps().size(); ++i) cmd(static_cast<Eigen::Index>(i)) = t.omega_radps()[i];
+    if (!model_->valid_command(cmd)) {
+      ctx.reject(topic, "omega_radps", "not finite");  // never integrated
+      continue;
+    }
+    command_ = cmd;
+    command_seen_ns_ = now;
+  }
+  const bool stale = now - command_seen_ns_ > command_timeout_ns_;
+  if (stale != command_stale_) {
+    if (stale) spdlog::info("{}: no fresh {}: propellers held at zero", ctx.name(), topic);
+    command_stale_ = stale;
+  }
+  const dynamics::ThrusterVector cmd = stale ? dynamics::ThrusterVector::Zero() : command_;
+
+  // Integrate what wall time asks for since the start.
+  const auto due = static_cast<std::uint64_t>((now - start_ns_) / dt_ns_);
+  std::uint64_t todo = due > state_.step + skipped_steps_ ? due - state_.step - skipped_steps_ : 0;
+  if (todo > static_cast<std::uint64_t>(kMaxCatchUpSteps)) {
+    skipped_steps_ += todo - kMaxCatchUpSteps;
+    todo = kMaxCatchUpSteps;
+  }
+  for (std::uint64_t k = 0; k < todo; ++k) {
+    const auto status = model_->step(state_, cmd, params_->dt_s);
+    if (status != dynamics::StepStatus::kOk) {
+      ctx.error(std::string("step ") + std::to_string(state_.step) + ": " + dynamics::to_string(status));
+      break;
+    }
+  }
+  if (now >= next_publish_ns_) {
+    publish(ctx);
+    next_publish_ns_ += s_to_ns(1.0 / publish_rate_hz_);
+    if (next_publish_ns_ <= now) next_publish_ns_ = now + s_to_ns(1.0 / publish_rate_hz_);
+  }
+}
+
+void DynamicsComponent::publish(Context& ctx) {
+  const std::int64_t sim_ns = static_cast<std::int64_t>(state_.step) * dt_ns_;
+  const std::int64_t stamp = start_ns_ + sim_ns;  // the simulated instant on the scenario clock
+  sim::State s;
+  const auto& e = state_.eta;
+  const auto& n = state_.nu;
+  s.position_E_m().x(e(0));
+  s.position_E_m().y(e(1));
+  s.position_E_m().z(e(2));
+  s.orientation().roll_rad(e(3));
+  s.orientation().pitch_rad(e(4));
+  s.orientation().yaw_rad(e(5));
+  s.linear_velocity_G_mps().x(n(0));
+  s.linear_velocity_G_mps().y(n(1));
+  s.linear_velocity_G_mps().z(n(2));
+  s.angular_velocity_G_radps().x(n(3));
+  s.angular_velocity_G_radps().y(n(4));
+  s.angular_velocity_G_radps().z(n(5));
+  // The paper's acceleration vector is nu_dot of eq. 2 (rates of the {G} components).
+  s.linear_accel_G_mps2().x(state_.nu_dot(0));
+  s.linear_accel_G_mps2().y(state_.nu_dot(1));
+  s.linear_accel_G_mps2().z(state_.nu_dot(2));
+  s.angular_accel_G_radps2().x(state_.nu_dot(3));
+  s.angular_accel_G_radps2().y(state_.nu_dot(4));
+  s.angular_accel_G_radps2().z(state_.nu_dot(5));
+  const auto& c = params_->current_E_mps;
+  s.water_current_E_mps().x(c(0));
+  s.water_current_E_mps().y(c(1));
+  s.water_current_E_mps().z(c(2));
+  s.step(state_.step);
+  state_out_.write_stamped(s, stamp);
+  system::Clock clk;
+  clk.scenario_time_ns(sim_ns);
+  clk.epoch_ns(start_ns_);
+  clk.rate(1.0);
+  clk.lockstep(false);
+  clock_out_.write_stamped(clk, stamp);
+  (void)ctx;
+}
+
+void DynamicsComponent::shutdown() {
+  thrusters_in_.reset();
+  state_out_.reset();
+  clock_out_.reset();
+}
+
+}  // namespace devre

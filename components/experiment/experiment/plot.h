@@ -1,0 +1,33 @@
+#pragma once
+// Time-series plots as PNG, with OpenCV: axes with ticks and labels, a legend, and optionally
+// an inverted value axis (depth grows downward, as people read a dive).
+
+#include <opencv2/core.hpp>
+
+#include <string>
+#include <vector>
+
+namespace devre::plot {
+
+struct Series {
+  std::string label;
+  cv::Scalar color;  // BGR
+  std::vector<cv::Point2d> points;  // (time, value)
+  bool steps = false;   // draw as a staircase (set points)
+  bool dots = false;    // draw each point as a dot (raw readings)
+};
+
+struct Options {
+  std::string title;
+  std::string x_label = "time [s]";
+  std::string y_label;
+  bool invert_y = false;
+  int width = 1200, height = 600;
+};
+
+cv::Mat time_series(const std::vector<Series>& series, const Options& options);
+
+// "Nice" tick positions covering [lo, hi] with about `count` ticks.
+std::vector<double> ticks(double lo, double hi, int count);
+
+}  // namespace devre::plot

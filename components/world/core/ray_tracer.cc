@@ -1,0 +1,522 @@
+#include "world/ray_tracer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <stdexcept>
+
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
+
+// The AVX2 kernel is built on x86-64 with GCC or Clang (function-level target attribute, run-time
+// CPU check); elsewhere trace_batch() falls back to trace().
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define DEVRE_WORLD_AVX2 1
+#else
+#define DEVRE_WORLD_AVX2 0
+#endif
+
+#if DEVRE_WORLD_AVX2
+#include <immintrin.h>
+#endif
+
+namespace devre::world {
+void RayTracer::trace_batch(const Ray* rays, RayHit* hits, std::size_t count) const {
+  for (std::size_t i = 0; i < count; ++i) hits[i] = trace(rays[i]);
+}
+
+// ---------------------------------------------------------------------------------------------
+// BruteForceMarcher
+
+BruteForceMarcher::BruteForceMarcher(const HeightMap& map, double step_m)
+    : map_(&map), step_m_(step_m > 0.0 ? step_m : map.resolution_m() / 8.0) {}
+
+RayHit BruteForceMarcher::trace(const Ray& ray) const {
+  const Eigen::Vector3d o = ray.origin_E_m.cast<double>();
+  const Eigen::Vector3d d = ray.direction_E.cast<double>();
+  const double max_range_m = ray.max_range_m;
+  bool was_on_map = false;
+  // i * step rather than a running sum, so that the error does not accumulate.
+  for (long i = 0;; ++i) {
+    const double t = static_cast<double>(i) * step_m_;
+    if (t > max_range_m) break;
+    const Eigen::Vector3d p = o + t * d;
+    if (p.z() < 0.0) break;  // above the surface: the surface does not reflect
+    const auto cell = map_->cell_at(p.x(), p.y());
+    if (!cell) {
+      if (was_on_map) break;  // left the map
+      continue;
+    }
+    was_on_map = true;
+    if (p.z() >= static_cast<double>(map_->depth_cell_m(cell->row, cell->col)))
+      return {true, static_cast<float>(t)};
+  }
+  return {};
+}
+
+// ---------------------------------------------------------------------------------------------
+// GridTracer
+//
+// Grid coordinates: u along columns (east), v along rows (south), both in cells; z and the ray
+// parameter t stay in metres. The scalar trace() and the AVX2 kernel do the same float operations
+// in the same order (no FMA), so they agree bit for bit.
+
+struct GridTracer::Setup {
+  float ou, ov, oz;           // origin [cells, cells, m]
+  float du, dv;               // direction [cells per m along the ray]
+  float inv_du, inv_dv;       // 1 / du, 1 / dv; huge for a zero component (never reaches its boundary)
+  float dz_pos, dz_neg;       // dz split by sign, so that the deepest z needs no branch
+  float inv_dz;               // 1 / dz for a descending ray, else 0
+  float t0, t1;               // the part of the ray to walk [m]
+  int iu, iv, level;          // start cell and level
+  bool u_forward, v_forward;  // du >= 0, dv >= 0
+};
+
+namespace {
+
+constexpr float kBig = 1e30f;
+constexpr float kTiny = 1e-20f;  // smaller direction components count as zero
+// Start this many levels below the level whose blocks span the ray's reach: high enough to skip
+// open water at once, low enough not to spend the first steps descending from the top.
+constexpr int kStartBelowReach = 3;
+
+int floor_log2(unsigned v) {
+  return v == 0 ? 0 : 31 - __builtin_clz(v);
+}
+
+}  // namespace
+
+void GridTracer::FreeData::operator()(void* p) const {
+  std::free(p);
+}
+
+// 64-byte aligned (a cache line); big buffers on huge pages where Linux gives them, which keeps the
+// random accesses of incoherent rays from missing the TLB.
+void* GridTracer::allocate(std::size_t bytes) {
+  constexpr std::size_t kHugePage = std::size_t{1} << 21;
+  const std::size_t alignment = bytes >= kHugePage ? kHugePage : 64;
+  bytes = (bytes + alignment - 1) / alignment * alignment;
+  void* p = std::aligned_alloc(alignment, bytes);
+  if (p == nullptr) throw std::bad_alloc();
+#ifdef __linux__
+  if (alignment == kHugePage) madvise(p, bytes, MADV_HUGEPAGE);
+#endif
+  return p;
+}
+
+GridTracer::GridTracer(const HeightMap& map)
+    : cols_(map.cols()),
+      rows_(map.rows()),
+      inv_resolution_(static_cast<float>(1.0 / map.resolution_m())),
+      x_max_m_(static_cast<float>(map.x_max_m())),
+      y_min_m_(static_cast<float>(map.y_min_m())) {
+  // Level k has ceil(cols / 2^k) x ceil(rows / 2^k) blocks, up to a single block; all levels in
+  // one buffer, row major, rows padded to a power-of-two stride (addresses by shifts).
+  std::int64_t total = 0;
+  for (int cols = cols_, rows = rows_;; cols = (cols + 1) / 2, rows = (rows + 1) / 2) {
+    Level level;
+    level.cols = cols;
+    level.rows = rows;
+    level.log_stride = floor_log2(static_cast<unsigned>(cols));
+    if ((1 << level.log_stride) < cols) ++level.log_stride;
+    level.offset = static_cast<std::int32_t>(total);
+    total += static_cast<std::int64_t>(rows) << level.log_stride;
+    if (total > std::numeric_limits<std::int32_t>::max())
+      throw std::invalid_argument("GridTracer: map too large");
+    levels_.push_back(level);
+    if (cols == 1 && rows == 1) break;
+  }
+  data_.reset(static_cast<float*>(allocate(static_cast<std::size_t>(total) * sizeof(float))));
+  std::fill(data_.get(), data_.get() + total, 0.0f);
+  const Level& base = levels_.front();
+  for (int r = 0; r < rows_; ++r) {
+    std::copy_n(map.depths_m().data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(cols_), cols_,
+                data_.get() + (static_cast<std::size_t>(r) << base.log_stride));
+  }
+  // Level k + 1 block (r, c) holds the shallowest of level k blocks (2r..2r+1, 2c..2c+1) that exist.
+  for (std::size_t k = 1; k < levels_.size(); ++k) {
+    const Level& fine = levels_[k - 1];
+    const Level& coarse = levels_[k];
+    for (int r = 0; r < coarse.rows; ++r) {
+      for (int c = 0; c < coarse.cols; ++c) {
+        float m = std::numeric_limits<float>::infinity();
+        for (int rr = 2 * r; rr < std::min(2 * r + 2, fine.rows); ++rr) {
+          for (int cc = 2 * c; cc < std::min(2 * c + 2, fine.cols); ++cc) {
+            m = std::min(m, data_[static_cast<std::size_t>(fine.offset + (rr << fine.log_stride) + cc)]);
+          }
+        }
+        data_[static_cast<std::size_t>(coarse.offset + (r << coarse.log_stride) + c)] = m;
+      }
+    }
+  }
+#if DEVRE_WORLD_AVX2
+  vectorised_ = levels_.size() <= 16 && __builtin_cpu_supports("avx2");
+#endif
+}
+
+bool GridTracer::setup(const Ray& ray, Setup& s) const {
+  const float oz = ray.origin_E_m.z();
+  float dz = ray.direction_E.z();
+  if (!(oz >= 0.0f) || !ray.origin_E_m.allFinite() || !ray.direction_E.allFinite())
+    return false;  // in the air
+  float du = ray.direction_E.y() * inv_resolution_;
+  float dv = -ray.direction_E.x() * inv_resolution_;
+  if (std::abs(du) < kTiny) du = 0.0f;
+  if (std::abs(dv) < kTiny) dv = 0.0f;
+  if (std::abs(dz) < kTiny) dz = 0.0f;
+  s.ou = (ray.origin_E_m.y() - y_min_m_) * inv_resolution_;
+  s.ov = (x_max_m_ - ray.origin_E_m.x()) * inv_resolution_;
+  s.oz = oz;
+  s.du = du;
+  s.dv = dv;
+  s.inv_du = du != 0.0f ? 1.0f / du : kBig;
+  s.inv_dv = dv != 0.0f ? 1.0f / dv : kBig;
+  s.u_forward = du >= 0.0f;
+  s.v_forward = dv >= 0.0f;
+  s.dz_pos = dz > 0.0f ? dz : 0.0f;
+  s.dz_neg = dz > 0.0f ? 0.0f : dz;
+  s.inv_dz = dz > 0.0f ? 1.0f / dz : 0.0f;
+
+  float t0 = 0.0f;
+  float t1 = ray.max_range_m;
+  if (dz < 0.0f) t1 = std::min(t1, -oz / dz);  // rises through the surface there
+  // Clip to the map's box [0, cols] x [0, rows] (slab test).
+  if (du != 0.0f) {
+    const float ta = (0.0f - s.ou) * s.inv_du;
+    const float tb = (static_cast<float>(cols_) - s.ou) * s.inv_du;
+    t0 = std::max(t0, std::min(ta, tb));
+    t1 = std::min(t1, std::max(ta, tb));
+  } else if (!(s.ou >= 0.0f && s.ou < static_cast<float>(cols_))) {
+    return false;
+  }
+  if (dv != 0.0f) {
+    const float ta = (0.0f - s.ov) * s.inv_dv;
+    const float tb = (static_cast<float>(rows_) - s.ov) * s.inv_dv;
+    t0 = std::max(t0, std::min(ta, tb));
+    t1 = std::min(t1, std::max(ta, tb));
+  } else if (!(s.ov >= 0.0f && s.ov < static_cast<float>(rows_))) {
+    return false;
+  }
+  if (!(t0 <= t1)) return false;
+  s.t0 = t0;
+  s.t1 = t1;
+  // The start cell; an entry exactly on the box edge may round to just outside, hence the clamp.
+  s.iu = std::clamp(static_cast<int>(s.ou + t0 * du), 0, cols_ - 1);
+  s.iv = std::clamp(static_cast<int>(s.ov + t0 * dv), 0, rows_ - 1);
+  const float reach_cells = (t1 - t0) * std::max(std::abs(du), std::abs(dv));
+  const int reach_level = floor_log2(static_cast<unsigned>(std::min(reach_cells, 1e9f)) + 1u);
+  s.level = std::clamp(reach_level - kStartBelowReach, 0, static_cast<int>(levels_.size()) - 1);
+  return true;
+}
+
+RayHit GridTracer::trace(const Ray& ray) const {
+  Setup s;
+  if (!setup(ray, s)) return {};
+  const int top = static_cast<int>(levels_.size()) - 1;
+  const float* data = data_.get();
+  int iu = s.iu;
+  int iv = s.iv;
+  int level = s.level;
+  float t = s.t0;
+  for (;;) {
+    const Level& lv = levels_[static_cast<std::size_t>(level)];
+    const int bu = iu >> level;
+    const int bv = iv >> level;
+    const int size = 1 << level;
+    const int lo_u = bu << level;
+    const int lo_v = bv << level;
+    // Where the ray leaves this block.
+    const float tu = (static_cast<float>(lo_u + (s.u_forward ? size : 0)) - s.ou) * s.inv_du;
+    const float tv = (static_cast<float>(lo_v + (s.v_forward ? size : 0)) - s.ov) * s.inv_dv;
+    const float t_exit = std::min(tu, tv);
+    const float t_end = std::min(t_exit, s.t1);
+    // z is linear along the ray, so its deepest point over [t, t_end] is at one of the ends.
+    const float z_deepest = (s.oz + t * s.dz_neg) + std::max(t_end, t) * s.dz_pos;
+    const float shallowest_m = data[lv.offset + (bv << lv.log_stride) + bu];
+    if (z_deepest >= shallowest_m) {
+      if (level > 0) {
+        --level;  // something in this block may be hit: look closer
+        continue;
+      }
+      // Exact hit on this cell's column: either already inside, or through its flat top.
+      const float z_now = s.oz + t * (s.dz_pos + s.dz_neg);
+      return {true,
+              z_now >= shallowest_m ? t : std::min(std::max((shallowest_m - s.oz) * s.inv_dz, t), t_end)};
+    }
+    if (t_exit >= s.t1) return {};
+    // Step into the neighbouring block; the other coordinate stays inside the current block.
+    const float t_next = std::max(t, t_exit);
+    const int next_u = s.u_forward ? lo_u + size : lo_u - 1;
+    const int next_v = s.v_forward ? lo_v + size : lo_v - 1;
+    const int new_u =
+        tu <= tv ? next_u : std::clamp(static_cast<int>(s.ou + t_next * s.du), lo_u, lo_u + size - 1);
+    const int new_v =
+        tv <= tu ? next_v : std::clamp(static_cast<int>(s.ov + t_next * s.dv), lo_v, lo_v + size - 1);
+    if (new_u < 0 || new_v < 0 || new_u >= cols_ || new_v >= rows_) return {};
+    // Go up a level only when the step left the parent block: inside the same parent, the parent
+    // was just found not skippable.
+    if (level < top && (static_cast<unsigned>((new_u ^ iu) | (new_v ^ iv)) >> (level + 1)) != 0) ++level;
+    iu = new_u;
+    iv = new_v;
+    t = t_next;
+  }
+}
+
+void GridTracer::trace_batch(const Ray* rays, RayHit* hits, std::size_t count) const {
+#if DEVRE_WORLD_AVX2
+  if (vectorised_) {
+    trace_batch_avx2(rays, hits, count);
+    return;
+  }
+#endif
+  RayTracer::trace_batch(rays, hits, count);
+}
+
+// ---------------------------------------------------------------------------------------------
+// AVX2 kernel: rays in packets of 8 lanes, one traversal step for all 8 per loop. Every decision of
+// trace() is a lane mask here, so a step has no data-dependent branch and its 8 loads (one gather)
+// overlap their cache misses; kPackets packets are stepped in turn, so that the CPU overlaps one
+// packet's misses with the next packet's work. A lane whose ray is done idles until half of its
+// packet is idle; then the packet's idle lanes take the next rays.
+
+#if DEVRE_WORLD_AVX2
+namespace {
+
+constexpr int kPackets = 4;  // 4 x 8 rays in flight: enough to overlap the misses (2: 30 % slower)
+
+// One packet: the rays' constants and their traversal state, lane by lane.
+struct alignas(32) Packet {
+  float ou[8], ov[8], oz[8], du[8], dv[8], inv_du[8], inv_dv[8], dz_pos[8], dz_neg[8], inv_dz[8], t1[8];
+  float t[8], hit_t[8];
+  std::int32_t iu[8], iv[8], level[8];
+  std::int32_t u_forward[8], v_forward[8];  // -1 forward, 0 backward
+  std::int32_t active[8];                   // -1 tracing
+  std::int32_t hit[8];                      // -1 the ray hit (valid once idle)
+  std::int32_t idle[8];                     // -1 the ray is done, its result not yet written
+  std::int64_t index[8];                    // the ray in this lane, -1 none
+  int idle_count;
+};
+
+// Constants of a batch, for the step.
+struct StepConstants {
+  __m256i offsets_lo, offsets_hi, strides_lo, strides_hi;  // per level, levels 0-7 and 8-15
+  __m256i zero, one, minus_one, seven, top, last_col, last_row;
+  const float* data;
+};
+
+__attribute__((target("avx2"))) inline __m256i load_i(const std::int32_t* v) {
+  return _mm256_load_si256(reinterpret_cast<const __m256i*>(v));
+}
+__attribute__((target("avx2"))) inline void store_i(std::int32_t* v, __m256i x) {
+  _mm256_store_si256(reinterpret_cast<__m256i*>(v), x);
+}
+
+// One traversal step for the 8 lanes of a packet: the body of trace()'s loop, lane-wise.
+__attribute__((target("avx2"))) void step(Packet& p, const StepConstants& c) {
+  const __m256 ou = _mm256_load_ps(p.ou), ov = _mm256_load_ps(p.ov), oz = _mm256_load_ps(p.oz);
+  const __m256 t1 = _mm256_load_ps(p.t1);
+  const __m256 t = _mm256_load_ps(p.t);
+  const __m256i iu = load_i(p.iu), iv = load_i(p.iv), level = load_i(p.level);
+  const __m256i u_forward = load_i(p.u_forward), v_forward = load_i(p.v_forward);
+  const __m256i active = load_i(p.active);
+
+  const __m256i bu = _mm256_srlv_epi32(iu, level);
+  const __m256i bv = _mm256_srlv_epi32(iv, level);
+  const __m256i size = _mm256_sllv_epi32(c.one, level);
+  const __m256i lo_u = _mm256_sllv_epi32(bu, level);
+  const __m256i lo_v = _mm256_sllv_epi32(bv, level);
+  // Address of each lane's block: offset[level] + (bv << log_stride[level]) + bu.
+  const __m256i high = _mm256_cmpgt_epi32(level, c.seven);
+  const __m256i offset = _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(c.offsets_lo, level),
+                                            _mm256_permutevar8x32_epi32(c.offsets_hi, level), high);
+  const __m256i log_stride = _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(c.strides_lo, level),
+                                                _mm256_permutevar8x32_epi32(c.strides_hi, level), high);
+  const __m256i address = _mm256_add_epi32(offset, _mm256_add_epi32(_mm256_sllv_epi32(bv, log_stride), bu));
+  const __m256 shallowest =
+      _mm256_mask_i32gather_ps(_mm256_setzero_ps(), c.data, address, _mm256_castsi256_ps(active), 4);
+
+  const __m256 tu = _mm256_mul_ps(
+      _mm256_sub_ps(_mm256_cvtepi32_ps(_mm256_add_epi32(lo_u, _mm256_and_si256(u_forward, size))), ou),
+      _mm256_load_ps(p.inv_du));
+  const __m256 tv = _mm256_mul_ps(
+      _mm256_sub_ps(_mm256_cvtepi32_ps(_mm256_add_epi32(lo_v, _mm256_and_si256(v_forward, size))), ov),
+      _mm256_load_ps(p.inv_dv));
+  const __m256 t_exit = _mm256_min_ps(tu, tv);
+  const __m256 t_end = _mm256_min_ps(t_exit, t1);
+  const __m256 dz_pos = _mm256_load_ps(p.dz_pos), dz_neg = _mm256_load_ps(p.dz_neg);
+  const __m256 z_deepest = _mm256_add_ps(_mm256_add_ps(oz, _mm256_mul_ps(t, dz_neg)),
+                                         _mm256_mul_ps(_mm256_max_ps(t_end, t), dz_pos));
+  // If skipping: the neighbouring block.
+  const __m256 t_next = _mm256_max_ps(t, t_exit);
+  const __m256i next_u =
+      _mm256_blendv_epi8(_mm256_add_epi32(lo_u, c.minus_one), _mm256_add_epi32(lo_u, size), u_forward);
+  const __m256i next_v =
+      _mm256_blendv_epi8(_mm256_add_epi32(lo_v, c.minus_one), _mm256_add_epi32(lo_v, size), v_forward);
+  const __m256i hi_u = _mm256_add_epi32(lo_u, _mm256_sub_epi32(size, c.one));
+  const __m256i hi_v = _mm256_add_epi32(lo_v, _mm256_sub_epi32(size, c.one));
+  const __m256i slide_u = _mm256_min_epi32(
+      _mm256_max_epi32(_mm256_cvttps_epi32(_mm256_add_ps(ou, _mm256_mul_ps(t_next, _mm256_load_ps(p.du)))),
+                       lo_u),
+      hi_u);
+  const __m256i slide_v = _mm256_min_epi32(
+      _mm256_max_epi32(_mm256_cvttps_epi32(_mm256_add_ps(ov, _mm256_mul_ps(t_next, _mm256_load_ps(p.dv)))),
+                       lo_v),
+      hi_v);
+  const __m256i new_u =
+      _mm256_blendv_epi8(slide_u, next_u, _mm256_castps_si256(_mm256_cmp_ps(tu, tv, _CMP_LE_OQ)));
+  const __m256i new_v =
+      _mm256_blendv_epi8(slide_v, next_v, _mm256_castps_si256(_mm256_cmp_ps(tv, tu, _CMP_LE_OQ)));
+  const __m256i off_map = _mm256_or_si256(
+      _mm256_or_si256(_mm256_cmpgt_epi32(c.zero, new_u), _mm256_cmpgt_epi32(new_u, c.last_col)),
+      _mm256_or_si256(_mm256_cmpgt_epi32(c.zero, new_v), _mm256_cmpgt_epi32(new_v, c.last_row)));
+  const __m256i crossed =
+      _mm256_srlv_epi32(_mm256_or_si256(_mm256_xor_si256(new_u, iu), _mm256_xor_si256(new_v, iv)),
+                        _mm256_add_epi32(level, c.one));
+  const __m256i climb =
+      _mm256_andnot_si256(_mm256_cmpeq_epi32(crossed, c.zero), _mm256_cmpgt_epi32(c.top, level));
+
+  // Outcomes: cell-level hit, miss (past the end or off the map), descend, or skip.
+  const __m256i blocked = _mm256_castps_si256(_mm256_cmp_ps(z_deepest, shallowest, _CMP_GE_OQ));
+  const __m256 dz = _mm256_add_ps(dz_pos, dz_neg);
+  const __m256 z_now = _mm256_add_ps(oz, _mm256_mul_ps(t, dz));
+  const __m256 through_top = _mm256_min_ps(
+      _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(shallowest, oz), _mm256_load_ps(p.inv_dz)), t), t_end);
+  const __m256 t_hit = _mm256_blendv_ps(through_top, t, _mm256_cmp_ps(z_now, shallowest, _CMP_GE_OQ));
+  const __m256i hit_now = _mm256_and_si256(blocked, _mm256_cmpeq_epi32(level, c.zero));
+  const __m256i past_end = _mm256_castps_si256(_mm256_cmp_ps(t_exit, t1, _CMP_GE_OQ));
+  const __m256i miss_now = _mm256_andnot_si256(blocked, _mm256_or_si256(past_end, off_map));
+  const __m256i done = _mm256_and_si256(active, _mm256_or_si256(hit_now, miss_now));
+  const __m256i skip = _mm256_andnot_si256(blocked, active);
+  const __m256i hit_done = _mm256_and_si256(done, hit_now);
+
+  store_i(p.level, _mm256_blendv_epi8(level,
+                                      _mm256_blendv_epi8(_mm256_sub_epi32(level, climb),
+                                                         _mm256_sub_epi32(level, c.one), blocked),
+                                      active));
+  store_i(p.iu, _mm256_blendv_epi8(iu, new_u, skip));
+  store_i(p.iv, _mm256_blendv_epi8(iv, new_v, skip));
+  _mm256_store_ps(p.t, _mm256_blendv_ps(t, t_next, _mm256_castsi256_ps(skip)));
+  _mm256_store_ps(p.hit_t, _mm256_blendv_ps(_mm256_load_ps(p.hit_t), t_hit, _mm256_castsi256_ps(hit_done)));
+  store_i(p.hit, _mm256_or_si256(load_i(p.hit), hit_done));
+  store_i(p.active, _mm256_andnot_si256(done, active));
+  store_i(p.idle, _mm256_or_si256(load_i(p.idle), done));
+  p.idle_count += _mm_popcnt_u32(static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(done))));
+}
+
+}  // namespace
+
+__attribute__((target("avx2"))) void GridTracer::trace_batch_avx2(const Ray* rays, RayHit* hits,
+                                                                  std::size_t count) const {
+  Packet packets[kPackets];
+  std::size_t next = 0;
+  // Loads the next ray that needs walking into a lane; rays that need none are answered at once.
+  const auto refill = [&](Packet& p, int lane) {
+    p.active[lane] = 0;
+    p.idle[lane] = 0;
+    p.index[lane] = -1;
+    while (next < count) {
+      const std::size_t i = next++;
+      Setup s;
+      if (!setup(rays[i], s)) {
+        hits[i] = RayHit{};
+        continue;
+      }
+      p.ou[lane] = s.ou;
+      p.ov[lane] = s.ov;
+      p.oz[lane] = s.oz;
+      p.du[lane] = s.du;
+      p.dv[lane] = s.dv;
+      p.inv_du[lane] = s.inv_du;
+      p.inv_dv[lane] = s.inv_dv;
+      p.dz_pos[lane] = s.dz_pos;
+      p.dz_neg[lane] = s.dz_neg;
+      p.inv_dz[lane] = s.inv_dz;
+      p.t1[lane] = s.t1;
+      p.t[lane] = s.t0;
+      p.hit_t[lane] = 0.0f;
+      p.iu[lane] = s.iu;
+      p.iv[lane] = s.iv;
+      p.level[lane] = s.level;
+      p.u_forward[lane] = s.u_forward ? -1 : 0;
+      p.v_forward[lane] = s.v_forward ? -1 : 0;
+      p.active[lane] = -1;
+      p.hit[lane] = 0;
+      p.index[lane] = static_cast<std::int64_t>(i);
+      return true;
+    }
+    return false;
+  };
+  // Writes the results of the idle lanes and refills them; false if the packet has no ray left.
+  const auto drain = [&](Packet& p) {
+    bool any = false;
+    for (int lane = 0; lane < 8; ++lane) {
+      if (p.idle[lane] != 0) {
+        hits[static_cast<std::size_t>(p.index[lane])] =
+            p.hit[lane] != 0 ? RayHit{true, p.hit_t[lane]} : RayHit{};
+        refill(p, lane);
+      }
+      any = any || p.active[lane] != 0;
+    }
+    p.idle_count = 0;
+    return any;
+  };
+
+  // Level tables for the gathers' addresses: offset and log2 row stride per level (<= 16 levels).
+  alignas(32) std::int32_t offsets[16] = {};
+  alignas(32) std::int32_t log_strides[16] = {};
+  for (std::size_t k = 0; k < levels_.size(); ++k) {
+    offsets[k] = levels_[k].offset;
+    log_strides[k] = levels_[k].log_stride;
+  }
+  StepConstants c;
+  c.offsets_lo = _mm256_load_si256(reinterpret_cast<const __m256i*>(offsets));
+  c.offsets_hi = _mm256_load_si256(reinterpret_cast<const __m256i*>(offsets + 8));
+  c.strides_lo = _mm256_load_si256(reinterpret_cast<const __m256i*>(log_strides));
+  c.strides_hi = _mm256_load_si256(reinterpret_cast<const __m256i*>(log_strides + 8));
+  c.zero = _mm256_setzero_si256();
+  c.one = _mm256_set1_epi32(1);
+  c.minus_one = _mm256_set1_epi32(-1);
+  c.seven = _mm256_set1_epi32(7);
+  c.top = _mm256_set1_epi32(static_cast<int>(levels_.size()) - 1);
+  c.last_col = _mm256_set1_epi32(cols_ - 1);
+  c.last_row = _mm256_set1_epi32(rows_ - 1);
+  c.data = data_.get();
+
+  int live = 0;  // packets with a ray in some lane
+  bool has_ray[kPackets];
+  for (int k = 0; k < kPackets; ++k) {
+    Packet& p = packets[k];
+    p.idle_count = 0;
+    bool any = false;
+    for (int lane = 0; lane < 8; ++lane) {
+      p.hit_t[lane] = 0.0f;
+      p.iu[lane] = p.iv[lane] = p.level[lane] = 0;  // a valid address for inactive lanes
+      any = refill(p, lane) || any;
+    }
+    has_ray[k] = any;
+    live += any;
+  }
+  while (live > 0) {
+    for (int k = 0; k < kPackets; ++k) {
+      if (!has_ray[k]) continue;
+      Packet& p = packets[k];
+      step(p, c);
+      // Refill at half idle while rays are left; after that, once every lane is done.
+      if (p.idle_count >= 4 || (next >= count && _mm256_testz_si256(load_i(p.active), c.minus_one))) {
+        if (!drain(p)) {
+          has_ray[k] = false;
+          --live;
+        }
+      }
+    }
+  }
+}
+#else
+void GridTracer::trace_batch_avx2(const Ray* rays, RayHit* hits, std::size_t count) const {
+  RayTracer::trace_batch(rays, hits, count);
+}
+#endif
+
+}  // namespace devre::world

@@ -1,0 +1,41 @@
+# Experiment 1 of the paper (section 6, Fig. 7b), in virtual mode: the robot alternates between
+# the depths z_d = 1, 3 and 4 m with a PI depth controller (P = 200, I = 1). The run leaves the
+# depth sensor's readings before filtering, with the set points, against time:
+#   out/virtual_depth/depth.png and out/virtual_depth/depth.csv
+#
+#   devre run scenarios/virtual_depth.yaml
+name: virtual_depth
+description: paper experiment 1, virtual mode - alternate depths 1, 3, 4 m with a PI controller
+seed: 2001
+mode: virtual
+duration_s: 160
+vehicle: vehicles/garbi.yaml
+
+components:
+  dynamics:
+    publish_rate_hz: 50
+  navigation:
+    rate_hz: 20
+  lowlevel:
+    rate_hz: 20
+    depth: {kp: 200, ki: 1, kd: 0}     # the paper's PI
+  setpoints:
+    heading_deg: 0
+    steps:
+      - {at_s: 0, depth_m: 1}
+      - {at_s: 40, depth_m: 3}
+      - {at_s: 80, depth_m: 4}
+      - {at_s: 120, depth_m: 1}
+  depth_log:
+    output_dir: out/virtual_depth
+
+sensors:
+  compass1: {}
+  compass2: {}
+  speed1: {}
+  speed2: {}
+  depth: {rate_hz: 10}
+  bottle: {}
+
+actuators:
+  thrusters: {}

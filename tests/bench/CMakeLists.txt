@@ -1,0 +1,7 @@
+# Benchmarks: not tests; they print figures (docs/BENCHMARKS.md records them with their command).
+find_package(benchmark REQUIRED)
+
+add_executable(bench_dynamics bench_dynamics.cc)
+target_link_libraries(bench_dynamics PRIVATE devre_dynamics_core benchmark::benchmark devre_warnings)
+target_compile_definitions(bench_dynamics PRIVATE DEVRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+include(${CMAKE_CURRENT_SOURCE_DIR}/bench_sonar.cmake)

@@ -1,0 +1,76 @@
+// End to end: the paper's experiment 1, shortened (1, 3, 4 m for 25 s each), run by the devre
+// executable with every component its own participant. Each depth is reached within 0.2 m and
+// held: after a settling time (40 s bound derived in lowlevel_control_test, here the segment
+// is 25 s so 18 s is allowed) the navigation depth stays within 0.2 m of the set point to the
+// end of the segment, and the raw sensor's mean over that window is within 0.2 m as well.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "process.h"
+
+namespace devre {
+namespace {
+
+struct Row {
+  double t, sensor, setpoint, nav;
+};
+
+std::vector<Row> read_csv(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "t_s,depth_sensor_m,setpoint_m,nav_depth_m");
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    std::stringstream s(line);
+    std::string f[4];
+    for (auto& x : f) std::getline(s, x, ',');
+    if (f[2].empty() || f[3].empty()) continue;
+    rows.push_back({std::stod(f[0]), std::stod(f[1]), std::stod(f[2]), std::stod(f[3])});
+  }
+  return rows;
+}
+
+TEST(Experiment1, ReachesAndHoldsEachDepth) {
+  const auto out = std::filesystem::current_path() / "out/virtual_depth_short";
+  std::filesystem::remove_all(out);
+  const auto r = test::run({DEVRE_EXECUTABLE, "run",
+                            std::string(DEVRE_SOURCE_DIR) + "/tests/data/scenarios/virtual_depth_short.yaml", "--domain",
+                            test::domain()},
+                           std::chrono::seconds(150));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(std::filesystem::exists(out / "depth.png"));
+  std::ifstream png(out / "depth.png", std::ios::binary);
+  char sig[8] = {};
+  png.read(sig, 8);
+  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+  const auto rows = read_csv(out / "depth.csv");
+  ASSERT_GT(rows.size(), 600u) << "10 Hz for 75 s";
+  struct Segment {
+    double from, to, depth;
+  };
+  for (const Segment seg : {Segment{0, 25, 1.0}, Segment{25, 50, 3.0}, Segment{50, 75, 4.0}}) {
+    SCOPED_TRACE("set point " + std::to_string(seg.depth) + " m");
+    const double settle = 18.0;
+    double sum = 0, worst = 0;
+    int n = 0;
+    for (const auto& row : rows) {
+      if (row.t < seg.from + settle || row.t >= seg.to - 0.5) continue;
+      EXPECT_DOUBLE_EQ(row.setpoint, seg.depth) << "at " << row.t;
+      worst = std::max(worst, std::abs(row.nav - seg.depth));
+      sum += row.sensor;
+      ++n;
+    }
+    ASSERT_GT(n, 40);
+    EXPECT_LT(worst, 0.2) << "navigation depth left the 0.2 m band after settling";
+    EXPECT_LT(std::abs(sum / n - seg.depth), 0.2) << "mean raw reading";
+  }
+}
+
+}  // namespace
+}  // namespace devre

@@ -1,0 +1,26 @@
+# Experiment 1 shortened for CI: 1 m, then 3 m, then 4 m, 25 s each.
+name: virtual_depth_short
+seed: 2001
+mode: virtual
+duration_s: 75
+vehicle: ../../../scenarios/vehicles/garbi.yaml
+components:
+  dynamics: {}
+  navigation: {}
+  lowlevel:
+    depth: {kp: 200, ki: 1, kd: 0}
+  setpoints:
+    heading_deg: 0
+    steps:
+      - {at_s: 0, depth_m: 1}
+      - {at_s: 25, depth_m: 3}
+      - {at_s: 50, depth_m: 4}
+  depth_log: {}
+sensors:
+  compass1: {}
+  compass2: {}
+  speed1: {}
+  speed2: {}
+  depth: {rate_hz: 10}
+actuators:
+  thrusters: {}

@@ -1,0 +1,17 @@
+# World core tests: height map and world files, ray tracers, sonar cone, noise, rendering. No DDS.
+add_executable(world_test
+  height_map_test.cc
+  world_file_test.cc
+  ray_tracer_test.cc
+  sonar_test.cc
+  sonar_noise_test.cc
+  render_test.cc
+  shipped_worlds_test.cc)
+target_link_libraries(world_test PRIVATE devre_world_core GTest::gtest GTest::gtest_main devre_warnings)
+target_compile_definitions(world_test PRIVATE
+  DEVRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  DEVRE_MAKE_WORLDS="$<TARGET_FILE:devre_make_worlds>")
+# The shipped-worlds test runs the generator and compares its output with worlds/*.png.
+add_dependencies(world_test devre_make_worlds)
+add_test(NAME world_test COMMAND world_test)
+set_tests_properties(world_test PROPERTIES TIMEOUT 120)
