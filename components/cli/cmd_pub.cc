@@ -12,7 +12,7 @@ Action add_pub(CLI::App& app) {
     std::string topic;
     std::string json;
     double rate_hz = 0.0;
-    std::size_t count = 1;
+    std::size_t count = 0;  // 0: one sample without --rate, unlimited with it
     double duration_s = 0.0;
     std::string source_id = "devre-pub";
     BusOptions bus;
@@ -22,7 +22,7 @@ Action add_pub(CLI::App& app) {
   app.add_option("sample", o->json, "the sample as JSON; absent fields are zero, the header is filled in")->required();
   app.add_option("-r,--rate", o->rate_hz, "publish repeatedly at this rate [Hz] until Ctrl-C, --count or --duration")
       ->check(CLI::Range(0.01, 1000.0));
-  app.add_option("-n,--count", o->count, "number of samples (with --rate: 0 = unlimited)")->capture_default_str();
+  app.add_option("-n,--count", o->count, "number of samples (default: 1, or unlimited with --rate)");
   app.add_option("--duration", o->duration_s, "with --rate: stop after this many seconds")->check(CLI::NonNegativeNumber);
   app.add_option("--from", o->source_id, "header.source_id of the samples")->capture_default_str();
   o->bus.add_to(app);
@@ -72,7 +72,7 @@ Action add_pub(CLI::App& app) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     const bool repeat = o->rate_hz > 0.0;
-    const std::size_t count = repeat ? o->count : std::max<std::size_t>(o->count, 1);
+    const std::size_t count = repeat ? o->count : std::max<std::size_t>(o->count, 1);  // 0 with --rate: unlimited
     const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double>(repeat ? 1.0 / o->rate_hz : 0.05));
     const auto end = o->duration_s > 0 ? std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(

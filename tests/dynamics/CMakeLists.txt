@@ -3,3 +3,6 @@
 devre_add_test(dynamics_test
   SOURCES kinematics_test.cc vehicle_params_test.cc vehicle_model_test.cc allocation_test.cc
   LIBS devre_dynamics_core)
+
+# The dynamics engine and the virtual thrusters as DDS participants, and from the command line.
+devre_add_test(dynamics_node_test DOMAIN 19 SOURCES dynamics_node_test.cc LIBS devre_components devre_test_support)

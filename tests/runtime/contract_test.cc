@@ -10,6 +10,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -232,6 +233,49 @@ TEST(Introspection, TextRenderingIsReadable) {
   const std::string text = introspect::to_text(round_trip(topics::kCompass, h));
   EXPECT_NE(text.find("heading_deg: 359.5"), std::string::npos) << text;
   EXPECT_NE(text.find("  source_id: \"compass1\""), std::string::npos) << text;
+}
+
+TEST(Introspection, EncodeIsTheInverseOfDecodeAndTheGeneratedCodeReadsIt) {
+  const auto* t = introspect::TypeLibrary::embedded().find(topics::kMissionPlan.info.type_name);
+  const nlohmann::ordered_json in = {
+      {"header", {{"stamp_ns", 42}, {"seq", 3}, {"source", "SOURCE_REPLAY"}, {"source_id", "rec"}}},
+      {"mission_id", "dock"},
+      {"tasks", {{{"id", "t1"}, {"kind", "TASK_GOTO"}, {"target_E_m", {{"x", 35.0}, {"y", 10.0}}}}}}};
+  const auto bytes = introspect::encode(*t, in);
+  const auto out = introspect::decode(*t, bytes.data(), bytes.size());
+  EXPECT_EQ(out["tasks"][0]["target_E_m"]["x"], 35.0);
+  EXPECT_EQ(out["tasks"][0]["kind"], "TASK_GOTO");
+  EXPECT_EQ(out["header"]["source"], "SOURCE_REPLAY");
+  EXPECT_EQ(out["revision"], 0);  // absent: zero
+  // The generated deserializer reads the same bytes.
+  mission::MissionPlanPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+  std::memcpy(payload.data, bytes.data(), bytes.size());
+  payload.length = static_cast<std::uint32_t>(bytes.size());
+  mission::MissionPlan plan;
+  ASSERT_TRUE(type.deserialize(&payload, &plan));
+  EXPECT_EQ(plan.mission_id(), "dock");
+  ASSERT_EQ(plan.tasks().size(), 1u);
+  EXPECT_EQ(plan.tasks()[0].target_E_m().y(), 10.0);
+  EXPECT_EQ(plan.header().seq(), 3u);
+}
+
+TEST(Introspection, EncodeNamesTheBadField) {
+  const auto* t = introspect::TypeLibrary::embedded().find(topics::kTeleop.info.type_name);
+  auto what = [&](const nlohmann::ordered_json& j) {
+    try {
+      introspect::encode(*t, j);
+    } catch (const introspect::EncodeError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(what({{"surge", "fast"}}), "surge: expected a number, got \"fast\"");
+  EXPECT_NE(what({{"warp", 1}}).find("warp: unknown field of devre::control::Teleop (allowed: header, deadman"),
+            std::string::npos);
+  EXPECT_EQ(what({{"header", {{"source", "SOURCE_MAGIC"}}}}),
+            "header.source: unknown enumerator \"SOURCE_MAGIC\" (allowed: SOURCE_REAL, SOURCE_VIRTUAL, SOURCE_REPLAY)");
+  EXPECT_EQ(what({{"header", {{"seq", -1}}}}), "header.seq: out of range: -1");
 }
 
 TEST(Introspection, ParserReportsFileAndLine) {
