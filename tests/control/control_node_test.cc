@@ -6,9 +6,7 @@
 #include <filesystem>
 #include <thread>
 
-#include "devre/runtime/host.h"
-#include "process.h"
-#include "registry.h"
+#include "scenario_host.h"
 
 namespace devre {
 namespace {
@@ -16,30 +14,12 @@ namespace {
 using namespace std::chrono_literals;
 const int kDomain = std::stoi(test::domain());
 
-class ControlNodes : public ::testing::Test {
+class ControlNodes : public test::ScenarioHostTest {
  protected:
-  void SetUp() override {
-    scenario_ = Scenario::load(std::filesystem::path(DEVRE_SOURCE_DIR) / "tests/data/scenarios/control_nodes.yaml",
-                               builtin_registry());
-    host_ = std::make_unique<ComponentHost>(instantiate(*scenario_, builtin_registry()),
-                                            HostOptions{kDomain, Network::kLocal, 0.2});
-    host_->start();
-    ASSERT_FALSE(host_->failed());
-  }
-  void TearDown() override {
-    host_->request_stop();
-    host_->join();
-  }
-  std::shared_ptr<Scenario> scenario_;
-  std::unique_ptr<ComponentHost> host_;
+  ControlNodes() : ScenarioHostTest("tests/data/scenarios/control_nodes.yaml", 0.2) {}
 };
 
-template <typename T>
-std::optional<T> last_of(Reader<T>& r) {
-  auto v = r.take();
-  if (v.empty()) return r.latest();
-  return v.back();
-}
+using test::last_of;
 
 TEST_F(ControlNodes, CalibrationShiftsDepthByTheZeroPressure) {
   Participant sensors(kDomain, "test-sensors");

@@ -10,9 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "devre/runtime/host.h"
-#include "process.h"
-#include "registry.h"
+#include "scenario_host.h"
 
 namespace devre {
 namespace {
@@ -21,27 +19,11 @@ using namespace std::chrono_literals;
 const int kDomain = std::stoi(test::domain());
 const std::filesystem::path kScenario = std::filesystem::path(DEVRE_SOURCE_DIR) / "scenarios/thruster_test.yaml";
 
-template <typename T>
-std::optional<T> last_of(Reader<T>& r) {
-  auto v = r.take();
-  return v.empty() ? r.latest() : std::optional<T>(v.back());
-}
+using test::last_of;
 
-class VehicleNodes : public ::testing::Test {
+class VehicleNodes : public test::ScenarioHostTest {
  protected:
-  void SetUp() override {
-    scenario_ = Scenario::load(kScenario, builtin_registry());
-    host_ = std::make_unique<ComponentHost>(instantiate(*scenario_, builtin_registry()),
-                                            HostOptions{kDomain, Network::kLocal, 0.2});
-    host_->start();
-    ASSERT_FALSE(host_->failed());
-  }
-  void TearDown() override {
-    host_->request_stop();
-    host_->join();
-  }
-  std::shared_ptr<Scenario> scenario_;
-  std::unique_ptr<ComponentHost> host_;
+  VehicleNodes() : ScenarioHostTest("scenarios/thruster_test.yaml", 0.2) {}
 };
 
 TEST_F(VehicleNodes, SurgeCommandMovesTheVehicleNorth) {

@@ -8,10 +8,8 @@
 #include <map>
 #include <thread>
 
-#include "devre/runtime/host.h"
 #include "devre/runtime/sources.h"
-#include "process.h"
-#include "registry.h"
+#include "scenario_host.h"
 
 namespace devre {
 namespace {
@@ -46,22 +44,9 @@ class TruthPublisher {
   std::thread thread_;
 };
 
-class SensorsTest : public ::testing::Test {
+class SensorsTest : public test::ScenarioHostTest {
  protected:
-  void SetUp() override {
-    scenario_ = Scenario::load(std::filesystem::path(DEVRE_SOURCE_DIR) / "tests/data/scenarios/sensors_virtual.yaml",
-                               builtin_registry());
-    host_ = std::make_unique<ComponentHost>(instantiate(*scenario_, builtin_registry()),
-                                            HostOptions{kDomain, Network::kLocal, 1.0});
-    host_->start();
-    ASSERT_FALSE(host_->failed());
-  }
-  void TearDown() override {
-    host_->request_stop();
-    host_->join();
-  }
-  std::shared_ptr<Scenario> scenario_;
-  std::unique_ptr<ComponentHost> host_;
+  SensorsTest() : ScenarioHostTest("tests/data/scenarios/sensors_virtual.yaml") {}
 };
 
 template <typename T>
