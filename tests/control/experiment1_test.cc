@@ -72,5 +72,33 @@ TEST(Experiment1, ReachesAndHoldsEachDepth) {
   }
 }
 
+// The same control loop spread over the paper's three sites (scenarios/lab_depth.yaml), each a
+// separate `devre node` process: the onboard site's controller drives the simulator site's
+// vehicle, and the console site records it. After 30 s the depth holds at 1 m.
+TEST(Experiment1, RunsAcrossThreeSiteProcesses) {
+  const std::string scenario = std::string(DEVRE_SOURCE_DIR) + "/scenarios/lab_depth.yaml";
+  const auto out = std::filesystem::current_path() / "out/lab_depth";
+  std::filesystem::remove_all(out);
+  std::vector<std::unique_ptr<test::Process>> sites;
+  for (const char* site : {"simulator", "onboard", "console"}) {
+    sites.push_back(std::make_unique<test::Process>(std::vector<std::string>{
+        DEVRE_EXECUTABLE, "node", "--scenario", scenario, "--site", site, "--domain", test::domain(), "--duration", "30"}));
+  }
+  for (auto& p : sites) {
+    ASSERT_TRUE(p->wait(std::chrono::seconds(60)));
+    EXPECT_EQ(p->exit_code(), 0) << p->err();
+  }
+  EXPECT_EQ(sites[2]->err().find("dynamics (dynamics) active"), std::string::npos) << "the console hosted the simulator";
+  const auto rows = read_csv(out / "depth.csv");
+  ASSERT_GT(rows.size(), 200u);
+  int n = 0;
+  for (const auto& row : rows) {
+    if (row.t < 20.0) continue;
+    EXPECT_LT(std::abs(row.nav - 1.0), 0.2) << "at " << row.t << " s";
+    ++n;
+  }
+  EXPECT_GT(n, 40);
+}
+
 }  // namespace
 }  // namespace devre
