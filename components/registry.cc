@@ -6,9 +6,11 @@
 #include "dynamics_component.h"
 #include "experiment/depth_log_component.h"
 #include "lowlevel/lowlevel_component.h"
+#include "mapper_component.h"
 #include "navigation/navigation_component.h"
 #include "sensors/state_sensor_component.h"
 #include "setpoints/setpoints_component.h"
+#include "sonar_component.h"
 #include "system/clock_component.h"
 #include "system/monitor_component.h"
 #include "system/sources_component.h"
@@ -41,6 +43,10 @@ void register_builtin_components(ComponentRegistry& registry) {
                [] { return std::make_unique<Sensor>(Sensor::Kind::kDepth); });
   registry.add("bottle", Role::kSensor, "virtual air-bottle pressure sensor on sensors/bottle",
                [] { return std::make_unique<Sensor>(Sensor::Kind::kBottle); });
+  registry.add("sonar", Role::kSensor, "virtual sonar: cones cast against the world -> sensors/sonar",
+               [] { return std::make_unique<SonarComponent>(); });
+  registry.add("mapper", Role::kControl, "local occupancy map from sonar and navigation -> map/local, PNG",
+               [] { return std::make_unique<MapperComponent>(); });
   registry.add(kSourcesKind, Role::kControl, "keeps the real / virtual / off selection on system/sources",
                [] { return std::make_unique<SourcesComponent>(); });
 }

@@ -22,6 +22,7 @@ Action add_topics(CLI::App& app);
 Action add_echo(CLI::App& app);
 Action add_source(CLI::App& app);
 Action add_pub(CLI::App& app);
+Action add_world(CLI::App& app);
 
 // Options every bus-facing subcommand shares.
 struct BusOptions {

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   add("echo", "print the samples of a topic", devre::cli::add_echo);
   add("pub", "publish a sample given as JSON, once or at a rate", devre::cli::add_pub);
   add("source", "switch one sensor or actuator to real, virtual or off while running", devre::cli::add_source);
+  add("world", "world files: `devre world render WORLD -o map.png` draws the map view", devre::cli::add_world);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -138,3 +138,36 @@ hull:
 bottle:
   volume_m3: 0.012                       # 12 l scuba bottle
   initial_pressure_bar: 200
+
+# Read by the sonar (world service, components/world/node/sonar_component.h): the transducers, in
+# the order of SonarRange.transducer. Mounts on the envelope box (1.3 x 0.7 x 0.9 m about the {G}
+# origin): the bow, both sides at mid length and the belly. Cones of 15 deg full aperture (a typical
+# narrow-beam echo sounder; the paper gives no figure), blanked below 0.3 m. The lateral pair is the
+# one that sees a dock while circumnavigating it (paper experiment 2); the down-looking one is an
+# altimeter. Error: Table 1 (sonar: mean 0, sigma 0.057 m), set in the sonar's scenario section.
+sonar:
+  transducers:
+    - name: forward
+      mount_G_m: [0.65, 0.0, 0.0]
+      axis_G: [1.0, 0.0, 0.0]
+      aperture_deg: 15
+      min_range_m: 0.3
+      max_range_m: 30
+    - name: port
+      mount_G_m: [0.0, -0.35, 0.0]
+      axis_G: [0.0, -1.0, 0.0]
+      aperture_deg: 15
+      min_range_m: 0.3
+      max_range_m: 30
+    - name: starboard
+      mount_G_m: [0.0, 0.35, 0.0]
+      axis_G: [0.0, 1.0, 0.0]
+      aperture_deg: 15
+      min_range_m: 0.3
+      max_range_m: 30
+    - name: down
+      mount_G_m: [0.0, 0.0, 0.45]
+      axis_G: [0.0, 0.0, 1.0]
+      aperture_deg: 20
+      min_range_m: 0.3
+      max_range_m: 30
