@@ -1,8 +1,9 @@
-// End to end: the paper's experiment 1, shortened (1, 3, 4 m for 25 s each), run by the devre
+// End to end: the paper's experiment 1, shortened (1, 3, 4 m for 50 s each), run by the devre
 // executable with every component its own participant. Each depth is reached within 0.2 m and
-// held: after a settling time (40 s bound derived in lowlevel_control_test, here the segment
-// is 25 s so 18 s is allowed) the navigation depth stays within 0.2 m of the set point to the
-// end of the segment, and the raw sensor's mean over that window is within 0.2 m as well.
+// held: after the settling bound derived in lowlevel_control_test (40 s) the navigation depth
+// stays within 0.2 m of the set point to the end of the segment, and the raw sensor's mean over
+// that window is within 0.2 m as well. (Seen: the last excursion beyond 0.2 m came 8 to 22 s
+// after a step; sensor noise keeps the lightly damped PI loop moving.)
 
 #include <gtest/gtest.h>
 
@@ -42,7 +43,7 @@ TEST(Experiment1, ReachesAndHoldsEachDepth) {
   const auto r = test::run({DEVRE_EXECUTABLE, "run",
                             std::string(DEVRE_SOURCE_DIR) + "/tests/data/scenarios/virtual_depth_short.yaml", "--domain",
                             test::domain()},
-                           std::chrono::seconds(150));
+                           std::chrono::seconds(220));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_TRUE(std::filesystem::exists(out / "depth.png"));
   std::ifstream png(out / "depth.png", std::ios::binary);
@@ -50,13 +51,13 @@ TEST(Experiment1, ReachesAndHoldsEachDepth) {
   png.read(sig, 8);
   EXPECT_EQ(std::string(sig + 1, 3), "PNG");
   const auto rows = read_csv(out / "depth.csv");
-  ASSERT_GT(rows.size(), 600u) << "10 Hz for 75 s";
+  ASSERT_GT(rows.size(), 1200u) << "10 Hz for 150 s";
   struct Segment {
     double from, to, depth;
   };
-  for (const Segment seg : {Segment{0, 25, 1.0}, Segment{25, 50, 3.0}, Segment{50, 75, 4.0}}) {
+  for (const Segment seg : {Segment{0, 50, 1.0}, Segment{50, 100, 3.0}, Segment{100, 150, 4.0}}) {
     SCOPED_TRACE("set point " + std::to_string(seg.depth) + " m");
-    const double settle = 18.0;
+    const double settle = 40.0;
     double sum = 0, worst = 0;
     int n = 0;
     for (const auto& row : rows) {

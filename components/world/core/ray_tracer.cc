@@ -276,27 +276,34 @@ void GridTracer::trace_batch(const Ray* rays, RayHit* hits, std::size_t count) c
 
 // ---------------------------------------------------------------------------------------------
 // AVX2 kernel: rays in packets of 8 lanes, one traversal step for all 8 per loop. Every decision of
-// trace() is a lane mask here, so a step has no data-dependent branch and its 8 loads (one gather)
-// overlap their cache misses; kPackets packets are stepped in turn, so that the CPU overlaps one
-// packet's misses with the next packet's work. A lane whose ray is done idles until half of its
-// packet is idle; then the packet's idle lanes take the next rays.
+// trace() is a lane mask here, so a step has no data-dependent branch. On a big map the steps wait
+// on memory: a step's block depends on the previous step's outcome (one chain of loads per ray), and
+// the out-of-order window holds only a few steps, so a gather that misses the caches stalls the
+// packets behind it too. So each step ends by working out its lanes' next blocks and prefetching
+// them, and kPackets packets are stepped in turn: when a packet steps again, kPackets steps later,
+// its blocks have arrived, and the prefetches, which retire at once, keep many misses in flight.
+// A lane whose ray is done takes the next ray right after the step (whose first block is
+// prefetched as it is loaded), so that the lanes stay busy.
 
 #if DEVRE_WORLD_AVX2
 namespace {
 
-constexpr int kPackets = 4;  // 4 x 8 rays in flight: enough to overlap the misses (2: 30 % slower)
+// 8 x 8 rays in flight. Without the prefetches more packets did not help (4 was best), with them
+// 8, 12 and 16 are as fast on batches of 1024 rays of bench_sonar's 4096^2 world (4: 15 % slower);
+// fewer packets leave fewer idle lanes at the end of a batch: 8 is faster on batches of 128-256.
+constexpr int kPackets = 8;
 
 // One packet: the rays' constants and their traversal state, lane by lane.
 struct alignas(32) Packet {
   float ou[8], ov[8], oz[8], du[8], dv[8], inv_du[8], inv_dv[8], dz_pos[8], dz_neg[8], inv_dz[8], t1[8];
   float t[8], hit_t[8];
   std::int32_t iu[8], iv[8], level[8];
+  std::int32_t address[8];                  // of block (iu, iv) >> level in data; 0 if idle
   std::int32_t u_forward[8], v_forward[8];  // -1 forward, 0 backward
   std::int32_t active[8];                   // -1 tracing
   std::int32_t hit[8];                      // -1 the ray hit (valid once idle)
-  std::int32_t idle[8];                     // -1 the ray is done, its result not yet written
   std::int64_t index[8];                    // the ray in this lane, -1 none
-  int idle_count;
+  unsigned idle;                            // bit per lane: the ray is done, its result not yet written
 };
 
 // Constants of a batch, for the step.
@@ -327,15 +334,9 @@ __attribute__((target("avx2"))) void step(Packet& p, const StepConstants& c) {
   const __m256i size = _mm256_sllv_epi32(c.one, level);
   const __m256i lo_u = _mm256_sllv_epi32(bu, level);
   const __m256i lo_v = _mm256_sllv_epi32(bv, level);
-  // Address of each lane's block: offset[level] + (bv << log_stride[level]) + bu.
-  const __m256i high = _mm256_cmpgt_epi32(level, c.seven);
-  const __m256i offset = _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(c.offsets_lo, level),
-                                            _mm256_permutevar8x32_epi32(c.offsets_hi, level), high);
-  const __m256i log_stride = _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(c.strides_lo, level),
-                                                _mm256_permutevar8x32_epi32(c.strides_hi, level), high);
-  const __m256i address = _mm256_add_epi32(offset, _mm256_add_epi32(_mm256_sllv_epi32(bv, log_stride), bu));
+  // The block was prefetched at the end of the previous step (or when the ray was loaded).
   const __m256 shallowest =
-      _mm256_mask_i32gather_ps(_mm256_setzero_ps(), c.data, address, _mm256_castsi256_ps(active), 4);
+      _mm256_mask_i32gather_ps(_mm256_setzero_ps(), c.data, load_i(p.address), _mm256_castsi256_ps(active), 4);
 
   const __m256 tu = _mm256_mul_ps(
       _mm256_sub_ps(_mm256_cvtepi32_ps(_mm256_add_epi32(lo_u, _mm256_and_si256(u_forward, size))), ou),
@@ -391,18 +392,40 @@ __attribute__((target("avx2"))) void step(Packet& p, const StepConstants& c) {
   const __m256i skip = _mm256_andnot_si256(blocked, active);
   const __m256i hit_done = _mm256_and_si256(done, hit_now);
 
-  store_i(p.level, _mm256_blendv_epi8(level,
-                                      _mm256_blendv_epi8(_mm256_sub_epi32(level, climb),
-                                                         _mm256_sub_epi32(level, c.one), blocked),
-                                      active));
-  store_i(p.iu, _mm256_blendv_epi8(iu, new_u, skip));
-  store_i(p.iv, _mm256_blendv_epi8(iv, new_v, skip));
+  const __m256i next_level = _mm256_blendv_epi8(
+      level, _mm256_blendv_epi8(_mm256_sub_epi32(level, climb), _mm256_sub_epi32(level, c.one), blocked),
+      active);
+  const __m256i next_iu = _mm256_blendv_epi8(iu, new_u, skip);
+  const __m256i next_iv = _mm256_blendv_epi8(iv, new_v, skip);
+  store_i(p.level, next_level);
+  store_i(p.iu, next_iu);
+  store_i(p.iv, next_iv);
   _mm256_store_ps(p.t, _mm256_blendv_ps(t, t_next, _mm256_castsi256_ps(skip)));
   _mm256_store_ps(p.hit_t, _mm256_blendv_ps(_mm256_load_ps(p.hit_t), t_hit, _mm256_castsi256_ps(hit_done)));
   store_i(p.hit, _mm256_or_si256(load_i(p.hit), hit_done));
-  store_i(p.active, _mm256_andnot_si256(done, active));
-  store_i(p.idle, _mm256_or_si256(load_i(p.idle), done));
-  p.idle_count += _mm_popcnt_u32(static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(done))));
+  const __m256i still_active = _mm256_andnot_si256(done, active);
+  store_i(p.active, still_active);
+  p.idle |= static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(done)));
+
+  // The next step's blocks: offset[level] + ((iv >> level) << log_stride[level]) + (iu >> level),
+  // prefetched for every lane; 0 for an idle lane (whose iu, iv may be off the map).
+  const __m256i high = _mm256_cmpgt_epi32(next_level, c.seven);
+  const __m256i offset = _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(c.offsets_lo, next_level),
+                                            _mm256_permutevar8x32_epi32(c.offsets_hi, next_level), high);
+  const __m256i log_stride = _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(c.strides_lo, next_level),
+                                                _mm256_permutevar8x32_epi32(c.strides_hi, next_level), high);
+  const __m256i address = _mm256_add_epi32(
+      offset, _mm256_add_epi32(_mm256_sllv_epi32(_mm256_srlv_epi32(next_iv, next_level), log_stride),
+                               _mm256_srlv_epi32(next_iu, next_level)));
+  store_i(p.address, _mm256_and_si256(address, still_active));
+  _mm_prefetch(reinterpret_cast<const char*>(c.data + p.address[0]), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(c.data + p.address[1]), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(c.data + p.address[2]), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(c.data + p.address[3]), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(c.data + p.address[4]), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(c.data + p.address[5]), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(c.data + p.address[6]), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(c.data + p.address[7]), _MM_HINT_T0);
 }
 
 }  // namespace
@@ -414,7 +437,6 @@ __attribute__((target("avx2"))) void GridTracer::trace_batch_avx2(const Ray* ray
   // Loads the next ray that needs walking into a lane; rays that need none are answered at once.
   const auto refill = [&](Packet& p, int lane) {
     p.active[lane] = 0;
-    p.idle[lane] = 0;
     p.index[lane] = -1;
     while (next < count) {
       const std::size_t i = next++;
@@ -439,6 +461,9 @@ __attribute__((target("avx2"))) void GridTracer::trace_batch_avx2(const Ray* ray
       p.iu[lane] = s.iu;
       p.iv[lane] = s.iv;
       p.level[lane] = s.level;
+      const Level& lv = levels_[static_cast<std::size_t>(s.level)];
+      p.address[lane] = lv.offset + ((s.iv >> s.level) << lv.log_stride) + (s.iu >> s.level);
+      _mm_prefetch(reinterpret_cast<const char*>(data_.get() + p.address[lane]), _MM_HINT_T0);
       p.u_forward[lane] = s.u_forward ? -1 : 0;
       p.v_forward[lane] = s.v_forward ? -1 : 0;
       p.active[lane] = -1;
@@ -448,19 +473,14 @@ __attribute__((target("avx2"))) void GridTracer::trace_batch_avx2(const Ray* ray
     }
     return false;
   };
-  // Writes the results of the idle lanes and refills them; false if the packet has no ray left.
+  // Writes the results of the idle lanes and refills them.
   const auto drain = [&](Packet& p) {
-    bool any = false;
-    for (int lane = 0; lane < 8; ++lane) {
-      if (p.idle[lane] != 0) {
-        hits[static_cast<std::size_t>(p.index[lane])] =
-            p.hit[lane] != 0 ? RayHit{true, p.hit_t[lane]} : RayHit{};
-        refill(p, lane);
-      }
-      any = any || p.active[lane] != 0;
+    for (unsigned idle = p.idle; idle != 0; idle &= idle - 1) {
+      const int lane = __builtin_ctz(idle);
+      hits[static_cast<std::size_t>(p.index[lane])] = p.hit[lane] != 0 ? RayHit{true, p.hit_t[lane]} : RayHit{};
+      refill(p, lane);
     }
-    p.idle_count = 0;
-    return any;
+    p.idle = 0;
   };
 
   // Level tables for the gathers' addresses: offset and log2 row stride per level (<= 16 levels).
@@ -488,11 +508,11 @@ __attribute__((target("avx2"))) void GridTracer::trace_batch_avx2(const Ray* ray
   bool has_ray[kPackets];
   for (int k = 0; k < kPackets; ++k) {
     Packet& p = packets[k];
-    p.idle_count = 0;
+    p.idle = 0;
     bool any = false;
     for (int lane = 0; lane < 8; ++lane) {
       p.hit_t[lane] = 0.0f;
-      p.iu[lane] = p.iv[lane] = p.level[lane] = 0;  // a valid address for inactive lanes
+      p.iu[lane] = p.iv[lane] = p.level[lane] = p.address[lane] = 0;  // a valid address for inactive lanes
       any = refill(p, lane) || any;
     }
     has_ray[k] = any;
@@ -503,9 +523,11 @@ __attribute__((target("avx2"))) void GridTracer::trace_batch_avx2(const Ray* ray
       if (!has_ray[k]) continue;
       Packet& p = packets[k];
       step(p, c);
-      // Refill at half idle while rays are left; after that, once every lane is done.
-      if (p.idle_count >= 4 || (next >= count && _mm256_testz_si256(load_i(p.active), c.minus_one))) {
-        if (!drain(p)) {
+      // Refill a lane as soon as it is idle (the drain visits only the idle lanes); once no ray is
+      // left, retire the packet when all its lanes are idle.
+      if (p.idle != 0) {
+        drain(p);
+        if (next >= count && _mm256_testz_si256(load_i(p.active), c.minus_one)) {
           has_ray[k] = false;
           --live;
         }

@@ -1,8 +1,9 @@
-# Experiment 1 shortened for CI: 1 m, then 3 m, then 4 m, 25 s each.
+# Experiment 1 shortened for CI: 1 m, then 3 m, then 4 m, 50 s each (the settling bound derived in
+# tests/control/lowlevel_control_test.cc is 40 s, so each depth is then held for 10 s).
 name: virtual_depth_short
 seed: 2001
 mode: virtual
-duration_s: 75
+duration_s: 150
 vehicle: ../../../scenarios/vehicles/garbi.yaml
 components:
   dynamics: {}
@@ -13,8 +14,8 @@ components:
     heading_deg: 0
     steps:
       - {at_s: 0, depth_m: 1}
-      - {at_s: 25, depth_m: 3}
-      - {at_s: 50, depth_m: 4}
+      - {at_s: 50, depth_m: 3}
+      - {at_s: 100, depth_m: 4}
   depth_log: {}
 sensors:
   compass1: {}
