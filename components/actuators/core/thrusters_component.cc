@@ -15,10 +15,7 @@ void ThrustersComponent::configure(const ComponentConfig& config) {
   s.allow_keys({"rate_hz", "command_timeout_s", "driver"});
   rate_hz_ = s.number_or("rate_hz", 50.0, {0.0, 1000.0, true});
   timeout_ns_ = s_to_ns(s.number_or("command_timeout_s", 0.25, Range::positive()));
-  if (config.source == SourceMode::kReal && !s.has("driver")) {
-    s.fail("source", "source real needs a driver for the physical thrusters (add driver: {...})");
-  }
-  if (s.has("driver")) s.fail("driver", "no hardware driver is built for thrusters yet (allowed: none)");
+  check_driver(config);
   if (config.scenario == nullptr) throw std::logic_error("thrusters needs its scenario");
   const auto vehicle = dynamics::load_vehicle(config.scenario->require_vehicle(config.name));
   limits_.clear();

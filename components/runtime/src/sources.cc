@@ -43,6 +43,14 @@ bool SourceFollower::apply(const system::SourceSelection& selection) {
   return false;
 }
 
+void check_driver(const ComponentConfig& config) {
+  const ConfigNode& s = config.section;
+  if (config.source == SourceMode::kReal && !s.has("driver")) {
+    s.fail("source", "source real needs a driver for the physical " + config.kind + " (add driver: {...})");
+  }
+  if (s.has("driver")) s.fail("driver", "no hardware driver is built for " + config.kind + " yet (allowed: none)");
+}
+
 system::SourceSelection selection_of(const Scenario& scenario) {
   system::SourceSelection sel;
   sel.mode(scenario.mode().empty() ? "custom" : scenario.mode());

@@ -66,12 +66,7 @@ void StateSensorComponent::configure(const ComponentConfig& config) {
     bottle_volume_m3_ = value("bottle_volume_m3", bottle, "bottle", "volume_m3");
     initial_bottle_bar_ = value("initial_pressure_bar", bottle, "bottle", "initial_pressure_bar");
   }
-  if (config.source == SourceMode::kReal && !s.has("driver")) {
-    s.fail("source", "source real needs a driver for the physical sensor (add driver: {...})");
-  }
-  if (s.has("driver")) {
-    s.fail("driver", "no hardware driver is built for " + config.kind + " sensors yet (allowed: none)");
-  }
+  check_driver(config);
   seed_ = config.scenario != nullptr ? config.scenario->seed_for(config.name) : 1;
   source_.emplace(config.name, config.source);
 }

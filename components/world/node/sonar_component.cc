@@ -107,10 +107,7 @@ void SonarComponent::configure(const ComponentConfig& config) {
     noise_params_ = world::SonarNoiseParams::from_config(*noise);
   }
 
-  if (config.source == SourceMode::kReal && !s.has("driver")) {
-    s.fail("source", "source real needs a driver for the physical sonar (add driver: {...})");
-  }
-  if (s.has("driver")) s.fail("driver", "no hardware driver is built for sonar sensors yet (allowed: none)");
+  check_driver(config);
 
   // Last, as it is the slow part: the world and its tracer (devre check validates the world too).
   const world::World w = world::load_world(scenario.require_world(config.name));

@@ -36,6 +36,10 @@ class SourceFollower {
   std::int64_t newest_stamp_ns_ = std::numeric_limits<std::int64_t>::min();
 };
 
+// Validates the `driver` key of a sensor or actuator section: `source: real` needs one, and no
+// hardware driver is built yet, so a driver is an error too. Throws ConfigError.
+void check_driver(const ComponentConfig& config);
+
 // The selection of a whole scenario, as the `sources` service publishes it.
 system::SourceSelection selection_of(const Scenario& scenario);
 
