@@ -1,3 +1,5 @@
+#include <unistd.h>
+
 #include <iostream>
 
 #include "commands.h"
@@ -9,19 +11,24 @@ Action add_run(CLI::App& app) {
     std::string scenario;
     double duration_s = -1.0;
     BusOptions bus;
+    ClockFlags clock;
   };
   auto o = std::make_shared<Options>();
   app.add_option("scenario", o->scenario, "scenario file")->required()->check(CLI::ExistingFile);
-  app.add_option("--duration", o->duration_s, "stop after this many seconds (default: the scenario's duration_s; 0 = until Ctrl-C)")
+  app.add_option("--duration", o->duration_s,
+                 "stop after this many seconds of scenario time (default: the scenario's duration_s; 0 = until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
   o->bus.add_to(app);
+  o->clock.add_to(app);
   app.footer("Every component of the scenario runs in this process, each its own DDS participant\n"
-             "(the embedded default: all sites on this machine). Ctrl-C or SIGTERM stops them all.");
+             "(the embedded default: all sites on this machine). Ctrl-C or SIGTERM stops them all.\n"
+             "With --clock lockstep the run is deterministic and as fast as the machine allows:\n"
+             "  devre run scenarios/virtual_depth.yaml --clock lockstep --speed max");
   return [o] {
     auto scenario = load_scenario(o->scenario);
     if (!scenario) return 2;
     const double duration = o->duration_s >= 0 ? o->duration_s : scenario->duration_s();
-    return run_instances(*scenario, {}, duration, o->bus);
+    return run_instances(*scenario, {}, duration, o->bus, o->clock, "run");
   };
 }
 
@@ -32,17 +39,23 @@ Action add_node(CLI::App& app) {
     std::string site;
     double duration_s = 0.0;
     BusOptions bus;
+    ClockFlags clock;
   };
   auto o = std::make_shared<Options>();
   app.add_option("--scenario", o->scenario, "scenario file")->required()->check(CLI::ExistingFile);
   auto* comp = app.add_option("--component", o->components, "component instance to host (repeatable)");
   auto* site = app.add_option("--site", o->site, "host every component the scenario deploys on this site");
   comp->excludes(site);
-  app.add_option("--duration", o->duration_s, "stop after this many seconds (0 = until SIGTERM)")
+  app.add_option("--duration", o->duration_s,
+                 "stop after this many seconds (0 = until SIGTERM; in lockstep the master site stops the run "
+                 "after the scenario's duration_s)")
       ->check(CLI::NonNegativeNumber);
   o->bus.add_to(app);
+  o->clock.add_to(app);
   app.footer("The daemon that deployment scripts (deploy/) start on each machine of a lab. Each hosted\n"
-             "component is its own DDS participant. SIGTERM stops it cleanly.");
+             "component is its own DDS participant. SIGTERM stops it cleanly. In lockstep every site\n"
+             "takes --clock lockstep; the site hosting the dynamics engine (or a clock component) is\n"
+             "the master and stops every site at the end.");
   return [o] {
     auto scenario = load_scenario(o->scenario);
     if (!scenario) return 2;
@@ -62,7 +75,8 @@ Action add_node(CLI::App& app) {
       std::cerr << "devre node: name at least one --component or a --site\n";
       return 2;
     }
-    return run_instances(*scenario, names, o->duration_s, o->bus);
+    const std::string site_name = !o->site.empty() ? o->site : "node-" + std::to_string(::getpid());
+    return run_instances(*scenario, names, o->duration_s, o->bus, o->clock, site_name);
   };
 }
 

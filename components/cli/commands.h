@@ -33,12 +33,20 @@ struct BusOptions {
   Network resolve_network(const Scenario* scenario) const;
 };
 
+// Options of the commands that host components (run, node).
+struct ClockFlags {
+  std::string clock;  // "": the scenario's clock.mode
+  std::string speed;  // "": the scenario's clock.speed; "max" or a number
+  void add_to(CLI::App& sub);
+};
+
 // Loads a scenario, printing a configuration error as one line on stderr. nullptr on error.
 std::shared_ptr<Scenario> load_scenario(const std::string& path);
 
 // Runs the named instances of `scenario` (all if empty) until SIGINT/SIGTERM or `duration_s`
-// (0 = forever). Returns the exit code.
+// (0 = forever; wall time in real time, scenario time in lockstep). `site` names this process on
+// system/lockstep. Returns the exit code.
 int run_instances(Scenario& scenario, const std::vector<std::string>& names, double duration_s,
-                  const BusOptions& bus);
+                  const BusOptions& bus, const ClockFlags& clock, const std::string& site);
 
 }  // namespace devre::cli

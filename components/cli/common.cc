@@ -1,5 +1,6 @@
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 
@@ -35,6 +36,24 @@ Network BusOptions::resolve_network(const Scenario* scenario) const {
   return scenario != nullptr ? scenario->network() : Network::kLocal;
 }
 
+void ClockFlags::add_to(CLI::App& sub) {
+  sub.add_option("--clock", clock, "realtime or lockstep (default: the scenario's clock.mode, realtime)")
+      ->check(CLI::IsMember({"realtime", "lockstep"}));
+  sub.add_option("--speed", speed,
+                 "lockstep pace: max (as fast as possible) or times real time, e.g. 10 (default: the scenario's "
+                 "clock.speed, max)")
+      ->check([](const std::string& v) -> std::string {
+        if (v == "max") return "";
+        try {
+          std::size_t used = 0;
+          const double x = std::stod(v, &used);
+          if (used == v.size() && x > 0 && x <= 1e6) return "";
+        } catch (const std::exception&) {
+        }
+        return "--speed '" + v + "' is not max or a number in (0, 1e6]";
+      });
+}
+
 std::shared_ptr<Scenario> load_scenario(const std::string& path) {
   try {
     return Scenario::load(path, builtin_registry());
@@ -45,7 +64,7 @@ std::shared_ptr<Scenario> load_scenario(const std::string& path) {
 }
 
 int run_instances(Scenario& scenario, const std::vector<std::string>& names, double duration_s,
-                  const BusOptions& bus) {
+                  const BusOptions& bus, const ClockFlags& clock_flags, const std::string& site) {
   ComponentHost::Instances instances;
   try {
     instances = instantiate(scenario, builtin_registry(), names);
@@ -61,28 +80,67 @@ int run_instances(Scenario& scenario, const std::vector<std::string>& names, dou
     std::cerr << "devre: " << e.what() << '\n';
     return 2;
   }
+  const std::string mode = clock_flags.clock.empty() ? scenario.clock_mode() : clock_flags.clock;
+  const bool lockstep = mode == "lockstep";
+  if (lockstep) {
+    ClockOptions& c = options.clock;
+    c.mode = ClockOptions::Mode::kLockstep;
+    c.speed = clock_flags.speed.empty() ? scenario.clock_speed() : clock_flags.speed == "max" ? 0.0 : std::stod(clock_flags.speed);
+    c.timeout_s = scenario.clock_timeout_s();
+    c.site = site;
+    // A site started by `devre node` runs until the master stops it; the master stops after the
+    // scenario's duration_s unless told otherwise.
+    c.duration_s = duration_s > 0 ? duration_s : (names.empty() ? 0.0 : scenario.duration_s());
+    for (const auto& i : scenario.instances()) c.expected.push_back(i.name);
+    // The master is the site that hosts the time source: the dynamics engine, else a clock
+    // component; a process that hosts every instance is its own master.
+    std::string source;
+    for (const char* kind : {"dynamics", "clock"}) {
+      for (const auto& i : scenario.instances()) {
+        if (source.empty() && i.kind == kind) source = i.name;
+      }
+    }
+    c.master = names.empty() || (!source.empty() && std::find(names.begin(), names.end(), source) != names.end());
+  }
   ComponentHost host(std::move(instances), options);
-  spdlog::info("scenario {}: starting {} components on domain {}", scenario.name(), host.size(), options.domain_id);
+  spdlog::info("scenario {}: starting {} components on domain {}{}", scenario.name(), host.size(), options.domain_id,
+               lockstep ? (options.clock.master ? " (lockstep master)" : " (lockstep, following the master)") : "");
   host.start();
   if (host.failed()) spdlog::error("a component failed to start; stopping");
   using clock = std::chrono::steady_clock;
-  const auto deadline = duration_s > 0 ? clock::now() + std::chrono::duration_cast<clock::duration>(
-                                                            std::chrono::duration<double>(duration_s))
-                                       : clock::time_point::max();
-  if (duration_s > 0) spdlog::info("running for {} s (Ctrl-C stops earlier)", duration_s);
+  const auto wall_start = clock::now();
+  const auto deadline = !lockstep && duration_s > 0 ? wall_start + std::chrono::duration_cast<clock::duration>(
+                                                                       std::chrono::duration<double>(duration_s))
+                                                    : clock::time_point::max();
+  if (duration_s > 0) spdlog::info("running for {} s of scenario time (Ctrl-C stops earlier)", duration_s);
   else spdlog::info("running until Ctrl-C");
-  while (!host.failed()) {
-    if (const int sig = StopSignal::wait_for(std::chrono::milliseconds(100)); sig != 0) {
+  auto next_progress = wall_start + std::chrono::seconds(5);
+  while (!host.failed() && !host.finished()) {
+    if (const int sig = StopSignal::wait_for(std::chrono::milliseconds(lockstep ? 20 : 100)); sig != 0) {
       spdlog::info("signal {}: stopping", sig);
       break;
     }
-    if (clock::now() >= deadline) {
+    const auto now = clock::now();
+    if (now >= deadline) {
       spdlog::info("duration reached: stopping");
       break;
+    }
+    if (lockstep && now >= next_progress) {
+      const double t = ns_to_s(host.scenario_ns());
+      const double w = std::chrono::duration<double>(now - wall_start).count();
+      spdlog::info("lockstep: t = {:.1f} s{} ({:.0f}x real time)", t,
+                   duration_s > 0 ? fmt::format(" of {:.0f} s", duration_s) : std::string(), t / w);
+      next_progress = now + std::chrono::seconds(5);
     }
   }
   host.request_stop();
   host.join();
+  if (lockstep) {
+    const double w = std::chrono::duration<double>(clock::now() - wall_start).count();
+    spdlog::info("lockstep: {:.2f} s of scenario time in {} ticks, {:.2f} s of wall time", ns_to_s(host.scenario_ns()),
+                 host.ticks(), w);
+    if (host.failed() && !host.reason().empty()) std::cerr << "devre: " << host.reason() << '\n';
+  }
   return host.failed() ? 1 : 0;
 }
 

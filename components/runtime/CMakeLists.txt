@@ -10,7 +10,8 @@ add_library(devre_runtime STATIC
   src/scenario.cc
   src/shm.cc
   src/sources.cc
-  src/topics.cc)
+  src/topics.cc
+  src/validate.cc)
 target_include_directories(devre_runtime PUBLIC include)
 target_link_libraries(devre_runtime
   PUBLIC devre_idl yaml-cpp nlohmann_json::nlohmann_json fastrtps fastcdr Threads::Threads

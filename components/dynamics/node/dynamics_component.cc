@@ -31,11 +31,14 @@ void DynamicsComponent::activate(Context& ctx) {
   state_ = model_->make_state(eta0_);
   thrusters_in_ = ctx.bus().reader(topics::kSimThrusters, 64);
   state_out_ = ctx.bus().writer(topics::kSimState, ctx.identity());
-  clock_out_ = ctx.bus().writer(topics::kSimClock, ctx.identity());
+  if (!ctx.lockstep()) clock_out_ = ctx.bus().writer(topics::kSimClock, ctx.identity());
   dt_ns_ = s_to_ns(params_->dt_s);
   start_ns_ = ctx.now_ns();
-  next_publish_ns_ = start_ns_;
-  publish(ctx);
+  sim_ns_ = 0;
+  skipped_ns_ = 0;
+  diverged_ = false;
+  // The first state goes out at the first step (t = 0 in lockstep): nothing is written before
+  // every reader has matched.
 }
 
 void DynamicsComponent::step(Context& ctx) {
@@ -63,30 +66,38 @@ void DynamicsComponent::step(Context& ctx) {
   }
   const dynamics::ThrusterVector cmd = stale ? dynamics::ThrusterVector::Zero() : command_;
 
-  // Integrate what wall time asks for since the start.
-  const auto due = static_cast<std::uint64_t>((now - start_ns_) / dt_ns_);
-  std::uint64_t todo = due > state_.step + skipped_steps_ ? due - state_.step - skipped_steps_ : 0;
-  if (todo > static_cast<std::uint64_t>(kMaxCatchUpSteps)) {
-    skipped_steps_ += todo - kMaxCatchUpSteps;
-    todo = kMaxCatchUpSteps;
+  if (diverged_) return;  // FAULT for good: no more states
+
+  // Integrate up to the scenario clock's now.
+  const std::int64_t target_ns = now - start_ns_;
+  std::int64_t todo = target_ns > sim_ns_ ? (target_ns - sim_ns_) / dt_ns_ : 0;
+  const std::int64_t max_steps = static_cast<std::int64_t>(kMaxCatchUpS / params_->dt_s);
+  if (!ctx.lockstep() && todo > max_steps) {
+    // Fallen behind the wall clock: integrate the newest max_steps and skip the rest.
+    const std::int64_t skip = (todo - max_steps) * dt_ns_;
+    sim_ns_ += skip;
+    skipped_ns_ += skip;
+    ctx.health().add_skipped_ns(skip);
+    todo = max_steps;
   }
-  for (std::uint64_t k = 0; k < todo; ++k) {
+  for (std::int64_t k = 0; k < todo; ++k) {
     const auto status = model_->step(state_, cmd, params_->dt_s);
     if (status != dynamics::StepStatus::kOk) {
-      ctx.error(std::string("step ") + std::to_string(state_.step) + ": " + dynamics::to_string(status));
-      break;
+      diverged_ = true;
+      const std::string why = "the model diverged at t = " + std::to_string(ns_to_s(sim_ns_)) + " s (step " +
+                              std::to_string(state_.step) + "): " + dynamics::to_string(status) +
+                              "; no more sim/state until restarted";
+      ctx.error(why);
+      ctx.health().fail(why);
+      return;
     }
+    sim_ns_ += dt_ns_;
   }
-  if (now >= next_publish_ns_) {
-    publish(ctx);
-    next_publish_ns_ += s_to_ns(1.0 / publish_rate_hz_);
-    if (next_publish_ns_ <= now) next_publish_ns_ = now + s_to_ns(1.0 / publish_rate_hz_);
-  }
+  publish(ctx);
 }
 
 void DynamicsComponent::publish(Context& ctx) {
-  const std::int64_t sim_ns = static_cast<std::int64_t>(state_.step) * dt_ns_;
-  const std::int64_t stamp = start_ns_ + sim_ns;  // the simulated instant on the scenario clock
+  const std::int64_t stamp = start_ns_ + sim_ns_;  // the simulated instant on the scenario clock
   sim::State s;
   const auto& e = state_.eta;
   const auto& n = state_.nu;
@@ -115,13 +126,15 @@ void DynamicsComponent::publish(Context& ctx) {
   s.water_current_E_mps().z(c(2));
   s.step(state_.step);
   state_out_.write_stamped(s, stamp);
+  if (!clock_out_) return;
   system::Clock clk;
-  clk.scenario_time_ns(sim_ns);
-  clk.epoch_ns(start_ns_);
-  clk.rate(1.0);
+  clk.scenario_time_ns(stamp - ctx.clock().epoch_ns());
+  clk.epoch_ns(ctx.clock().epoch_ns());
+  clk.rate(ctx.clock().rate());
   clk.lockstep(false);
+  clk.phase(system::CLOCK_RUNNING);
+  clk.skipped_ns(skipped_ns_);
   clock_out_.write_stamped(clk, stamp);
-  (void)ctx;
 }
 
 void DynamicsComponent::shutdown() {

@@ -2,14 +2,20 @@
 // dynamics: the MMVVE's dynamic model (paper section 3.2.1) as a component.
 //
 //   reads   sim/thrusters (propeller speeds applied by the actuators)
-//   writes  sim/state (truth: pose, velocity, acceleration), sim/clock
-//   params  publish_rate_hz     sim/state and sim/clock rate [Hz], default 50
+//   writes  sim/state (truth: pose, velocity, acceleration); in real time also sim/clock (in
+//           lockstep the host's clock master publishes it)
+//   params  publish_rate_hz     loop and sim/state rate [Hz], default 50
 //           command_timeout_s   applied speeds older than this count as zero [s], default 0.5
 //           initial_position_m  [x, y, z] in {E}, default [0, 0, 0]
 //           initial_orientation_deg [roll, pitch, yaw], default [0, 0, 0]
-// Steps at the vehicle file's dt_s in real time: each loop integrates the steps that wall time
-// asks for (at most max_catch_up_steps, the rest counted as overruns), holding the latest command.
-// A command that is not finite or has the wrong number of thrusters is rejected and counted.
+// Each loop integrates the model in steps of the vehicle file's dt_s up to the scenario clock's
+// now, holding the latest command, then publishes the state stamped with the simulated instant.
+// In real time a loop that falls behind by more than max_catch_up_s integrates only that much
+// and skips the rest: the state's time jumps to now (stamps never drift from the scenario
+// clock) and the skipped time is reported on system/health (skipped_s) and sim/clock
+// (skipped_ns). A model step that diverges (non-finite state) puts the component in FAULT for
+// good and it stops publishing. A command that is not finite or has the wrong number of
+// thrusters is rejected and counted.
 
 #include <optional>
 
@@ -24,9 +30,10 @@ class DynamicsComponent final : public Component {
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
   void shutdown() override;
-  double rate_hz() const override { return 1.0 / params_->dt_s; }
+  double rate_hz() const override { return publish_rate_hz_; }
 
-  static constexpr int kMaxCatchUpSteps = 20;
+  // Real time: at most this much scenario time is integrated in one loop [s].
+  static constexpr double kMaxCatchUpS = 0.25;
 
  private:
   void publish(Context& ctx);
@@ -42,9 +49,10 @@ class DynamicsComponent final : public Component {
   std::int64_t command_seen_ns_ = 0;
   bool command_stale_ = true;
   std::int64_t start_ns_ = 0;
-  std::int64_t next_publish_ns_ = 0;
+  std::int64_t sim_ns_ = 0;      // the instant the state stands for, since start [ns]
   std::int64_t dt_ns_ = 0;
-  std::uint64_t skipped_steps_ = 0;
+  std::int64_t skipped_ns_ = 0;  // scenario time skipped in real time [ns]
+  bool diverged_ = false;
 
   Reader<sim::AppliedThrusters> thrusters_in_;
   Writer<sim::State> state_out_;

@@ -105,18 +105,169 @@ namespace devre {
 
 eprosima::fastdds::dds::DataWriter* Participant::raw_writer(const TopicInfo& info) {
   auto* t = topic(info, eprosima::fastdds::dds::TypeSupport(new RawPubSubType(std::string(info.type_name))));
-  auto* w = publisher_->create_datawriter_with_profile(t, std::string(info.profile));
+  auto* w = publisher_->create_datawriter(t, writer_qos(info));
   if (w == nullptr) throw BusError("cannot create raw writer for " + std::string(info.name));
   return w;
 }
 
 Reader<RawSample> Participant::raw_reader(const TopicInfo& info, std::size_t capacity, Wakeup* wakeup) {
   auto* t = topic(info, eprosima::fastdds::dds::TypeSupport(new RawPubSubType(std::string(info.type_name))));
-  auto inbox = std::make_unique<detail::Inbox<RawSample>>(capacity, counters_, wakeup);
-  auto* r = subscriber_->create_datareader_with_profile(t, std::string(info.profile), inbox.get(),
-                                                        eprosima::fastdds::dds::StatusMask::all());
+  auto inbox = std::make_unique<detail::Inbox<RawSample>>(std::string(info.name), capacity, counters_, wakeup);
+  auto* r = subscriber_->create_datareader(t, reader_qos(info), inbox.get(), eprosima::fastdds::dds::StatusMask::all());
   if (r == nullptr) throw BusError("cannot create raw reader for " + std::string(info.name));
+  track_reader(inbox.get(), r);
   return Reader<RawSample>(*this, r, std::move(inbox));
+}
+
+namespace {
+
+// Lockstep endpoints: nothing may be lost (reliable, keep all) and nothing may depend on wall
+// time (no deadline, no liveliness lease): the scenario clock alone decides timeouts.
+template <typename Qos>
+void make_lockstep(Qos& q) {
+  q.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
+  q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(5, 0);
+  q.history().kind = eprosima::fastdds::dds::KEEP_ALL_HISTORY_QOS;
+  q.resource_limits().max_samples = 100000;
+  q.resource_limits().max_samples_per_instance = 100000;
+  q.deadline().period = eprosima::fastrtps::c_TimeInfinite;
+  q.liveliness().kind = eprosima::fastdds::dds::AUTOMATIC_LIVELINESS_QOS;
+  q.liveliness().lease_duration = eprosima::fastrtps::c_TimeInfinite;
+}
+
+}  // namespace
+
+eprosima::fastdds::dds::DataWriterQos Participant::writer_qos(const TopicInfo& info) {
+  eprosima::fastdds::dds::DataWriterQos q;
+  if (publisher_->get_datawriter_qos_from_profile(std::string(info.profile), q) != ReturnCode_t::RETCODE_OK) {
+    throw BusError("QoS profile " + std::string(info.profile) + " missing (topic " + std::string(info.name) + ")");
+  }
+  if (lockstep_) {
+    make_lockstep(q);
+    q.liveliness().announcement_period = eprosima::fastrtps::c_TimeInfinite;
+  }
+  return q;
+}
+
+eprosima::fastdds::dds::DataReaderQos Participant::reader_qos(const TopicInfo& info) {
+  eprosima::fastdds::dds::DataReaderQos q;
+  if (subscriber_->get_datareader_qos_from_profile(std::string(info.profile), q) != ReturnCode_t::RETCODE_OK) {
+    throw BusError("QoS profile " + std::string(info.profile) + " missing (topic " + std::string(info.name) + ")");
+  }
+  if (lockstep_) make_lockstep(q);
+  return q;
+}
+
+void Participant::enable_lockstep() {
+  std::lock_guard<std::mutex> lock(registry_mutex_);
+  if (!writers_.empty() || !inboxes_.empty()) throw std::logic_error("enable_lockstep after creating endpoints");
+  lockstep_ = true;
+}
+
+void Participant::reject(const std::string& topic, const std::string& field, const std::string& why) {
+  counters_.rejected.fetch_add(1, std::memory_order_relaxed);
+  if (reject_sink_) reject_sink_(topic, field, why);
+}
+
+std::shared_ptr<WriterSeq> Participant::track_writer(const TopicInfo& info, const std::string& source_id,
+                                                     bool tracked, eprosima::fastdds::dds::DataWriter* writer) {
+  auto seq = std::make_shared<WriterSeq>();
+  seq->topic = std::string(info.name);
+  seq->source_id = source_id;
+  seq->tracked = tracked;
+  std::lock_guard<std::mutex> lock(registry_mutex_);
+  writers_.push_back({seq, writer});
+  return seq;
+}
+
+void Participant::track_reader(detail::InboxBase* inbox, eprosima::fastdds::dds::DataReader* reader) {
+  (void)reader;
+  std::lock_guard<std::mutex> lock(registry_mutex_);
+  inboxes_.push_back(inbox);
+}
+
+void Participant::forget_writer(eprosima::fastdds::dds::DataWriter* writer) {
+  std::lock_guard<std::mutex> lock(registry_mutex_);
+  writers_.erase(std::remove_if(writers_.begin(), writers_.end(), [&](const auto& w) { return w.writer == writer; }),
+                 writers_.end());
+}
+
+void Participant::forget_reader(detail::InboxBase* inbox) {
+  std::lock_guard<std::mutex> lock(registry_mutex_);
+  inboxes_.erase(std::remove(inboxes_.begin(), inboxes_.end(), inbox), inboxes_.end());
+}
+
+std::vector<system::WriterMark> Participant::writer_marks() const {
+  std::lock_guard<std::mutex> lock(registry_mutex_);
+  std::vector<system::WriterMark> out;
+  for (const auto& w : writers_) {
+    if (!w.seq->tracked) continue;
+    system::WriterMark m;
+    m.topic(w.seq->topic);
+    m.source_id(w.seq->source_id);
+    m.seq(w.seq->seq.load(std::memory_order_acquire));
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+std::map<std::string, std::pair<std::uint32_t, std::uint32_t>, std::less<>> Participant::endpoint_counts() const {
+  std::lock_guard<std::mutex> lock(registry_mutex_);
+  std::map<std::string, std::pair<std::uint32_t, std::uint32_t>, std::less<>> out;
+  for (const auto& w : writers_) {
+    if (w.seq->tracked) ++out[w.seq->topic].first;
+  }
+  for (const auto* r : inboxes_) {
+    if (r->tracked()) ++out[r->topic()].second;
+  }
+  return out;
+}
+
+bool Participant::endpoints_matched(
+    const std::map<std::string, std::pair<std::uint32_t, std::uint32_t>, std::less<>>& totals, std::string* why) const {
+  std::lock_guard<std::mutex> lock(registry_mutex_);
+  for (const auto& w : writers_) {
+    if (!w.seq->tracked) continue;
+    const auto it = totals.find(w.seq->topic);
+    const std::uint32_t want = it == totals.end() ? 0 : it->second.second;
+    eprosima::fastdds::dds::PublicationMatchedStatus st;
+    w.writer->get_publication_matched_status(st);
+    if (static_cast<std::uint32_t>(st.current_count) < want) {
+      if (why != nullptr) {
+        *why = name_ + ": writer of " + w.seq->topic + " matched " + std::to_string(st.current_count) + " of " +
+               std::to_string(want) + " readers";
+      }
+      return false;
+    }
+  }
+  for (const auto* r : inboxes_) {
+    if (!r->tracked()) continue;
+    const auto it = totals.find(r->topic());
+    const std::uint32_t want = it == totals.end() ? 0 : it->second.first;
+    if (r->matched() < want) {
+      if (why != nullptr) {
+        *why = name_ + ": reader of " + r->topic() + " matched " + std::to_string(r->matched()) + " of " +
+               std::to_string(want) + " writers";
+      }
+      return false;
+    }
+  }
+  return true;
+}
+
+bool Participant::wait_marks(const Marks& marks, std::chrono::steady_clock::time_point deadline, std::string* missing) {
+  std::vector<detail::InboxBase*> inboxes;
+  {
+    std::lock_guard<std::mutex> lock(registry_mutex_);
+    inboxes = inboxes_;
+  }
+  for (auto* inbox : inboxes) {
+    if (!inbox->wait_marks(marks, deadline, missing)) {
+      if (missing != nullptr) *missing = name_ + ": " + *missing;
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace devre

@@ -30,19 +30,22 @@ WriterIdentity Context::identity() const {
   return WriterIdentity{real ? common::SOURCE_REAL : common::SOURCE_VIRTUAL, config_.name};
 }
 
-void HealthBook::reject(const std::string& what) {
+std::uint64_t HealthBook::reject(const std::string& topic, const std::string& reason) {
   rejected_.fetch_add(1);
   std::lock_guard<std::mutex> lock(mutex_);
-  last_error_ = what;
+  last_reject_ = topic + ": " + reason;
+  return ++rejects_[{topic, reason}];
 }
 
-void HealthBook::error(const std::string& what) {
-  errors_.fetch_add(1);
+std::uint64_t HealthBook::error(const std::string& what) {
+  const auto n = errors_.fetch_add(1) + 1;
   std::lock_guard<std::mutex> lock(mutex_);
   last_error_ = what;
+  return n;
 }
 
 void HealthBook::set_fault(bool fault, const std::string& why) {
+  if (failed_.load()) return;  // a latched failure is not cleared by a passing condition
   fault_.store(fault);
   if (fault) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -50,23 +53,47 @@ void HealthBook::set_fault(bool fault, const std::string& why) {
   }
 }
 
+void HealthBook::fail(const std::string& why) {
+  failed_.store(true);
+  fault_.store(true);
+  std::lock_guard<std::mutex> lock(mutex_);
+  last_error_ = why;
+}
+
 std::string HealthBook::last_error() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return last_error_;
 }
 
+std::string HealthBook::last_reject() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return last_reject_;
+}
+
+std::map<std::pair<std::string, std::string>, std::uint64_t> HealthBook::rejects() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return rejects_;
+}
+
+namespace {
+// 1, 10, 100, ...: repeated messages are logged at a falling rate, each with its count.
+bool worth_logging(std::uint64_t n) {
+  while (n >= 10 && n % 10 == 0) n /= 10;
+  return n == 1;
+}
+}  // namespace
+
 void Context::reject(const std::string& topic, const std::string& field, const std::string& why) {
-  const std::string what = "rejected sample on " + topic + ": " + field + ": " + why;
-  const bool first = health_.rejected() == 0;
-  health_.reject(what);
-  if (first || health_.rejected() % 100 == 0) {
-    spdlog::warn("{}: {} ({} rejected so far)", config_.name, what, health_.rejected());
+  const std::string reason = field + ": " + why;
+  const auto n = health_.reject(topic, reason);
+  if (worth_logging(n)) {
+    spdlog::warn("{}: rejected sample on {}: {} ({} so far for this reason)", config_.name, topic, reason, n);
   }
 }
 
 void Context::error(const std::string& what) {
-  health_.error(what);
-  spdlog::error("{}: {}", config_.name, what);
+  const auto n = health_.error(what);
+  if (worth_logging(n)) spdlog::error("{}: {} ({} errors so far)", config_.name, what, n);
 }
 
 void ComponentRegistry::add(std::string kind, Role role, std::string summary, Factory make) {

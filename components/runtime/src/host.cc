@@ -3,10 +3,60 @@
 #include <signal.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
 #include <condition_variable>
+#include <deque>
+#include <limits>
+#include <map>
 #include <mutex>
+#include <set>
 
 namespace devre {
+
+namespace {
+using steady = std::chrono::steady_clock;
+constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
+
+steady::duration wall(double s) { return std::chrono::duration_cast<steady::duration>(std::chrono::duration<double>(s)); }
+
+std::string join_names(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& x : v) out += (out.empty() ? "" : ", ") + x;
+  return out;
+}
+
+void add_marks(Marks& marks, const std::vector<system::WriterMark>& list) {
+  for (const auto& m : list) marks[m.topic()][m.source_id()] = m.seq();
+}
+
+using Totals = std::map<std::string, std::pair<std::uint32_t, std::uint32_t>, std::less<>>;
+
+void add_counts(Totals& totals, const Totals& more) {
+  for (const auto& [topic, wr] : more) {
+    totals[topic].first += wr.first;
+    totals[topic].second += wr.second;
+  }
+}
+
+std::vector<system::EndpointCount> to_idl(const Totals& totals) {
+  std::vector<system::EndpointCount> out;
+  for (const auto& [topic, wr] : totals) {
+    system::EndpointCount c;
+    c.topic(topic);
+    c.writers(wr.first);
+    c.readers(wr.second);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+Totals from_idl(const std::vector<system::EndpointCount>& list) {
+  Totals t;
+  for (const auto& c : list) t[c.topic()] = {c.writers(), c.readers()};
+  return t;
+}
+}  // namespace
 
 struct ComponentHost::Slot {
   const ComponentConfig* config;
@@ -16,9 +66,35 @@ struct ComponentHost::Slot {
   std::mutex mutex;
   std::condition_variable cv;
   bool activated = false;  // activation finished, successfully or not
+  bool ok = false;         // activation succeeded
+  std::unique_ptr<Participant> bus;
+  HealthBook book;
+  // Lockstep: the component steps at next_due_ns = round(k * period) on the scenario clock.
+  double period_ns = 0.0;
+  std::uint64_t k = 0;
+  std::int64_t next_due_ns = 0;
+  std::uint64_t ordered = 0, done = 0;  // step orders given and carried out (under mutex)
+  std::string order_error;              // the marks of an order never arrived
 };
 
-ComponentHost::ComponentHost(Instances instances, HostOptions options) : options_(options) {
+// A site of a lockstep run, as the master sees it.
+struct ComponentHost::Site {
+  std::vector<std::string> components;
+  Totals endpoints;
+  bool matched = false;
+  std::uint64_t acked = 0;
+  std::int64_t next_due_ns = 0;
+  std::vector<system::WriterMark> marks;
+};
+
+ComponentHost::ComponentHost(Instances instances, HostOptions options) : options_(std::move(options)) {
+  if (options_.clock.mode == ClockOptions::Mode::kLockstep) {
+    auto c = std::make_unique<LockstepClock>(options_.clock.speed);
+    lockstep_clock_ = c.get();
+    clock_ = std::move(c);
+  } else {
+    clock_ = std::make_unique<RealTimeClock>();
+  }
   for (auto& [config, component] : instances) {
     auto slot = std::make_unique<Slot>();
     slot->config = config;
@@ -41,24 +117,52 @@ void ComponentHost::start() {
     std::unique_lock<std::mutex> lock(slot->mutex);
     slot->cv.wait(lock, [&] { return slot->activated; });
   }
+  if (failed_.load()) return;
+  if (lockstep_clock_ != nullptr) scheduler_ = std::thread([this] { run_lockstep(); });
 }
 
 void ComponentHost::request_stop() {
   stop_.store(true);
-  for (auto& slot : slots_) slot->wakeup.notify();
+  for (auto& slot : slots_) {
+    slot->wakeup.notify();
+    std::lock_guard<std::mutex> lock(slot->mutex);
+    slot->cv.notify_all();
+  }
 }
 
 void ComponentHost::join() {
+  if (scheduler_.joinable()) scheduler_.join();
   for (auto& slot : slots_) {
     if (slot->thread.joinable()) slot->thread.join();
   }
 }
 
+std::string ComponentHost::reason() const {
+  std::lock_guard<std::mutex> lock(reason_mutex_);
+  return reason_;
+}
+
+std::int64_t ComponentHost::scenario_ns() const { return clock_->now_ns() - clock_->epoch_ns(); }
+
+void ComponentHost::finish(bool failed, const std::string& why) {
+  {
+    std::lock_guard<std::mutex> lock(reason_mutex_);
+    if (reason_.empty()) reason_ = why;
+  }
+  if (failed) {
+    spdlog::error("{}", why);
+    failed_.store(true);
+  } else {
+    spdlog::info("{}", why);
+  }
+  finished_.store(true);
+}
+
 namespace {
 
-void publish_health(Writer<system::Health>& writer, const ComponentConfig& config, Participant& bus,
-                    const HealthBook& book, system::ComponentState state, std::uint64_t overruns,
-                    double uptime_s) {
+void publish_health(Writer<system::Health>* writer, const ComponentConfig& config, Participant& bus,
+                    const HealthBook& book, system::ComponentState state, std::uint64_t overruns, double uptime_s) {
+  if (writer == nullptr || !*writer) return;
   system::Health h;
   h.kind(config.kind);
   h.state(state == system::STATE_ACTIVE && book.fault() ? system::STATE_FAULT : state);
@@ -70,91 +174,541 @@ void publish_health(Writer<system::Health>& writer, const ComponentConfig& confi
   h.overruns(overruns);
   h.uptime_s(uptime_s);
   h.last_error(book.last_error());
-  writer.write(h);
+  h.last_reject(book.last_reject());
+  for (const auto& [key, n] : book.rejects()) {
+    system::RejectCount c;
+    c.topic(key.first);
+    c.reason(key.second);
+    c.count(n);
+    h.rejects().push_back(std::move(c));
+  }
+  h.skipped_s(ns_to_s(book.skipped_ns()));
+  writer->write(h);
 }
 
 }  // namespace
 
 void ComponentHost::run(Slot& slot) {
   const ComponentConfig& config = *slot.config;
-  auto mark_activated = [&slot] {
+  auto mark_activated = [&slot](bool ok) {
     std::lock_guard<std::mutex> lock(slot.mutex);
     slot.activated = true;
+    slot.ok = ok;
     slot.cv.notify_all();
   };
-  std::unique_ptr<Participant> bus;
+  const bool lockstep = lockstep_clock_ != nullptr;
   try {
-    bus = std::make_unique<Participant>(options_.domain_id, config.name, options_.network);
+    slot.bus = std::make_unique<Participant>(options_.domain_id, config.name, options_.network, clock_.get());
+    if (lockstep) {
+      slot.bus->enable_lockstep();
+      slot.bus->set_marks(&marks_);
+    }
   } catch (const std::exception& e) {
     spdlog::error("{}: {}", config.name, e.what());
     failed_.store(true);
-    mark_activated();
+    mark_activated(false);
     return;
   }
-  HealthBook book;
-  Context ctx(config, *bus, book, slot.wakeup);
-  Writer<system::Health> health = bus->writer(topics::kHealth, ctx.identity());
-  std::uint64_t overruns = 0;
-  const auto started = std::chrono::steady_clock::now();
-  auto uptime = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
-
+  Participant& bus = *slot.bus;
+  HealthBook& book = slot.book;
+  Context ctx(config, bus, book, slot.wakeup);
+  bus.set_reject_sink([&ctx](const std::string& topic, const std::string& field, const std::string& why) {
+    ctx.reject(topic, field, why);
+  });
+  std::optional<Writer<system::Health>> health;
   try {
-    slot.component->activate(ctx);
+    health.emplace(bus.writer(topics::kHealth, ctx.identity(), /*tracked=*/false));
   } catch (const std::exception& e) {
-    spdlog::error("{}: activation failed: {}", config.name, e.what());
-    book.error(std::string("activation failed: ") + e.what());
-    publish_health(health, config, *bus, book, system::STATE_FAULT, overruns, uptime());
+    // The component can still do its work; only its heartbeat is missing.
+    ctx.error(std::string("no health heartbeat: ") + e.what());
+  }
+  Writer<system::Health>* hw = health ? &*health : nullptr;
+  std::uint64_t overruns = 0;
+  const auto started = steady::now();
+  auto uptime = [&] { return std::chrono::duration<double>(steady::now() - started).count(); };
+  auto guarded = [&](const char* hook, auto&& f) {
+    try {
+      f();
+      return true;
+    } catch (const std::exception& e) {
+      book.fail(std::string(hook) + " failed: " + e.what());
+      spdlog::error("{}: {} failed: {}", config.name, hook, e.what());
+      book.error(std::string(hook) + " failed: " + e.what());
+      return false;
+    }
+  };
+
+  if (!guarded("activation", [&] { slot.component->activate(ctx); })) {
+    publish_health(hw, config, bus, book, system::STATE_FAULT, overruns, uptime());
     failed_.store(true);
-    mark_activated();
-    slot.component->shutdown();
+    mark_activated(false);
+    guarded("shutdown", [&] { slot.component->shutdown(); });
+    if (hw != nullptr) hw->wait_acknowledged(std::chrono::milliseconds(500));
+    health.reset();
     return;
   }
-  publish_health(health, config, *bus, book, system::STATE_ACTIVE, overruns, uptime());
-  spdlog::info("{} ({}) active at {} Hz on domain {}", config.name, config.kind, slot.component->rate_hz(),
-               options_.domain_id);
-  mark_activated();
+  publish_health(hw, config, bus, book, system::STATE_ACTIVE, overruns, uptime());
+  spdlog::info("{} ({}) active at {} Hz on domain {}{}", config.name, config.kind, slot.component->rate_hz(),
+               options_.domain_id, lockstep ? " (lockstep)" : "");
+  slot.period_ns = 1e9 / slot.component->rate_hz();
+  slot.k = 0;
+  slot.next_due_ns = 0;
+  mark_activated(true);
 
-  using clock = std::chrono::steady_clock;
-  const auto period = std::chrono::duration_cast<clock::duration>(
-      std::chrono::duration<double>(1.0 / slot.component->rate_hz()));
-  const auto heartbeat = std::chrono::duration_cast<clock::duration>(
-      std::chrono::duration<double>(options_.heartbeat_period_s));
-  auto next = clock::now();
-  auto next_heartbeat = next + heartbeat;
-  bool due = true;
-  while (!stop_.load()) {
+  const auto heartbeat = wall(options_.heartbeat_period_s);
+  auto next_heartbeat = steady::now() + heartbeat;
+  auto step_once = [&] {
     try {
       slot.component->step(ctx);
     } catch (const std::exception& e) {
       ctx.error(std::string("step failed: ") + e.what());
     }
-    auto now = clock::now();
-    if (now >= next_heartbeat) {
-      publish_health(health, config, *bus, book, system::STATE_ACTIVE, overruns, uptime());
-      next_heartbeat = now + heartbeat;
-    }
-    if (due) {
-      next += period;
-      if (next < now) {
-        ++overruns;
-        next = now + period;
+  };
+
+  if (!lockstep) {
+    const auto period = wall(1.0 / slot.component->rate_hz());
+    auto next = steady::now();
+    bool periodic = true;
+    while (!stop_.load()) {
+      step_once();
+      auto now = steady::now();
+      if (now >= next_heartbeat) {
+        publish_health(hw, config, bus, book, system::STATE_ACTIVE, overruns, uptime());
+        next_heartbeat = now + heartbeat;
+      }
+      // Periods are counted from the start; a periodic step that ends past the next period is an
+      // overrun. A step woken by a sample does not use up the period it falls in.
+      if (periodic) {
+        next += period;
+        if (next < now) {
+          ++overruns;
+          next = now + period;
+        }
+      }
+      periodic = false;
+      // Sleep until the next period; a sample that asks for it wakes the component sooner, a
+      // heartbeat only publishes and goes back to sleep.
+      while (!stop_.load()) {
+        const bool notified = slot.wakeup.wait_until(std::min(next, next_heartbeat));
+        now = steady::now();
+        if (now >= next_heartbeat) {
+          publish_health(hw, config, bus, book, system::STATE_ACTIVE, overruns, uptime());
+          next_heartbeat = now + heartbeat;
+        }
+        if (now >= next) {
+          periodic = true;
+          break;
+        }
+        if (notified) break;
       }
     }
-    // Sleep until the next period, or less if a sample wakes the component.
-    due = !slot.wakeup.wait_until(std::min(next, next_heartbeat));
-    due = due || clock::now() >= next;
+  } else {
+    std::unique_lock<std::mutex> lock(slot.mutex);
+    while (!stop_.load()) {
+      slot.cv.wait_until(lock, next_heartbeat, [&] { return stop_.load() || slot.ordered > slot.done; });
+      if (stop_.load()) break;
+      if (slot.ordered > slot.done) {
+        lock.unlock();
+        std::string missing;
+        if (bus.wait_marks(marks_, steady::now() + wall(options_.clock.timeout_s), &missing)) {
+          step_once();
+        } else {
+          missing = "lockstep: " + config.name + " waited " + std::to_string(options_.clock.timeout_s) +
+                    " s for its inputs: " + missing;
+        }
+        lock.lock();
+        slot.order_error = missing;
+        slot.done = slot.ordered;
+        slot.cv.notify_all();
+      }
+      if (steady::now() >= next_heartbeat) {
+        lock.unlock();
+        publish_health(hw, config, bus, book, system::STATE_ACTIVE, overruns, uptime());
+        lock.lock();
+        next_heartbeat = steady::now() + heartbeat;
+      }
+    }
   }
 
-  try {
-    slot.component->deactivate(ctx);
-  } catch (const std::exception& e) {
-    ctx.error(std::string("deactivate failed: ") + e.what());
-  }
-  publish_health(health, config, *bus, book, system::STATE_FINISHED, overruns, uptime());
-  slot.component->shutdown();
+  guarded("deactivate", [&] { slot.component->deactivate(ctx); });
+  publish_health(hw, config, bus, book, system::STATE_FINISHED, overruns, uptime());
+  // The last heartbeat must reach the monitors before its writer goes.
+  if (hw != nullptr) hw->wait_acknowledged(std::chrono::milliseconds(1000));
+  guarded("shutdown", [&] { slot.component->shutdown(); });
   health.reset();
-  bus.reset();
+  slot.bus.reset();
   spdlog::info("{} stopped", config.name);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Lockstep
+
+void ComponentHost::run_lockstep() {
+  try {
+    if (options_.clock.master) lockstep_master();
+    else lockstep_follower();
+  } catch (const std::exception& e) {
+    finish(true, std::string("lockstep: ") + e.what());
+  }
+}
+
+void ComponentHost::lockstep_master() {
+  const ClockOptions& co = options_.clock;
+  Participant proto(options_.domain_id, "lockstep@" + co.site, options_.network, clock_.get());
+  proto.enable_lockstep();
+  proto.set_stamp_tolerance_ns(kNever / 4);
+  Wakeup wake;
+  auto acks = proto.reader(topics::kLockstep, 4096, &wake);
+  auto ticks_out = proto.writer(topics::kSimClock, {common::SOURCE_VIRTUAL, "lockstep@" + co.site}, false);
+
+  std::map<std::string, Site> sites;
+  std::set<std::string> local;
+  for (const auto& slot : slots_) local.insert(slot->config->name);
+  std::string fault;
+  auto handle = [&](const system::LockstepAck& a, bool running) {
+    const std::string& name = a.header().source_id();
+    switch (a.phase()) {
+      case system::LOCKSTEP_READY: {
+        if (running && !sites.count(name)) {
+          spdlog::warn("lockstep: site {} came up after the start; ignored", name);
+          return;
+        }
+        Site& s = sites[name];
+        s.components = a.components();
+        s.endpoints = from_idl(a.endpoints());
+        break;
+      }
+      case system::LOCKSTEP_MATCHED:
+      case system::LOCKSTEP_DONE: {
+        auto it = sites.find(name);
+        if (it == sites.end()) return;
+        it->second.matched = true;
+        it->second.acked = a.tick();
+        it->second.next_due_ns = a.next_due_ns();
+        it->second.marks = a.marks();
+        break;
+      }
+      case system::LOCKSTEP_FAULT:
+        if (fault.empty()) fault = "site " + name + ": " + a.error();
+        break;
+    }
+  };
+  auto drain = [&](bool running) {
+    for (const auto& a : acks.take()) handle(a, running);
+  };
+  auto publish = [&](system::Clock& c) {
+    c.lockstep(true);
+    c.rate(co.speed);
+    c.epoch_ns(0);
+    ticks_out.write_stamped(c, c.scenario_time_ns());
+  };
+  auto stop_all = [&](const std::string& why, bool failed) {
+    system::Clock c;
+    c.phase(system::CLOCK_STOP);
+    c.scenario_time_ns(clock_->now_ns());
+    c.tick(ticks_.load());
+    c.reason((failed ? "fault: " : "") + why);
+    publish(c);
+    ticks_out.wait_acknowledged(std::chrono::milliseconds(2000));
+    finish(failed, "lockstep: " + why);
+  };
+
+  // 1. Every instance of the run is hosted somewhere.
+  const auto startup_deadline = steady::now() + wall(co.startup_timeout_s);
+  for (;;) {
+    drain(false);
+    std::vector<std::string> missing;
+    std::map<std::string, std::string> where;
+    for (const auto& n : local) where[n] = co.site;
+    for (const auto& [site, s] : sites) {
+      for (const auto& n : s.components) {
+        if (where.count(n) && where[n] != site) {
+          stop_all("instance " + n + " is hosted twice (sites " + where[n] + " and " + site + ")", true);
+          return;
+        }
+        where[n] = site;
+      }
+    }
+    for (const auto& n : co.expected) {
+      if (!where.count(n)) missing.push_back(n);
+    }
+    if (!fault.empty()) return stop_all(fault, true);
+    if (missing.empty()) break;
+    if (stop_.load()) return stop_all("stopped before the start", false);
+    if (steady::now() > startup_deadline) {
+      return stop_all("no site hosts " + join_names(missing) + " after " + std::to_string(static_cast<int>(co.startup_timeout_s)) +
+                          " s: start their sites (devre node --scenario S --site NAME --clock lockstep)",
+                      true);
+    }
+    wake.wait_until(steady::now() + std::chrono::milliseconds(20));
+  }
+
+  // 2. Every endpoint matches its peers (else the first samples could be lost to discovery).
+  Totals totals;
+  for (const auto& slot : slots_) add_counts(totals, slot->bus->endpoint_counts());
+  for (const auto& [name, s] : sites) add_counts(totals, s.endpoints);
+  auto publish_match = [&] {
+    system::Clock c;
+    c.phase(system::CLOCK_MATCH);
+    c.endpoints(to_idl(totals));
+    publish(c);
+  };
+  const auto match_deadline = steady::now() + wall(co.startup_timeout_s);
+  while (ticks_out.matched() < sites.size()) {
+    if (steady::now() > match_deadline || stop_.load()) return stop_all("the other sites never subscribed to sim/clock", true);
+    wake.wait_until(steady::now() + std::chrono::milliseconds(5));
+  }
+  publish_match();
+  for (;;) {
+    std::size_t ready_again = 0;
+    for (const auto& a : acks.take()) {
+      if (a.phase() == system::LOCKSTEP_READY) ++ready_again;  // it missed the match: say it again
+      handle(a, true);
+    }
+    if (ready_again > 0) publish_match();
+    if (!fault.empty()) return stop_all(fault, true);
+    std::string why;
+    bool all = true;
+    for (const auto& slot : slots_) all = all && slot->bus->endpoints_matched(totals, &why);
+    for (const auto& [name, s] : sites) {
+      if (!s.matched) {
+        all = false;
+        why = "site " + name + " has not matched";
+      }
+    }
+    if (all) break;
+    if (stop_.load()) return stop_all("stopped before the start", false);
+    if (steady::now() > match_deadline) return stop_all("endpoints never matched: " + why, true);
+    wake.wait_until(steady::now() + std::chrono::milliseconds(2));
+  }
+  spdlog::info("lockstep: {} site(s) matched; clock starts{}", sites.size() + 1,
+               co.speed > 0 ? " at " + std::to_string(co.speed) + "x real time" : " (as fast as possible)");
+
+  // 3. Ticks.
+  const std::int64_t end_ns = co.duration_s > 0 ? s_to_ns(co.duration_s) : kNever;
+  const auto wall_start = steady::now();
+  const auto timeout = wall(co.timeout_s);
+  for (std::uint64_t tick = 1;; ++tick) {
+    std::int64_t t = kNever;
+    for (const auto& slot : slots_) t = std::min(t, slot->next_due_ns);
+    for (const auto& [name, s] : sites) t = std::min(t, s.next_due_ns);
+    if (t > end_ns) return stop_all("duration reached (" + std::to_string(co.duration_s) + " s of scenario time)", false);
+    if (stop_.load()) return stop_all("stopped at t = " + std::to_string(ns_to_s(clock_->now_ns())) + " s", false);
+    if (co.speed > 0) std::this_thread::sleep_until(wall_start + wall(ns_to_s(t) / co.speed));
+
+    marks_.clear();
+    for (const auto& slot : slots_) add_marks(marks_, slot->bus->writer_marks());
+    std::vector<std::string> due_sites;
+    for (const auto& [name, s] : sites) {
+      add_marks(marks_, s.marks);
+      if (s.next_due_ns == t) due_sites.push_back(name);
+    }
+    lockstep_clock_->set_ns(t);
+    system::Clock c;
+    c.phase(system::CLOCK_TICK);
+    c.tick(tick);
+    c.scenario_time_ns(t);
+    c.due(due_sites);
+    for (const auto& [topic, writers] : marks_) {
+      for (const auto& [source, seq] : writers) {
+        system::WriterMark m;
+        m.topic(topic);
+        m.source_id(source);
+        m.seq(seq);
+        c.marks().push_back(std::move(m));
+      }
+    }
+    if (!due_sites.empty()) publish(c);
+
+    // Local components that are due.
+    std::vector<Slot*> due;
+    for (auto& slot : slots_) {
+      if (slot->next_due_ns == t) due.push_back(slot.get());
+    }
+    for (Slot* s : due) {
+      std::lock_guard<std::mutex> lock(s->mutex);
+      ++s->ordered;
+      s->cv.notify_all();
+    }
+    const auto deadline = steady::now() + timeout + timeout;  // components wait `timeout` for inputs themselves
+    for (Slot* s : due) {
+      std::unique_lock<std::mutex> lock(s->mutex);
+      if (!s->cv.wait_until(lock, deadline, [&] { return s->done == s->ordered || stop_.load(); })) {
+        lock.unlock();
+        return stop_all(s->config->name + " did not finish its step at t = " + std::to_string(ns_to_s(t)) + " s within " +
+                            std::to_string(static_cast<int>(2 * co.timeout_s)) + " s (hung?)",
+                        true);
+      }
+      if (!s->order_error.empty()) {
+        const std::string e = s->order_error;
+        lock.unlock();
+        return stop_all(e, true);
+      }
+      ++s->k;
+      s->next_due_ns = static_cast<std::int64_t>(std::llround(static_cast<double>(s->k) * s->period_ns));
+    }
+    // Remote sites that were due.
+    const auto site_deadline = steady::now() + timeout;
+    for (;;) {
+      drain(true);
+      if (!fault.empty()) return stop_all(fault, true);
+      std::vector<std::string> late;
+      for (const auto& n : due_sites) {
+        if (sites[n].acked < tick) late.push_back(n);
+      }
+      if (late.empty()) break;
+      if (stop_.load()) return stop_all("stopped at t = " + std::to_string(ns_to_s(t)) + " s", false);
+      if (steady::now() > site_deadline) {
+        std::string who;
+        for (const auto& n : late) who += (who.empty() ? "" : "; ") + n + " (" + join_names(sites[n].components) + ")";
+        return stop_all("site " + who + " did not finish tick " + std::to_string(tick) + " (t = " +
+                            std::to_string(ns_to_s(t)) + " s) within " + std::to_string(static_cast<int>(co.timeout_s)) +
+                            " s: it died or hangs",
+                        true);
+      }
+      wake.wait_until(std::min(site_deadline, steady::now() + std::chrono::milliseconds(50)));
+    }
+    ticks_.store(tick);
+  }
+}
+
+void ComponentHost::lockstep_follower() {
+  const ClockOptions& co = options_.clock;
+  Participant proto(options_.domain_id, "lockstep@" + co.site, options_.network, clock_.get());
+  proto.enable_lockstep();
+  proto.set_stamp_tolerance_ns(kNever / 4);
+  Wakeup wake;
+  auto ticks_in = proto.reader(topics::kSimClock, 1 << 16, &wake);
+  auto ack_out = proto.writer(topics::kLockstep, {common::SOURCE_VIRTUAL, co.site}, false);
+
+  auto local_marks = [&] {
+    std::vector<system::WriterMark> out;
+    for (const auto& slot : slots_) {
+      auto m = slot->bus->writer_marks();
+      out.insert(out.end(), m.begin(), m.end());
+    }
+    return out;
+  };
+  auto next_due = [&] {
+    std::int64_t t = kNever;
+    for (const auto& slot : slots_) t = std::min(t, slot->next_due_ns);
+    return t;
+  };
+  auto send = [&](system::LockstepPhase phase, std::uint64_t tick, const std::string& error = "") {
+    system::LockstepAck a;
+    a.phase(phase);
+    a.tick(tick);
+    a.next_due_ns(next_due());
+    if (phase == system::LOCKSTEP_READY) {
+      for (const auto& slot : slots_) a.components().push_back(slot->config->name);
+      Totals t;
+      for (const auto& slot : slots_) add_counts(t, slot->bus->endpoint_counts());
+      a.endpoints(to_idl(t));
+    }
+    if (phase == system::LOCKSTEP_MATCHED || phase == system::LOCKSTEP_DONE) a.marks(local_marks());
+    a.error(error);
+    ack_out.write_stamped(a, clock_->now_ns());
+  };
+  auto fail = [&](const std::string& why) {
+    send(system::LOCKSTEP_FAULT, ticks_.load(), why);
+    ack_out.wait_acknowledged(std::chrono::milliseconds(1000));
+    finish(true, "lockstep: " + why);
+  };
+  auto is_master = [](const system::Clock& c) { return c.lockstep() && c.phase() != system::CLOCK_RUNNING; };
+
+  // 1. Say who we are until the master answers with the match.
+  const auto startup_deadline = steady::now() + wall(co.startup_timeout_s);
+  std::optional<system::Clock> match;
+  auto next_ready = steady::now();
+  while (!match) {
+    if (stop_.load()) return fail("stopped by signal before the start");
+    if (steady::now() > startup_deadline) {
+      return finish(true, "lockstep: no lockstep master answered within " +
+                              std::to_string(static_cast<int>(co.startup_timeout_s)) +
+                              " s: start the site that hosts the dynamics engine (or a clock component) with --clock lockstep");
+    }
+    if (steady::now() >= next_ready) {
+      send(system::LOCKSTEP_READY, 0);
+      next_ready = steady::now() + std::chrono::milliseconds(250);
+    }
+    for (auto& c : ticks_in.take()) {
+      if (!is_master(c)) continue;
+      if (c.phase() == system::CLOCK_MATCH) match = c;
+      else if (c.phase() == system::CLOCK_STOP) return finish(c.reason().rfind("fault", 0) == 0, "lockstep: master: " + c.reason());
+    }
+    wake.wait_until(std::min(next_ready, steady::now() + std::chrono::milliseconds(20)));
+  }
+  const Totals totals = from_idl(match->endpoints());
+  for (;;) {
+    std::string why;
+    bool all = true;
+    for (const auto& slot : slots_) all = all && slot->bus->endpoints_matched(totals, &why);
+    if (all) break;
+    if (stop_.load()) return fail("stopped by signal before the start");
+    if (steady::now() > startup_deadline) return fail("endpoints never matched: " + why);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  send(system::LOCKSTEP_MATCHED, 0);
+
+  // 2. Ticks.
+  const auto timeout = wall(co.timeout_s);
+  auto last_heard = steady::now();
+  for (;;) {
+    if (stop_.load()) return fail("stopped by signal at t = " + std::to_string(ns_to_s(clock_->now_ns())) + " s");
+    auto got = ticks_in.take();
+    if (got.empty()) {
+      if (steady::now() - last_heard > timeout) {
+        return finish(true, "lockstep: no tick from the master for " + std::to_string(static_cast<int>(co.timeout_s)) +
+                                " s (last t = " + std::to_string(ns_to_s(clock_->now_ns())) + " s): it died or hangs");
+      }
+      wake.wait_until(steady::now() + std::chrono::milliseconds(50));
+      continue;
+    }
+    last_heard = steady::now();
+    for (auto& c : got) {
+      if (!is_master(c)) continue;
+      if (c.phase() == system::CLOCK_MATCH) {
+        send(system::LOCKSTEP_MATCHED, 0);  // the master asked again (another site was late)
+        continue;
+      }
+      if (c.phase() == system::CLOCK_STOP) {
+        return finish(c.reason().rfind("fault", 0) == 0, "lockstep: master: " + c.reason());
+      }
+      if (std::find(c.due().begin(), c.due().end(), co.site) == c.due().end()) continue;
+      const std::int64_t t = c.scenario_time_ns();
+      marks_.clear();
+      for (const auto& m : c.marks()) marks_[m.topic()][m.source_id()] = m.seq();
+      lockstep_clock_->set_ns(t);
+      std::vector<Slot*> due;
+      for (auto& slot : slots_) {
+        if (slot->next_due_ns == t) due.push_back(slot.get());
+      }
+      if (due.empty()) return fail("tick " + std::to_string(c.tick()) + " at t = " + std::to_string(ns_to_s(t)) +
+                                   " s names this site but none of its components is due");
+      for (Slot* s : due) {
+        std::lock_guard<std::mutex> lock(s->mutex);
+        ++s->ordered;
+        s->cv.notify_all();
+      }
+      for (Slot* s : due) {
+        std::unique_lock<std::mutex> lock(s->mutex);
+        if (!s->cv.wait_until(lock, steady::now() + timeout + timeout,
+                              [&] { return s->done == s->ordered || stop_.load(); })) {
+          lock.unlock();
+          return fail(s->config->name + " did not finish its step at t = " + std::to_string(ns_to_s(t)) + " s (hung?)");
+        }
+        if (!s->order_error.empty()) {
+          const std::string e = s->order_error;
+          lock.unlock();
+          return fail(e);
+        }
+        ++s->k;
+        s->next_due_ns = static_cast<std::int64_t>(std::llround(static_cast<double>(s->k) * s->period_ns));
+      }
+      ticks_.store(c.tick());
+      send(system::LOCKSTEP_DONE, c.tick());
+    }
+  }
 }
 
 void StopSignal::install() {

@@ -62,8 +62,16 @@ std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file,
   s->duration_s_ = root.number_or("duration_s", 0.0, Range::at_least(0.0));
   s->mode_ = root.choice_or("mode", "", {"real", "virtual", "hybrid"});
   if (auto clock = root.find("clock")) {
-    clock->allow_keys({"mode"});
-    s->clock_mode_ = clock->choice_or("mode", "realtime", {"realtime"});
+    clock->allow_keys({"mode", "speed", "timeout_s"});
+    s->clock_mode_ = clock->choice_or("mode", "realtime", {"realtime", "lockstep"});
+    if (clock->has("speed")) {
+      if (clock->string_or("speed", "") == "max") {
+        s->clock_speed_ = 0.0;
+      } else {
+        s->clock_speed_ = clock->number("speed", {0.0, 1e6, true});
+      }
+    }
+    s->clock_timeout_s_ = clock->number_or("timeout_s", 10.0, {0.0, 3600.0, true});
   }
   if (root.has("world")) s->world_ = root.include("world");
   if (root.has("vehicle")) s->vehicle_ = root.include("vehicle");

@@ -57,6 +57,9 @@ const Topic<system::SourceSelection, system::SourceSelectionPubSubType> kSources
      "real / virtual / off selection per sensor and actuator"}};
 const Topic<system::Health, system::HealthPubSubType> kHealth{
     {"system/health", "devre::system::Health", qos::kEvent, "component heartbeats"}};
+const Topic<system::LockstepAck, system::LockstepAckPubSubType> kLockstep{
+    {"system/lockstep", "devre::system::LockstepAck", qos::kEvent,
+     "each site's answer to the lockstep clock (tick done, ready, fault)"}};
 // clang-format on
 
 const std::vector<TopicInfo>& all() {
@@ -66,7 +69,7 @@ const std::vector<TopicInfo>& all() {
       kThrusterCommand.info, kNavState.info,     kNavCalibration.info, kSetpoint.info,
       kBehaviors.info,     kBehaviorStatus.info, kMissionPlan.info,    kMissionStatus.info,
       kMissionEvents.info, kMissionRequest.info, kLocalMap.info,       kTeleop.info,
-      kCalibrationCommand.info, kSources.info,   kHealth.info};
+      kCalibrationCommand.info, kSources.info,   kHealth.info,         kLockstep.info};
   return kAll;
 }
 

@@ -1,7 +1,10 @@
 #pragma once
-// Time as components see it. No component reads a system clock: it asks the Clock it is given,
-// so that tests drive time and lockstep runs replace the wall clock.
+// Time as components see it: the scenario clock. No component reads a system clock: it asks the
+// Clock it is given (Context::now_ns), so that tests drive time and lockstep runs replace the
+// wall clock. Every clock is monotonic: timeouts, staleness and dt computed from it survive an
+// NTP step of the system clock.
 
+#include <atomic>
 #include <cstdint>
 
 namespace devre {
@@ -9,17 +12,19 @@ namespace devre {
 class Clock {
  public:
   virtual ~Clock() = default;
-  // Scenario time now [ns]: the stamp of samples produced now.
+  // Scenario time now [ns]: the stamp of samples produced now (epoch_ns() + time since start).
   virtual std::int64_t now_ns() const = 0;
-  // Wall-clock time (Unix epoch) at which the scenario started [ns].
+  // Wall-clock time (Unix epoch) at which the scenario started [ns]; 0 in lockstep, so that
+  // stamps do not depend on when a run was started.
   virtual std::int64_t epoch_ns() const = 0;
-  // Scenario seconds per wall second.
+  // Scenario seconds per wall second (1 real time; 0 lockstep as fast as possible).
   virtual double rate() const = 0;
   virtual bool lockstep() const = 0;
 };
 
-// Real time: stamps are Unix-epoch nanoseconds of the (NTP-synchronised) system clock, so that
-// samples from the machines of a lab line up.
+// Real time: stamps are Unix-epoch nanoseconds, so that the samples of the machines of a lab
+// line up, but they advance with the monotonic clock from the moment of construction: a step of
+// the system clock while running changes no stamp and trips no timeout.
 class RealTimeClock final : public Clock {
  public:
   RealTimeClock();
@@ -29,10 +34,27 @@ class RealTimeClock final : public Clock {
   bool lockstep() const override { return false; }
 
  private:
-  std::int64_t epoch_ns_;
+  std::int64_t epoch_ns_;   // system clock at construction
+  std::int64_t steady0_ns_; // monotonic clock at construction
 };
 
-// A clock that moves only when told to (tests, and the lockstep master's view of itself).
+// Lockstep: the time of the tick being stepped, set by the host between ticks. Scenario time
+// starts at 0 (epoch 0), so the same scenario gives the same stamps on every run.
+class LockstepClock final : public Clock {
+ public:
+  explicit LockstepClock(double speed = 0.0) : speed_(speed) {}
+  std::int64_t now_ns() const override { return now_ns_.load(std::memory_order_acquire); }
+  std::int64_t epoch_ns() const override { return 0; }
+  double rate() const override { return speed_; }
+  bool lockstep() const override { return true; }
+  void set_ns(std::int64_t t_ns) { now_ns_.store(t_ns, std::memory_order_release); }
+
+ private:
+  double speed_;
+  std::atomic<std::int64_t> now_ns_{0};
+};
+
+// A clock that moves only when told to (tests).
 class ManualClock final : public Clock {
  public:
   explicit ManualClock(std::int64_t start_ns = 0) : now_ns_(start_ns), epoch_ns_(start_ns) {}

@@ -64,24 +64,40 @@ class Component {
   virtual double rate_hz() const = 0;
 };
 
-// Per-component counters and the latest error, published on system/health.
+// Per-component counters, the latest error and the latest rejection, published on
+// system/health.
 class HealthBook {
  public:
-  void reject(const std::string& what);
-  void error(const std::string& what);
+  // A rejected input sample of `topic`; `reason` is "field: why". Returns the count so far.
+  std::uint64_t reject(const std::string& topic, const std::string& reason);
+  // An error in the component's own work. Returns the count so far.
+  std::uint64_t error(const std::string& what);
   std::uint64_t rejected() const { return rejected_.load(); }
   std::uint64_t errors() const { return errors_.load(); }
   std::string last_error() const;
+  std::string last_reject() const;
+  // Rejections per (topic, reason).
+  std::map<std::pair<std::string, std::string>, std::uint64_t> rejects() const;
   // Degraded (FAULT) while `fault` holds; `why` becomes last_error. Not counted as an error.
   void set_fault(bool fault, const std::string& why = "");
   bool fault() const { return fault_.load(); }
+  // Latched FAULT: the component cannot go on (an exception from a hook, a diverged model).
+  void fail(const std::string& why);
+  bool failed() const { return failed_.load(); }
+  // Scenario time skipped because the component fell behind the wall clock.
+  void add_skipped_ns(std::int64_t ns) { skipped_ns_.fetch_add(ns); }
+  std::int64_t skipped_ns() const { return skipped_ns_.load(); }
 
  private:
   std::atomic<std::uint64_t> rejected_{0};
   std::atomic<std::uint64_t> errors_{0};
   std::atomic<bool> fault_{false};
+  std::atomic<bool> failed_{false};
+  std::atomic<std::int64_t> skipped_ns_{0};
   mutable std::mutex mutex_;
   std::string last_error_;
+  std::string last_reject_;
+  std::map<std::pair<std::string, std::string>, std::uint64_t> rejects_;
 };
 
 // The component's view of the running system.
@@ -99,9 +115,11 @@ class Context {
   // Pass to Participant::reader() to run step() as soon as a sample arrives, not only at rate_hz.
   Wakeup& wakeup() { return wakeup_; }
   std::int64_t now_ns() const { return bus_.clock().now_ns(); }
-  // A bad input sample: counted, reported in health, logged at most once a second.
+  bool lockstep() const { return bus_.clock().lockstep(); }
+  // A bad input sample: counted per topic and reason, reported in health, logged for the
+  // first of each reason and then at every power of ten.
   void reject(const std::string& topic, const std::string& field, const std::string& why);
-  // A recoverable error in the loop.
+  // A recoverable error in the loop: counted, logged the same throttled way.
   void error(const std::string& what);
   HealthBook& health() { return health_; }
 

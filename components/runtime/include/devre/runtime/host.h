@@ -1,8 +1,18 @@
 #pragma once
 // Hosts components in one process: each gets its own DDS participant and its own thread, runs
-// configure -> activate -> step at its rate -> deactivate -> shutdown, and sends a heartbeat on
-// system/health once a second and at every state change. An exception from step() is counted
-// and reported; it never stops the component.
+// configure -> activate -> step -> deactivate -> shutdown, and sends a heartbeat on
+// system/health once a second and at every state change. An exception from any hook puts that
+// component in FAULT with the message; it never takes the process down.
+//
+// Two clocks (ClockOptions):
+//   real time  each component steps at its own rate on the wall clock (monotonic), or sooner when
+//              a reader wakes it; the scenario clock is the process's RealTimeClock.
+//   lockstep   the scenario clock moves in ticks: at each tick every component that is due
+//              (period k / rate_hz from scenario time 0) steps, seeing exactly the samples written
+//              before the tick, and the next tick starts when all have finished, in this process
+//              and in every other site of the run. One host is the master (it publishes the ticks
+//              on sim/clock); the others follow and answer on system/lockstep. The protocol and
+//              its guarantees are in docs/ARCHITECTURE.md ("The scenario clock").
 
 #include <atomic>
 #include <chrono>
@@ -17,10 +27,23 @@
 
 namespace devre {
 
+struct ClockOptions {
+  enum class Mode { kRealtime, kLockstep };
+  Mode mode = Mode::kRealtime;
+  double speed = 0.0;              // lockstep: times real time; 0 = as fast as possible
+  double timeout_s = 10.0;         // lockstep: a site or component silent this long is a fault [wall s]
+  double startup_timeout_s = 30.0; // lockstep: for every site to come up and match [wall s]
+  double duration_s = 0.0;         // lockstep master: scenario time to run; 0 = until stopped
+  bool master = true;              // lockstep: this host publishes the ticks
+  std::vector<std::string> expected;  // lockstep master: every instance of the run, on any site
+  std::string site = "local";      // this host's name on system/lockstep
+};
+
 struct HostOptions {
   int domain_id = 0;
   Network network = Network::kLocal;
   double heartbeat_period_s = 1.0;
+  ClockOptions clock{};
 };
 
 class ComponentHost {
@@ -30,24 +53,46 @@ class ComponentHost {
   ComponentHost(Instances instances, HostOptions options);
   ~ComponentHost();
 
-  // Starts every component's thread and returns once each has activated (or failed to).
+  // Starts every component's thread and returns once each has activated (or failed to). In
+  // lockstep it then starts the clock (master) or follows it.
   void start();
-  // Asks every component to stop; returns at once.
+  // Asks every component to stop; returns at once. In lockstep the master tells the other sites.
   void request_stop();
   // Waits for every component to finish shutting down.
   void join();
-  // True if a component failed to activate.
+  // True if a component failed to activate, or the lockstep run hit a fault.
   bool failed() const { return failed_.load(); }
+  // Lockstep: the run is over (duration reached, the master stopped it, or a fault).
+  bool finished() const { return finished_.load(); }
+  // Why the run failed or finished ("" while running).
+  std::string reason() const;
   std::size_t size() const { return slots_.size(); }
+  // Lockstep: the scenario time reached [ns] and the ticks stepped.
+  std::int64_t scenario_ns() const;
+  std::uint64_t ticks() const { return ticks_.load(); }
+  const Clock& clock() const { return *clock_; }
 
  private:
   struct Slot;
+  struct Site;
   void run(Slot& slot);
+  void run_lockstep();
+  void lockstep_master();
+  void lockstep_follower();
+  void finish(bool failed, const std::string& why);
 
   HostOptions options_;
+  std::unique_ptr<Clock> clock_;
+  LockstepClock* lockstep_clock_ = nullptr;
   std::vector<std::unique_ptr<Slot>> slots_;
+  std::thread scheduler_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> failed_{false};
+  std::atomic<bool> finished_{false};
+  std::atomic<std::uint64_t> ticks_{0};
+  mutable std::mutex reason_mutex_;
+  std::string reason_;
+  Marks marks_;  // the marks of the tick being stepped (lockstep)
 };
 
 // SIGINT and SIGTERM as a stop request. install() blocks both signals in the calling thread and

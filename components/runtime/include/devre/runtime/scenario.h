@@ -7,7 +7,7 @@
 //   domain_id: 0                        # DDS domain [0, 232]
 //   network: local | lab                # participant profile (idl/qos/profiles.xml)
 //   seed: 42                            # random seed; each component derives its own stream
-//   clock: {mode: realtime}
+//   clock: {mode: realtime}             # or {mode: lockstep, speed: max | X, timeout_s: 10}
 //   duration_s: 60                      # default run length for `devre run` (0 = until Ctrl-C)
 //   mode: virtual | real | hybrid       # default source of sensors and actuators
 //   world: ../worlds/dock.yaml          # files resolve relative to this file
@@ -60,6 +60,10 @@ class Scenario {
   double duration_s() const { return duration_s_; }
   const std::string& mode() const { return mode_; }
   const std::string& clock_mode() const { return clock_mode_; }
+  // Lockstep pace in times real time; 0 = as fast as possible (`speed: max`, the default).
+  double clock_speed() const { return clock_speed_; }
+  // Lockstep: a site silent this long (wall seconds) is a fault.
+  double clock_timeout_s() const { return clock_timeout_s_; }
 
   // Included files, parsed; nullopt if the scenario names none.
   const std::optional<ConfigNode>& world() const { return world_; }
@@ -94,6 +98,8 @@ class Scenario {
   double duration_s_ = 0.0;
   std::string mode_;
   std::string clock_mode_ = "realtime";
+  double clock_speed_ = 0.0;
+  double clock_timeout_s_ = 10.0;
   std::optional<ConfigNode> world_, vehicle_, mission_;
   std::vector<ComponentConfig> instances_;
   std::vector<std::string> implicit_;  // instances the loader added (the sources keeper)

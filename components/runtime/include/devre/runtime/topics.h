@@ -86,6 +86,7 @@ extern const Topic<nav::Calibration, nav::CalibrationPubSubType>              kC
 // System
 extern const Topic<system::SourceSelection, system::SourceSelectionPubSubType> kSources;
 extern const Topic<system::Health, system::HealthPubSubType>                  kHealth;
+extern const Topic<system::LockstepAck, system::LockstepAckPubSubType>        kLockstep;
 // clang-format on
 
 // Every topic above, in declaration order.
