@@ -37,7 +37,7 @@ Action add_echo(CLI::App& app) {
     if (type == nullptr) throw std::logic_error("type " + std::string(info->type_name) + " missing from the IDL");
     Participant p(o->bus.resolve_domain(nullptr), "devre-echo", o->bus.resolve_network(nullptr));
     Wakeup wakeup;
-    Reader<RawSample> reader = p.raw_reader(*info, 1024, &wakeup);
+    Reader<RawSample> reader = p.raw_reader(*info, 1024, &wakeup, /*best_effort=*/true);
     using clock = std::chrono::steady_clock;
     const auto deadline = o->timeout_s > 0 ? clock::now() + std::chrono::milliseconds(static_cast<long>(o->timeout_s * 1000))
                                            : clock::time_point::max();

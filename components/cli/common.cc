@@ -140,6 +140,15 @@ int run_instances(Scenario& scenario, const std::vector<std::string>& names, dou
     spdlog::info("lockstep: {:.2f} s of scenario time in {} ticks, {:.2f} s of wall time", ns_to_s(host.scenario_ns()),
                  host.ticks(), w);
     if (host.failed() && !host.reason().empty()) std::cerr << "devre: " << host.reason() << '\n';
+    auto prof = host.profile();
+    std::sort(prof.begin(), prof.end(), [](const auto& a, const auto& b) { return a.wall_s > b.wall_s; });
+    double total = 0;
+    for (const auto& p : prof) total += p.wall_s;
+    spdlog::info("lockstep: steps took {:.3f} s of the {:.2f} s; the rest is the clock, the ticks and start-up", total, w);
+    for (const auto& p : prof) {
+      if (p.steps == 0) continue;
+      spdlog::info("  {:<12} {:>7} steps {:>8.3f} s {:>7.1f} us/step", p.name, p.steps, p.wall_s, 1e6 * p.wall_s / p.steps);
+    }
   }
   return host.failed() ? 1 : 0;
 }

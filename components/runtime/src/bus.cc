@@ -110,10 +110,11 @@ eprosima::fastdds::dds::DataWriter* Participant::raw_writer(const TopicInfo& inf
   return w;
 }
 
-Reader<RawSample> Participant::raw_reader(const TopicInfo& info, std::size_t capacity, Wakeup* wakeup) {
+Reader<RawSample> Participant::raw_reader(const TopicInfo& info, std::size_t capacity, Wakeup* wakeup, bool best_effort) {
   auto* t = topic(info, eprosima::fastdds::dds::TypeSupport(new RawPubSubType(std::string(info.type_name))));
   auto inbox = std::make_unique<detail::Inbox<RawSample>>(std::string(info.name), capacity, counters_, wakeup);
-  auto* r = subscriber_->create_datareader(t, reader_qos(info), inbox.get(), eprosima::fastdds::dds::StatusMask::all());
+  auto* r = subscriber_->create_datareader(t, reader_qos(info, best_effort), inbox.get(),
+                                           eprosima::fastdds::dds::StatusMask::all());
   if (r == nullptr) throw BusError("cannot create raw reader for " + std::string(info.name));
   track_reader(inbox.get(), r);
   return Reader<RawSample>(*this, r, std::move(inbox));
@@ -123,9 +124,17 @@ namespace {
 
 // Lockstep endpoints: nothing may be lost (reliable, keep all) and nothing may depend on wall
 // time (no deadline, no liveliness lease): the scenario clock alone decides timeouts.
+//
+// Within one process Fast DDS delivers a best-effort sample to an intra-process reader inside
+// write() itself: nothing can be lost, and it costs about 2 us where the reliable protocol costs
+// about 15 us per reader (measured with `devre run --clock lockstep --profile`). So a lockstep
+// run that is all in one process keeps its volatile topics best effort; latched topics stay
+// reliable (their history reaches late joiners) and a run over several processes is reliable.
 template <typename Qos>
-void make_lockstep(Qos& q) {
-  q.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
+void make_lockstep(Qos& q, bool in_process) {
+  const bool latched = q.durability().kind != eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
+  q.reliability().kind = in_process && !latched ? eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS
+                                                : eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
   q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(5, 0);
   q.history().kind = eprosima::fastdds::dds::KEEP_ALL_HISTORY_QOS;
   q.resource_limits().max_samples = 100000;
@@ -143,25 +152,27 @@ eprosima::fastdds::dds::DataWriterQos Participant::writer_qos(const TopicInfo& i
     throw BusError("QoS profile " + std::string(info.profile) + " missing (topic " + std::string(info.name) + ")");
   }
   if (lockstep_) {
-    make_lockstep(q);
+    make_lockstep(q, lockstep_in_process_);
     q.liveliness().announcement_period = eprosima::fastrtps::c_TimeInfinite;
   }
   return q;
 }
 
-eprosima::fastdds::dds::DataReaderQos Participant::reader_qos(const TopicInfo& info) {
+eprosima::fastdds::dds::DataReaderQos Participant::reader_qos(const TopicInfo& info, bool best_effort) {
   eprosima::fastdds::dds::DataReaderQos q;
   if (subscriber_->get_datareader_qos_from_profile(std::string(info.profile), q) != ReturnCode_t::RETCODE_OK) {
     throw BusError("QoS profile " + std::string(info.profile) + " missing (topic " + std::string(info.name) + ")");
   }
-  if (lockstep_) make_lockstep(q);
+  if (lockstep_) make_lockstep(q, lockstep_in_process_);
+  if (best_effort) q.reliability().kind = eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS;
   return q;
 }
 
-void Participant::enable_lockstep() {
+void Participant::enable_lockstep(bool in_process) {
   std::lock_guard<std::mutex> lock(registry_mutex_);
   if (!writers_.empty() || !inboxes_.empty()) throw std::logic_error("enable_lockstep after creating endpoints");
   lockstep_ = true;
+  lockstep_in_process_ = in_process;
 }
 
 void Participant::reject(const std::string& topic, const std::string& field, const std::string& why) {

@@ -69,12 +69,15 @@ struct ComponentHost::Slot {
   bool ok = false;         // activation succeeded
   std::unique_ptr<Participant> bus;
   HealthBook book;
+  std::unique_ptr<Context> ctx;
   // Lockstep: the component steps at next_due_ns = round(k * period) on the scenario clock.
   double period_ns = 0.0;
   std::uint64_t k = 0;
   std::int64_t next_due_ns = 0;
   std::uint64_t ordered = 0, done = 0;  // step orders given and carried out (under mutex)
   std::string order_error;              // the marks of an order never arrived
+  std::uint64_t steps = 0;              // lockstep: steps taken and their wall time
+  steady::duration step_time{};
 };
 
 // A site of a lockstep run, as the master sees it.
@@ -95,12 +98,16 @@ ComponentHost::ComponentHost(Instances instances, HostOptions options) : options
   } else {
     clock_ = std::make_unique<RealTimeClock>();
   }
+  std::set<std::string> local;
   for (auto& [config, component] : instances) {
     auto slot = std::make_unique<Slot>();
     slot->config = config;
     slot->component = std::move(component);
+    local.insert(config->name);
     slots_.push_back(std::move(slot));
   }
+  in_process_ = options_.clock.master;
+  for (const auto& name : options_.clock.expected) in_process_ = in_process_ && local.count(name) > 0;
 }
 
 ComponentHost::~ComponentHost() {
@@ -140,6 +147,14 @@ void ComponentHost::join() {
 std::string ComponentHost::reason() const {
   std::lock_guard<std::mutex> lock(reason_mutex_);
   return reason_;
+}
+
+std::vector<ComponentHost::StepProfile> ComponentHost::profile() const {
+  std::vector<StepProfile> out;
+  for (const auto& slot : slots_) {
+    out.push_back({slot->config->name, slot->steps, std::chrono::duration<double>(slot->step_time).count()});
+  }
+  return out;
 }
 
 std::int64_t ComponentHost::scenario_ns() const { return clock_->now_ns() - clock_->epoch_ns(); }
@@ -200,7 +215,7 @@ void ComponentHost::run(Slot& slot) {
   try {
     slot.bus = std::make_unique<Participant>(options_.domain_id, config.name, options_.network, clock_.get());
     if (lockstep) {
-      slot.bus->enable_lockstep();
+      slot.bus->enable_lockstep(in_process_);
       slot.bus->set_marks(&marks_);
     }
   } catch (const std::exception& e) {
@@ -211,7 +226,8 @@ void ComponentHost::run(Slot& slot) {
   }
   Participant& bus = *slot.bus;
   HealthBook& book = slot.book;
-  Context ctx(config, bus, book, slot.wakeup);
+  slot.ctx = std::make_unique<Context>(config, bus, book, slot.wakeup);
+  Context& ctx = *slot.ctx;
   bus.set_reject_sink([&ctx](const std::string& topic, const std::string& field, const std::string& why) {
     ctx.reject(topic, field, why);
   });
@@ -350,6 +366,53 @@ void ComponentHost::run_lockstep() {
   } catch (const std::exception& e) {
     finish(true, std::string("lockstep: ") + e.what());
   }
+}
+
+std::string ComponentHost::step_due(std::int64_t t) {
+  const auto timeout = wall(options_.clock.timeout_s);
+  std::vector<Slot*> due;
+  for (auto& slot : slots_) {
+    if (slot->next_due_ns == t) due.push_back(slot.get());
+  }
+  if (!options_.clock.parallel) {
+    // One after another in this thread: a step sees only samples written before the tick, so the
+    // order does not change what any component computes, and no thread hand-off is paid.
+    for (Slot* s : due) {
+      std::string missing;
+      const auto t0 = steady::now();
+      if (!s->bus->wait_marks(marks_, t0 + timeout, &missing)) {
+        return s->config->name + " waited " + std::to_string(static_cast<int>(options_.clock.timeout_s)) +
+               " s for its inputs: " + missing;
+      }
+      try {
+        s->component->step(*s->ctx);
+      } catch (const std::exception& e) {
+        s->ctx->error(std::string("step failed: ") + e.what());
+      }
+      s->step_time += steady::now() - t0;
+      ++s->steps;
+    }
+  } else {
+    for (Slot* s : due) {
+      std::lock_guard<std::mutex> lock(s->mutex);
+      ++s->ordered;
+      s->cv.notify_all();
+    }
+    const auto deadline = steady::now() + timeout + timeout;  // components wait `timeout` for inputs themselves
+    for (Slot* s : due) {
+      std::unique_lock<std::mutex> lock(s->mutex);
+      if (!s->cv.wait_until(lock, deadline, [&] { return s->done == s->ordered || stop_.load(); })) {
+        return s->config->name + " did not finish its step at t = " + std::to_string(ns_to_s(t)) + " s within " +
+               std::to_string(static_cast<int>(2 * options_.clock.timeout_s)) + " s (hung?)";
+      }
+      if (!s->order_error.empty()) return s->order_error;
+    }
+  }
+  for (Slot* s : due) {
+    ++s->k;
+    s->next_due_ns = static_cast<std::int64_t>(std::llround(static_cast<double>(s->k) * s->period_ns));
+  }
+  return "";
 }
 
 void ComponentHost::lockstep_master() {
@@ -521,32 +584,7 @@ void ComponentHost::lockstep_master() {
     if (!due_sites.empty()) publish(c);
 
     // Local components that are due.
-    std::vector<Slot*> due;
-    for (auto& slot : slots_) {
-      if (slot->next_due_ns == t) due.push_back(slot.get());
-    }
-    for (Slot* s : due) {
-      std::lock_guard<std::mutex> lock(s->mutex);
-      ++s->ordered;
-      s->cv.notify_all();
-    }
-    const auto deadline = steady::now() + timeout + timeout;  // components wait `timeout` for inputs themselves
-    for (Slot* s : due) {
-      std::unique_lock<std::mutex> lock(s->mutex);
-      if (!s->cv.wait_until(lock, deadline, [&] { return s->done == s->ordered || stop_.load(); })) {
-        lock.unlock();
-        return stop_all(s->config->name + " did not finish its step at t = " + std::to_string(ns_to_s(t)) + " s within " +
-                            std::to_string(static_cast<int>(2 * co.timeout_s)) + " s (hung?)",
-                        true);
-      }
-      if (!s->order_error.empty()) {
-        const std::string e = s->order_error;
-        lock.unlock();
-        return stop_all(e, true);
-      }
-      ++s->k;
-      s->next_due_ns = static_cast<std::int64_t>(std::llround(static_cast<double>(s->k) * s->period_ns));
-    }
+    if (const std::string e = step_due(t); !e.empty()) return stop_all(e, true);
     // Remote sites that were due.
     const auto site_deadline = steady::now() + timeout;
     for (;;) {
@@ -679,32 +717,11 @@ void ComponentHost::lockstep_follower() {
       marks_.clear();
       for (const auto& m : c.marks()) marks_[m.topic()][m.source_id()] = m.seq();
       lockstep_clock_->set_ns(t);
-      std::vector<Slot*> due;
-      for (auto& slot : slots_) {
-        if (slot->next_due_ns == t) due.push_back(slot.get());
-      }
-      if (due.empty()) return fail("tick " + std::to_string(c.tick()) + " at t = " + std::to_string(ns_to_s(t)) +
-                                   " s names this site but none of its components is due");
-      for (Slot* s : due) {
-        std::lock_guard<std::mutex> lock(s->mutex);
-        ++s->ordered;
-        s->cv.notify_all();
-      }
-      for (Slot* s : due) {
-        std::unique_lock<std::mutex> lock(s->mutex);
-        if (!s->cv.wait_until(lock, steady::now() + timeout + timeout,
-                              [&] { return s->done == s->ordered || stop_.load(); })) {
-          lock.unlock();
-          return fail(s->config->name + " did not finish its step at t = " + std::to_string(ns_to_s(t)) + " s (hung?)");
-        }
-        if (!s->order_error.empty()) {
-          const std::string e = s->order_error;
-          lock.unlock();
-          return fail(e);
-        }
-        ++s->k;
-        s->next_due_ns = static_cast<std::int64_t>(std::llround(static_cast<double>(s->k) * s->period_ns));
-      }
+      bool any = false;
+      for (const auto& slot : slots_) any = any || slot->next_due_ns == t;
+      if (!any) return fail("tick " + std::to_string(c.tick()) + " at t = " + std::to_string(ns_to_s(t)) +
+                            " s names this site but none of its components is due");
+      if (const std::string e = step_due(t); !e.empty()) return fail(e);
       ticks_.store(c.tick());
       send(system::LOCKSTEP_DONE, c.tick());
     }

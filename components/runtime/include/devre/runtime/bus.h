@@ -146,7 +146,9 @@ class Participant {
   // participant. Its samples must carry their own header (see introspect::encode).
   eprosima::fastdds::dds::DataWriter* raw_writer(const TopicInfo& topic);
   // A reader of serialized samples of any declared topic (see raw.h).
-  Reader<RawSample> raw_reader(const TopicInfo& topic, std::size_t capacity = 256, Wakeup* wakeup = nullptr);
+  // `best_effort`: match every writer whatever its reliability (monitoring tools).
+  Reader<RawSample> raw_reader(const TopicInfo& topic, std::size_t capacity = 256, Wakeup* wakeup = nullptr,
+                               bool best_effort = false);
 
   eprosima::fastdds::dds::DomainParticipant* dds() { return participant_; }
   eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
@@ -169,9 +171,10 @@ class Participant {
   void set_stamp_tolerance_ns(std::int64_t ns) { stamp_tolerance_ns_ = ns; }
 
   // --- lockstep ---
-  // Switches endpoint QoS to lockstep (reliable, keep all, no wall-clock deadline); call before
+  // Switches endpoint QoS to lockstep (keep all, no wall-clock deadline; reliable unless
+  // `in_process`: every lockstep participant of the run is in this process); call before
   // creating any reader or writer.
-  void enable_lockstep();
+  void enable_lockstep(bool in_process = false);
   bool lockstep() const { return lockstep_; }
   // The marks of the tick being stepped (set by the host between ticks; nullptr: no filter).
   void set_marks(const Marks* marks) { marks_.store(marks, std::memory_order_release); }
@@ -192,7 +195,7 @@ class Participant {
   void forget_writer(eprosima::fastdds::dds::DataWriter* writer);
   void forget_reader(detail::InboxBase* inbox);
   eprosima::fastdds::dds::DataWriterQos writer_qos(const TopicInfo& topic);
-  eprosima::fastdds::dds::DataReaderQos reader_qos(const TopicInfo& topic);
+  eprosima::fastdds::dds::DataReaderQos reader_qos(const TopicInfo& topic, bool best_effort = false);
 
  private:
   int domain_id_;
@@ -207,6 +210,7 @@ class Participant {
   RejectSink reject_sink_;
   std::int64_t stamp_tolerance_ns_ = 500'000'000;
   bool lockstep_ = false;
+  bool lockstep_in_process_ = false;
   std::atomic<const Marks*> marks_{nullptr};
   mutable std::mutex registry_mutex_;
   struct TrackedWriter {

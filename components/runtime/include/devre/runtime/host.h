@@ -37,6 +37,8 @@ struct ClockOptions {
   bool master = true;              // lockstep: this host publishes the ticks
   std::vector<std::string> expected;  // lockstep master: every instance of the run, on any site
   std::string site = "local";      // this host's name on system/lockstep
+  bool parallel = false;           // lockstep: step the due components on their own threads at
+                                   // once (pays a thread hand-off per step; for heavy components)
 };
 
 struct HostOptions {
@@ -71,6 +73,14 @@ class ComponentHost {
   std::int64_t scenario_ns() const;
   std::uint64_t ticks() const { return ticks_.load(); }
   const Clock& clock() const { return *clock_; }
+  // Lockstep: per component, the steps taken and the wall time they took (inputs awaited and
+  // step), for `devre run --profile`. Read after join().
+  struct StepProfile {
+    std::string name;
+    std::uint64_t steps;
+    double wall_s;
+  };
+  std::vector<StepProfile> profile() const;
 
  private:
   struct Slot;
@@ -79,11 +89,14 @@ class ComponentHost {
   void run_lockstep();
   void lockstep_master();
   void lockstep_follower();
+  // Steps the local components due at `t`; returns why it could not ("" when done).
+  std::string step_due(std::int64_t t);
   void finish(bool failed, const std::string& why);
 
   HostOptions options_;
   std::unique_ptr<Clock> clock_;
   LockstepClock* lockstep_clock_ = nullptr;
+  bool in_process_ = false;  // lockstep: every participant of the run is in this process
   std::vector<std::unique_ptr<Slot>> slots_;
   std::thread scheduler_;
   std::atomic<bool> stop_{false};
