@@ -134,6 +134,12 @@ int run_instances(Scenario& scenario, const std::vector<std::string>& names, dou
     }
   }
   host.request_stop();
+  if (host.hung()) {
+    // A step that never returns cannot be joined: say why and leave.
+    std::cerr << "devre: " << host.reason() << '\n';
+    std::cerr.flush();
+    std::_Exit(1);
+  }
   host.join();
   if (lockstep) {
     const double w = std::chrono::duration<double>(clock::now() - wall_start).count();

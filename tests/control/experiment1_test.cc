@@ -1,17 +1,26 @@
-// End to end: the paper's experiment 1, shortened (1, 3, 4 m for 50 s each), run by the devre
-// executable with every component its own participant. Each depth is reached within 0.2 m and
-// held: after the settling bound derived in lowlevel_control_test (40 s) the navigation depth
-// stays within 0.2 m of the set point to the end of the segment, and the raw sensor's mean over
-// that window is within 0.2 m as well. (Seen: the last excursion beyond 0.2 m came 8 to 22 s
-// after a step; sensor noise keeps the lightly damped PI loop moving.)
+// End to end: the paper's experiment 1 run by the devre executable with every component its own
+// participant, in lockstep (tests of behaviour run on the scenario clock, as fast as the machine
+// allows).
+// - Shortened (1, 3, 4 m for 50 s each): each depth is reached within 0.2 m and held: after the
+//   settling bound derived in lowlevel_control_test (40 s) the navigation depth stays within 0.2 m
+//   of the set point to the end of the segment, and the raw sensor's mean over that window is
+//   within 0.2 m as well. (Seen: the last excursion beyond 0.2 m came 8 to 22 s after a step;
+//   sensor noise keeps the lightly damped PI loop moving.)
+// - Deterministic: two runs of scenarios/virtual_depth.yaml give byte-identical depth.csv, and so
+//   does a third under a parallel CPU load, and so do the paper's three sites as three processes.
+// - A site that dies mid-run: the master names it and every site exits with an error.
 
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <thread>
 
+#include "eventually.h"
 #include "process.h"
 
 namespace devre {
@@ -42,8 +51,8 @@ TEST(Experiment1, ReachesAndHoldsEachDepth) {
   std::filesystem::remove_all(out);
   const auto r = test::run({DEVRE_EXECUTABLE, "run",
                             std::string(DEVRE_SOURCE_DIR) + "/tests/data/scenarios/virtual_depth_short.yaml", "--domain",
-                            test::domain()},
-                           std::chrono::seconds(220));
+                            test::domain(), "--clock", "lockstep"},
+                           std::chrono::seconds(60));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_TRUE(std::filesystem::exists(out / "depth.png"));
   std::ifstream png(out / "depth.png", std::ios::binary);
@@ -51,7 +60,7 @@ TEST(Experiment1, ReachesAndHoldsEachDepth) {
   png.read(sig, 8);
   EXPECT_EQ(std::string(sig + 1, 3), "PNG");
   const auto rows = read_csv(out / "depth.csv");
-  ASSERT_GT(rows.size(), 1200u) << "10 Hz for 150 s";
+  ASSERT_GT(rows.size(), 1400u) << "10 Hz for 150 s";
   struct Segment {
     double from, to, depth;
   };
@@ -73,32 +82,96 @@ TEST(Experiment1, ReachesAndHoldsEachDepth) {
   }
 }
 
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// One lockstep run of scenarios/virtual_depth.yaml (160 s); returns its depth.csv.
+std::string run_virtual_depth() {
+  const auto out = std::filesystem::current_path() / "out/virtual_depth";
+  std::filesystem::remove_all(out);
+  const auto r = test::run({DEVRE_EXECUTABLE, "run", std::string(DEVRE_SOURCE_DIR) + "/scenarios/virtual_depth.yaml",
+                            "--domain", test::domain(), "--clock", "lockstep", "--speed", "max"},
+                           std::chrono::seconds(60));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return slurp(out / "depth.csv");
+}
+
+TEST(Experiment1, LockstepRunsAreByteIdenticalEvenUnderLoad) {
+  const std::string first = run_virtual_depth();
+  ASSERT_GT(first.size(), 20000u) << "1600 rows";
+  EXPECT_EQ(run_virtual_depth(), first) << "second run";
+  // A third while two busy processes compete for both cores.
+  std::vector<std::unique_ptr<test::Process>> load;
+  for (int i = 0; i < 2; ++i) {
+    load.push_back(std::make_unique<test::Process>(std::vector<std::string>{"/bin/sh", "-c", "while :; do :; done"}));
+  }
+  const std::string third = run_virtual_depth();
+  for (auto& p : load) p->signal(SIGKILL);
+  EXPECT_EQ(third, first) << "under load";
+}
+
 // The same control loop spread over the paper's three sites (scenarios/lab_depth.yaml), each a
-// separate `devre node` process: the onboard site's controller drives the simulator site's
-// vehicle, and the console site records it. After 30 s the depth holds at 1 m.
-TEST(Experiment1, RunsAcrossThreeSiteProcesses) {
+// separate `devre node` process in lockstep: the onboard site's controller drives the simulator
+// site's vehicle, and the console site records it. Over 160 s of scenario time the console's
+// depth.csv is byte-identical to the one-process run of virtual_depth (same seed, same
+// components, same samples at the same scenario times).
+TEST(Experiment1, ThreeSiteProcessesInLockstepGiveTheOneProcessResult) {
+  const std::string single = run_virtual_depth();
   const std::string scenario = std::string(DEVRE_SOURCE_DIR) + "/scenarios/lab_depth.yaml";
   const auto out = std::filesystem::current_path() / "out/lab_depth";
   std::filesystem::remove_all(out);
   std::vector<std::unique_ptr<test::Process>> sites;
-  for (const char* site : {"simulator", "onboard", "console"}) {
+  for (const char* site : {"console", "onboard", "simulator"}) {
     sites.push_back(std::make_unique<test::Process>(std::vector<std::string>{
-        DEVRE_EXECUTABLE, "node", "--scenario", scenario, "--site", site, "--domain", test::domain(), "--duration", "30"}));
+        DEVRE_EXECUTABLE, "node", "--scenario", scenario, "--site", site, "--domain", test::domain(), "--clock",
+        "lockstep"}));
   }
   for (auto& p : sites) {
-    ASSERT_TRUE(p->wait(std::chrono::seconds(60)));
+    ASSERT_TRUE(p->wait(std::chrono::seconds(90)));
     EXPECT_EQ(p->exit_code(), 0) << p->err();
   }
-  EXPECT_EQ(sites[2]->err().find("dynamics (dynamics) active"), std::string::npos) << "the console hosted the simulator";
+  EXPECT_EQ(sites[0]->err().find("dynamics (dynamics) active"), std::string::npos) << "the console hosted the simulator";
+  EXPECT_NE(sites[2]->err().find("lockstep master"), std::string::npos) << "the simulator site is the master";
+  const std::string lab = slurp(out / "depth.csv");
+  ASSERT_GT(lab.size(), 20000u);
+  EXPECT_EQ(lab, single);
   const auto rows = read_csv(out / "depth.csv");
-  ASSERT_GT(rows.size(), 200u);
   int n = 0;
   for (const auto& row : rows) {
-    if (row.t < 20.0) continue;
+    if (row.t < 20.0 || row.t >= 39.5) continue;
     EXPECT_LT(std::abs(row.nav - 1.0), 0.2) << "at " << row.t << " s";
     ++n;
   }
-  EXPECT_GT(n, 40);
+  EXPECT_GT(n, 100);
+}
+
+// A site killed mid-run: the master waits `clock.timeout_s` (2 s here) for its answer, then
+// stops every site, naming the one that died. Nothing hangs.
+TEST(Experiment1, ASiteThatDiesIsNamedAndTheRunStops) {
+  const std::string scenario = std::string(DEVRE_SOURCE_DIR) + "/tests/data/scenarios/lab_depth_lockstep.yaml";
+  std::map<std::string, std::unique_ptr<test::Process>> sites;
+  for (const char* site : {"console", "onboard", "simulator"}) {
+    sites[site] = std::make_unique<test::Process>(std::vector<std::string>{
+        DEVRE_EXECUTABLE, "node", "--scenario", scenario, "--site", site, "--domain", test::domain()});
+  }
+  // Paced at 20x real time, the 160 s run would take 8 s; kill the onboard site once it steps.
+  ASSERT_TRUE(test::eventually([&] { return sites["simulator"]->err().find("clock starts") != std::string::npos; },
+                               std::chrono::seconds(30)));
+  std::this_thread::sleep_for(std::chrono::seconds(1));  // the stimulus: a second of running
+  sites["onboard"]->signal(SIGKILL);
+  const auto killed = std::chrono::steady_clock::now();
+  ASSERT_TRUE(sites["simulator"]->wait(std::chrono::seconds(20)));
+  EXPECT_LT(std::chrono::steady_clock::now() - killed, std::chrono::seconds(8)) << "timeout 2 s";
+  EXPECT_EQ(sites["simulator"]->exit_code(), 1);
+  const std::string err = sites["simulator"]->err();
+  EXPECT_NE(err.find("site onboard (navigation, lowlevel, setpoints, sources) did not finish tick"), std::string::npos) << err;
+  ASSERT_TRUE(sites["console"]->wait(std::chrono::seconds(20)));
+  EXPECT_EQ(sites["console"]->exit_code(), 1) << sites["console"]->err();
+  EXPECT_NE(sites["console"]->err().find("onboard"), std::string::npos) << sites["console"]->err();
 }
 
 }  // namespace

@@ -231,14 +231,14 @@ void ComponentHost::run(Slot& slot) {
   bus.set_reject_sink([&ctx](const std::string& topic, const std::string& field, const std::string& why) {
     ctx.reject(topic, field, why);
   });
-  std::optional<Writer<system::Health>> health;
+  std::unique_ptr<Writer<system::Health>> health;
   try {
-    health.emplace(bus.writer(topics::kHealth, ctx.identity(), /*tracked=*/false));
+    health = std::make_unique<Writer<system::Health>>(bus.writer(topics::kHealth, ctx.identity(), /*tracked=*/false));
   } catch (const std::exception& e) {
     // The component can still do its work; only its heartbeat is missing.
     ctx.error(std::string("no health heartbeat: ") + e.what());
   }
-  Writer<system::Health>* hw = health ? &*health : nullptr;
+  Writer<system::Health>* hw = health.get();
   std::uint64_t overruns = 0;
   const auto started = steady::now();
   auto uptime = [&] { return std::chrono::duration<double>(steady::now() - started).count(); };
@@ -360,12 +360,43 @@ void ComponentHost::run(Slot& slot) {
 // Lockstep
 
 void ComponentHost::run_lockstep() {
+  // A component that never returns from step() blocks the clock: the watchdog names it.
+  std::thread watchdog([this] {
+    const auto limit = wall(options_.clock.timeout_s);
+    std::uint64_t seen = progress_.load();
+    auto since = steady::now();
+    std::unique_lock<std::mutex> lock(watchdog_mutex_);
+    while (!scheduler_done_) {
+      watchdog_cv_.wait_for(lock, std::chrono::milliseconds(50));
+      const std::uint64_t now_progress = progress_.load();
+      if (now_progress != seen) {
+        seen = now_progress;
+        since = steady::now();
+        continue;
+      }
+      const Slot* s = stepping_.load(std::memory_order_acquire);
+      if (s != nullptr && steady::now() - since > limit && !hung_.load()) {
+        hung_.store(true);
+        lock.unlock();
+        finish(true, "lockstep: " + s->config->name + " has not returned from its step at t = " +
+                         std::to_string(ns_to_s(clock_->now_ns())) + " s for " +
+                         std::to_string(static_cast<int>(options_.clock.timeout_s)) + " s: it hangs");
+        lock.lock();
+      }
+    }
+  });
   try {
     if (options_.clock.master) lockstep_master();
     else lockstep_follower();
   } catch (const std::exception& e) {
     finish(true, std::string("lockstep: ") + e.what());
   }
+  {
+    std::lock_guard<std::mutex> lock(watchdog_mutex_);
+    scheduler_done_ = true;
+  }
+  watchdog_cv_.notify_all();
+  watchdog.join();
 }
 
 std::string ComponentHost::step_due(std::int64_t t) {
@@ -384,11 +415,14 @@ std::string ComponentHost::step_due(std::int64_t t) {
         return s->config->name + " waited " + std::to_string(static_cast<int>(options_.clock.timeout_s)) +
                " s for its inputs: " + missing;
       }
+      stepping_.store(s, std::memory_order_release);
       try {
         s->component->step(*s->ctx);
       } catch (const std::exception& e) {
         s->ctx->error(std::string("step failed: ") + e.what());
       }
+      stepping_.store(nullptr, std::memory_order_release);
+      progress_.fetch_add(1, std::memory_order_relaxed);
       s->step_time += steady::now() - t0;
       ++s->steps;
     }

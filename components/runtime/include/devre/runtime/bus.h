@@ -478,8 +478,8 @@ class Reader {
         }
         if (h.stamp_ns() > limit) {
           participant_->reject(topic(), "header.stamp_ns",
-                               "ahead of the scenario clock by " +
-                                   std::to_string(ns_to_s(h.stamp_ns() - limit + participant_->stamp_tolerance_ns())) + " s");
+                               "ahead of the scenario clock by more than " +
+                                   std::to_string(ns_to_s(participant_->stamp_tolerance_ns())) + " s");
           return true;
         }
         if (auto why = invalid(sample)) {

@@ -16,6 +16,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <memory>
 #include <optional>
 #include <string>
@@ -66,6 +68,8 @@ class ComponentHost {
   bool failed() const { return failed_.load(); }
   // Lockstep: the run is over (duration reached, the master stopped it, or a fault).
   bool finished() const { return finished_.load(); }
+  // Lockstep: a component never returned from step(); its thread cannot be joined.
+  bool hung() const { return hung_.load(); }
   // Why the run failed or finished ("" while running).
   std::string reason() const;
   std::size_t size() const { return slots_.size(); }
@@ -106,6 +110,12 @@ class ComponentHost {
   mutable std::mutex reason_mutex_;
   std::string reason_;
   Marks marks_;  // the marks of the tick being stepped (lockstep)
+  std::atomic<Slot*> stepping_{nullptr};    // the component in step() (lockstep)
+  std::atomic<std::uint64_t> progress_{0};  // steps finished (lockstep)
+  std::atomic<bool> hung_{false};
+  std::mutex watchdog_mutex_;
+  std::condition_variable watchdog_cv_;
+  bool scheduler_done_ = false;
 };
 
 // SIGINT and SIGTERM as a stop request. install() blocks both signals in the calling thread and

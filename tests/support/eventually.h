@@ -1,0 +1,22 @@
+#pragma once
+// Waiting in tests without sleeping blindly: eventually(pred) polls until pred() holds or the
+// timeout passes, and returns whether it held. Use it wherever a test waits for discovery, a
+// sample or a state; a fixed sleep used as synchronisation is a flaky test waiting to happen.
+
+#include <chrono>
+#include <thread>
+
+namespace devre::test {
+
+template <typename Pred>
+bool eventually(Pred&& pred, std::chrono::milliseconds timeout = std::chrono::seconds(5),
+                std::chrono::milliseconds poll = std::chrono::milliseconds(5)) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(poll);
+  }
+  return pred();
+}
+
+}  // namespace devre::test
