@@ -7,3 +7,4 @@ devre_add_test(contract_test DOMAIN 13 SOURCES contract_test.cc LIBS devre_runti
 devre_add_test(bus_test DOMAIN 11 SOURCES bus_test.cc LIBS devre_components devre_test_support)
 devre_add_test(cli_test DOMAIN 12 SOURCES cli_test.cc LIBS devre_runtime devre_test_support)
 devre_add_test(lockstep_test DOMAIN 21 SOURCES lockstep_test.cc LIBS devre_runtime devre_test_support)
+devre_add_test(bad_input_test DOMAIN 22 SOURCES bad_input_test.cc LIBS devre_components devre_test_support)
