@@ -1,4 +1,5 @@
 #include <iostream>
+#include <limits>
 #include <thread>
 
 #include "commands.h"
@@ -6,6 +7,63 @@
 #include "devre/runtime/introspect.h"
 
 namespace devre::cli {
+
+namespace {
+
+// JSON has no NaN or infinity, but bad input must be injectable: NaN, Infinity and -Infinity
+// outside strings are accepted as those doubles.
+constexpr const char* kMarker = "\x01" "devre-non-finite:";
+
+nlohmann::ordered_json restore_non_finite(nlohmann::ordered_json j) {
+  if (j.is_string()) {
+    const std::string v = j.get<std::string>();
+    if (v.rfind(kMarker, 0) == 0) {
+      const std::string what = v.substr(std::char_traits<char>::length(kMarker));
+      if (what == "NaN") return std::numeric_limits<double>::quiet_NaN();
+      return what == "-Infinity" ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+    }
+  }
+  if (j.is_object()) {
+    for (auto& [k, v] : j.items()) v = restore_non_finite(v);
+  }
+  if (j.is_array()) {
+    for (auto& v : j) v = restore_non_finite(v);
+  }
+  return j;
+}
+
+nlohmann::ordered_json parse_json_with_non_finite(const std::string& text) {
+  std::string out;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      out += c;
+      if (c == '\\' && i + 1 < text.size()) out += text[++i];
+      else if (c == '"') in_string = false;
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+      out += c;
+      continue;
+    }
+    bool replaced = false;
+    for (const char* word : {"-Infinity", "Infinity", "NaN"}) {
+      const std::size_t n = std::char_traits<char>::length(word);
+      if (text.compare(i, n, word) == 0) {
+        out += std::string("\"") + "\\u0001devre-non-finite:" + word + "\"";
+        i += n - 1;
+        replaced = true;
+        break;
+      }
+    }
+    if (!replaced) out += c;
+  }
+  return restore_non_finite(nlohmann::ordered_json::parse(out));
+}
+
+}  // namespace
 
 Action add_pub(CLI::App& app) {
   struct Options {
@@ -19,7 +77,7 @@ Action add_pub(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   app.add_option("topic", o->topic, "topic name (see `devre echo --help` for the list)")->required();
-  app.add_option("sample", o->json, "the sample as JSON; absent fields are zero, the header is filled in")->required();
+  app.add_option("sample", o->json, "the sample as JSON; absent fields are zero, the header is filled in; NaN, Infinity and -Infinity are accepted (to inject bad input)")->required();
   app.add_option("-r,--rate", o->rate_hz, "publish repeatedly at this rate [Hz] until Ctrl-C, --count or --duration")
       ->check(CLI::Range(0.01, 1000.0));
   app.add_option("-n,--count", o->count, "number of samples (default: 1, or unlimited with --rate)");
@@ -38,7 +96,7 @@ Action add_pub(CLI::App& app) {
     }
     nlohmann::ordered_json sample;
     try {
-      sample = nlohmann::ordered_json::parse(o->json);
+      sample = parse_json_with_non_finite(o->json);
     } catch (const nlohmann::json::parse_error& e) {
       std::cerr << "devre pub: sample: not JSON: " << e.what() << '\n';
       return 2;

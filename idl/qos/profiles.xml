@@ -10,8 +10,9 @@
     command  reliable, volatile, keep last 10       commands and requests: none may be lost
     event    reliable, volatile, keep last 32       events and heartbeats from many writers
     latched  reliable, transient local, keep last 1 configuration: late joiners get the one in force
-    safety   reliable, volatile, keep last 1, deadline 250 ms, automatic liveliness 1 s
-             actuator set points and teleoperation: silence means stop
+    safety   reliable, volatile, keep last 1, deadline 250 ms, manual-by-topic liveliness 0.5 s
+             (every write asserts it): actuator set points and teleoperation; silence means
+             stop, and the actuator acts on the missed deadline or lost liveliness itself
 
   Participant profiles:
     devre.participant.local  everything on this machine: UDP on loopback only plus shared memory,
@@ -171,9 +172,8 @@
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
         <liveliness>
-          <kind>AUTOMATIC</kind>
-          <lease_duration><sec>1</sec></lease_duration>
-          <announcement_period><sec>0</sec><nanosec>300000000</nanosec></announcement_period>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration>
         </liveliness>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -185,8 +185,8 @@
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
         <liveliness>
-          <kind>AUTOMATIC</kind>
-          <lease_duration><sec>1</sec></lease_duration>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration>
         </liveliness>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>

@@ -23,6 +23,11 @@ using namespace std::chrono_literals;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+template <typename T>
+std::string name(const T& topic) {
+  return std::string(topic.info.name);
+}
+
 class BadInput : public test::ScenarioHostTest {
  protected:
   BadInput() : ScenarioHostTest("tests/data/scenarios/closed_loop.yaml", 0.2) {}
@@ -88,7 +93,7 @@ TEST_F(BadInput, EveryBadSampleIsCountedByItsReaderAndGoesNowhere) {
   // Let the loop run, then inject each bad sample a few times while it keeps running.
   ASSERT_TRUE(test::eventually([&] {
     watch();
-    return seen["nav/state"] > 10 && seen["actuators/thrusters"] > 10;
+    return seen[name(topics::kNavState)] > 10 && seen[name(topics::kThrusterCommand)] > 10;
   }));
   const auto before = seen;
   for (int k = 0; k < 3; ++k) {
@@ -133,20 +138,20 @@ TEST_F(BadInput, EveryBadSampleIsCountedByItsReaderAndGoesNowhere) {
 
   // Each reject under its component, topic and reason.
   const std::map<std::string, std::set<std::pair<std::string, std::string>>> expected{
-      {"compass1", {{"sim/state", "position_E_m: not finite"}}},
-      {"depth", {{"sim/state", "position_E_m: not finite"}}},
-      {"dynamics", {{"sim/thrusters", "omega_radps[0]: not finite"}}},
-      {"thrusters", {{"actuators/thrusters", "omega_radps[0]: not finite"}}},
+      {"compass1", {{name(topics::kSimState), "position_E_m: not finite"}}},
+      {"depth", {{name(topics::kSimState), "position_E_m: not finite"}}},
+      {"dynamics", {{name(topics::kSimThrusters), "omega_radps[0]: not finite"}}},
+      {"thrusters", {{name(topics::kThrusterCommand), "omega_radps[0]: not finite"}}},
       {"navigation",
-       {{"sensors/compass", "heading_deg: not finite"},
-        {"sensors/compass", "header.stamp_ns: ahead of the scenario clock by more than 0.500000 s"},
-        {"sensors/water_speed", "speed_mps: not finite"},
-        {"sensors/depth", "pressure_bar: outside (0, 200] bar"},
-        {"hmi/calibration", "kind: unknown value 7 (allowed: 0-2)"}}},
+       {{name(topics::kCompass), "heading_deg: not finite"},
+        {name(topics::kCompass), "header.stamp_ns: ahead of the scenario clock by more than 0.500000 s"},
+        {name(topics::kWaterSpeed), "speed_mps: not finite"},
+        {name(topics::kDepthPressure), "pressure_bar: outside (0, 200] bar"},
+        {name(topics::kCalibrationCommand), "kind: unknown value 7 (allowed: 0-2)"}}},
       {"lowlevel",
-       {{"nav/state", "yaw_rate_degps: not finite"},
-        {"control/setpoint", "depth_m: not finite"},
-        {"hmi/teleop", "surge: outside [-1, 1]"}}},
+       {{name(topics::kNavState), "yaw_rate_degps: not finite"},
+        {name(topics::kSetpoint), "depth_m: not finite"},
+        {name(topics::kTeleop), "surge: outside [-1, 1]"}}},
   };
   std::map<std::string, system::Health> last;
   const bool all = test::eventually([&] {
@@ -170,7 +175,8 @@ TEST_F(BadInput, EveryBadSampleIsCountedByItsReaderAndGoesNowhere) {
     EXPECT_TRUE(all) << component << " rejected:\n" << got;
   }
   EXPECT_TRUE(leaks.empty()) << "first leak: " << (leaks.empty() ? "" : leaks.front());
-  for (const char* t : {"sensors/compass", "sensors/depth", "nav/state", "actuators/thrusters", "sim/thrusters"}) {
+  for (const std::string& t : {name(topics::kCompass), name(topics::kDepthPressure), name(topics::kNavState),
+                               name(topics::kThrusterCommand), name(topics::kSimThrusters)}) {
     EXPECT_GT(seen[t], before.count(t) ? before.at(t) : 0u) << t << " kept flowing";
   }
 }

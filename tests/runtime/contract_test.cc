@@ -100,7 +100,8 @@ TEST(Contract, ProfilesFileLoadsAndHoldsEveryDeclaredProfile) {
   EXPECT_EQ(sensor.reliability().kind, eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS);
   EXPECT_EQ(safety.deadline().period.seconds, 0);
   EXPECT_EQ(safety.deadline().period.nanosec, 250000000u);
-  EXPECT_EQ(safety.liveliness().kind, eprosima::fastdds::dds::AUTOMATIC_LIVELINESS_QOS);
+  EXPECT_EQ(safety.liveliness().kind, eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS);
+  EXPECT_EQ(safety.liveliness().lease_duration.nanosec, 500000000u);
   participant->delete_contained_entities();
   factory->delete_participant(participant);
 }

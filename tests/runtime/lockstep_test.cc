@@ -246,13 +246,13 @@ TEST(ValidatedReads, BadSamplesAreCountedPerReasonAndNeverTaken) {
   }));
   std::map<std::string, std::uint64_t> reasons;
   for (const auto& r : last->rejects()) {
-    EXPECT_EQ(r.topic(), "sensors/compass");
+    EXPECT_EQ(r.topic(), topics::kCompass.info.name);
     reasons[r.reason()] = r.count();
   }
   EXPECT_EQ(reasons["heading_deg: not finite"], 2u);
   EXPECT_EQ(reasons["heading_deg: outside [0, 360)"], 1u);
   ASSERT_EQ(reasons.size(), 3u);
-  EXPECT_NE(last->last_reject().find("sensors/compass"), std::string::npos);
+  EXPECT_NE(last->last_reject().find(topics::kCompass.info.name), std::string::npos);
   EXPECT_TRUE(last->last_error().empty()) << "a rejection is not an error: " << last->last_error();
   host.request_stop();
   host.join();

@@ -4,10 +4,12 @@
 //   reads   actuators/thrusters (set points, safety profile), system/sources
 //   writes  sim/thrusters (applied propeller speeds, to the dynamics engine)
 //   params  rate_hz             [Hz], default 50
-//           command_timeout_s   set points older than this stop the propellers [s], default 0.25
-//                               (the safety profile's deadline)
+//           command_timeout_s   lockstep: set points older than this (scenario time) stop the
+//                               propellers [s], default 0.25; in real time the safety profile's
+//                               deadline (250 ms) and liveliness (0.5 s) decide
 // Each propeller follows its set point within max_omega_radps and at most max_slew_radps2
-// (vehicle file); `limited` says where a set point was clipped. When set points stop arriving,
+// (vehicle file); `limited` (sim/thrusters) says where the applied speed is not the set point:
+// clipped to the top speed, or still slewing towards it. When set points stop arriving,
 // the targets go to zero and health says why. Publishes only while its source is `virtual`.
 
 #include <optional>
@@ -33,8 +35,10 @@ class ThrustersComponent final : public Component {
   std::int64_t timeout_ns_ = 250'000'000;
   std::vector<Limits> limits_;
   std::vector<double> target_, applied_;
-  std::vector<bool> limited_;
+  std::vector<bool> limited_, slewing_;
   std::int64_t target_seen_ns_ = 0;
+  std::uint64_t silence_seen_ = 0;  // deadlines missed + liveliness lost, as last seen
+  bool silent_ = false;
   std::int64_t last_ns_ = 0;
   bool stopped_ = true;
   std::optional<SourceFollower> source_;

@@ -27,7 +27,9 @@ void ThrustersComponent::activate(Context& ctx) {
   target_.assign(limits_.size(), 0.0);
   applied_.assign(limits_.size(), 0.0);
   limited_.assign(limits_.size(), false);
-  in_ = ctx.bus().reader(topics::kThrusterCommand, 16);
+  slewing_.assign(limits_.size(), false);
+  // The wake-up makes a missed deadline or a lost writer stop the propellers at once.
+  in_ = ctx.bus().reader(topics::kThrusterCommand, 16, &ctx.wakeup());
   sources_ = ctx.bus().reader(topics::kSources, 16, &ctx.wakeup());
   out_ = ctx.bus().writer(topics::kSimThrusters, {common::SOURCE_VIRTUAL, ctx.name()});
   last_ns_ = ctx.now_ns();
@@ -57,8 +59,21 @@ void ThrustersComponent::step(Context& ctx) {
       limited_[i] = target_[i] != c.omega_radps()[i];
     }
     target_seen_ns_ = now;
+    silent_ = false;
   }
-  const bool stopped = now - target_seen_ns_ > timeout_ns_;
+  // Silence means stop. In real time the safety profile says so: a missed deadline (no set point
+  // for 250 ms) or a writer that lost its liveliness. In lockstep, where DDS deadlines (wall time)
+  // are off, the scenario clock does: no set point for command_timeout_s.
+  if (!ctx.lockstep()) {
+    const std::uint64_t silence = in_.deadline_missed() + in_.liveliness_lost();
+    if (silence != silence_seen_) {
+      silence_seen_ = silence;
+      if (target_seen_ns_ != 0) silent_ = true;
+    }
+  } else {
+    silent_ = now - target_seen_ns_ > timeout_ns_;
+  }
+  const bool stopped = silent_ || target_seen_ns_ == 0;
   if (stopped) std::fill(target_.begin(), target_.end(), 0.0);
   if (stopped != stopped_) {
     if (stopped) spdlog::warn("{}: no set point on {} for {:.0f} ms: propellers to zero", ctx.name(), topic,
@@ -69,13 +84,19 @@ void ThrustersComponent::step(Context& ctx) {
   ctx.health().set_fault(stopped && target_seen_ns_ != 0, "set points stopped: propellers commanded to zero");
   for (std::size_t i = 0; i < limits_.size(); ++i) {
     const double max_step = limits_[i].max_slew_radps2 * std::max(dt, 0.0);
-    const double delta = std::clamp(target_[i] - applied_[i], -max_step, max_step);
+    const double wanted = target_[i] - applied_[i];
+    const double delta = std::clamp(wanted, -max_step, max_step);
     applied_[i] += delta;
+    // `limited` says the propeller is not where it was told to be: clipped to its top speed or
+    // still slewing towards the set point.
+    slewing_[i] = delta != wanted;
   }
+  std::vector<bool> flags(limits_.size());
+  for (std::size_t i = 0; i < limits_.size(); ++i) flags[i] = limited_[i] || slewing_[i];
   if (source_->mode() != SourceMode::kVirtual) return;
   sim::AppliedThrusters out;
   out.omega_radps(applied_);
-  out.limited(limited_);
+  out.limited(flags);
   out_.write(out);
 }
 

@@ -24,10 +24,22 @@ const char* to_string(Role role) {
 }
 
 WriterIdentity Context::identity() const {
+  // Control software derives what it writes from its inputs: it starts as REAL and follows
+  // what it reads (derived_source) once it has read something.
   const bool real = config_.role == Role::kControl ||
                     ((config_.role == Role::kSensor || config_.role == Role::kActuator) &&
                      config_.source == SourceMode::kReal);
   return WriterIdentity{real ? common::SOURCE_REAL : common::SOURCE_VIRTUAL, config_.name};
+}
+
+common::Source derived_source(std::initializer_list<common::Source> inputs) {
+  // Anything replayed makes the result a replay; else anything virtual makes it virtual.
+  bool virt = false;
+  for (const auto s : inputs) {
+    if (s == common::SOURCE_REPLAY) return common::SOURCE_REPLAY;
+    virt = virt || s == common::SOURCE_VIRTUAL;
+  }
+  return virt ? common::SOURCE_VIRTUAL : common::SOURCE_REAL;
 }
 
 std::uint64_t HealthBook::reject(const std::string& topic, const std::string& reason) {

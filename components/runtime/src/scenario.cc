@@ -239,7 +239,14 @@ std::vector<std::pair<const ComponentConfig*, std::unique_ptr<Component>>> insta
   }
   for (const ComponentConfig* c : chosen) {
     auto component = registry.find(c->kind)->make();
-    component->configure(*c);
+    try {
+      component->configure(*c);
+    } catch (const ConfigError&) {
+      throw;
+    } catch (const std::exception& e) {
+      // Not a bad key but a failure of the component's own: still one line naming the section.
+      c->section.fail("", std::string("configure failed: ") + e.what());
+    }
     out.emplace_back(c, std::move(component));
   }
   return out;

@@ -8,7 +8,7 @@ const Topic<sim::State, sim::StatePubSubType> kSimState{
     {"sim/state", "devre::sim::State", qos::kState,
      "simulator truth: pose, velocity and acceleration (eq. 1-5)"}};
 const Topic<sim::AppliedThrusters, sim::AppliedThrustersPubSubType> kSimThrusters{
-    {"sim/thrusters", "devre::sim::AppliedThrusters", qos::kCommand,
+    {"sim/thrusters", "devre::sim::AppliedThrusters", qos::kState,
      "propeller speeds applied by the virtual actuators"}};
 const Topic<system::Clock, system::ClockPubSubType> kSimClock{
     {"sim/clock", "devre::system::Clock", qos::kState, "scenario clock"}};

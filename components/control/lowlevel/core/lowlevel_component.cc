@@ -146,6 +146,9 @@ void LowLevelComponent::step(Context& ctx) {
   why_zero_ = why_zero;
   // Zero thrust is a decision, not a fault, unless navigation is missing.
   ctx.health().set_fault(why_zero == "no fresh nav/state" && setpoint_.has_value(), why_zero);
+  // The command is as virtual as the navigation and set point it follows.
+  out_.set_source(derived_source({nav_ ? nav_->header().source() : common::SOURCE_REAL,
+                                  setpoint_ ? setpoint_->header().source() : common::SOURCE_REAL}));
   command(zero ? Eigen::VectorXd::Zero(static_cast<Eigen::Index>(thrusters_.size()))
                : allocator_->allocate(tau).omega_radps);
 }

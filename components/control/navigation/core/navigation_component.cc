@@ -90,6 +90,7 @@ void NavigationComponent::step(Context& ctx) {
       ctx.reject(compass_topic, "heading_deg", "outside [0, 360)");
     } else {
       heading_->update(m.header().stamp_ns(), m.heading_deg() - it->second.bias, it->second.sigma);
+      heading_source_ = m.header().source();
     }
   }
   const std::string speed_topic(topics::kWaterSpeed.info.name);
@@ -104,6 +105,7 @@ void NavigationComponent::step(Context& ctx) {
       it->second.value = m.speed_mps() == 0.0 ? 0.0 : m.speed_mps() - it->second.noise.bias;
       it->second.stamp_ns = m.header().stamp_ns();
       it->second.seen = true;
+      speed_source_ = m.header().source();
     }
   }
   const std::string depth_topic(topics::kDepthPressure.info.name);
@@ -116,6 +118,7 @@ void NavigationComponent::step(Context& ctx) {
       last_pressure_bar_ = m.pressure_bar();
       const double depth = (m.pressure_bar() - zero_depth_bar_) * 1e5 / (density_kgm3_ * gravity_mps2_);
       depth_->update(m.header().stamp_ns(), depth - depth_noise_.bias, depth_noise_.sigma);
+      depth_source_ = m.header().source();
     }
   }
   for (const auto& c : calibration_in_.take()) {
@@ -192,6 +195,8 @@ void NavigationComponent::step(Context& ctx) {
     cov[2 * 6 + 2] = 1e6;  // unknown
   }
   out.depth_calibrated(calibrated_);
+  // The estimate is as virtual as the sensors it fuses.
+  state_out_.set_source(derived_source({heading_source_, speed_source_, depth_source_}));
   state_out_.write_stamped(out, now);
 }
 

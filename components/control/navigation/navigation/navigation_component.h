@@ -59,6 +59,8 @@ class NavigationComponent final : public Component {
   nav_core::DeadReckoning position_;
   std::optional<double> last_pressure_bar_;
   std::int64_t last_step_ns_ = 0;
+  common::Source heading_source_ = common::SOURCE_REAL, speed_source_ = common::SOURCE_REAL,
+                 depth_source_ = common::SOURCE_REAL;
 
   Reader<sensors::Heading> compass_in_;
   Reader<sensors::WaterSpeed> speed_in_;

@@ -13,6 +13,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -51,6 +52,10 @@ struct ComponentConfig {
 };
 
 class Context;
+
+// The source a derived sample carries (navigation's estimate, a controller's command): REPLAY if
+// any input was replayed, else VIRTUAL if any was virtual, else REAL.
+common::Source derived_source(std::initializer_list<common::Source> inputs);
 
 class Component {
  public:
