@@ -116,8 +116,8 @@ Reader<RawSample> Participant::raw_reader(const TopicInfo& info, std::size_t cap
   auto* r = subscriber_->create_datareader(t, reader_qos(info, best_effort), inbox.get(),
                                            eprosima::fastdds::dds::StatusMask::all());
   if (r == nullptr) throw BusError("cannot create raw reader for " + std::string(info.name));
-  track_reader(inbox.get(), r);
-  return Reader<RawSample>(*this, r, std::move(inbox));
+  track_reader(inbox.get(), inbox.get(), r, info);
+  return Reader<RawSample>(*this, std::move(inbox));
 }
 
 namespace {
@@ -186,37 +186,77 @@ std::shared_ptr<WriterSeq> Participant::track_writer(const TopicInfo& info, cons
   seq->topic = std::string(info.name);
   seq->source_id = source_id;
   seq->tracked = tracked;
+  seq->dds.store(writer);
   std::lock_guard<std::mutex> lock(registry_mutex_);
-  writers_.push_back({seq, writer});
+  writers_.push_back(seq);
+  writer_info_.emplace(std::string(info.name), info);
   return seq;
 }
 
-void Participant::track_reader(detail::InboxBase* inbox, eprosima::fastdds::dds::DataReader* reader) {
-  (void)reader;
+void Participant::track_reader(detail::InboxBase* inbox, eprosima::fastdds::dds::DataReaderListener* listener,
+                               eprosima::fastdds::dds::DataReader* reader, const TopicInfo& info) {
+  inbox->dds_reader.store(reader);
   std::lock_guard<std::mutex> lock(registry_mutex_);
   inboxes_.push_back(inbox);
+  reader_info_[inbox] = {listener, info};
 }
 
-void Participant::forget_writer(eprosima::fastdds::dds::DataWriter* writer) {
-  std::lock_guard<std::mutex> lock(registry_mutex_);
-  writers_.erase(std::remove_if(writers_.begin(), writers_.end(), [&](const auto& w) { return w.writer == writer; }),
-                 writers_.end());
+void Participant::forget_writer(const std::shared_ptr<WriterSeq>& writer) {
+  {
+    std::lock_guard<std::mutex> lock(registry_mutex_);
+    writers_.erase(std::remove(writers_.begin(), writers_.end(), writer), writers_.end());
+  }
+  if (auto* w = writer->dds.exchange(nullptr)) publisher_->delete_datawriter(w);
 }
 
 void Participant::forget_reader(detail::InboxBase* inbox) {
+  {
+    std::lock_guard<std::mutex> lock(registry_mutex_);
+    inboxes_.erase(std::remove(inboxes_.begin(), inboxes_.end(), inbox), inboxes_.end());
+    reader_info_.erase(inbox);
+  }
+  if (auto* r = inbox->dds_reader.exchange(nullptr)) {
+    r->set_listener(nullptr);
+    subscriber_->delete_datareader(r);
+  }
+}
+
+void Participant::relax(const std::set<std::string, std::less<>>& relaxed) {
   std::lock_guard<std::mutex> lock(registry_mutex_);
-  inboxes_.erase(std::remove(inboxes_.begin(), inboxes_.end(), inbox), inboxes_.end());
+  for (auto& w : writers_) {
+    if (!w->tracked || !relaxed.count(w->topic)) continue;
+    const TopicInfo& info = writer_info_.at(w->topic);
+    auto qos = writer_qos(info);
+    qos.reliability().kind = eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS;
+    auto* fresh = publisher_->create_datawriter(topics_.at(std::string(info.name)), qos);
+    if (fresh == nullptr) throw BusError("cannot recreate the writer of " + w->topic + " best effort");
+    publisher_->delete_datawriter(w->dds.exchange(fresh));
+  }
+  for (auto* inbox : inboxes_) {
+    if (!inbox->tracked() || !relaxed.count(inbox->topic())) continue;
+    const TrackedReader& tr = reader_info_.at(inbox);
+    auto qos = reader_qos(tr.info);
+    qos.reliability().kind = eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS;
+    auto* old = inbox->dds_reader.load();
+    old->set_listener(nullptr);
+    subscriber_->delete_datareader(old);
+    inbox->reset_matched();
+    auto* fresh = subscriber_->create_datareader(topics_.at(std::string(tr.info.name)), qos, tr.listener,
+                                                 eprosima::fastdds::dds::StatusMask::all());
+    if (fresh == nullptr) throw BusError("cannot recreate the reader of " + inbox->topic() + " best effort");
+    inbox->dds_reader.store(fresh);
+  }
 }
 
 std::vector<system::WriterMark> Participant::writer_marks() const {
   std::lock_guard<std::mutex> lock(registry_mutex_);
   std::vector<system::WriterMark> out;
   for (const auto& w : writers_) {
-    if (!w.seq->tracked) continue;
+    if (!w->tracked) continue;
     system::WriterMark m;
-    m.topic(w.seq->topic);
-    m.source_id(w.seq->source_id);
-    m.seq(w.seq->seq.load(std::memory_order_acquire));
+    m.topic(w->topic);
+    m.source_id(w->source_id);
+    m.seq(w->seq.load(std::memory_order_acquire));
     out.push_back(std::move(m));
   }
   return out;
@@ -226,7 +266,7 @@ std::map<std::string, std::pair<std::uint32_t, std::uint32_t>, std::less<>> Part
   std::lock_guard<std::mutex> lock(registry_mutex_);
   std::map<std::string, std::pair<std::uint32_t, std::uint32_t>, std::less<>> out;
   for (const auto& w : writers_) {
-    if (w.seq->tracked) ++out[w.seq->topic].first;
+    if (w->tracked) ++out[w->topic].first;
   }
   for (const auto* r : inboxes_) {
     if (r->tracked()) ++out[r->topic()].second;
@@ -238,14 +278,14 @@ bool Participant::endpoints_matched(
     const std::map<std::string, std::pair<std::uint32_t, std::uint32_t>, std::less<>>& totals, std::string* why) const {
   std::lock_guard<std::mutex> lock(registry_mutex_);
   for (const auto& w : writers_) {
-    if (!w.seq->tracked) continue;
-    const auto it = totals.find(w.seq->topic);
+    if (!w->tracked) continue;
+    const auto it = totals.find(w->topic);
     const std::uint32_t want = it == totals.end() ? 0 : it->second.second;
     eprosima::fastdds::dds::PublicationMatchedStatus st;
-    w.writer->get_publication_matched_status(st);
+    w->dds.load()->get_publication_matched_status(st);
     if (static_cast<std::uint32_t>(st.current_count) < want) {
       if (why != nullptr) {
-        *why = name_ + ": writer of " + w.seq->topic + " matched " + std::to_string(st.current_count) + " of " +
+        *why = name_ + ": writer of " + w->topic + " matched " + std::to_string(st.current_count) + " of " +
                std::to_string(want) + " readers";
       }
       return false;

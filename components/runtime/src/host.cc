@@ -399,6 +399,24 @@ void ComponentHost::run_lockstep() {
   watchdog.join();
 }
 
+void ComponentHost::relax_local_topics(const Totals& totals) {
+  if (in_process_) return;  // already best effort
+  Totals local;
+  for (const auto& slot : slots_) add_counts(local, slot->bus->endpoint_counts());
+  std::set<std::string, std::less<>> relaxed;
+  for (const auto& [topic, counts] : local) {
+    const auto it = totals.find(topic);
+    const TopicInfo* info = topics::find(topic);
+    if (it == totals.end() || info == nullptr || info->profile == qos::kLatched) continue;
+    if (it->second == counts) relaxed.insert(topic);
+  }
+  if (relaxed.empty()) return;
+  std::string list;
+  for (const auto& t : relaxed) list += (list.empty() ? "" : ", ") + t;
+  spdlog::info("lockstep: topics of this site only, best effort: {}", list);
+  for (const auto& slot : slots_) slot->bus->relax(relaxed);
+}
+
 std::string ComponentHost::step_due(std::int64_t t) {
   const auto timeout = wall(options_.clock.timeout_s);
   std::vector<Slot*> due;
@@ -544,6 +562,7 @@ void ComponentHost::lockstep_master() {
   Totals totals;
   for (const auto& slot : slots_) add_counts(totals, slot->bus->endpoint_counts());
   for (const auto& [name, s] : sites) add_counts(totals, s.endpoints);
+  relax_local_topics(totals);
   auto publish_match = [&] {
     system::Clock c;
     c.phase(system::CLOCK_MATCH);
@@ -711,6 +730,7 @@ void ComponentHost::lockstep_follower() {
     wake.wait_until(std::min(next_ready, steady::now() + std::chrono::milliseconds(20)));
   }
   const Totals totals = from_idl(match->endpoints());
+  relax_local_topics(totals);
   for (;;) {
     std::string why;
     bool all = true;

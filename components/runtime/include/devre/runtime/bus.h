@@ -34,6 +34,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -85,6 +86,8 @@ struct WriterSeq {
   std::string source_id;
   std::atomic<std::uint64_t> seq{0};
   bool tracked = true;  // false: not part of lockstep (heartbeats)
+  // The DDS writer; the participant may replace it before the first tick (Participant::relax).
+  std::atomic<eprosima::fastdds::dds::DataWriter*> dds{nullptr};
 };
 
 namespace detail {
@@ -92,9 +95,12 @@ namespace detail {
 class InboxBase {
  public:
   virtual ~InboxBase() = default;
+  // The DDS reader this inbox listens to; the participant may replace it before the first tick.
+  std::atomic<eprosima::fastdds::dds::DataReader*> dds_reader{nullptr};
   virtual const std::string& topic() const = 0;
   virtual bool tracked() const = 0;  // keeps per-writer sequence numbers (typed samples)
   virtual std::size_t matched() const = 0;
+  virtual void reset_matched() = 0;
   // Waits until every mark of this topic has arrived; false (and `missing` says what) at deadline.
   virtual bool wait_marks(const Marks& marks, std::chrono::steady_clock::time_point deadline,
                           std::string* missing) = 0;
@@ -189,10 +195,17 @@ class Participant {
   // Waits until every reader has received every sample the marks name; false at deadline.
   bool wait_marks(const Marks& marks, std::chrono::steady_clock::time_point deadline, std::string* missing);
 
+  // Lockstep over several processes: recreates the endpoints of `topics` (volatile topics whose
+  // every lockstep writer and reader is in this process) best effort, which within a process is
+  // lossless and far cheaper than the reliable protocol. Only before the first tick.
+  void relax(const std::set<std::string, std::less<>>& topics);
+
   std::shared_ptr<WriterSeq> track_writer(const TopicInfo& topic, const std::string& source_id, bool tracked,
                                           eprosima::fastdds::dds::DataWriter* writer);
-  void track_reader(detail::InboxBase* inbox, eprosima::fastdds::dds::DataReader* reader);
-  void forget_writer(eprosima::fastdds::dds::DataWriter* writer);
+  void track_reader(detail::InboxBase* inbox, eprosima::fastdds::dds::DataReaderListener* listener,
+                    eprosima::fastdds::dds::DataReader* reader, const TopicInfo& info);
+  // Deletes the DDS entity of a writer or reader and forgets it.
+  void forget_writer(const std::shared_ptr<WriterSeq>& writer);
   void forget_reader(detail::InboxBase* inbox);
   eprosima::fastdds::dds::DataWriterQos writer_qos(const TopicInfo& topic);
   eprosima::fastdds::dds::DataReaderQos reader_qos(const TopicInfo& topic, bool best_effort = false);
@@ -213,12 +226,14 @@ class Participant {
   bool lockstep_in_process_ = false;
   std::atomic<const Marks*> marks_{nullptr};
   mutable std::mutex registry_mutex_;
-  struct TrackedWriter {
-    std::shared_ptr<WriterSeq> seq;
-    eprosima::fastdds::dds::DataWriter* writer;
+  std::vector<std::shared_ptr<WriterSeq>> writers_;
+  struct TrackedReader {
+    eprosima::fastdds::dds::DataReaderListener* listener;
+    TopicInfo info;
   };
-  std::vector<TrackedWriter> writers_;
   std::vector<detail::InboxBase*> inboxes_;
+  std::map<detail::InboxBase*, TrackedReader> reader_info_;
+  std::map<std::string, TopicInfo, std::less<>> writer_info_;
 };
 
 // A typed writer that fills the common header (stamp, sequence, source, id) of each sample.
@@ -226,24 +241,21 @@ template <typename T>
 class Writer {
  public:
   Writer() = default;
-  Writer(Participant& participant, eprosima::fastdds::dds::DataWriter* writer, WriterIdentity identity,
-         std::shared_ptr<WriterSeq> seq)
-      : participant_(&participant), writer_(writer), identity_(std::move(identity)), seq_(std::move(seq)) {}
+  Writer(Participant& participant, WriterIdentity identity, std::shared_ptr<WriterSeq> seq)
+      : participant_(&participant), identity_(std::move(identity)), seq_(std::move(seq)) {}
   ~Writer() { reset(); }
   Writer(Writer&& other) noexcept { *this = std::move(other); }
   Writer& operator=(Writer&& other) noexcept {
     if (this != &other) {
       reset();
       participant_ = other.participant_;
-      writer_ = other.writer_;
       identity_ = std::move(other.identity_);
       seq_ = std::move(other.seq_);
-      other.writer_ = nullptr;
     }
     return *this;
   }
 
-  explicit operator bool() const { return writer_ != nullptr; }
+  explicit operator bool() const { return seq_ != nullptr; }
 
   // Stamps the header with the clock's time now and writes. Returns false if DDS refused it.
   bool write(T& sample) { return write_stamped(sample, participant_->clock().now_ns()); }
@@ -255,7 +267,7 @@ class Writer {
     h.seq(seq);
     h.source(identity_.source);
     h.source_id(identity_.source_id);
-    const bool ok = writer_->write(&sample);
+    const bool ok = seq_->dds.load(std::memory_order_acquire)->write(&sample);
     if (ok) {
       seq_->seq.store(seq, std::memory_order_release);  // the mark moves only past a written sample
       participant_->counters().samples_out.fetch_add(1, std::memory_order_relaxed);
@@ -267,21 +279,17 @@ class Writer {
   std::uint64_t written() const { return seq_ ? seq_->seq.load() : 0; }
   // Waits until every matched reliable reader has acknowledged what was written.
   bool wait_acknowledged(std::chrono::milliseconds timeout);
-  eprosima::fastdds::dds::DataWriter* dds() { return writer_; }
+  eprosima::fastdds::dds::DataWriter* dds() { return seq_ ? seq_->dds.load() : nullptr; }
   // Number of matched readers (discovery is asynchronous).
   std::size_t matched() const;
 
   void reset() {
-    if (writer_ != nullptr) {
-      participant_->forget_writer(writer_);
-      participant_->publisher()->delete_datawriter(writer_);
-    }
-    writer_ = nullptr;
+    if (seq_ != nullptr) participant_->forget_writer(seq_);
+    seq_.reset();
   }
 
  private:
   Participant* participant_ = nullptr;
-  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   WriterIdentity identity_;
   std::shared_ptr<WriterSeq> seq_;
 };
@@ -415,6 +423,7 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
     return received_;
   }
   std::size_t matched() const override { return matched_.load(std::memory_order_relaxed); }
+  void reset_matched() override { matched_.store(0, std::memory_order_relaxed); }
   std::uint64_t deadline_missed() const { return deadline_missed_.load(std::memory_order_relaxed); }
   std::uint64_t liveliness_lost() const { return liveliness_lost_.load(std::memory_order_relaxed); }
   std::int32_t alive_writers() const { return alive_writers_.load(std::memory_order_relaxed); }
@@ -443,24 +452,21 @@ template <typename T>
 class Reader {
  public:
   Reader() = default;
-  Reader(Participant& participant, eprosima::fastdds::dds::DataReader* reader,
-         std::unique_ptr<detail::Inbox<T>> inbox)
-      : participant_(&participant), reader_(reader), inbox_(std::move(inbox)) {}
+  Reader(Participant& participant, std::unique_ptr<detail::Inbox<T>> inbox)
+      : participant_(&participant), inbox_(std::move(inbox)) {}
   ~Reader() { reset(); }
   Reader(Reader&& other) noexcept { *this = std::move(other); }
   Reader& operator=(Reader&& other) noexcept {
     if (this != &other) {
       reset();
       participant_ = other.participant_;
-      reader_ = other.reader_;
       inbox_ = std::move(other.inbox_);
       latest_ = std::move(other.latest_);
-      other.reader_ = nullptr;
     }
     return *this;
   }
 
-  explicit operator bool() const { return reader_ != nullptr; }
+  explicit operator bool() const { return inbox_ != nullptr; }
 
   // Valid samples received since the last take(), oldest first (in lockstep: those written
   // before the tick being stepped). Invalid ones are reported to the participant's reject sink.
@@ -504,18 +510,12 @@ class Reader {
   std::int32_t alive_writers() const { return inbox_->alive_writers(); }
 
   void reset() {
-    if (reader_ != nullptr) {
-      reader_->set_listener(nullptr);
-      participant_->forget_reader(inbox_.get());
-      participant_->subscriber()->delete_datareader(reader_);
-    }
-    reader_ = nullptr;
+    if (inbox_ != nullptr) participant_->forget_reader(inbox_.get());
     inbox_.reset();
   }
 
  private:
   Participant* participant_ = nullptr;
-  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::unique_ptr<detail::Inbox<T>> inbox_;
   std::optional<T> latest_;
 };
@@ -523,16 +523,16 @@ class Reader {
 template <typename T>
 std::size_t Writer<T>::matched() const {
   eprosima::fastdds::dds::PublicationMatchedStatus status;
-  writer_->get_publication_matched_status(status);
+  seq_->dds.load()->get_publication_matched_status(status);
   return static_cast<std::size_t>(status.current_count);
 }
 
 template <typename T>
 bool Writer<T>::wait_acknowledged(std::chrono::milliseconds timeout) {
-  if (writer_ == nullptr) return true;
+  if (seq_ == nullptr) return true;
   eprosima::fastrtps::Duration_t d(static_cast<std::int32_t>(timeout.count() / 1000),
                                    static_cast<std::uint32_t>((timeout.count() % 1000) * 1000000));
-  return writer_->wait_for_acknowledgments(d) == ReturnCode_t::RETCODE_OK;
+  return seq_->dds.load()->wait_for_acknowledgments(d) == ReturnCode_t::RETCODE_OK;
 }
 
 template <typename T, typename P>
@@ -544,7 +544,7 @@ Writer<T> Participant::writer(const Topic<T, P>& topic_decl, WriterIdentity iden
                    std::string(topic_decl.info.profile));
   }
   auto seq = track_writer(topic_decl.info, identity.source_id, tracked, w);
-  return Writer<T>(*this, w, std::move(identity), std::move(seq));
+  return Writer<T>(*this, std::move(identity), std::move(seq));
 }
 
 template <typename T, typename P>
@@ -559,8 +559,8 @@ Reader<T> Participant::reader(const Topic<T, P>& topic_decl, std::size_t capacit
     throw BusError("cannot create reader for " + std::string(topic_decl.info.name) + " with profile " +
                    std::string(topic_decl.info.profile));
   }
-  track_reader(inbox.get(), r);
-  return Reader<T>(*this, r, std::move(inbox));
+  track_reader(inbox.get(), inbox.get(), r, topic_decl.info);
+  return Reader<T>(*this, std::move(inbox));
 }
 
 }  // namespace devre

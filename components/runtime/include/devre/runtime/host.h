@@ -19,6 +19,7 @@
 #include <condition_variable>
 #include <mutex>
 #include <memory>
+#include <map>
 #include <optional>
 #include <string>
 #include <thread>
@@ -93,6 +94,8 @@ class ComponentHost {
   void run_lockstep();
   void lockstep_master();
   void lockstep_follower();
+  // Recreates best effort the endpoints of volatile topics that only this site uses.
+  void relax_local_topics(const std::map<std::string, std::pair<std::uint32_t, std::uint32_t>, std::less<>>& totals);
   // Steps the local components due at `t`; returns why it could not ("" when done).
   std::string step_due(std::int64_t t);
   void finish(bool failed, const std::string& why);
