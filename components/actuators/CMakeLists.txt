@@ -1,4 +1,10 @@
-# Virtual actuators: the propellers, limited in speed and slew rate.
-add_library(devre_actuators STATIC core/thrusters_component.cc)
-target_include_directories(devre_actuators PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(devre_actuators PUBLIC devre_runtime devre_dynamics_core PRIVATE spdlog::spdlog devre_warnings)
+# The virtual actuators (paper section 5.2.2). core/: propeller limits and slew (no DDS);
+# node/: the thrusters component.
+add_library(devre_actuators_core STATIC core/propellers.cc)
+target_include_directories(devre_actuators_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(devre_actuators_core PRIVATE devre_warnings)
+
+add_library(devre_actuators STATIC node/thrusters_component.cc)
+target_include_directories(devre_actuators PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
+target_link_libraries(devre_actuators PUBLIC devre_runtime devre_actuators_core devre_dynamics_core
+  PRIVATE spdlog::spdlog devre_warnings)

@@ -5,4 +5,4 @@ add_library(devre_dynamics_core STATIC
   core/vehicle_model.cc
   core/vehicle_params.cc)
 target_include_directories(devre_dynamics_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(devre_dynamics_core PUBLIC devre_runtime Eigen3::Eigen PRIVATE devre_warnings)
+target_link_libraries(devre_dynamics_core PUBLIC devre_config Eigen3::Eigen PRIVATE devre_warnings)

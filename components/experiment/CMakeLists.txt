@@ -1,4 +1,9 @@
-# Experiment outputs: figures (OpenCV) and data of a run.
-add_library(devre_experiment STATIC core/plot.cc core/depth_log_component.cc)
-target_include_directories(devre_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(devre_experiment PUBLIC devre_runtime devre::opencv PRIVATE spdlog::spdlog devre_warnings)
+# Experiment records. core/: plotting (no DDS); node/: the depth_log component.
+add_library(devre_experiment_core STATIC core/plot.cc)
+target_include_directories(devre_experiment_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(devre_experiment_core PUBLIC devre::opencv PRIVATE devre_warnings)
+
+add_library(devre_experiment STATIC node/depth_log_component.cc)
+target_include_directories(devre_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
+target_link_libraries(devre_experiment PUBLIC devre_runtime devre_experiment_core devre_sensors
+  devre_dynamics_core PRIVATE spdlog::spdlog devre_warnings)

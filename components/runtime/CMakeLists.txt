@@ -1,8 +1,13 @@
+# Configuration files (YAML with file:line:key errors): no DDS, so that every core library can
+# read its section without linking Fast DDS.
+add_library(devre_config STATIC src/config.cc)
+target_include_directories(devre_config PUBLIC include)
+target_link_libraries(devre_config PUBLIC yaml-cpp PRIVATE devre_warnings)
+
 add_library(devre_runtime STATIC
   src/bus.cc
   src/clock.cc
   src/component.cc
-  src/config.cc
   src/embedded.cc
   src/host.cc
   src/introspect.cc
@@ -14,5 +19,5 @@ add_library(devre_runtime STATIC
   src/validate.cc)
 target_include_directories(devre_runtime PUBLIC include)
 target_link_libraries(devre_runtime
-  PUBLIC devre_idl yaml-cpp nlohmann_json::nlohmann_json fastrtps fastcdr Threads::Threads
+  PUBLIC devre_config devre_idl yaml-cpp nlohmann_json::nlohmann_json fastrtps fastcdr Threads::Threads
   PRIVATE devre_embedded spdlog::spdlog devre_warnings)

@@ -1,4 +1,10 @@
 # Virtual state sensors (paper Table 1): compass, water speed, depth (pressure), air bottle.
-add_library(devre_sensors STATIC core/sensor_models.cc core/state_sensor_component.cc)
-target_include_directories(devre_sensors PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(devre_sensors PUBLIC devre_runtime PRIVATE spdlog::spdlog devre_warnings)
+# core/: the sensor models and Table 1 (no DDS); node/: the sensor components.
+add_library(devre_sensors_core STATIC core/sensor_models.cc)
+target_include_directories(devre_sensors_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(devre_sensors_core PUBLIC devre_config PRIVATE devre_warnings)
+
+add_library(devre_sensors STATIC node/state_sensor_component.cc)
+target_include_directories(devre_sensors PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
+target_link_libraries(devre_sensors PUBLIC devre_runtime devre_sensors_core devre_dynamics_core
+  PRIVATE spdlog::spdlog devre_warnings)

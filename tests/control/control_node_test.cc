@@ -29,8 +29,8 @@ TEST_F(ControlNodes, CalibrationShiftsDepthByTheZeroPressure) {
   auto calibrate = sensors.writer(topics::kCalibrationCommand, {common::SOURCE_REAL, "console"});
   auto nav = sensors.reader(topics::kNavState, 64);
   auto health = sensors.reader(topics::kHealth, 256);
-  const double rho_g = 1000.0 * 9.80665;
-  const double p2m = 1.01325 + 2.0 * rho_g / 1e5;  // 2 m of fresh water
+  const double rho_g = 1025.0 * 9.81;  // the vehicle file's water (garbi.yaml: dynamics.water_density_kgm3, gravity_mps2)
+  const double p2m = 1.01325 + 2.0 * rho_g / 1e5;  // 2 m of that water
   auto feed = [&](std::chrono::milliseconds how_long) {
     const auto end = std::chrono::steady_clock::now() + how_long;
     while (std::chrono::steady_clock::now() < end) {

@@ -76,7 +76,7 @@ TEST(WaterSpeed, MeasuresSpeedThroughTheWater) {
 }
 
 TEST(Depth, PressureIsHydrostatic) {
-  const Hydrostatics fresh;  // 1000 kg/m3
+  const Hydrostatics fresh{1.01325, 1000.0, 9.80665};  // fresh water, standard gravity
   EXPECT_NEAR(pressure_bar(fresh, 10.0), 1.01325 + 1000.0 * 9.80665 * 10.0 / 1e5, 1e-12);
   EXPECT_NEAR(depth_from_pressure_m(fresh, pressure_bar(fresh, 3.7), pressure_bar(fresh, 0.0)), 3.7, 1e-12);
   // Calibrated against another atmospheric pressure, depth shifts by the difference.

@@ -1,5 +1,10 @@
-# lowlevel: PID depth / heading / surge control and thrust allocation.
-add_library(devre_lowlevel STATIC core/controller.cc core/lowlevel_component.cc)
-target_include_directories(devre_lowlevel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(devre_lowlevel PUBLIC devre_runtime Eigen3::Eigen devre_dynamics_core
+# The low-level controller. core/: PID and thrust allocation (no DDS); node/: the lowlevel
+# component.
+add_library(devre_lowlevel_core STATIC core/controller.cc)
+target_include_directories(devre_lowlevel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(devre_lowlevel_core PUBLIC Eigen3::Eigen PRIVATE devre_warnings)
+
+add_library(devre_lowlevel STATIC node/lowlevel_component.cc)
+target_include_directories(devre_lowlevel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
+target_link_libraries(devre_lowlevel PUBLIC devre_runtime devre_lowlevel_core devre_dynamics_core
   PRIVATE spdlog::spdlog devre_warnings)

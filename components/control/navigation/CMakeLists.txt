@@ -1,4 +1,10 @@
-# navigation: logical sensors (Kalman filters, dead reckoning, calibration).
-add_library(devre_navigation STATIC core/filters.cc core/navigation_component.cc)
-target_include_directories(devre_navigation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(devre_navigation PUBLIC devre_runtime Eigen3::Eigen PRIVATE spdlog::spdlog devre_warnings)
+# Navigation (the logical sensors). core/: the filters and dead reckoning (no DDS); node/: the
+# navigation component.
+add_library(devre_navigation_core STATIC core/filters.cc)
+target_include_directories(devre_navigation_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(devre_navigation_core PUBLIC Eigen3::Eigen PRIVATE devre_warnings)
+
+add_library(devre_navigation STATIC node/navigation_component.cc)
+target_include_directories(devre_navigation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
+target_link_libraries(devre_navigation PUBLIC devre_runtime devre_navigation_core devre_sensors
+  devre_dynamics_core PRIVATE spdlog::spdlog devre_warnings)

@@ -43,8 +43,8 @@ double water_speed_reading_mps(double true_relative_mps, double dead_zone_mps, d
 // applied to the depth before conversion: p = p_atm + rho g (z + e).
 struct Hydrostatics {
   double atmospheric_pressure_bar = 1.01325;
-  double water_density_kgm3 = 1000.0;
-  double gravity_mps2 = 9.80665;
+  double water_density_kgm3 = 1025.0;  // as the vehicle model's default
+  double gravity_mps2 = 9.81;
 };
 double pressure_bar(const Hydrostatics& h, double depth_m);
 double depth_from_pressure_m(const Hydrostatics& h, double pressure_bar, double zero_depth_pressure_bar);

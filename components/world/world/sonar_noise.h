@@ -18,12 +18,13 @@
 #include <vector>
 
 #include "devre/runtime/config.h"
+#include "sensors/table1.h"
 
 namespace devre::world {
 
 struct SonarNoiseParams {
   double mean_m = 0.0;              // Gaussian error mean [m]
-  double sigma_m = 0.057;           // Gaussian error standard deviation, >= 0 [m]
+  double sigma_m = table1::kSonar.sigma;  // Gaussian error standard deviation, >= 0 [m]
   double glitch_probability = 0.0;  // per reading, [0, 1]; used when glitch_period == 0
   long long glitch_period = 0;      // every N-th reading glitches, >= 0 (0 = use the probability)
   double glitch_mean_m = 1.0;       // glitch error mean, > 0 [m]

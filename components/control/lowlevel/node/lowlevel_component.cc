@@ -1,4 +1,4 @@
-#include "lowlevel/lowlevel_component.h"
+#include "lowlevel_component.h"
 
 #include <spdlog/spdlog.h>
 

@@ -1,4 +1,4 @@
-#include "setpoints/setpoints_component.h"
+#include "setpoints_component.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "actuators/thrusters_component.h"
+#include "thrusters_component.h"
 
 #include <spdlog/spdlog.h>
 
@@ -20,14 +20,13 @@ void ThrustersComponent::configure(const ComponentConfig& config) {
   const auto vehicle = dynamics::load_vehicle(config.scenario->require_vehicle(config.name));
   limits_.clear();
   for (const auto& t : vehicle.thrusters) limits_.push_back({t.max_omega_radps, t.max_slew_radps2});
+  actuators_core::Propellers check(limits_);  // the vehicle file's limits are usable
+  (void)check;
   source_.emplace(config.name, config.source);
 }
 
 void ThrustersComponent::activate(Context& ctx) {
-  target_.assign(limits_.size(), 0.0);
-  applied_.assign(limits_.size(), 0.0);
-  limited_.assign(limits_.size(), false);
-  slewing_.assign(limits_.size(), false);
+  propellers_.emplace(limits_);
   // The wake-up makes a missed deadline or a lost writer stop the propellers at once.
   in_ = ctx.bus().reader(topics::kThrusterCommand, 16, &ctx.wakeup());
   sources_ = ctx.bus().reader(topics::kSources, 16, &ctx.wakeup());
@@ -53,11 +52,7 @@ void ThrustersComponent::step(Context& ctx) {
       ctx.reject(topic, "omega_radps", "not finite");
       continue;
     }
-    for (std::size_t i = 0; i < limits_.size(); ++i) {
-      const double m = limits_[i].max_omega_radps;
-      target_[i] = std::clamp(c.omega_radps()[i], -m, m);
-      limited_[i] = target_[i] != c.omega_radps()[i];
-    }
+    propellers_->command(c.omega_radps());
     target_seen_ns_ = now;
     silent_ = false;
   }
@@ -74,7 +69,7 @@ void ThrustersComponent::step(Context& ctx) {
     silent_ = now - target_seen_ns_ > timeout_ns_;
   }
   const bool stopped = silent_ || target_seen_ns_ == 0;
-  if (stopped) std::fill(target_.begin(), target_.end(), 0.0);
+  if (stopped) propellers_->stop();
   if (stopped != stopped_) {
     if (stopped) spdlog::warn("{}: no set point on {} for {:.0f} ms: propellers to zero", ctx.name(), topic,
                               static_cast<double>(timeout_ns_) / 1e6);
@@ -82,21 +77,11 @@ void ThrustersComponent::step(Context& ctx) {
     stopped_ = stopped;
   }
   ctx.health().set_fault(stopped && target_seen_ns_ != 0, "set points stopped: propellers commanded to zero");
-  for (std::size_t i = 0; i < limits_.size(); ++i) {
-    const double max_step = limits_[i].max_slew_radps2 * std::max(dt, 0.0);
-    const double wanted = target_[i] - applied_[i];
-    const double delta = std::clamp(wanted, -max_step, max_step);
-    applied_[i] += delta;
-    // `limited` says the propeller is not where it was told to be: clipped to its top speed or
-    // still slewing towards the set point.
-    slewing_[i] = delta != wanted;
-  }
-  std::vector<bool> flags(limits_.size());
-  for (std::size_t i = 0; i < limits_.size(); ++i) flags[i] = limited_[i] || slewing_[i];
+  propellers_->advance(dt);
   if (source_->mode() != SourceMode::kVirtual) return;
   sim::AppliedThrusters out;
-  out.omega_radps(applied_);
-  out.limited(flags);
+  out.omega_radps(propellers_->applied());
+  out.limited(propellers_->limited());
   out_.write(out);
 }
 

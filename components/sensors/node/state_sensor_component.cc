@@ -1,8 +1,10 @@
-#include "sensors/state_sensor_component.h"
+#include "state_sensor_component.h"
 
 #include <spdlog/spdlog.h>
 
 #include "devre/runtime/scenario.h"
+#include "dynamics/vehicle_params.h"
+#include "sensors/table1.h"
 
 namespace devre {
 namespace {
@@ -17,15 +19,30 @@ struct Defaults {
 Defaults defaults_for(StateSensorComponent::Kind kind, const std::string& name) {
   using K = StateSensorComponent::Kind;
   switch (kind) {
-    case K::kCompass:
-      if (name == "compass2") return {"deg", -2.14, 4.14, 10.0};
-      return {"deg", 2.9, 2.7133, 10.0};
-    case K::kSpeed: return {"mps", -0.02357, 0.02765, 10.0};
-    case K::kDepth: return {"m", 0.06767, 0.03336, 10.0};
-    case K::kBottle: return {"bar", 0.006767, 0.003336, 1.0};
+    case K::kCompass: {
+      const auto e = name == "compass2" ? table1::kCompass2 : table1::kCompass1;
+      return {"deg", e.mean, e.sigma, 10.0};
+    }
+    case K::kSpeed: return {"mps", table1::kSpeedometer.mean, table1::kSpeedometer.sigma, 10.0};
+    case K::kDepth: return {"m", table1::kDepthSensor.mean, table1::kDepthSensor.sigma, 10.0};
+    case K::kBottle: return {"bar", table1::kPressureSensor.mean, table1::kPressureSensor.sigma, 1.0};
   }
   return {"", 0, 0, 1};
 }
+
+}  // namespace
+
+sensors_core::Hydrostatics scenario_water(const ComponentConfig& config) {
+  sensors_core::Hydrostatics h;
+  if (config.scenario != nullptr && config.scenario->vehicle()) {
+    const auto vehicle = dynamics::load_vehicle(*config.scenario->vehicle());
+    h.water_density_kgm3 = vehicle.water_density_kgm3;
+    h.gravity_mps2 = vehicle.gravity_mps2;
+  }
+  return h;
+}
+
+namespace {
 
 }  // namespace
 
@@ -46,9 +63,11 @@ void StateSensorComponent::configure(const ComponentConfig& config) {
   error_mean_ = s.number_or(mean_key, d.mean);
   error_sigma_ = s.number_or(sigma_key, d.sigma, Range::at_least(0.0));
   dead_zone_mps_ = s.number_or("dead_zone_mps", 0.05, Range::at_least(0.0));
-  hydro_.atmospheric_pressure_bar = s.number_or("atmospheric_pressure_bar", 1.01325, {0.0, 10.0, true});
-  hydro_.water_density_kgm3 = s.number_or("water_density_kgm3", 1000.0, Range::between(900.0, 1100.0));
-  hydro_.gravity_mps2 = s.number_or("gravity_mps2", 9.80665, Range::between(9.7, 9.9));
+  const sensors_core::Hydrostatics water = scenario_water(config);
+  hydro_.atmospheric_pressure_bar =
+      s.number_or("atmospheric_pressure_bar", water.atmospheric_pressure_bar, {0.0, 10.0, true});
+  hydro_.water_density_kgm3 = s.number_or("water_density_kgm3", water.water_density_kgm3, Range::between(900.0, 1100.0));
+  hydro_.gravity_mps2 = s.number_or("gravity_mps2", water.gravity_mps2, Range::between(9.7, 9.9));
   if (kind_ == Kind::kBottle) {
     // The volumes belong to the vehicle; the sensor section may override them.
     std::optional<ConfigNode> hull, bottle;

@@ -1,17 +1,21 @@
-#include "navigation/navigation_component.h"
+#include "navigation_component.h"
 
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+
+#include "sensors/table1.h"
+#include "state_sensor_component.h"
 
 namespace devre {
 namespace {
 
 // Table 1 of the paper: the measured error of each physical sensor. Navigation removes the mean
 // (a known bias) and weighs each sensor by its sigma.
-const std::map<std::string, std::pair<double, double>> kTable1Compass{{"compass1", {2.9, 2.7133}},
-                                                                      {"compass2", {-2.14, 4.14}}};
-const std::pair<double, double> kTable1Speed{-0.02357, 0.02765};
+const std::map<std::string, std::pair<double, double>> kTable1Compass{
+    {"compass1", {table1::kCompass1.mean, table1::kCompass1.sigma}},
+    {"compass2", {table1::kCompass2.mean, table1::kCompass2.sigma}}};
+const std::pair<double, double> kTable1Speed{table1::kSpeedometer.mean, table1::kSpeedometer.sigma};
 
 }  // namespace
 
@@ -23,6 +27,10 @@ void NavigationComponent::configure(const ComponentConfig& config) {
   heading_q_ = s.number_or("heading_process_noise_deg2ps3", 4.0, Range::positive());
   depth_q_ = s.number_or("depth_process_noise_m2ps3", 0.05, Range::positive());
   stale_after_ns_ = s_to_ns(s.number_or("stale_after_s", 1.0, Range::positive()));
+  const auto water = scenario_water(config);
+  density_kgm3_ = water.water_density_kgm3;
+  gravity_mps2_ = water.gravity_mps2;
+  zero_depth_bar_ = water.atmospheric_pressure_bar;
 
   if (auto c = s.find("compasses")) {
     for (const auto& [id, node] : c->entries()) {
@@ -46,10 +54,10 @@ void NavigationComponent::configure(const ComponentConfig& config) {
   if (auto d = s.find("depth")) {
     d->allow_keys({"sensor", "bias_m", "sigma_m", "water_density_kgm3", "gravity_mps2", "zero_depth_pressure_bar"});
     depth_sensor_ = d->string_or("sensor", "depth");
-    depth_noise_ = {d->number_or("bias_m", 0.06767, Range::between(-10, 10)),
-                    d->number_or("sigma_m", 0.03336, Range::positive())};
-    density_kgm3_ = d->number_or("water_density_kgm3", 1000.0, Range::between(900, 1100));
-    gravity_mps2_ = d->number_or("gravity_mps2", 9.80665, Range::between(9.7, 9.9));
+    depth_noise_ = {d->number_or("bias_m", table1::kDepthSensor.mean, Range::between(-10, 10)),
+                    d->number_or("sigma_m", table1::kDepthSensor.sigma, Range::positive())};
+    density_kgm3_ = d->number_or("water_density_kgm3", density_kgm3_, Range::between(900, 1100));
+    gravity_mps2_ = d->number_or("gravity_mps2", gravity_mps2_, Range::between(9.7, 9.9));
     if (d->has("zero_depth_pressure_bar")) {
       zero_depth_bar_ = d->number("zero_depth_pressure_bar", {0.0, 10.0, true});
       calibrated_ = true;

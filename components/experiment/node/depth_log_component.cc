@@ -1,4 +1,4 @@
-#include "experiment/depth_log_component.h"
+#include "depth_log_component.h"
 
 #include <spdlog/spdlog.h>
 
@@ -8,6 +8,7 @@
 
 #include "devre/runtime/scenario.h"
 #include "experiment/plot.h"
+#include "state_sensor_component.h"
 
 namespace devre {
 
@@ -18,8 +19,10 @@ void DepthLogComponent::configure(const ComponentConfig& config) {
   const std::string scenario = config.scenario != nullptr ? config.scenario->name() : "experiment";
   output_dir_ = s.string_or("output_dir", "out/" + scenario);
   title_ = s.string_or("title", scenario + ": depth sensor readings before filtering");
-  density_kgm3_ = s.number_or("water_density_kgm3", 1000.0, Range::between(900, 1100));
-  gravity_mps2_ = s.number_or("gravity_mps2", 9.80665, Range::between(9.7, 9.9));
+  const auto water = scenario_water(config);
+  density_kgm3_ = s.number_or("water_density_kgm3", water.water_density_kgm3, Range::between(900, 1100));
+  gravity_mps2_ = s.number_or("gravity_mps2", water.gravity_mps2, Range::between(9.7, 9.9));
+  zero_bar_ = water.atmospheric_pressure_bar;
 }
 
 void DepthLogComponent::activate(Context& ctx) {

@@ -13,7 +13,8 @@
 //           error_sigma_<unit> error standard deviation, >= 0
 //           error_mean_m / error_sigma_m (depth: an error in metres of depth)
 //           dead_zone_mps      speed: no response below this true speed, default 0.05
-//           atmospheric_pressure_bar, water_density_kgm3, gravity_mps2 (depth, bottle)
+//           atmospheric_pressure_bar, water_density_kgm3, gravity_mps2 (depth, bottle; default:
+//                              the vehicle file's water, the one source of hydrostatics)
 //           hull_volume_m3, bottle_volume_m3, initial_pressure_bar (bottle; default: the
 //                              vehicle file's hull and bottle sections)
 //           driver             the real sensor's driver, required for source: real
@@ -28,6 +29,11 @@
 #include "sensors/sensor_models.h"
 
 namespace devre {
+
+// The water of the run: density and gravity from the scenario's vehicle file (dynamics
+// section), so that the virtual sensors, navigation and the logs convert pressure with the
+// numbers the simulator uses; the defaults of sensors_core::Hydrostatics without one.
+sensors_core::Hydrostatics scenario_water(const ComponentConfig& config);
 
 class StateSensorComponent final : public Component {
  public:

@@ -14,6 +14,7 @@
 
 #include <optional>
 
+#include "actuators/propellers.h"
 #include "devre/runtime/component.h"
 #include "devre/runtime/sources.h"
 
@@ -28,14 +29,10 @@ class ThrustersComponent final : public Component {
   double rate_hz() const override { return rate_hz_; }
 
  private:
-  struct Limits {
-    double max_omega_radps, max_slew_radps2;
-  };
   double rate_hz_ = 50.0;
   std::int64_t timeout_ns_ = 250'000'000;
-  std::vector<Limits> limits_;
-  std::vector<double> target_, applied_;
-  std::vector<bool> limited_, slewing_;
+  std::vector<actuators_core::PropellerLimits> limits_;
+  std::optional<actuators_core::Propellers> propellers_;
   std::int64_t target_seen_ns_ = 0;
   std::uint64_t silence_seen_ = 0;  // deadlines missed + liveliness lost, as last seen
   bool silent_ = false;

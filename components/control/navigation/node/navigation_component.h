@@ -9,7 +9,7 @@
 //           compasses: {ID: {bias_deg, sigma_deg}}   default compass1, compass2 of Table 1
 //           speed_sensors: {ID: {bias_mps, sigma_mps}} default speed1, speed2 of Table 1
 //           depth: {sensor, bias_m, sigma_m, water_density_kgm3, gravity_mps2,
-//                   zero_depth_pressure_bar}             default: depth, Table 1, fresh water
+//                   zero_depth_pressure_bar}    default: depth, Table 1, the vehicle file's water
 //           heading_process_noise_deg2ps3, depth_process_noise_m2ps3   filter tuning
 //           stale_after_s           a sensor silent this long is dropped from the fusion, 1.0
 // Bad samples (not finite, heading outside [0, 360), pressure <= 0, unknown sensor id) are
@@ -20,6 +20,7 @@
 
 #include "devre/runtime/component.h"
 #include "navigation/filters.h"
+#include "sensors/table1.h"
 
 namespace devre {
 
@@ -47,9 +48,9 @@ class NavigationComponent final : public Component {
   std::map<std::string, Noise> compasses_;
   std::map<std::string, SpeedState> speeds_;
   std::string depth_sensor_ = "depth";
-  Noise depth_noise_{0.06767, 0.03336};
-  double density_kgm3_ = 1000.0, gravity_mps2_ = 9.80665;
-  double zero_depth_bar_ = 1.01325;
+  Noise depth_noise_{table1::kDepthSensor.mean, table1::kDepthSensor.sigma};
+  double density_kgm3_ = 0.0, gravity_mps2_ = 0.0;  // the scenario's water (scenario_water)
+  double zero_depth_bar_ = 0.0;
   bool calibrated_ = false;
   double heading_q_ = 4.0, depth_q_ = 0.05;
   std::int64_t stale_after_ns_ = 1'000'000'000;

@@ -1,0 +1,66 @@
+// The core/node split is true: no core library links Fast DDS or the component runtime (their
+// whole link closure, as CMake computed it), and no core source includes a DDS header or the
+// runtime's bus, component, host, topics or scenario headers. Core code is tested without DDS.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+namespace devre {
+namespace {
+
+const std::filesystem::path kSource = DEVRE_SOURCE_DIR;
+
+TEST(CoreSplit, NoCoreLibraryLinksDdsOrTheRuntime) {
+  std::ifstream in(std::filesystem::path(DEVRE_BINARY_DIR) / "core_link_closure.txt");
+  ASSERT_TRUE(in.good());
+  std::string line;
+  int libraries = 0;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    ++libraries;
+    const auto colon = line.find(':');
+    const std::string lib = line.substr(0, colon);
+    std::stringstream deps(line.substr(colon + 1));
+    std::string d;
+    while (std::getline(deps, d, ';')) {
+      d.erase(0, d.find_first_not_of(' '));
+      EXPECT_EQ(d.find("fastrtps"), std::string::npos) << lib << " links " << d;
+      EXPECT_EQ(d.find("fastcdr"), std::string::npos) << lib << " links " << d;
+      EXPECT_NE(d, "devre_runtime") << lib;
+      EXPECT_NE(d, "devre_idl") << lib;
+    }
+  }
+  EXPECT_GE(libraries, 8);
+}
+
+TEST(CoreSplit, NoCoreSourceIncludesDdsOrTheRuntime) {
+  const std::regex bad(R"(#include\s*[<"](fastdds/|fastrtps/|devre/runtime/(bus|component|host|topics|scenario|raw|sources)\.h))");
+  int files = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(kSource / "components")) {
+    if (!entry.is_regular_file()) continue;
+    const auto p = entry.path();
+    const auto rel = std::filesystem::relative(p, kSource / "components").string();
+    // core/*.cc and the headers they publish (component/component/*.h) are the core.
+    const auto dir = p.parent_path();
+    const bool core = dir.filename() == "core" ||
+                      (p.extension() == ".h" && dir.filename() == dir.parent_path().filename() &&
+                       std::filesystem::exists(dir.parent_path() / "core"));
+    if (!core || rel.rfind("runtime/", 0) == 0) continue;
+    ++files;
+    std::ifstream in(p);
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) {
+      ++n;
+      EXPECT_FALSE(std::regex_search(line, bad)) << rel << ":" << n << ": " << line;
+    }
+  }
+  EXPECT_GT(files, 20);
+}
+
+}  // namespace
+}  // namespace devre
