@@ -56,9 +56,11 @@ build() {
 
 main_job() {
   # The embedded default: every component on this machine, virtual mode: the paper's experiment 1
-  # (alternate depths 1, 3, 4 m; 160 s in real time). It leaves out/virtual_depth/depth.png.
+  # (alternate depths 1, 3, 4 m; 160 s of scenario time in lockstep, about a second of wall time;
+  # `devre run scenarios/virtual_depth.yaml` alone runs it in real time). It leaves
+  # out/virtual_depth/depth.png.
   "$BUILD_DIR/bin/devre" check scenarios/*.yaml
-  "$BUILD_DIR/bin/devre" run scenarios/virtual_depth.yaml
+  "$BUILD_DIR/bin/devre" run scenarios/virtual_depth.yaml --clock lockstep
   echo "setup: figure and data in $ROOT/out/virtual_depth/ (depth.png, depth.csv)"
 }
 

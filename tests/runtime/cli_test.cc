@@ -47,6 +47,29 @@ TEST(Cli, DurationEndsTheRun) {
   EXPECT_GE(std::chrono::steady_clock::now() - t0, 1500ms);
 }
 
+// Bad input can be injected from the command line: NaN, Infinity and -Infinity are numbers to
+// `devre pub`, and reach a reader as such.
+TEST(Cli, PubInjectsNonFiniteNumbers) {
+  test::Process echo({DEVRE_EXECUTABLE, "echo", std::string(topics::kSetpoint.info.name), "--count", "1", "--json",
+                      "--timeout", "10", "--domain", test::domain()});
+  const auto pub = test::run({DEVRE_EXECUTABLE, "pub", std::string(topics::kSetpoint.info.name),
+                              R"({"depth_m": NaN, "surge_mps": -Infinity, "sway_mps": Infinity, "heading_deg": 1.5})",
+                              "--domain", test::domain(), "--rate", "5", "--duration", "4"},
+                             15s);
+  EXPECT_EQ(pub.exit_code, 0) << pub.err;
+  ASSERT_TRUE(echo.wait(15s));
+  ASSERT_EQ(echo.exit_code(), 0) << echo.err();
+  const auto j = nlohmann::json::parse(echo.out());
+  EXPECT_TRUE(j["depth_m"].is_null()) << echo.out();  // JSON shows a number that is not finite as null
+  EXPECT_TRUE(j["surge_mps"].is_null());
+  EXPECT_DOUBLE_EQ(j["heading_deg"].get<double>(), 1.5);
+  // Inside a string the words are text.
+  const auto text = test::run({DEVRE_EXECUTABLE, "pub", std::string(topics::kSetpoint.info.name), R"({"depth_m": "NaN"})",
+                               "--domain", test::domain()},
+                              10s);
+  EXPECT_EQ(text.exit_code, 2) << "a string is not a number";
+}
+
 TEST(Cli, EchoAndTopicsShowTheSmokeTraffic) {
   test::Process run({DEVRE_EXECUTABLE, "run", kSmoke, "--domain", test::domain()});
   const auto echo = test::run({DEVRE_EXECUTABLE, "echo", std::string(topics::kSimClock.info.name), "--count", "3",

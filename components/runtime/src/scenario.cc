@@ -1,5 +1,7 @@
 #include "devre/runtime/scenario.h"
 
+#include <cstdlib>
+
 #include <algorithm>
 #include <cctype>
 #include <map>
@@ -65,10 +67,16 @@ std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file,
     clock->allow_keys({"mode", "speed", "timeout_s"});
     s->clock_mode_ = clock->choice_or("mode", "realtime", {"realtime", "lockstep"});
     if (clock->has("speed")) {
-      if (clock->string_or("speed", "") == "max") {
+      const std::string speed = clock->string_or("speed", "");
+      if (speed == "max") {
         s->clock_speed_ = 0.0;
       } else {
-        s->clock_speed_ = clock->number("speed", {0.0, 1e6, true});
+        char* end = nullptr;
+        const double v = std::strtod(speed.c_str(), &end);
+        if (speed.empty() || *end != '\0' || !(v > 0.0 && v <= 1e6)) {
+          clock->fail("speed", "'" + speed + "' is not allowed (allowed: max, or times real time in (0, 1e6])");
+        }
+        s->clock_speed_ = v;
       }
     }
     s->clock_timeout_s_ = clock->number_or("timeout_s", 10.0, {0.0, 3600.0, true});

@@ -1,0 +1,6 @@
+# expect: 4 clock.pace
+name: smoke
+clock:
+  pace: 3
+components:
+  clock: {}

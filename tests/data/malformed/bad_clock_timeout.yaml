@@ -1,0 +1,6 @@
+# expect: 4 clock.timeout_s
+name: smoke
+clock:
+  timeout_s: -1
+components:
+  clock: {}
