@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "eventually.h"
 #include "scenario_host.h"
 
 namespace devre {
@@ -63,10 +64,7 @@ TEST_F(ControlNodes, CalibrationShiftsDepthByTheZeroPressure) {
   Participant late(kDomain, "late");
   auto cal = late.reader(topics::kNavCalibration, 4);
   std::optional<nav::Calibration> got;
-  for (int i = 0; i < 200 && !got; ++i) {
-    got = last_of(cal);
-    std::this_thread::sleep_for(10ms);
-  }
+  test::eventually([&] { return (got = last_of(cal)).has_value(); }, 2s);
   ASSERT_TRUE(got.has_value());
   EXPECT_NEAR(got->zero_depth_pressure_bar(), p2m, 1e-9);
 

@@ -11,6 +11,7 @@
 #include "devre/runtime/host.h"
 #include "devre/runtime/introspect.h"
 #include "devre/runtime/shm.h"
+#include "eventually.h"
 #include "process.h"
 #include "registry.h"
 #include "system/monitor_component.h"
@@ -21,15 +22,7 @@ namespace {
 using namespace std::chrono_literals;
 const int kDomain = std::stoi(test::domain());
 
-template <typename Pred>
-bool eventually(Pred&& pred, std::chrono::milliseconds timeout = 5s) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return pred();
-}
+using test::eventually;
 
 TEST(Bus, TwoParticipantsExchangeStampedSamples) {
   ManualClock clock(1'000'000'000);

@@ -222,6 +222,7 @@ void ComponentHost::run(Slot& slot) {
     spdlog::error("{}: {}", config.name, e.what());
     failed_.store(true);
     mark_activated(false);
+    arrive_deactivated();
     return;
   }
   Participant& bus = *slot.bus;
@@ -258,9 +259,12 @@ void ComponentHost::run(Slot& slot) {
     publish_health(hw, config, bus, book, system::STATE_FAULT, overruns, uptime());
     failed_.store(true);
     mark_activated(false);
-    guarded("shutdown", [&] { slot.component->shutdown(); });
     if (hw != nullptr) hw->wait_acknowledged(std::chrono::milliseconds(500));
+    arrive_deactivated();
+    std::lock_guard<std::mutex> teardown(teardown_mutex_);
+    guarded("shutdown", [&] { slot.component->shutdown(); });
     health.reset();
+    slot.bus.reset();
     return;
   }
   publish_health(hw, config, bus, book, system::STATE_ACTIVE, overruns, uptime());
@@ -350,10 +354,24 @@ void ComponentHost::run(Slot& slot) {
   publish_health(hw, config, bus, book, system::STATE_FINISHED, overruns, uptime());
   // The last heartbeat must reach the monitors before its writer goes.
   if (hw != nullptr) hw->wait_acknowledged(std::chrono::milliseconds(1000));
+  // No component deletes its entities while another still writes (a last zero command is
+  // delivered into the reader inside write()), and one at a time: Fast DDS 2.9 can crash when
+  // participants of one process remove endpoints at the same moment (seen: a segmentation fault
+  // in the intra-process delivery of discovery data during a concurrent deletion).
+  arrive_deactivated();
+  std::lock_guard<std::mutex> teardown(teardown_mutex_);
   guarded("shutdown", [&] { slot.component->shutdown(); });
   health.reset();
   slot.bus.reset();
   spdlog::info("{} stopped", config.name);
+}
+
+void ComponentHost::arrive_deactivated() {
+  std::unique_lock<std::mutex> lock(barrier_mutex_);
+  ++deactivated_;
+  barrier_cv_.notify_all();
+  // A component stuck in a step never arrives: the others go on after a while.
+  barrier_cv_.wait_for(lock, std::chrono::seconds(3), [&] { return deactivated_ >= slots_.size(); });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -385,11 +403,38 @@ void ComponentHost::run_lockstep() {
       }
     }
   });
+  // The protocol's own participant and endpoints live here, so that they are deleted under the
+  // teardown lock like every component's (see run()).
+  std::unique_ptr<Participant> proto;
+  Wakeup wake;
+  Reader<system::LockstepAck> acks;
+  Writer<system::Clock> ticks_out;
+  Reader<system::Clock> ticks_in;
+  Writer<system::LockstepAck> ack_out;
   try {
-    if (options_.clock.master) lockstep_master();
-    else lockstep_follower();
+    const ClockOptions& co = options_.clock;
+    proto = std::make_unique<Participant>(options_.domain_id, "lockstep@" + co.site, options_.network, clock_.get());
+    proto->enable_lockstep();
+    proto->set_stamp_tolerance_ns(kNever / 4);
+    if (co.master) {
+      acks = proto->reader(topics::kLockstep, 4096, &wake);
+      ticks_out = proto->writer(topics::kSimClock, {common::SOURCE_VIRTUAL, "lockstep@" + co.site}, false);
+      lockstep_master(wake, acks, ticks_out);
+    } else {
+      ticks_in = proto->reader(topics::kSimClock, 1 << 16, &wake);
+      ack_out = proto->writer(topics::kLockstep, {common::SOURCE_VIRTUAL, co.site}, false);
+      lockstep_follower(wake, ticks_in, ack_out);
+    }
   } catch (const std::exception& e) {
     finish(true, std::string("lockstep: ") + e.what());
+  }
+  {
+    std::lock_guard<std::mutex> teardown(teardown_mutex_);
+    acks.reset();
+    ticks_out.reset();
+    ticks_in.reset();
+    ack_out.reset();
+    proto.reset();
   }
   {
     std::lock_guard<std::mutex> lock(watchdog_mutex_);
@@ -467,14 +512,8 @@ std::string ComponentHost::step_due(std::int64_t t) {
   return "";
 }
 
-void ComponentHost::lockstep_master() {
+void ComponentHost::lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& acks, Writer<system::Clock>& ticks_out) {
   const ClockOptions& co = options_.clock;
-  Participant proto(options_.domain_id, "lockstep@" + co.site, options_.network, clock_.get());
-  proto.enable_lockstep();
-  proto.set_stamp_tolerance_ns(kNever / 4);
-  Wakeup wake;
-  auto acks = proto.reader(topics::kLockstep, 4096, &wake);
-  auto ticks_out = proto.writer(topics::kSimClock, {common::SOURCE_VIRTUAL, "lockstep@" + co.site}, false);
 
   std::map<std::string, Site> sites;
   std::set<std::string> local;
@@ -663,14 +702,9 @@ void ComponentHost::lockstep_master() {
   }
 }
 
-void ComponentHost::lockstep_follower() {
+void ComponentHost::lockstep_follower(Wakeup& wake, Reader<system::Clock>& ticks_in,
+                                      Writer<system::LockstepAck>& ack_out) {
   const ClockOptions& co = options_.clock;
-  Participant proto(options_.domain_id, "lockstep@" + co.site, options_.network, clock_.get());
-  proto.enable_lockstep();
-  proto.set_stamp_tolerance_ns(kNever / 4);
-  Wakeup wake;
-  auto ticks_in = proto.reader(topics::kSimClock, 1 << 16, &wake);
-  auto ack_out = proto.writer(topics::kLockstep, {common::SOURCE_VIRTUAL, co.site}, false);
 
   auto local_marks = [&] {
     std::vector<system::WriterMark> out;

@@ -92,13 +92,15 @@ class ComponentHost {
   struct Site;
   void run(Slot& slot);
   void run_lockstep();
-  void lockstep_master();
-  void lockstep_follower();
+  void lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& acks, Writer<system::Clock>& ticks_out);
+  void lockstep_follower(Wakeup& wake, Reader<system::Clock>& ticks_in, Writer<system::LockstepAck>& ack_out);
   // Recreates best effort the endpoints of volatile topics that only this site uses.
   void relax_local_topics(const std::map<std::string, std::pair<std::uint32_t, std::uint32_t>, std::less<>>& totals);
   // Steps the local components due at `t`; returns why it could not ("" when done).
   std::string step_due(std::int64_t t);
   void finish(bool failed, const std::string& why);
+  // Every component thread arrives here after deactivating (or failing); waits for the others.
+  void arrive_deactivated();
 
   HostOptions options_;
   std::unique_ptr<Clock> clock_;
@@ -119,6 +121,10 @@ class ComponentHost {
   std::mutex watchdog_mutex_;
   std::condition_variable watchdog_cv_;
   bool scheduler_done_ = false;
+  std::mutex barrier_mutex_;
+  std::condition_variable barrier_cv_;
+  std::size_t deactivated_ = 0;
+  std::mutex teardown_mutex_;  // one component's entities are deleted at a time
 };
 
 // SIGINT and SIGTERM as a stop request. install() blocks both signals in the calling thread and
