@@ -143,8 +143,14 @@ int run_instances(Scenario& scenario, const std::vector<std::string>& names, dou
   host.join();
   if (lockstep) {
     const double w = std::chrono::duration<double>(clock::now() - wall_start).count();
-    spdlog::info("lockstep: {:.2f} s of scenario time in {} ticks, {:.2f} s of wall time", ns_to_s(host.scenario_ns()),
-                 host.ticks(), w);
+    const double t = ns_to_s(host.scenario_ns());
+    if (host.tick_wall_s() > 0) {
+      spdlog::info("lockstep: {:.2f} s of scenario time in {} ticks: {:.3f} s of wall time for the ticks ({:.0f}x real "
+                   "time), {:.2f} s with start-up and shutdown",
+                   t, host.ticks(), host.tick_wall_s(), t / host.tick_wall_s(), w);
+    } else {
+      spdlog::info("lockstep: {:.2f} s of scenario time in {} ticks, {:.2f} s of wall time", t, host.ticks(), w);
+    }
     if (host.failed() && !host.reason().empty()) std::cerr << "devre: " << host.reason() << '\n';
     auto prof = host.profile();
     std::sort(prof.begin(), prof.end(), [](const auto& a, const auto& b) { return a.wall_s > b.wall_s; });

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Lockstep speed (issue: runtime): experiment 1, 160 s of scenario time, as fast as the machine
 # allows, in one process (scenarios/virtual_depth.yaml) and as the paper's three sites in three
-# processes (scenarios/lab_depth.yaml). Prints the median wall time of REPS runs of each and its
-# factor over real time, against a baseline measured in the same run: the same command for 0.02 s
-# of scenario time (process start, participants, discovery and matching: what a run pays before
-# its first tick). Not a test: docs/BENCHMARKS.md records its figures.
+# processes (scenarios/lab_depth.yaml). Prints, as medians of REPS runs, the wall time of the
+# whole command(s) and of the tick loop alone (first tick to stop, as the master reports it), with
+# their factors over real time; the baseline measured in the same run is the same command for
+# 0.02 s of scenario time (process start, participants, discovery, matching and shutdown: what a
+# run pays whatever its length). Not a test: docs/BENCHMARKS.md records its figures.
 #
 #   tests/bench/bench_lockstep.sh [BUILD_DIR] [REPS]      (defaults: build, 5)
 set -euo pipefail
@@ -23,13 +24,16 @@ DEVRE="$ROOT/$DEVRE"
 now() { date +%s.%N; }
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
 
+# The master's "s of wall time for the ticks" figure of the last run.
+tick_loop() { grep -ho "[0-9.]* s of wall time for the ticks" "$1" | cut -d' ' -f1; }
+
 one_process() {  # $1 = duration [s of scenario time]
   local t0 t1
   t0=$(now)
   "$DEVRE" run "$ROOT/scenarios/virtual_depth.yaml" --clock lockstep --speed max --duration "$1" \
     --domain "$DOMAIN" >"$OUT/run.log" 2>&1 || { cat "$OUT/run.log" >&2; exit 1; }
   t1=$(now)
-  echo "$t1 - $t0" | bc -l
+  echo "$(echo "$t1 - $t0" | bc -l) $(tick_loop "$OUT/run.log")"
 }
 
 three_sites() {  # $1 = duration [s of scenario time]
@@ -42,15 +46,17 @@ three_sites() {  # $1 = duration [s of scenario time]
   done
   for p in "${pids[@]}"; do wait "$p" || { cat "$OUT"/*.log >&2; exit 1; }; done
   t1=$(now)
-  echo "$t1 - $t0" | bc -l
+  echo "$(echo "$t1 - $t0" | bc -l) $(tick_loop "$OUT/simulator.log")"
 }
 
 report() {  # $1 = name, $2 = function
-  local base full
-  base=$(for _ in $(seq "$REPS"); do "$2" 0.02; done | median)
-  full=$(for _ in $(seq "$REPS"); do "$2" 160; done | median)
-  printf '%-28s baseline (0.02 s) %6.2f s   160 s run %6.2f s   %5.0fx real time   ticks alone %5.0fx\n' \
-    "$1" "$base" "$full" "$(echo "160 / $full" | bc -l)" "$(echo "160 / ($full - $base)" | bc -l)"
+  local base runs full ticks
+  base=$(for _ in $(seq "$REPS"); do "$2" 0.02; done | cut -d' ' -f1 | median)
+  runs=$(for _ in $(seq "$REPS"); do "$2" 160; done)
+  full=$(echo "$runs" | cut -d' ' -f1 | median)
+  ticks=$(echo "$runs" | cut -d' ' -f2 | median)
+  printf '%-26s whole command %5.2f s (%4.0fx)   tick loop %5.3f s (%4.0fx)   baseline 0.02 s run %5.2f s\n' \
+    "$1" "$full" "$(echo "160 / $full" | bc -l)" "$ticks" "$(echo "160 / $ticks" | bc -l)" "$base"
 }
 
 echo "bench_lockstep: median of $REPS runs each, $(nproc) cores, load $(cut -d' ' -f1 /proc/loadavg)"

@@ -556,7 +556,9 @@ void ComponentHost::lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& a
     c.epoch_ns(0);
     ticks_out.write_stamped(c, c.scenario_time_ns());
   };
+  std::optional<steady::time_point> ticking_since;
   auto stop_all = [&](const std::string& why, bool failed) {
+    if (ticking_since) tick_wall_s_.store(std::chrono::duration<double>(steady::now() - *ticking_since).count());
     system::Clock c;
     c.phase(system::CLOCK_STOP);
     c.scenario_time_ns(clock_->now_ns());
@@ -642,6 +644,7 @@ void ComponentHost::lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& a
   // 3. Ticks.
   const std::int64_t end_ns = co.duration_s > 0 ? s_to_ns(co.duration_s) : kNever;
   const auto wall_start = steady::now();
+  ticking_since = wall_start;
   const auto timeout = wall(co.timeout_s);
   for (std::uint64_t tick = 1;; ++tick) {
     std::int64_t t = kNever;

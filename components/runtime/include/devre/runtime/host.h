@@ -77,6 +77,8 @@ class ComponentHost {
   // Lockstep: the scenario time reached [ns] and the ticks stepped.
   std::int64_t scenario_ns() const;
   std::uint64_t ticks() const { return ticks_.load(); }
+  // Lockstep master: wall time from the first tick to the stop [s] (start-up and shutdown excluded).
+  double tick_wall_s() const { return tick_wall_s_.load(); }
   const Clock& clock() const { return *clock_; }
   // Lockstep: per component, the steps taken and the wall time they took (inputs awaited and
   // step), for `devre run --profile`. Read after join().
@@ -112,6 +114,7 @@ class ComponentHost {
   std::atomic<bool> failed_{false};
   std::atomic<bool> finished_{false};
   std::atomic<std::uint64_t> ticks_{0};
+  std::atomic<double> tick_wall_s_{0.0};
   mutable std::mutex reason_mutex_;
   std::string reason_;
   Marks marks_;  // the marks of the tick being stepped (lockstep)
