@@ -148,3 +148,53 @@ TEST(HeadingControl, StepResponseWithinTheDerivedBounds) {
 
 }  // namespace
 }  // namespace devre
+
+namespace devre::lowlevel_core {
+namespace {
+
+// Who commands the thrusters, without DDS: each input's age against its timeout.
+TEST(Arbiter, AFreshTeleopWithItsDeadmanHeldTakesOver) {
+  ArbiterInputs in;
+  in.teleop_age_ns = 100'000'000;
+  in.deadman = true;
+  in.nav_age_ns = 0;
+  in.setpoint_age_ns = 0;
+  EXPECT_EQ(arbitrate(in, {}).authority, Authority::kTeleop);
+  in.deadman = false;
+  const auto released = arbitrate(in, {});
+  EXPECT_EQ(released.authority, Authority::kZero) << "a fresh teleop without deadman is not the loops either";
+  EXPECT_EQ(released.why_zero, "teleop: deadman released");
+}
+
+TEST(Arbiter, AStaleTeleopGivesTheThrustersBackToTheLoops) {
+  ArbiterInputs in;
+  in.teleop_age_ns = 300'000'001;  // just past the 0.3 s timeout
+  in.deadman = true;
+  in.nav_age_ns = 10;
+  in.setpoint_age_ns = 10;
+  EXPECT_EQ(arbitrate(in, {}).authority, Authority::kAutomatic);
+  in.teleop_only = true;  // unless the loops are not allowed to
+  const auto d = arbitrate(in, {});
+  EXPECT_EQ(d.authority, Authority::kZero);
+  EXPECT_EQ(d.why_zero, "teleop: no fresh teleop sample (deadman)");
+  in.teleop_age_ns.reset();
+  EXPECT_EQ(arbitrate(in, {}).authority, Authority::kZero) << "teleop only, never a sample";
+}
+
+TEST(Arbiter, TheLoopsNeedFreshNavigationAndSetPoints) {
+  ArbiterInputs in;
+  ArbiterTimeouts t;
+  EXPECT_EQ(arbitrate(in, t).why_zero, "no fresh nav/state") << "nothing yet";
+  in.nav_age_ns = t.nav_ns;  // at the timeout: still fresh
+  EXPECT_EQ(arbitrate(in, t).why_zero, "no fresh control/setpoint");
+  in.setpoint_age_ns = t.setpoint_ns;
+  EXPECT_EQ(arbitrate(in, t).authority, Authority::kAutomatic);
+  in.nav_age_ns = t.nav_ns + 1;
+  EXPECT_EQ(arbitrate(in, t).why_zero, "no fresh nav/state") << "navigation lost: zero, whatever the set point";
+  in.nav_age_ns = 0;
+  in.setpoint_age_ns = t.setpoint_ns + 1;
+  EXPECT_EQ(arbitrate(in, t).why_zero, "no fresh control/setpoint");
+}
+
+}  // namespace
+}  // namespace devre::lowlevel_core

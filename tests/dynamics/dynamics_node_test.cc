@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "eventually.h"
 #include "scenario_host.h"
 
 namespace devre {
@@ -83,6 +84,39 @@ TEST_F(VehicleNodes, BadSetPointsAreRejectedAndSilenceStopsThePropellers) {
   EXPECT_GE(rejected, 20u) << "10 NaN and 20 wrongly sized set points";
   EXPECT_EQ(state, system::STATE_FAULT);
   EXPECT_NE(why.find("set points stopped"), std::string::npos) << why;
+}
+
+// A model that diverges (tests/data/vehicles/unstable.yaml: a heave damping far too stiff for
+// its RK4 step; commands cannot do it, the model clamps them to the propellers' limits) puts the
+// dynamics in FAULT for good, with why, and it publishes no more states: never one that is not
+// finite.
+class DivergingNodes : public test::ScenarioHostTest {
+ protected:
+  DivergingNodes() : ScenarioHostTest("tests/data/scenarios/diverging.yaml", 0.2) {}
+};
+
+TEST_F(DivergingNodes, ADivergingModelIsAFaultAndStopsPublishing) {
+  Participant p(kDomain, "test-observer");
+  auto state = p.reader(topics::kSimState, 4096);
+  auto health = p.reader(topics::kHealth, 1024);
+  std::optional<system::Health> dyn;
+  ASSERT_TRUE(test::eventually([&] {
+    for (auto& h : health.take()) {
+      if (h.header().source_id() == "dynamics") dyn = h;
+    }
+    return dyn && dyn->state() == system::STATE_FAULT;
+  }));
+  EXPECT_NE(dyn->last_error().find("the model diverged"), std::string::npos) << dyn->last_error();
+  EXPECT_EQ(dyn->errors(), 1u) << "reported once, not at every tick";
+  state.take();
+  std::this_thread::sleep_for(500ms);  // the stimulus: 10 periods of the 20 Hz dynamics
+  EXPECT_TRUE(state.take().empty()) << "states after the divergence";
+  EXPECT_EQ(p.counters().rejected.load(), 0u) << "no state that is not finite ever went out";
+  for (auto& h : health.take()) {
+    if (h.header().source_id() == "dynamics") {
+      EXPECT_EQ(h.state(), system::STATE_FAULT) << "FAULT for good";
+    }
+  }
 }
 
 TEST(VehicleCli, PubDrivesTheVehicleAndEchoShowsIt) {

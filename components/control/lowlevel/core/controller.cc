@@ -78,4 +78,18 @@ Eigen::Matrix<double, 6, 1> Allocator::force_of(const Eigen::VectorXd& omega) co
   return b_ * f;
 }
 
+Arbitration arbitrate(const ArbiterInputs& in, const ArbiterTimeouts& timeouts) {
+  const bool teleop_fresh = in.teleop_age_ns && *in.teleop_age_ns <= timeouts.teleop_ns;
+  if (teleop_fresh || in.teleop_only) {
+    if (!teleop_fresh) return {Authority::kZero, "teleop: no fresh teleop sample (deadman)"};
+    if (!in.deadman) return {Authority::kZero, "teleop: deadman released"};
+    return {Authority::kTeleop, ""};
+  }
+  if (!in.nav_age_ns || *in.nav_age_ns > timeouts.nav_ns) return {Authority::kZero, "no fresh nav/state"};
+  if (!in.setpoint_age_ns || *in.setpoint_age_ns > timeouts.setpoint_ns) {
+    return {Authority::kZero, "no fresh control/setpoint"};
+  }
+  return {Authority::kAutomatic, ""};
+}
+
 }  // namespace devre::lowlevel_core

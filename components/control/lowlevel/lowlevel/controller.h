@@ -9,6 +9,9 @@
 #include <Eigen/Core>
 
 #include <string>
+#include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace devre::lowlevel_core {
@@ -74,5 +77,32 @@ class Allocator {
   std::vector<int> group_;  // dominant axis 0 x, 1 y, 2 z
   Eigen::Matrix<double, 6, 1> axis_limits_;
 };
+
+// Who commands the thrusters now: the operator's joystick, the automatic loops, or nobody (zero
+// thrust, and why). A fresh teleop sample (younger than the teleop timeout) takes over from the
+// loops; it commands only while its deadman is held. In teleop-only mode a missing teleop is zero
+// thrust, never the loops. The loops need a fresh navigation estimate and a fresh set point.
+enum class Authority { kTeleop, kAutomatic, kZero };
+
+struct ArbiterInputs {
+  bool teleop_only = false;
+  std::optional<std::int64_t> teleop_age_ns;    // nullopt: no teleop sample ever
+  bool deadman = false;                         // of the newest teleop sample
+  std::optional<std::int64_t> nav_age_ns;       // nullopt: no navigation estimate ever
+  std::optional<std::int64_t> setpoint_age_ns;  // nullopt: no set point ever
+};
+
+struct ArbiterTimeouts {
+  std::int64_t teleop_ns = 300'000'000;
+  std::int64_t nav_ns = 500'000'000;
+  std::int64_t setpoint_ns = 2'000'000'000;
+};
+
+struct Arbitration {
+  Authority authority;
+  std::string why_zero;  // "" unless kZero
+};
+
+Arbitration arbitrate(const ArbiterInputs& in, const ArbiterTimeouts& timeouts);
 
 }  // namespace devre::lowlevel_core

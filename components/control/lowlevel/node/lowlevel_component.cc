@@ -107,27 +107,28 @@ void LowLevelComponent::step(Context& ctx) {
   }
 
   Eigen::Matrix<double, 6, 1> tau = Eigen::Matrix<double, 6, 1>::Zero();
-  std::string why_zero;
-  const bool teleop_fresh = teleop_ && now - teleop_seen_ns_ <= teleop_timeout_ns_;
-  if (teleop_fresh || teleop_only_) {
-    if (!teleop_fresh) {
-      why_zero = "teleop: no fresh teleop sample (deadman)";
-    } else if (!teleop_->deadman()) {
-      why_zero = "teleop: deadman released";
-    } else {
-      const auto& lim = allocator_->axis_limits();
-      tau << teleop_->surge() * lim(0), teleop_->sway() * lim(1), teleop_->heave() * lim(2), 0, 0,
-          teleop_->yaw() * lim(5);
-    }
+  lowlevel_core::ArbiterInputs in;
+  in.teleop_only = teleop_only_;
+  if (teleop_) {
+    in.teleop_age_ns = now - teleop_seen_ns_;
+    in.deadman = teleop_->deadman();
+  }
+  if (nav_) in.nav_age_ns = now - nav_seen_ns_;
+  if (setpoint_) in.setpoint_age_ns = now - setpoint_seen_ns_;
+  const auto decision = lowlevel_core::arbitrate(in, {teleop_timeout_ns_, nav_timeout_ns_, setpoint_timeout_ns_});
+  const std::string& why_zero = decision.why_zero;
+  if (decision.authority != lowlevel_core::Authority::kAutomatic) {
+    // The loops start afresh when they get the thrusters back.
     depth_pid_.reset();
     heading_pid_.reset();
     surge_pid_.reset();
     sway_pid_.reset();
-  } else if (!nav_ || now - nav_seen_ns_ > nav_timeout_ns_) {
-    why_zero = "no fresh nav/state";
-  } else if (!setpoint_ || now - setpoint_seen_ns_ > setpoint_timeout_ns_) {
-    why_zero = "no fresh control/setpoint";
-  } else {
+  }
+  if (decision.authority == lowlevel_core::Authority::kTeleop) {
+    const auto& lim = allocator_->axis_limits();
+    tau << teleop_->surge() * lim(0), teleop_->sway() * lim(1), teleop_->heave() * lim(2), 0, 0,
+        teleop_->yaw() * lim(5);
+  } else if (decision.authority == lowlevel_core::Authority::kAutomatic) {
     const auto& sp = *setpoint_;
     const auto& nv = *nav_;
     if (sp.depth_active()) tau(2) = depth_pid_.update(sp.depth_m() - nv.depth_m(), nv.depth_rate_mps(), dt);

@@ -1,0 +1,166 @@
+# GARBI with an absurd heave damping (1e9 N s/m): RK4 at dt_s = 0.01 s is unstable on that mode
+# (h * lambda = -6.7e4, far outside the stability region), so the model diverges within a few
+# steps of any heave speed. For the test of a diverging dynamics (tests/dynamics/dynamics_node_test.cc).
+name: garbi
+description: GARBI underwater robot (paper section 3.1), 4 thrusters, passively stable in roll and pitch
+dynamics:
+  dimensions_m: [1.3, 0.7, 0.9]          # L, W, H (paper)
+  mass_kg: 150                           # paper
+  # Homogeneous box about its centre: Ixx = m/12 (W^2 + H^2) = 12.5 * 1.30 = 16.25,
+  # Iyy = m/12 (L^2 + H^2) = 12.5 * 2.50 = 31.25, Izz = m/12 (L^2 + W^2) = 12.5 * 2.18 = 27.25.
+  # Symmetric about xz and (nearly) yz, so the products of inertia are taken as zero.
+  inertia_kgm2: [16.25, 31.25, 27.25]
+  # Centre of buoyancy at the centre of the envelope (displaced volume symmetric about the origin),
+  # centre of gravity BG = 0.10 m below it (bottle, batteries and thrusters low in the frame, the
+  # air-filled hull high): the passive roll/pitch stability of the paper. BG is set by pitch at
+  # speed: the Munk moment of the added mass (C_A) turns the nose away from the flow with a
+  # stiffness (Z_wdot - X_udot) U^2 = (76.8 - 40.6) * 1.543^2 = 86 N m/rad at 3 knots, which the
+  # righting moment W BG must exceed. BG = 0.06 m (88 N m/rad) would leave no margin; 0.10 m gives
+  # W BG = 1471.5 * 0.10 = 147 N m/rad, 1.7 times the Munk stiffness at top speed. Roll period
+  # 2 pi sqrt((Ixx + K_pdot) / (W BG)) = 2.1 s, pitch period (Iyy + M_qdot) 2.9 s.
+  cog_m: [0.0, 0.0, 0.10]
+  cob_m: [0.0, 0.0, 0.0]
+  # Slightly positive: B = rho g V = 1025 * 9.81 * 0.1468 = 1476.1 N vs W = 150 * 9.81 = 1471.5 N,
+  # net +4.6 N, so the vehicle surfaces with the thrusters off; its rise speed, from
+  # Z_w w + Z_ww w^2 = 4.6, is 0.094 m/s.
+  displaced_volume_m3: 0.1468
+  water_density_kgm3: 1025
+  gravity_mps2: 9.81
+  # Added mass of an equivalent ellipsoid: the envelope's proportions (semi-axes in the ratio
+  # 0.65 : 0.35 : 0.45) scaled to the displaced volume 0.1468 m^3, i.e. the closed, air-filled
+  # body the flow goes round (the frame, thrusters and arms around it add drag, little added
+  # mass): semi-axes a, b, c = 0.455, 0.245, 0.315 m, fluid mass m_f = rho V = 150.5 kg
+  # (Lamb, Hydrodynamics, 1932, sec. 114-115; Imlay, DTMB report 1528, 1961). With the shape
+  # integrals
+  #   alpha0 = a b c Int_0^inf dl / ((a^2 + l) Delta), Delta = sqrt((a^2 + l)(b^2 + l)(c^2 + l)),
+  # and beta0, gamma0 likewise with b^2, c^2 (numerically 0.4250, 0.8992, 0.6758; sum 2):
+  #   -X_udot = alpha0 / (2 - alpha0) m_f = 0.270 m_f = 40.6 kg
+  #   -Y_vdot = beta0 / (2 - beta0) m_f   = 0.817 m_f = 122.9 kg
+  #   -Z_wdot = gamma0 / (2 - gamma0) m_f = 0.510 m_f = 76.8 kg
+  #   -K_pdot = m_f/5 (b^2 - c^2)^2 (gamma0 - beta0) / (2 (b^2 - c^2) + (b^2 + c^2)(beta0 - gamma0))
+  #           = 0.24 kg m^2
+  #   -M_qdot, -N_rdot: the same with (a, b, c) and (alpha0, beta0, gamma0) exchanged cyclically:
+  #           0.63, 1.84 kg m^2
+  added_mass: [40.6, 122.9, 76.8, 0.24, 0.63, 1.84]
+  # Quadratic damping from drag coefficients, 0.5 rho C_d A (Hoerner, Fluid-Dynamic Drag, 1965):
+  #   surge: faired bow, Re = U W / nu = 1.54 * 0.7 / 1.2e-6 = 9e5, past the drag crisis of a
+  #          rounded body: C_d = 0.2 on A = W H = 0.63 m^2 -> X_uu = 64.6
+  #   sway, heave: rounded box section in cross flow, C_d = 0.6 on L H = 1.17 and L W = 0.91 m^2
+  #          -> Y_vv = 359.8, Z_ww = 279.8
+  #   roll, pitch, yaw: strip theory, the same C_d = 0.6 on each face, 0.5 rho C_d h Int |s|^3 ds:
+  #          K_pp = 0.5 rho C_d L (W^4 + H^4)/32 = 11.2, M_qq = 0.5 rho C_d W (L^4 + H^4)/32 = 23.6,
+  #          N_rr = 0.5 rho C_d H (L^4 + W^4)/32 = 26.8
+  # Linear damping. Surge from the top speed: both horizontal thrusters at full speed give
+  # 2 * 81 = 162 N (thrusters below), and at terminal speed U = 1.543 m/s
+  #   2 k omega_max^2 = X_u U + X_uu U^2  ->  X_u = (162 - 64.6 * 1.543^2) / 1.543 = 5.31 N s/m
+  # (check: 64.6 U^2 + 5.31 U = 162 gives U = 1.5430 m/s). Heave takes the same linear/quadratic
+  # crossover speed U_c = X_u / X_uu = 0.0822 m/s: Z_w = 279.8 U_c = 23.0.
+  # Sway and yaw are set by directional stability instead. The yaw Munk moment
+  # (Y_vdot - X_udot) u v, with no fins and no restoring force in yaw, makes straight flight
+  # unstable unless Y_v N_r > (m - X_udot)(Y_vdot - X_udot) U^2 = 190.6 * 82.3 * 1.543^2 = 37,350
+  # (linearised sway-yaw equations). At speed the hull's cross-flow lift provides that damping:
+  # slender-body theory on the side area L H = 1.17 m^2, aspect ratio H^2 / (L H) = 0.69, gives
+  # C_L_beta = pi/2 * 0.69 = 1.09 /rad. That lift grows with u, which the diagonal D of eq. 1
+  # cannot express, so it is linearised at the top speed, where stability is needed most:
+  #   Y_v = 0.5 rho U C_L_beta L H = 0.5 * 1025 * 1.543 * 1.09 * 1.17 = 1006 N s/m
+  #   N_r = 0.5 rho U C_L_beta H L^3 / 12 (strip theory, cross flow r x) = 142 N m s/rad
+  # Y_v N_r = 142,900, 3.8 times the Munk term at 3 knots. Below top speed this overdamps sway and
+  # yaw (time constants (m + Y_vdot) / Y_v = 0.27 s, (Izz + N_rdot) / N_r = 0.20 s; full differential
+  # thrust turns at 18.5 deg/s); the crossover rule (Y_v = 29.6, N_r = 3.4) would make the vehicle
+  # spin out of straight flight within seconds of the smallest asymmetry.
+  # Roll and pitch get a small-amplitude damping ratio zeta = 0.25, typical of free-decay tests of
+  # ROVs with thrusters and appendages (the crossover rule would give zeta ~ 0.02, twenty
+  # oscillations before settling): K_p = 2 zeta sqrt(W BG (Ixx + K_pdot)) = 0.5 sqrt(147.15 * 16.49)
+  # = 24.6, M_q = 0.5 sqrt(147.15 * 31.88) = 34.2 N m s/rad.
+  damping_linear: [5.31, 1006, 1.0e9, 24.6, 34.2, 142]   # heave: absurdly stiff for dt_s (the test)
+  damping_quadratic: [64.6, 359.8, 279.8, 11.2, 23.6, 26.8]
+  current_E_mps: [0.0, 0.0, 0.0]        # still water; a scenario may set a current
+  # RK4 step: the fastest modes are the sway damping, (m + Y_vdot) / Y_v = 0.27 s, and the roll
+  # oscillation, omega_n = 3.0 rad/s: |lambda| dt <= 0.04, far inside RK4's stability limit (2.8),
+  # with a relative error ~1e-7 per period.
+  dt_s: 0.01
+
+# Thrusters: a 0.13 m ducted propeller, bollard thrust coefficient K_T = 0.35:
+# k = K_T rho D^4 / (2 pi)^2 = 0.35 * 1025 * 0.13^4 / 39.5 = 2.6e-3 -> 2.5e-3 N/(rad/s)^2;
+# max 180 rad/s (1719 rpm) gives k omega_max^2 = 81 N per thruster; 0 to full speed in 0.3 s
+# (600 rad/s^2). Positive omega pushes the vehicle along `direction`.
+# Horizontal pair aft, 0.30 m either side of the centre line, at the height of the centre of
+# buoyancy: together surge, in opposition yaw (+/-0.30 m * 81 N each, top yaw rate 18.5 deg/s).
+# The vertical pair is fore/aft (heave and pitch) rather than port/starboard (heave and roll): the
+# 0.9 m lever along the 1.3 m length gives more authority, and pitch is the axis forward motion
+# disturbs (surge thrust 0.10 m above the CG, the Munk moment of the hull), while roll of this
+# port/starboard symmetric vehicle is excited by nothing but sway and is passively damped.
+# The optional lateral thruster (paper) is described but disabled: set enabled: true to fit it;
+# it then becomes command index 4.
+thrusters:
+  - name: port_horizontal
+    position_m: [-0.45, -0.30, 0.0]
+    direction: [1.0, 0.0, 0.0]
+    gain_n_per_radps2: 2.5e-3
+    max_omega_radps: 180
+    max_slew_radps2: 600
+  - name: starboard_horizontal
+    position_m: [-0.45, 0.30, 0.0]
+    direction: [1.0, 0.0, 0.0]
+    gain_n_per_radps2: 2.5e-3
+    max_omega_radps: 180
+    max_slew_radps2: 600
+  - name: fore_vertical
+    position_m: [0.45, 0.0, 0.0]
+    direction: [0.0, 0.0, 1.0]
+    gain_n_per_radps2: 2.5e-3
+    max_omega_radps: 180
+    max_slew_radps2: 600
+  - name: aft_vertical
+    position_m: [-0.45, 0.0, 0.0]
+    direction: [0.0, 0.0, 1.0]
+    gain_n_per_radps2: 2.5e-3
+    max_omega_radps: 180
+    max_slew_radps2: 600
+  - name: lateral
+    position_m: [0.0, 0.0, 0.10]           # through the centre of gravity: sway without roll
+    direction: [0.0, 1.0, 0.0]
+    gain_n_per_radps2: 2.5e-3
+    max_omega_radps: 180
+    max_slew_radps2: 600
+    enabled: false
+
+# Read by the state sensors (bottle pressure, paper table 1), not by the dynamics.
+hull:
+  volume_m3: 0.06                        # air space kept at ambient pressure by the servo system
+bottle:
+  volume_m3: 0.012                       # 12 l scuba bottle
+  initial_pressure_bar: 200
+
+# Read by the sonar (world service, components/world/node/sonar_component.h): the transducers, in
+# the order of SonarRange.transducer. Mounts on the envelope box (1.3 x 0.7 x 0.9 m about the {G}
+# origin): the bow, both sides at mid length and the belly. Cones of 15 deg full aperture (a typical
+# narrow-beam echo sounder; the paper gives no figure), blanked below 0.3 m. The lateral pair is the
+# one that sees a dock while circumnavigating it (paper experiment 2); the down-looking one is an
+# altimeter. Error: Table 1 (sonar: mean 0, sigma 0.057 m), set in the sonar's scenario section.
+sonar:
+  transducers:
+    - name: forward
+      mount_G_m: [0.65, 0.0, 0.0]
+      axis_G: [1.0, 0.0, 0.0]
+      aperture_deg: 15
+      min_range_m: 0.3
+      max_range_m: 30
+    - name: port
+      mount_G_m: [0.0, -0.35, 0.0]
+      axis_G: [0.0, -1.0, 0.0]
+      aperture_deg: 15
+      min_range_m: 0.3
+      max_range_m: 30
+    - name: starboard
+      mount_G_m: [0.0, 0.35, 0.0]
+      axis_G: [0.0, 1.0, 0.0]
+      aperture_deg: 15
+      min_range_m: 0.3
+      max_range_m: 30
+    - name: down
+      mount_G_m: [0.0, 0.0, 0.45]
+      axis_G: [0.0, 0.0, 1.0]
+      aperture_deg: 20
+      min_range_m: 0.3
+      max_range_m: 30
