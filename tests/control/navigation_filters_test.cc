@@ -96,3 +96,83 @@ TEST(Wrap, Angles) {
 
 }  // namespace
 }  // namespace devre::nav_core
+
+#include "navigation/navigator.h"
+
+namespace devre::nav_core {
+namespace {
+
+NavigatorConfig table1_config() {
+  NavigatorConfig c;
+  c.compasses = {{"compass1", {2.9, 2.7133}}, {"compass2", {-2.14, 4.14}}};
+  c.speeds = {{"speed1", {-0.02357, 0.02765}}, {"speed2", {-0.02357, 0.02765}}};
+  c.depth = {0.06767, 0.03336};
+  return c;
+}
+
+// The logical-sensor layer without DDS: fusion, calibration, staleness, who may speak.
+TEST(Navigator, FusesBothCompassesWithoutTheirBiases) {
+  Navigator n(table1_config());
+  EXPECT_FALSE(n.estimate(0).has_value()) << "nothing before the first compass reading";
+  for (std::int64_t k = 0; k < 50; ++k) {
+    const std::int64_t t = k * 100'000'000;
+    ASSERT_TRUE(n.compass("compass1", t, 45.0 + 2.9));
+    ASSERT_TRUE(n.compass("compass2", t, 45.0 - 2.14));
+  }
+  const auto e = n.estimate(5'000'000'000);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_NEAR(e->heading_deg, 45.0, 1e-6);
+  EXPECT_NEAR(e->yaw_rate_degps, 0.0, 1e-6);
+  EXPECT_FALSE(e->depth_m.has_value()) << "no pressure yet";
+  EXPECT_FALSE(n.compass("compass9", 0, 10.0)) << "an unknown compass is refused";
+  EXPECT_FALSE(n.speed("speed7", 0, 1.0));
+  EXPECT_FALSE(n.depth("depth2", 0, 1.2));
+}
+
+TEST(Navigator, CalibrationMovesZeroDepthToThePressureNow) {
+  NavigatorConfig c = table1_config();
+  Navigator n(c);
+  EXPECT_FALSE(n.zero_depth_here()) << "no pressure reading yet";
+  const double p2m = c.zero_depth_pressure_bar + 2.0 * c.water_density_kgm3 * c.gravity_mps2 / 1e5;
+  n.compass("compass1", 0, 2.9);
+  for (std::int64_t k = 0; k < 40; ++k) n.depth("depth", k * 100'000'000, p2m);
+  const auto before = n.estimate(4'000'000'000);
+  ASSERT_TRUE(before && before->depth_m);
+  EXPECT_NEAR(*before->depth_m, 2.0 - 0.06767, 1e-6) << "Table 1 bias removed";
+  EXPECT_FALSE(before->depth_calibrated);
+  ASSERT_TRUE(n.zero_depth_here());
+  EXPECT_DOUBLE_EQ(n.zero_depth_pressure_bar(), p2m);
+  EXPECT_FALSE(n.estimate(4'000'000'000)->depth_m.has_value()) << "the old depths stood for another zero";
+  for (std::int64_t k = 40; k < 80; ++k) n.depth("depth", k * 100'000'000, p2m);
+  const auto after = n.estimate(8'000'000'000);
+  ASSERT_TRUE(after && after->depth_m);
+  EXPECT_NEAR(*before->depth_m - *after->depth_m, 2.0, 1e-6);
+  EXPECT_TRUE(after->depth_calibrated);
+}
+
+TEST(Navigator, DeadReckoningFollowsTheSpeedUntilItGoesStale) {
+  NavigatorConfig c = table1_config();
+  c.stale_after_ns = 1'000'000'000;
+  Navigator n(c);
+  n.compass("compass1", 0, 90.0 + 2.9);  // east
+  n.estimate(0);
+  for (std::int64_t k = 0; k <= 10; ++k) {
+    const std::int64_t t = k * 100'000'000;
+    n.speed("speed1", t, 1.0 - 0.02357);  // 1 m/s true
+    n.compass("compass1", t, 90.0 + 2.9);
+    n.estimate(t);
+  }
+  EXPECT_NEAR(n.y_m(), 1.0, 1e-6) << "1 s east at 1 m/s";
+  EXPECT_NEAR(n.x_m(), 0.0, 1e-6);
+  const auto moving = n.estimate(1'500'000'000);  // speed reading 0.5 s old: still counts
+  EXPECT_NEAR(moving->speed_mps, 1.0, 1e-9);
+  const auto stale = n.estimate(2'500'000'000);  // 1.5 s old: dropped
+  EXPECT_DOUBLE_EQ(stale->speed_mps, 0.0);
+  EXPECT_NEAR(n.y_m(), 1.5, 1e-6) << "advanced only while the reading was fresh";
+  n.reset_position(10.0, -4.0);
+  EXPECT_DOUBLE_EQ(n.x_m(), 10.0);
+  EXPECT_DOUBLE_EQ(n.y_m(), -4.0);
+}
+
+}  // namespace
+}  // namespace devre::nav_core

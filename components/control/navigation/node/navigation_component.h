@@ -19,7 +19,7 @@
 #include <optional>
 
 #include "devre/runtime/component.h"
-#include "navigation/filters.h"
+#include "navigation/navigator.h"
 #include "sensors/table1.h"
 
 namespace devre {
@@ -33,33 +33,11 @@ class NavigationComponent final : public Component {
   double rate_hz() const override { return rate_hz_; }
 
  private:
-  struct Noise {
-    double bias, sigma;
-  };
-  struct SpeedState {
-    Noise noise;
-    double value = 0.0;
-    std::int64_t stamp_ns = 0;
-    bool seen = false;
-  };
   void publish_calibration(Context& ctx);
 
   double rate_hz_ = 20.0;
-  std::map<std::string, Noise> compasses_;
-  std::map<std::string, SpeedState> speeds_;
-  std::string depth_sensor_ = "depth";
-  Noise depth_noise_{table1::kDepthSensor.mean, table1::kDepthSensor.sigma};
-  double density_kgm3_ = 0.0, gravity_mps2_ = 0.0;  // the scenario's water (scenario_water)
-  double zero_depth_bar_ = 0.0;
-  bool calibrated_ = false;
-  double heading_q_ = 4.0, depth_q_ = 0.05;
-  std::int64_t stale_after_ns_ = 1'000'000'000;
-
-  std::optional<nav_core::HeadingFilter> heading_;
-  std::optional<nav_core::DepthFilter> depth_;
-  nav_core::DeadReckoning position_;
-  std::optional<double> last_pressure_bar_;
-  std::int64_t last_step_ns_ = 0;
+  nav_core::NavigatorConfig config_;
+  std::optional<nav_core::Navigator> navigator_;
   common::Source heading_source_ = common::SOURCE_REAL, speed_source_ = common::SOURCE_REAL,
                  depth_source_ = common::SOURCE_REAL;
 

@@ -1,0 +1,102 @@
+#include "navigation/navigator.h"
+
+#include <algorithm>
+
+namespace devre::nav_core {
+
+Navigator::Navigator(NavigatorConfig config)
+    : config_(std::move(config)),
+      heading_(config_.heading_process_noise_deg2ps3),
+      depth_(config_.depth_process_noise_m2ps3) {}
+
+bool Navigator::compass(const std::string& id, std::int64_t stamp_ns, double heading_deg) {
+  const auto it = config_.compasses.find(id);
+  if (it == config_.compasses.end()) return false;
+  heading_.update(stamp_ns, heading_deg - it->second.bias, it->second.sigma);
+  return true;
+}
+
+bool Navigator::speed(const std::string& id, std::int64_t stamp_ns, double speed_mps) {
+  const auto it = config_.speeds.find(id);
+  if (it == config_.speeds.end()) return false;
+  auto& r = speed_readings_[id];
+  // A reading of exactly 0 is the dead zone: no response, so no bias to remove.
+  r.value = speed_mps == 0.0 ? 0.0 : speed_mps - it->second.bias;
+  r.stamp_ns = stamp_ns;
+  r.seen = true;
+  return true;
+}
+
+bool Navigator::depth(const std::string& id, std::int64_t stamp_ns, double pressure_bar) {
+  if (id != config_.depth_sensor) return false;
+  last_pressure_bar_ = pressure_bar;
+  const double d = (pressure_bar - config_.zero_depth_pressure_bar) * 1e5 /
+                   (config_.water_density_kgm3 * config_.gravity_mps2);
+  depth_.update(stamp_ns, d - config_.depth.bias, config_.depth.sigma);
+  return true;
+}
+
+bool Navigator::zero_depth_here() {
+  if (!last_pressure_bar_) return false;
+  zero_depth_pressure(*last_pressure_bar_);
+  return true;
+}
+
+void Navigator::zero_depth_pressure(double bar) {
+  config_.zero_depth_pressure_bar = bar;
+  config_.calibrated = true;
+  depth_ = DepthFilter(config_.depth_process_noise_m2ps3);
+}
+
+void Navigator::reset_position(double x_m, double y_m) {
+  position_.reset(x_m, y_m);
+  config_.calibrated = true;
+  depth_ = DepthFilter(config_.depth_process_noise_m2ps3);
+}
+
+std::optional<NavEstimate> Navigator::estimate(std::int64_t now_ns) {
+  const double dt = last_now_ns_ ? static_cast<double>(now_ns - *last_now_ns_) / 1e9 : 0.0;
+  last_now_ns_ = now_ns;
+  if (!heading_.initialized()) return std::nullopt;
+  const auto h = heading_.at(now_ns);
+
+  double speed_sum = 0.0, speed_var_sum = 0.0;
+  int n = 0;
+  for (const auto& [id, r] : speed_readings_) {
+    if (!r.seen || now_ns - r.stamp_ns > config_.stale_after_ns) continue;
+    const double sigma = config_.speeds.at(id).sigma;
+    speed_sum += r.value;
+    speed_var_sum += sigma * sigma;
+    ++n;
+  }
+  const double speed = n > 0 ? speed_sum / n : 0.0;
+  const double speed_var = n > 0 ? speed_var_sum / (n * n) : 1.0;
+  if (n > 0) position_.advance(dt, speed, speed_var, h.heading_deg, h.heading_var_deg2);
+
+  NavEstimate e{};
+  e.x_m = position_.x_m();
+  e.y_m = position_.y_m();
+  e.heading_deg = h.heading_deg;
+  e.yaw_rate_degps = h.yaw_rate_degps;
+  e.speed_mps = speed;
+  std::fill(std::begin(e.cov), std::end(e.cov), 0.0);
+  e.cov[0 * 6 + 0] = position_.covariance()(0, 0);
+  e.cov[0 * 6 + 1] = e.cov[1 * 6 + 0] = position_.covariance()(0, 1);
+  e.cov[1 * 6 + 1] = position_.covariance()(1, 1);
+  e.cov[3 * 6 + 3] = h.heading_var_deg2;
+  e.cov[3 * 6 + 4] = e.cov[4 * 6 + 3] = h.cov_heading_rate;
+  e.cov[4 * 6 + 4] = h.yaw_rate_var;
+  e.cov[5 * 6 + 5] = speed_var;
+  if (depth_.initialized()) {
+    const auto d = depth_.at(now_ns);
+    e.depth_m = d.depth_m;
+    e.depth_rate_mps = d.rate_mps;
+    e.cov[2 * 6 + 2] = d.depth_var_m2;
+  } else {
+    e.cov[2 * 6 + 2] = 1e6;  // unknown
+  }
+  e.depth_calibrated = config_.calibrated;
+  return e;
+}
+
+}  // namespace devre::nav_core

@@ -1,0 +1,85 @@
+#pragma once
+// The logical-sensor layer as one object, without DDS: physical sensor readings in (each with
+// its id, stamp and value), the navigation estimate out; calibration of the zero-depth pressure
+// and of the dead-reckoning origin. The navigation component is the DDS shell around it.
+//
+// Each physical sensor has a known bias (removed) and noise (its weight), Table 1 by default.
+// A speed sensor silent for longer than stale_after_ns drops out of the fusion.
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "navigation/filters.h"
+
+namespace devre::nav_core {
+
+struct SensorNoise {
+  double bias;
+  double sigma;
+};
+
+struct NavigatorConfig {
+  std::map<std::string, SensorNoise> compasses;  // id -> bias, sigma [deg]
+  std::map<std::string, SensorNoise> speeds;     // id -> bias, sigma [m/s]
+  std::string depth_sensor = "depth";
+  SensorNoise depth{0.0, 0.05};                  // [m] of depth
+  double water_density_kgm3 = 1025.0;
+  double gravity_mps2 = 9.81;
+  double zero_depth_pressure_bar = 1.01325;
+  bool calibrated = false;                       // the zero-depth pressure is a calibration
+  double heading_process_noise_deg2ps3 = 4.0;
+  double depth_process_noise_m2ps3 = 0.05;
+  std::int64_t stale_after_ns = 1'000'000'000;
+};
+
+struct NavEstimate {
+  double x_m, y_m, heading_deg, yaw_rate_degps, speed_mps;
+  std::optional<double> depth_m;  // nullopt before the first pressure reading
+  double depth_rate_mps = 0.0;
+  double cov[36];                 // 6 x 6 row major: x, y, depth, heading, yaw rate, speed
+  bool depth_calibrated;
+};
+
+class Navigator {
+ public:
+  explicit Navigator(NavigatorConfig config);
+
+  // False if `id` is not a configured sensor (the reading is ignored). Values must be valid
+  // (the reader has checked them).
+  bool compass(const std::string& id, std::int64_t stamp_ns, double heading_deg);
+  bool speed(const std::string& id, std::int64_t stamp_ns, double speed_mps);
+  bool depth(const std::string& id, std::int64_t stamp_ns, double pressure_bar);
+
+  // Calibration. Each restarts the depth filter (its depths stood for another zero).
+  // The pressure now becomes zero depth; false (nothing changes) before any pressure reading.
+  bool zero_depth_here();
+  void zero_depth_pressure(double bar);
+  void reset_position(double x_m, double y_m);
+
+  // The estimate at `now_ns`, advancing dead reckoning from the previous call; nullopt before
+  // the first compass reading (the dead reckoning still advances its clock).
+  std::optional<NavEstimate> estimate(std::int64_t now_ns);
+
+  double zero_depth_pressure_bar() const { return config_.zero_depth_pressure_bar; }
+  double x_m() const { return position_.x_m(); }
+  double y_m() const { return position_.y_m(); }
+  bool calibrated() const { return config_.calibrated; }
+
+ private:
+  struct SpeedReading {
+    double value = 0.0;
+    std::int64_t stamp_ns = 0;
+    bool seen = false;
+  };
+  NavigatorConfig config_;
+  HeadingFilter heading_;
+  DepthFilter depth_;
+  DeadReckoning position_;
+  std::map<std::string, SpeedReading> speed_readings_;
+  std::optional<double> last_pressure_bar_;
+  std::optional<std::int64_t> last_now_ns_;
+};
+
+}  // namespace devre::nav_core
