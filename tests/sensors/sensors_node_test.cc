@@ -6,9 +6,11 @@
 
 #include <filesystem>
 #include <map>
+#include <set>
 #include <thread>
 
 #include "devre/runtime/sources.h"
+#include "eventually.h"
 #include "scenario_host.h"
 
 namespace devre {
@@ -98,7 +100,8 @@ TEST_F(SensorsTest, SwitchingOneSensorOffAndOnLeavesTheOthersAlone) {
   Participant console(kDomain, "console");
   auto compass = console.reader(topics::kCompass, 4096);
   auto selection_writer = console.writer(topics::kSources, {common::SOURCE_REAL, "console"});
-  std::this_thread::sleep_for(1500ms);
+  // Samples flowing and the selection writer matched before the first switch.
+  ASSERT_TRUE(test::eventually([&] { return selection_writer.matched() >= 1 && !compass.take().empty(); }));
   compass.take();
 
   auto publish = [&](SourceMode compass1_mode) {
@@ -138,7 +141,12 @@ TEST_F(SensorsTest, DevreSourceSwitchesFromTheCommandLine) {
   TruthPublisher truth;
   Participant probe(kDomain, "probe2");
   auto speed = probe.reader(topics::kWaterSpeed, 4096);
-  std::this_thread::sleep_for(1s);
+  // Both speed sensors publishing before the switch (discovery is asynchronous).
+  std::set<std::string> heard;
+  ASSERT_TRUE(test::eventually([&] {
+    for (const auto& m : speed.take()) heard.insert(m.header().source_id());
+    return heard.count("speed1") && heard.count("speed2");
+  }));
   const auto r = test::run({DEVRE_EXECUTABLE, "source", "speed2", "off", "--domain", test::domain()}, 15s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "speed2 -> off\n");
