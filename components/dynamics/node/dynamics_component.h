@@ -10,7 +10,7 @@
 //           initial_orientation_deg [roll, pitch, yaw], default [0, 0, 0]
 // Each loop integrates the model in steps of the vehicle file's dt_s up to the scenario clock's
 // now, holding the latest command, then publishes the state stamped with the simulated instant.
-// In real time a loop that falls behind by more than max_catch_up_s integrates only that much
+// In real time a loop that falls behind by more than kMaxCatchUpS (0.25 s) integrates only that much
 // and skips the rest: the state's time jumps to now (stamps never drift from the scenario
 // clock) and the skipped time is reported on system/health (skipped_s) and sim/clock
 // (skipped_ns). A model step that diverges (non-finite state) puts the component in FAULT for
