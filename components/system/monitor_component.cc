@@ -1,5 +1,7 @@
 #include "system/monitor_component.h"
 
+#include <chrono>
+
 #include <spdlog/spdlog.h>
 
 #include "devre/runtime/scenario.h"
@@ -45,15 +47,25 @@ void MonitorComponent::configure(const ComponentConfig& config) {
   table_.emplace(std::move(expected));
 }
 
+namespace {
+// Heartbeats are a wall-time matter (each host sends one a wall second): in lockstep, where the
+// scenario clock may run a thousand times faster, their age is measured on the monotonic clock.
+std::int64_t heartbeat_now_ns(const Context& ctx) {
+  if (!ctx.lockstep()) return ctx.now_ns();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
 void MonitorComponent::activate(Context& ctx) {
   health_ = ctx.bus().reader(topics::kHealth, 256);
   clock_ = ctx.bus().reader(topics::kSimClock, 16);
-  started_ns_ = ctx.now_ns();
+  started_ns_ = heartbeat_now_ns(ctx);
   next_report_ns_ = started_ns_ + report_period_ns_;
 }
 
 void MonitorComponent::step(Context& ctx) {
-  const std::int64_t now = ctx.now_ns();
+  const std::int64_t now = heartbeat_now_ns(ctx);
   std::lock_guard<std::mutex> lock(mutex_);
   for (const auto& h : health_.take()) {
     const std::string& name = h.header().source_id();

@@ -6,6 +6,8 @@
 //           stale_after_s    a heartbeat older than this is a problem [s], default 3
 //           report_period_s  log a summary this often [s], default 5, 0 = never
 // Its own health goes to FAULT (with the reason in last_error) while any problem lasts.
+// Heartbeats come once a wall second, so in lockstep their ages (and the report period) are
+// measured on the monotonic wall clock, not on the scenario clock.
 
 #include <mutex>
 #include <optional>
