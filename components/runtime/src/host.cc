@@ -74,8 +74,6 @@ struct ComponentHost::Slot {
   double period_ns = 0.0;
   std::uint64_t k = 0;
   std::int64_t next_due_ns = 0;
-  std::uint64_t ordered = 0, done = 0;  // step orders given and carried out (under mutex)
-  std::string order_error;              // the marks of an order never arrived
   std::uint64_t steps = 0;              // lockstep: steps taken and their wall time
   steady::duration step_time{};
 };
@@ -323,30 +321,16 @@ void ComponentHost::run(Slot& slot) {
       }
     }
   } else {
+    // Lockstep: the scheduler thread steps the component (step_due); this thread only sends its
+    // heartbeats until the stop.
     std::unique_lock<std::mutex> lock(slot.mutex);
     while (!stop_.load()) {
-      slot.cv.wait_until(lock, next_heartbeat, [&] { return stop_.load() || slot.ordered > slot.done; });
+      slot.cv.wait_until(lock, next_heartbeat, [&] { return stop_.load(); });
       if (stop_.load()) break;
-      if (slot.ordered > slot.done) {
-        lock.unlock();
-        std::string missing;
-        if (bus.wait_marks(marks_, steady::now() + wall(options_.clock.timeout_s), &missing)) {
-          step_once();
-        } else {
-          missing = "lockstep: " + config.name + " waited " + std::to_string(options_.clock.timeout_s) +
-                    " s for its inputs: " + missing;
-        }
-        lock.lock();
-        slot.order_error = missing;
-        slot.done = slot.ordered;
-        slot.cv.notify_all();
-      }
-      if (steady::now() >= next_heartbeat) {
-        lock.unlock();
-        publish_health(hw, config, bus, book, system::STATE_ACTIVE, overruns, uptime());
-        lock.lock();
-        next_heartbeat = steady::now() + heartbeat;
-      }
+      lock.unlock();
+      publish_health(hw, config, bus, book, system::STATE_ACTIVE, overruns, uptime());
+      lock.lock();
+      next_heartbeat = steady::now() + heartbeat;
     }
   }
 
@@ -468,42 +452,25 @@ std::string ComponentHost::step_due(std::int64_t t) {
   for (auto& slot : slots_) {
     if (slot->next_due_ns == t) due.push_back(slot.get());
   }
-  if (!options_.clock.parallel) {
-    // One after another in this thread: a step sees only samples written before the tick, so the
-    // order does not change what any component computes, and no thread hand-off is paid.
-    for (Slot* s : due) {
-      std::string missing;
-      const auto t0 = steady::now();
-      if (!s->bus->wait_marks(marks_, t0 + timeout, &missing)) {
-        return s->config->name + " waited " + std::to_string(static_cast<int>(options_.clock.timeout_s)) +
-               " s for its inputs: " + missing;
-      }
-      stepping_.store(s, std::memory_order_release);
-      try {
-        s->component->step(*s->ctx);
-      } catch (const std::exception& e) {
-        s->ctx->error(std::string("step failed: ") + e.what());
-      }
-      stepping_.store(nullptr, std::memory_order_release);
-      progress_.fetch_add(1, std::memory_order_relaxed);
-      s->step_time += steady::now() - t0;
-      ++s->steps;
+  // One after another in this thread: a step sees only samples written before the tick, so the
+  // order does not change what any component computes, and no thread hand-off is paid.
+  for (Slot* s : due) {
+    std::string missing;
+    const auto t0 = steady::now();
+    if (!s->bus->wait_marks(marks_, t0 + timeout, &missing)) {
+      return s->config->name + " waited " + std::to_string(static_cast<int>(options_.clock.timeout_s)) +
+             " s for its inputs: " + missing;
     }
-  } else {
-    for (Slot* s : due) {
-      std::lock_guard<std::mutex> lock(s->mutex);
-      ++s->ordered;
-      s->cv.notify_all();
+    stepping_.store(s, std::memory_order_release);
+    try {
+      s->component->step(*s->ctx);
+    } catch (const std::exception& e) {
+      s->ctx->error(std::string("step failed: ") + e.what());
     }
-    const auto deadline = steady::now() + timeout + timeout;  // components wait `timeout` for inputs themselves
-    for (Slot* s : due) {
-      std::unique_lock<std::mutex> lock(s->mutex);
-      if (!s->cv.wait_until(lock, deadline, [&] { return s->done == s->ordered || stop_.load(); })) {
-        return s->config->name + " did not finish its step at t = " + std::to_string(ns_to_s(t)) + " s within " +
-               std::to_string(static_cast<int>(2 * options_.clock.timeout_s)) + " s (hung?)";
-      }
-      if (!s->order_error.empty()) return s->order_error;
-    }
+    stepping_.store(nullptr, std::memory_order_release);
+    progress_.fetch_add(1, std::memory_order_relaxed);
+    s->step_time += steady::now() - t0;
+    ++s->steps;
   }
   for (Slot* s : due) {
     ++s->k;

@@ -40,8 +40,6 @@ struct ClockOptions {
   bool master = true;              // lockstep: this host publishes the ticks
   std::vector<std::string> expected;  // lockstep master: every instance of the run, on any site
   std::string site = "local";      // this host's name on system/lockstep
-  bool parallel = false;           // lockstep: step the due components on their own threads at
-                                   // once (pays a thread hand-off per step; for heavy components)
 };
 
 struct HostOptions {
