@@ -1,10 +1,11 @@
-# OpenCV from Debian's per-module packages (libopencv-core-dev, -imgproc-dev, -imgcodecs-dev).
+# OpenCV from Debian's per-module packages (libopencv-core-dev, -imgproc-dev). Not the codec module:
+# PNG goes through libpng (components/image), which spares every process about 120 libraries.
 # Debian ships OpenCVConfig.cmake only in the libopencv-dev meta-package, which pulls in about
-# 190 packages (Qt, VTK, MPI) that DEVRE does not use, so the three modules are found directly.
+# 190 packages (Qt, VTK, MPI) that DEVRE does not use, so the two modules are found directly.
 # Defines the imported target devre::opencv.
 find_path(DEVRE_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
 set(_devre_opencv_libs)
-foreach(module core imgproc imgcodecs)
+foreach(module core imgproc)
   find_library(DEVRE_OPENCV_${module}_LIBRARY NAMES opencv_${module} REQUIRED)
   list(APPEND _devre_opencv_libs ${DEVRE_OPENCV_${module}_LIBRARY})
 endforeach()

@@ -1,4 +1,5 @@
 add_subdirectory(runtime)
+add_subdirectory(image)
 add_subdirectory(system)
 add_subdirectory(sensors)
 add_subdirectory(dynamics)

@@ -6,12 +6,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <sstream>
 
 #include "commands.h"
+#include "devre/image/png.h"
 #include "world/render.h"
 #include "world/world_file.h"
 
@@ -179,16 +179,11 @@ Action add_world(CLI::App& app) {
       std::cerr << "devre world render: " << e.what() << '\n';
       return 2;
     }
-    bool written = false;
     try {
       if (output.has_parent_path()) std::filesystem::create_directories(output.parent_path());
-      written = cv::imwrite(output.string(), image);
-    } catch (const std::exception& e) {  // cv::Exception for an unknown extension, filesystem errors
-      std::cerr << "devre world render: cannot write " << output.string() << ": " << e.what() << '\n';
-      return 1;
-    }
-    if (!written) {
-      std::cerr << "devre world render: cannot write " << output.string() << '\n';
+      image::write_png(output, image);
+    } catch (const std::exception& e) {  // PngError, filesystem errors
+      std::cerr << "devre world render: cannot write " << e.what() << '\n';
       return 1;
     }
     std::cout << "wrote " << output.string() << " (" << image.cols << " x " << image.rows << " px)\n";

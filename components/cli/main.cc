@@ -3,11 +3,30 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
+#include <cstdlib>
+#include <fastdds/dds/log/Log.hpp>
 #include <iostream>
 #include <map>
 
 #include "commands.h"
 #include "devre/runtime/host.h"
+
+namespace {
+
+// Every command has deleted its participants when it returns. What is left to run at exit is
+// the DDS factory's static destructor, which sleeps 100 ms (RTPSDomain::stopAll) for threads
+// that no longer exist: a tenth of a lockstep run's wall time. So flush every log and exit.
+[[noreturn]] void finish(int rc) {
+  eprosima::fastdds::dds::Log::Flush();
+  spdlog::shutdown();
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  std::_Exit(rc);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // Before any thread exists: SIGINT/SIGTERM become a stop request received by the main loop.
@@ -49,12 +68,13 @@ int main(int argc, char** argv) {
   if (verbose) spdlog::set_level(spdlog::level::debug);
   for (auto& [sub, action] : actions) {
     if (sub->parsed()) {
+      int rc = 1;
       try {
-        return action();
+        rc = action();
       } catch (const std::exception& e) {
         std::cerr << "devre " << sub->get_name() << ": " << e.what() << '\n';
-        return 1;
       }
+      finish(rc);
     }
   }
   return 2;

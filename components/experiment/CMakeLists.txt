@@ -1,7 +1,7 @@
 # Experiment records. core/: plotting (no DDS); node/: the depth_log component.
 add_library(devre_experiment_core STATIC core/plot.cc)
 target_include_directories(devre_experiment_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(devre_experiment_core PUBLIC devre::opencv PRIVATE devre_warnings)
+target_link_libraries(devre_experiment_core PUBLIC devre_image devre::opencv PRIVATE devre_warnings)
 
 add_library(devre_experiment STATIC node/depth_log_component.cc)
 target_include_directories(devre_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)

@@ -9,7 +9,7 @@ add_library(devre_world_core STATIC
   core/render.cc)
 target_include_directories(devre_world_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(devre_world_core
-  PUBLIC devre_config devre_sensors_core devre::opencv Eigen3::Eigen
+  PUBLIC devre_config devre_sensors_core devre_image devre::opencv Eigen3::Eigen
   PRIVATE devre_warnings)
 
 # Generates the shipped worlds (worlds/*.png and the YAML beside them are what it writes):

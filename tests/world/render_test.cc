@@ -1,12 +1,12 @@
 // Rendering: the map view is north up with the trajectory where it belongs, the profile puts the
 // bottom below the surface on a downward depth axis, and both write as PNG.
 
+#include "devre/image/png.h"
 #include "world/render.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 
 namespace devre::world {
 namespace {
@@ -94,8 +94,8 @@ TEST(RenderProfile, BottomBelowSurfaceOnADownwardAxis) {
 
 TEST(Render, WritesPng) {
   const auto path = std::filesystem::temp_directory_path() / "devre_render_test_map.png";
-  ASSERT_TRUE(cv::imwrite(path.string(), render_map(test_map())));
-  const cv::Mat back = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  ASSERT_NO_THROW(devre::image::write_png(path, render_map(test_map())));
+  const cv::Mat back = devre::image::read_png(path);
   EXPECT_EQ(back.type(), CV_8UC3);
   std::filesystem::remove(path);
 }

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <string>
 
+#include "devre/image/png.h"
 #include "world/ray_tracer.h"
 #include "world/sonar.h"
 #include "world/world_file.h"
@@ -25,7 +25,7 @@ constexpr double kPi = 3.14159265358979323846;
 TEST(ShippedWorlds, DockLoadsAsSixteenBit) {
   const World world = load_world(kWorlds / "dock.yaml");
   EXPECT_EQ(world.name, "dock");
-  EXPECT_EQ(cv::imread(world.image_path.string(), cv::IMREAD_UNCHANGED).depth(), CV_16U);
+  EXPECT_EQ(devre::image::read_png(world.image_path).depth(), CV_16U);
   EXPECT_DOUBLE_EQ(world.map.x_min_m(), -20.0);
   EXPECT_DOUBLE_EQ(world.map.x_max_m(), 80.0);
   EXPECT_DOUBLE_EQ(world.map.y_min_m(), -20.0);
@@ -83,7 +83,7 @@ TEST(ShippedWorlds, PortSonarSeesThePierAlongTheLeg) {
 TEST(ShippedWorlds, LakeLoadsAsEightBit) {
   const World world = load_world(kWorlds / "lake.yaml");
   EXPECT_EQ(world.name, "lake");
-  EXPECT_EQ(cv::imread(world.image_path.string(), cv::IMREAD_UNCHANGED).depth(), CV_8U);
+  EXPECT_EQ(devre::image::read_png(world.image_path).depth(), CV_8U);
   EXPECT_DOUBLE_EQ(world.map.x_max_m() - world.map.x_min_m(), 300.0);
   EXPECT_DOUBLE_EQ(world.map.y_max_m() - world.map.y_min_m(), 300.0);
   EXPECT_GT(*world.map.depth_at(0.0, 0.0), 10.0);
@@ -98,8 +98,8 @@ TEST(ShippedWorlds, PngsAreWhatTheGeneratorDraws) {
   const std::string command = std::string(DEVRE_MAKE_WORLDS) + " " + out.string() + " > /dev/null";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   for (const char* name : {"lake.png", "dock.png"}) {
-    const cv::Mat shipped = cv::imread((kWorlds / name).string(), cv::IMREAD_UNCHANGED);
-    const cv::Mat drawn = cv::imread((out / name).string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat shipped = devre::image::read_png(kWorlds / name);
+    const cv::Mat drawn = devre::image::read_png(out / name);
     ASSERT_FALSE(shipped.empty()) << name;
     ASSERT_FALSE(drawn.empty()) << name;
     ASSERT_EQ(shipped.type(), drawn.type()) << name;

@@ -5,9 +5,9 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 #include <regex>
 
+#include "devre/image/png.h"
 #include "process.h"
 
 namespace devre {
@@ -29,7 +29,7 @@ TEST(WorldCli, RenderWritesThePngAndSaysSo) {
   const auto r = test::run({DEVRE_EXECUTABLE, "world", "render", (kSource / "worlds/dock.yaml").string(),
                             "-o", out.string(), "--contour", "2", "--trajectory", "0,0;35,10;35,33"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const cv::Mat image = cv::imread(out.string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat image = devre::image::read_png(out);
   ASSERT_FALSE(image.empty());
   EXPECT_EQ(image.channels(), 3);
   const std::string last = "wrote " + out.string() + " (" + std::to_string(image.cols) + " x " +
@@ -46,7 +46,7 @@ TEST(WorldCli, ProfileIsDrawnBelowTheMap) {
   const auto r = test::run({DEVRE_EXECUTABLE, "world", "render", world, "-o", with_profile.string(),
                             "--profile", "35,-10,35,50", "--trajectory", "35,10,3;35,33,3"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const cv::Mat a = cv::imread(map_only.string()), b = cv::imread(with_profile.string());
+  const cv::Mat a = devre::image::read_png(map_only), b = devre::image::read_png(with_profile);
   ASSERT_FALSE(a.empty());
   ASSERT_FALSE(b.empty());
   EXPECT_GT(b.rows, a.rows + 300);
@@ -97,7 +97,7 @@ TEST(WorldCli, VirtualDockRunLeavesTheLocalMap) {
                            40s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("mapper: "), std::string::npos) << r.err;
-  const cv::Mat image = cv::imread(out.string());
+  const cv::Mat image = devre::image::read_png(out);
   ASSERT_FALSE(image.empty()) << out;
   EXPECT_GE(std::max(image.cols, image.rows), 800);
   // 12 s of three horizontal transducers at 10 Hz (the first readings come near the surface).

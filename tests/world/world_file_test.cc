@@ -1,13 +1,13 @@
 // World files: a good file loads; every bad one is a ConfigError naming the YAML file, the line of
 // the offending key and the key.
 
+#include "devre/image/png.h"
 #include "world/world_file.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <string>
 
@@ -26,7 +26,7 @@ class WorldFileTest : public ::testing::Test {
     fs::create_directories(dir_);
     // 40 x 30 px at 0.5 m: x in [-10, 10], y in [-5, 10]; (0, 0) is in water.
     cv::Mat gray(40, 30, CV_8UC1, cv::Scalar(64));
-    cv::imwrite((dir_ / "good.png").string(), gray);
+    devre::image::write_png(dir_ / "good.png", gray);
   }
   void TearDown() override { fs::remove_all(dir_); }
 
@@ -99,7 +99,7 @@ TEST_F(WorldFileTest, GoodFileLoads) {
 
 TEST_F(WorldFileTest, SixteenBitImagesLoad) {
   cv::Mat gray(10, 10, CV_16UC1, cv::Scalar(32768));
-  cv::imwrite((dir_ / "deep.png").string(), gray);
+  devre::image::write_png(dir_ / "deep.png", gray);
   const World world = load_world(write_yaml(yaml_with("deep.png", "2.0")));
   EXPECT_NEAR(*world.map.depth_at(0.0, 0.0), 20.0 - 22.0 * 32768.0 / 65535.0, 1e-5);
 }
@@ -123,10 +123,10 @@ TEST_F(WorldFileTest, CorruptImage) {
 
 TEST_F(WorldFileTest, ColourImage) {
   cv::Mat colour(20, 20, CV_8UC3, cv::Scalar(10, 200, 30));
-  cv::imwrite((dir_ / "colour.png").string(), colour);
+  devre::image::write_png(dir_ / "colour.png", colour);
   expect_error(yaml_with("colour.png", "0.5"), "image", "colour image (3 channels)");
   cv::Mat rgba(20, 20, CV_8UC4, cv::Scalar(10, 200, 30, 255));
-  cv::imwrite((dir_ / "rgba.png").string(), rgba);
+  devre::image::write_png(dir_ / "rgba.png", rgba);
   expect_error(yaml_with("rgba.png", "0.5"), "image", "colour image (4 channels)");
 }
 
@@ -149,7 +149,7 @@ TEST_F(WorldFileTest, OriginThatLeavesTheStartOffTheMap) {
 
 TEST_F(WorldFileTest, StartOnDryLand) {
   cv::Mat gray(40, 30, CV_8UC1, cv::Scalar(255));  // all white = -2 m, dry
-  cv::imwrite((dir_ / "dry.png").string(), gray);
+  devre::image::write_png(dir_ / "dry.png", gray);
   expect_error(yaml_with("dry.png", "0.5"), "origin_m", "dry land");
 }
 

@@ -4,8 +4,8 @@
 
 #include <cmath>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 
+#include "devre/image/png.h"
 #include "devre/runtime/scenario.h"
 #include "experiment/plot.h"
 #include "state_sensor_component.h"
@@ -76,7 +76,7 @@ std::filesystem::path DepthLogComponent::write(const std::vector<Row>& rows) con
   o.y_label = "depth [m]";
   o.invert_y = true;
   const auto png = output_dir_ / "depth.png";
-  cv::imwrite(png.string(), plot::time_series({sensor, nav, sp}, o));
+  image::write_png(png, plot::time_series({sensor, nav, sp}, o));
   return png;
 }
 

@@ -139,6 +139,7 @@ void make_lockstep(Qos& q, bool in_process) {
   q.history().kind = eprosima::fastdds::dds::KEEP_ALL_HISTORY_QOS;
   q.resource_limits().max_samples = 100000;
   q.resource_limits().max_samples_per_instance = 100000;
+  q.resource_limits().allocated_samples = 4;
   q.deadline().period = eprosima::fastrtps::c_TimeInfinite;
   q.liveliness().kind = eprosima::fastdds::dds::AUTOMATIC_LIVELINESS_QOS;
   q.liveliness().lease_duration = eprosima::fastrtps::c_TimeInfinite;
@@ -154,6 +155,10 @@ eprosima::fastdds::dds::DataWriterQos Participant::writer_qos(const TopicInfo& i
   if (lockstep_) {
     make_lockstep(q, lockstep_in_process_);
     q.liveliness().announcement_period = eprosima::fastrtps::c_TimeInfinite;
+    // A sample written while the reader is still discovering this writer (the writer has matched
+    // the reader, not yet the other way) is dropped by the reader and sent again only after the
+    // writer's next heartbeat, 3 s by default: at start-up a lockstep site would wait that long.
+    q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 20'000'000);
   }
   return q;
 }

@@ -724,7 +724,7 @@ void ComponentHost::lockstep_follower(Wakeup& wake, Reader<system::Clock>& ticks
     }
     if (steady::now() >= next_ready) {
       send(system::LOCKSTEP_READY, 0);
-      next_ready = steady::now() + std::chrono::milliseconds(250);
+      next_ready = steady::now() + std::chrono::milliseconds(50);
     }
     for (auto& c : ticks_in.take()) {
       if (!is_master(c)) continue;

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <stdexcept>
+
+#include "devre/image/png.h"
 
 namespace devre::world {
 namespace {
@@ -24,11 +25,10 @@ std::string extent_text(const HeightMap& map) {
 cv::Mat read_gray_image(const ConfigNode& node, const std::filesystem::path& path) {
   cv::Mat image;
   try {
-    image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    node.fail("image", "cannot decode " + path.string() + ": " + e.what());
+    image = image::read_png(path);
+  } catch (const image::PngError& e) {
+    node.fail("image", std::string("cannot decode ") + e.what() + " (a world is a grayscale PNG)");
   }
-  if (image.empty()) node.fail("image", "cannot decode " + path.string() + " (corrupt or not an image file)");
   if (image.channels() != 1) {
     node.fail("image", path.string() + " is a colour image (" + std::to_string(image.channels()) +
                            " channels); a world must be a grayscale PNG, 8 or 16 bit (save it in "

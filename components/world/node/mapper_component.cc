@@ -3,8 +3,8 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 
+#include "devre/image/png.h"
 #include "devre/runtime/scenario.h"
 
 namespace devre {
@@ -180,7 +180,7 @@ std::optional<std::filesystem::path> MapperComponent::write_png() const {
   std::filesystem::create_directories(output_dir_);
   const auto png = output_dir_ / "local_map.png";
   const auto tmp = output_dir_ / "local_map.tmp.png";
-  if (!cv::imwrite(tmp.string(), grid_->render(track_, title_))) throw std::runtime_error("imwrite failed");
+  image::write_png(tmp, grid_->render(track_, title_));
   std::filesystem::rename(tmp, png);  // a viewer never sees half a file
   return png;
 }

@@ -13,11 +13,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
 
+#include "devre/image/png.h"
 #include "world/height_map.h"
 #include "world/render.h"
 #include "world/world_file.h"
@@ -139,8 +139,10 @@ HeightMap make_lake() {
 }
 
 bool write_png(const std::filesystem::path& path, const cv::Mat& image) {
-  if (!cv::imwrite(path.string(), image)) {
-    std::fprintf(stderr, "devre_make_worlds: cannot write %s\n", path.string().c_str());
+  try {
+    devre::image::write_png(path, image);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "devre_make_worlds: cannot write %s\n", e.what());
     return false;
   }
   std::printf("wrote %s (%dx%d, %d bit)\n", path.string().c_str(), image.cols, image.rows,

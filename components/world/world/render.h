@@ -6,7 +6,7 @@
 //    a north arrow, a depth colour bar and optionally a trajectory and markers.
 //  - render_profile: the vertical section along a line, depth on a downward axis against the
 //    distance from the line's start, optionally with a trajectory projected onto the section.
-// Both return an 8-bit BGR image (CV_8UC3), ready for cv::imwrite.
+// Both return an 8-bit BGR image (CV_8UC3), ready for image::write_png.
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
