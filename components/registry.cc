@@ -5,6 +5,7 @@
 #include "thrusters_component.h"
 #include "dynamics_component.h"
 #include "depth_log_component.h"
+#include "track_log_component.h"
 #include "lowlevel_component.h"
 #include "mapper_component.h"
 #include "navigation_component.h"
@@ -34,6 +35,8 @@ void register_builtin_components(ComponentRegistry& registry) {
                [] { return std::make_unique<SetpointsComponent>(); });
   registry.add("depth_log", Role::kControl, "records a depth experiment: CSV and figure at the end",
                [] { return std::make_unique<DepthLogComponent>(); });
+  registry.add("track_log", Role::kControl, "records heading and track, navigated and true: CSV and figures at the end",
+               [] { return std::make_unique<TrackLogComponent>(); });
   using Sensor = StateSensorComponent;
   registry.add("compass", Role::kSensor, "virtual compass: yaw + Table 1 error on sensors/compass",
                [] { return std::make_unique<Sensor>(Sensor::Kind::kCompass); });

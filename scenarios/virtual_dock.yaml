@@ -9,6 +9,8 @@
 # before the vehicle (which the dynamics do not stop at the terrain) reaches the shore slope
 # north-east of the pier. The map, with the track, is left in
 #   out/virtual_dock/local_map.png   (every 10 s and at the end)
+# and the heading and track, navigated against true, in out/virtual_dock/heading.png, track.png
+# and track.csv.
 #
 #   devre run scenarios/virtual_dock.yaml
 name: virtual_dock
@@ -35,6 +37,8 @@ components:
     resolution_m: 0.25
     size_m: [100, 100]
     png_period_s: 10
+    output_dir: out/virtual_dock
+  track_log:
     output_dir: out/virtual_dock
 
 sensors:

@@ -3,7 +3,7 @@ add_library(devre_experiment_core STATIC core/plot.cc)
 target_include_directories(devre_experiment_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(devre_experiment_core PUBLIC devre_image devre::opencv PRIVATE devre_warnings)
 
-add_library(devre_experiment STATIC node/depth_log_component.cc)
+add_library(devre_experiment STATIC node/depth_log_component.cc node/track_log_component.cc)
 target_include_directories(devre_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
 target_link_libraries(devre_experiment PUBLIC devre_runtime devre_experiment_core devre_sensors
   devre_dynamics_core PRIVATE spdlog::spdlog devre_warnings)

@@ -29,7 +29,7 @@ dynamics:
   cob_m: [0.0, 0.0, 0.0]
   # Slightly positive: B = rho g V = 1025 * 9.81 * 0.1468 = 1476.1 N vs W = 150 * 9.81 = 1471.5 N,
   # net +4.6 N, so the vehicle surfaces with the thrusters off; its rise speed, from
-  # Z_w w + Z_ww w^2 = 4.6, is 0.094 m/s.
+  # Z_w w + Z_ww w^2 = 4.6, is 0.056 m/s.
   displaced_volume_m3: 0.1468
   water_density_kgm3: 1025
   gravity_mps2: 9.81
@@ -49,40 +49,56 @@ dynamics:
   #   -M_qdot, -N_rdot: the same with (a, b, c) and (alpha0, beta0, gamma0) exchanged cyclically:
   #           0.63, 1.84 kg m^2
   added_mass: [40.6, 122.9, 76.8, 0.24, 0.63, 1.84]
-  # Quadratic damping from drag coefficients, 0.5 rho C_d A (Hoerner, Fluid-Dynamic Drag, 1965):
-  #   surge: faired bow, Re = U W / nu = 1.54 * 0.7 / 1.2e-6 = 9e5, past the drag crisis of a
-  #          rounded body: C_d = 0.2 on A = W H = 0.63 m^2 -> X_uu = 64.6
+  # Damping, Fossen's form per axis: linear + quadratic + lift, D(nu_r) diagonal with
+  #   D_ii = damping_linear_i + damping_quadratic_i |nu_r,i| + damping_lift_i |u_r|.
+  #
+  # Quadratic terms from drag coefficients, 0.5 rho C_d A (Hoerner, Fluid-Dynamic Drag, 1965):
   #   sway, heave: rounded box section in cross flow, C_d = 0.6 on L H = 1.17 and L W = 0.91 m^2
   #          -> Y_vv = 359.8, Z_ww = 279.8
   #   roll, pitch, yaw: strip theory, the same C_d = 0.6 on each face, 0.5 rho C_d h Int |s|^3 ds:
   #          K_pp = 0.5 rho C_d L (W^4 + H^4)/32 = 11.2, M_qq = 0.5 rho C_d W (L^4 + H^4)/32 = 23.6,
   #          N_rr = 0.5 rho C_d H (L^4 + W^4)/32 = 26.8
-  # Linear damping. Surge from the top speed: both horizontal thrusters at full speed give
-  # 2 * 81 = 162 N (thrusters below), and at terminal speed U = 1.543 m/s
-  #   2 k omega_max^2 = X_u U + X_uu U^2  ->  X_u = (162 - 64.6 * 1.543^2) / 1.543 = 5.31 N s/m
-  # (check: 64.6 U^2 + 5.31 U = 162 gives U = 1.5430 m/s). Heave takes the same linear/quadratic
-  # crossover speed U_c = X_u / X_uu = 0.0822 m/s: Z_w = 279.8 U_c = 23.0.
-  # Sway and yaw are set by directional stability instead. The yaw Munk moment
-  # (Y_vdot - X_udot) u v, with no fins and no restoring force in yaw, makes straight flight
-  # unstable unless Y_v N_r > (m - X_udot)(Y_vdot - X_udot) U^2 = 190.6 * 82.3 * 1.543^2 = 37,350
-  # (linearised sway-yaw equations). At speed the hull's cross-flow lift provides that damping:
-  # slender-body theory on the side area L H = 1.17 m^2, aspect ratio H^2 / (L H) = 0.69, gives
-  # C_L_beta = pi/2 * 0.69 = 1.09 /rad. That lift grows with u, which the diagonal D of eq. 1
-  # cannot express, so it is linearised at the top speed, where stability is needed most:
-  #   Y_v = 0.5 rho U C_L_beta L H = 0.5 * 1025 * 1.543 * 1.09 * 1.17 = 1006 N s/m
-  #   N_r = 0.5 rho U C_L_beta H L^3 / 12 (strip theory, cross flow r x) = 142 N m s/rad
-  # Y_v N_r = 142,900, 3.8 times the Munk term at 3 knots. Below top speed this overdamps sway and
-  # yaw (time constants (m + Y_vdot) / Y_v = 0.27 s, (Izz + N_rdot) / N_r = 0.20 s; full differential
-  # thrust turns at 18.5 deg/s); the crossover rule (Y_v = 29.6, N_r = 3.4) would make the vehicle
-  # spin out of straight flight within seconds of the smallest asymmetry.
-  # Roll and pitch get a small-amplitude damping ratio zeta = 0.25, typical of free-decay tests of
-  # ROVs with thrusters and appendages (the crossover rule would give zeta ~ 0.02, twenty
-  # oscillations before settling): K_p = 2 zeta sqrt(W BG (Ixx + K_pdot)) = 0.5 sqrt(147.15 * 16.49)
-  # = 24.6, M_q = 0.5 sqrt(147.15 * 31.88) = 34.2 N m s/rad.
-  damping_linear: [5.31, 1006, 23.0, 24.6, 34.2, 142]
-  damping_quadratic: [64.6, 359.8, 279.8, 11.2, 23.6, 26.8]
+  #   surge: from the top speed, below.
+  # Linear terms: the ratio linear / quadratic of each axis is a crossover speed U_c (below it
+  # the linear term dominates). U_c is taken from a published open-frame vehicle of the same
+  # kind, the BlueROV2 Heavy (von Benzon, Sorensen, Uth, Ouerdane, Zimmermann, "An open-source
+  # benchmark simulator: control of a BlueROV2 underwater robot", J. Mar. Sci. Eng. 10, 1898,
+  # 2022): X_u 4.03, Y_v 6.22, Z_w 5.18, K_p = M_q = N_r 0.07; X_uu 18.18, Y_vv 21.66, Z_ww 36.99,
+  # K_pp = M_qq = N_rr 1.55, so U_c = 0.222, 0.287, 0.140 m/s and 0.0452 rad/s. It is 0.457 m
+  # long, GARBI 1.3 m: geometric scale lambda = 2.845. Drag regimes are kept under Froude
+  # similarity, where speeds scale with sqrt(lambda) and rates with 1/sqrt(lambda):
+  #   U_c = 0.374 (surge), 0.484 (sway), 0.236 m/s (heave), 0.0268 rad/s (rotations)
+  #   Y_v = 359.8 * 0.484 = 174.3, Z_w = 279.8 * 0.236 = 66.1, N_r = 26.8 * 0.0268 = 0.718
+  # Surge: both horizontal thrusters at full speed give 2 * 81 = 162 N (thrusters below) and the
+  # top speed is U = 1.543 m/s (3 knots, paper): X_uu (U^2 + U_c U) = 162 gives X_uu = 54.77 and
+  # X_u = 54.77 * 0.374 = 20.48 (check: 20.48 U + 54.77 U^2 = 162.0 at U = 1.543). X_uu is C_d =
+  # 0.17 on the frontal area W H = 0.63 m^2, a faired bow past the drag crisis (Hoerner: 0.1-0.3;
+  # Re = U W / nu = 9e5).
+  # Roll and pitch keep a small-amplitude damping ratio zeta = 0.25, typical of free-decay tests of
+  # ROVs with thrusters and appendages (the crossover rule would give zeta ~ 0.003):
+  # K_p = 2 zeta sqrt(W BG (Ixx + K_pdot)) = 0.5 sqrt(147.15 * 16.49) = 24.6,
+  # M_q = 0.5 sqrt(147.15 * 31.88) = 34.2 N m s/rad.
+  # Lift (damping that grows with the surge speed and vanishes at rest): slender-body theory of
+  # the cross-flow lift, C_L_beta = pi/2 * aspect ratio per rad, on the side area L H = 1.17 m^2
+  # (aspect ratio H^2 / (L H) = 0.69, C_L_beta = 1.087) and the plan area L W = 0.91 m^2 (0.54,
+  # 0.846), with strip theory for the moments of a rotating hull (the lift of each strip at its
+  # lever arm):
+  #   Y_uv = 0.5 rho C_L_beta L H = 652.1 kg/m        N_ur = 0.5 rho C_L_beta H L^3 / 12 = 91.8 kg m
+  #   Z_uw = 0.5 rho C_L_alpha L W = 394.5 kg/m       M_uq = 0.5 rho C_L_alpha W L^3 / 12 = 55.6 kg m
+  # The box is fore-aft symmetric, so the lift acts at mid length: no N_uv or M_uw moment, and the
+  # same lift opposes the cross flow when backing (hence |u_r|).
+  # Directional stability: the yaw Munk moment (Y_vdot - X_udot) u v (in C_A), with no fins and no
+  # restoring force in yaw, makes straight flight unstable unless, at speed U (linearised sway-yaw
+  # equations),  (Y_v + Y_uv U)(N_r + N_ur U) > (m - X_udot)(Y_vdot - X_udot) U^2 = 15,686 U^2.
+  # Both sides grow as U^2, so the margin is the same at every speed, 652.1 * 91.8 / 15,686 = 3.8,
+  # plus the linear terms: 4.5 at 3 knots, 4.7 at 1.2 m/s, 15 at 0.1 m/s.
+  # Turning (full differential thrust, 2 * 0.30 m * 81 N = 48.6 N m, balancing
+  # (N_r + N_ur |u|) r + N_rr r^2): 76 deg/s hovering, 23 deg/s at 1.2 m/s, 18.4 deg/s at 3 knots.
+  damping_linear: [20.48, 174.3, 66.1, 24.6, 34.2, 0.718]
+  damping_quadratic: [54.77, 359.8, 279.8, 11.2, 23.6, 26.8]
+  damping_lift: [0, 652.1, 394.5, 0, 55.6, 91.8]
   current_E_mps: [0.0, 0.0, 0.0]        # still water; a scenario may set a current
-  # RK4 step: the fastest modes are the sway damping, (m + Y_vdot) / Y_v = 0.27 s, and the roll
+  # RK4 step: the fastest modes are the sway damping at 3 knots, (m + Y_vdot) / (Y_v + Y_uv U) = 0.23 s, and the roll
   # oscillation, omega_n = 3.0 rad/s: |lambda| dt <= 0.04, far inside RK4's stability limit (2.8),
   # with a relative error ~1e-7 per period.
   dt_s: 0.01
@@ -92,7 +108,7 @@ dynamics:
 # max 180 rad/s (1719 rpm) gives k omega_max^2 = 81 N per thruster; 0 to full speed in 0.3 s
 # (600 rad/s^2). Positive omega pushes the vehicle along `direction`.
 # Horizontal pair aft, 0.30 m either side of the centre line, at the height of the centre of
-# buoyancy: together surge, in opposition yaw (+/-0.30 m * 81 N each, top yaw rate 18.5 deg/s).
+# buoyancy: together surge, in opposition yaw (+/-0.30 m * 81 N each: 76 deg/s hovering, 18 deg/s at 3 knots).
 # The vertical pair is fore/aft (heave and pitch) rather than port/starboard (heave and roll): the
 # 0.9 m lever along the 1.3 m length gives more authority, and pitch is the axis forward motion
 # disturbs (surge thrust 0.10 m above the CG, the Munk moment of the hull), while roll of this

@@ -79,8 +79,10 @@ struct Loop {
   Allocator alloc = allocator_of(params);
   dynamics::DynamicsState state;
   Pid depth{{200.0, 1.0, 0.0, alloc.axis_limits()(2)}};          // the paper's PI
-  Pid heading{{3.0, 0.05, 6.0, alloc.axis_limits()(5), 10.0}};   // lowlevel's defaults
+  Pid heading{{3.0, 0.05, 2.5, alloc.axis_limits()(5), 10.0}};   // lowlevel's defaults
+  Pid surge{{150.0, 20.0, 0.0, alloc.axis_limits()(0), 0.1}};     // lowlevel's defaults
   double depth_sp = 0.0, heading_sp_deg = 0.0;
+  std::optional<double> surge_sp;
 
   void run(double seconds, const std::function<void(double t)>& observe) {
     const int per_control = static_cast<int>(std::lround(0.05 / params.dt_s));
@@ -91,6 +93,11 @@ struct Loop {
       Tau tau = Tau::Zero();
       tau(2) = depth.update(depth_sp - z, w, 0.05);
       tau(5) = heading.update(std::remainder(heading_sp_deg - psi_deg, 360.0), r_deg, 0.05);
+      if (surge_sp) {  // drag feed-forward plus PI, as lowlevel does
+        const double u = *surge_sp;
+        tau(0) = params.damping_linear(0) * u + params.damping_quadratic(0) * std::abs(u) * u +
+                 surge.update(u - state.nu(0), 0.0, 0.05);
+      }
       const auto omega = alloc.allocate(tau).omega_radps;
       dynamics::ThrusterVector cmd = dynamics::ThrusterVector::Zero();
       cmd.head(omega.size()) = omega;
@@ -102,10 +109,11 @@ struct Loop {
 
 // Depth step 1 -> 3 m with the paper's PI (P = 200 N/m, I = 1 N/(m s)).
 // Bounds: the heave thrust saturates at 2 x 81 N; terminal heave speed v solves
-// 23 v + 279.8 v^2 = 162, v = 0.72 m/s. Past the set point, the spring 200 N/m must absorb the
-// kinetic energy of (m + Z_wdot) = 226.8 kg: 0.5 * 226.8 * 0.72^2 = 100 * os^2 gives os <= 0.77 m;
+// 66.1 v + 279.8 v^2 = 162, v = 0.65 m/s. Past the set point, the spring 200 N/m must absorb the
+// kinetic energy of (m + Z_wdot) = 226.8 kg: 0.5 * 226.8 * 0.65^2 = 100 * os^2 gives os <= 0.69 m;
 // drag only lowers it. The small-amplitude decay time of the linear damping is
-// 2 * 226.8 / 23 = 20 s per e-fold: settling into +-0.2 m within 40 s of the step.
+// 2 * 226.8 / 66.1 = 6.9 s per e-fold: from 0.69 m to 0.2 m takes 8.5 s, so settling into
+// +-0.2 m within 40 s of the step (the paper's figure, kept as the bound) holds with room.
 TEST(DepthControl, StepResponseWithinTheDerivedBounds) {
   Loop loop;
   loop.state = loop.model.make_state((dynamics::Vector6d() << 0, 0, 1.0, 0, 0, 0).finished());
@@ -120,30 +128,58 @@ TEST(DepthControl, StepResponseWithinTheDerivedBounds) {
   });
   const double overshoot = max_depth - 3.0;
   EXPECT_GT(overshoot, 0.0) << "a PI without D on this vehicle overshoots";
-  EXPECT_LE(overshoot, 0.77);
+  EXPECT_LE(overshoot, 0.69);
   EXPECT_LE(last_outside, 40.0) << "settled into +-0.2 m at " << last_outside << " s";
   EXPECT_NEAR(loop.state.eta(2), 3.0, 0.05) << "the integral removes the buoyancy offset";
 }
 
-// Heading step 0 -> 90 deg with kp 3 N m/deg, kd 6 N m s/deg (lowlevel defaults). Linear
-// analysis with (Izz + N_rdot) = 29.1 kg m^2 and the hull's yaw damping N_r = 142 N m s/rad:
-// wn = sqrt(171.9 / 29.1) = 2.43 rad/s, zeta = (343.8 + 142) / (2 sqrt(171.9 * 29.1)) = 3.4
-// (overdamped): no overshoot beyond what the yaw-moment saturation (2 x 81 N x 0.3 m = 48.6 N m)
-// adds, bounded here by 5 deg. The slow pole 2.43 (3.4 - sqrt(3.4^2 - 1)) = 0.36 rad/s needs
-// ln(45) / 0.36 = 10.6 s to bring 90 deg within 2 deg: settled within 15 s.
-TEST(HeadingControl, StepResponseWithinTheDerivedBounds) {
+// Heading step 0 -> 90 deg with kp 3 N m/deg = 171.9 N m/rad, kd 2.5 N m s/deg = 143.2 N m s/rad
+// (lowlevel defaults, docs/CONTROL.md), (Izz + N_rdot) = 29.1 kg m^2, yaw damping
+// N_r + N_ur |u| = 0.72 hovering and 110.9 N m s/rad at 1.2 m/s:
+//   wn = sqrt(171.9 / 29.1) = 2.43 rad/s; zeta = (143.2 + N_r(u)) / (2 sqrt(171.9 * 29.1)):
+//   1.02 hovering, 1.80 at 1.2 m/s: never under-damped.
+// Hovering: full differential thrust (48.6 N m) spins it at up to 76 deg/s; the PD brakes once
+// kp e < kd r, i.e. from e = kd r / kp = 63 deg, and stopping from 76 deg/s against 48.6 N m
+// takes 0.5 rad = 30 deg (drag only shortens it): no overshoot beyond 5 deg. Then the critically
+// damped linear response brings 30 deg within 2 deg when (1 + wn t) e^(-wn t) < 1/15, wn t = 4.3,
+// 1.8 s: with the spin-up, settled within 5 s.
+// At 1.2 m/s: saturated at 23 deg/s until kp e drops to 48.6 N m (e = 16 deg), 3.2 s; then the
+// slow pole wn (zeta - sqrt(zeta^2 - 1)) = 0.74 rad/s brings 16 deg within 2 deg in
+// ln(8) / 0.74 = 2.8 s: settled within 8 s; overdamped, so no overshoot beyond 2 deg.
+void heading_step(double surge_mps, double overshoot_bound_deg, double settle_bound_s) {
   Loop loop;
-  loop.state = loop.model.make_state(dynamics::Vector6d::Zero());
+  loop.state = loop.model.make_state((dynamics::Vector6d() << 0, 0, 3.0, 0, 0, 0).finished());
+  loop.depth_sp = 3.0;
+  if (surge_mps > 0) {
+    loop.surge_sp = surge_mps;
+    loop.run(30.0, [](double) {});  // up to speed, on heading 0
+    ASSERT_NEAR(loop.state.nu(0), surge_mps, 0.02);
+  }
   loop.heading_sp_deg = 90.0;
   double max_heading = 0.0, last_outside = 0.0;
+  std::vector<double> tail;
   loop.run(40.0, [&](double t) {
-    const double h = loop.state.eta(5) * 180.0 / M_PI;
+    const double h = std::remainder(loop.state.eta(5) * 180.0 / M_PI, 360.0);
     max_heading = std::max(max_heading, h);
     if (std::abs(h - 90.0) > 2.0) last_outside = t;
+    if (t > 20.0) tail.push_back(h);
   });
-  EXPECT_LE(max_heading - 90.0, 5.0);
-  EXPECT_LE(last_outside, 15.0);
-  EXPECT_NEAR(loop.state.eta(5) * 180.0 / M_PI, 90.0, 0.5);
+  EXPECT_LE(max_heading - 90.0, overshoot_bound_deg);
+  EXPECT_LE(last_outside, settle_bound_s);
+  // No limit cycle: after 20 s the error is small and only shrinks (the model loop has no noise;
+  // the slow integral takes the last tenths of a degree out).
+  for (std::size_t i = 0; i < tail.size(); ++i) {
+    EXPECT_NEAR(tail[i], 90.0, 0.5);
+    if (i > 0) EXPECT_LE(std::abs(tail[i] - 90.0), std::abs(tail[i - 1] - 90.0) + 1e-9) << "at sample " << i;
+  }
+}
+
+TEST(HeadingControl, StepResponseHoveringWithinTheDerivedBounds) {
+  heading_step(0.0, 5.0, 5.0);
+}
+
+TEST(HeadingControl, StepResponseAtSpeedWithinTheDerivedBounds) {
+  heading_step(1.2, 2.0, 8.0);
 }
 
 }  // namespace

@@ -55,6 +55,85 @@ TEST(Heading, TracksARateThroughNorth) {
   EXPECT_LT(std::abs(wrap_180(e.heading_deg - wrap_360(300.0 + 400.0))), 2.0);
 }
 
+// A yaw model with one propeller giving a yaw moment (k omega |omega|), linear damping only and
+// instantaneous propellers: I r' = N - d r, the analytic response to a moment step from rest is
+//   r(t) = (N / d)(1 - e^(-t / T)),  psi(t) = (N / d)(t - T (1 - e^(-t / T))),  T = I / d.
+YawModel linear_yaw_model() {
+  YawModel m;
+  m.inertia_kgm2 = 29.1;
+  m.damping_linear_nms = 20.0;
+  m.propellers = {{0.0015, 180.0, 1e9}};  // 0.0015 * 100^2 = 15 N m at 100 rad/s
+  return m;
+}
+
+TEST(ModelHeading, PredictsTheAnalyticYawResponseToACommand) {
+  ModelHeadingFilter f(linear_yaw_model(), 0.5, 0.05);
+  f.update(0, 10.0, 1.0);  // starts at 10 deg, at rest
+  f.command(0, {100.0});   // 15 N m from t = 0
+  const double n = 15.0, d = 20.0, tc = 29.1 / 20.0;
+  for (double t : {0.5, 1.0, 3.0, 6.0}) {
+    const auto e = f.at(static_cast<std::int64_t>(t * 1000) * kMs);
+    const double r = n / d * (1 - std::exp(-t / tc));
+    const double psi = n / d * (t - tc * (1 - std::exp(-t / tc)));
+    EXPECT_NEAR(e.yaw_rate_degps, r * 180 / M_PI, 0.01) << "t = " << t;  // trapezoid, 10 ms steps
+    EXPECT_NEAR(e.heading_deg, wrap_360(10.0 + psi * 180 / M_PI), 0.02) << "t = " << t;
+  }
+}
+
+TEST(ModelHeading, ACommandActsFromItsStampNotBefore) {
+  ModelHeadingFilter f(linear_yaw_model(), 0.5, 0.05);
+  f.update(0, 0.0, 1.0);
+  f.command(2000 * kMs, {100.0});  // from t = 2 s
+  EXPECT_NEAR(f.at(1000 * kMs).yaw_rate_degps, 0.0, 1e-12);
+  EXPECT_NEAR(f.at(2000 * kMs).yaw_rate_degps, 0.0, 1e-12);
+  EXPECT_GT(f.at(2500 * kMs).yaw_rate_degps, 5.0);
+  // A command stamped before the filter's time (late) takes effect from then on.
+  f.update(3000 * kMs, f.at(3000 * kMs).heading_deg, 1.0);
+  f.command(1000 * kMs, {0.0});
+  const double r3 = f.at(3000 * kMs).yaw_rate_degps;
+  EXPECT_LT(f.at(4000 * kMs).yaw_rate_degps, r3);  // decaying: the moment is off
+}
+
+// The truth is the same model turning back and forth (a moment square wave); the compasses of
+// Table 1 at 10 Hz. The model-aided estimate follows without lag, and beats the constant-rate
+// filter, which lags every reversal.
+TEST(ModelHeading, FollowsCommandedTurnsWithoutTheLagOfAConstantRateFilter) {
+  const YawModel m = linear_yaw_model();
+  ModelHeadingFilter aided(m, 0.5, 0.05);
+  HeadingFilter plain(4.0);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> c1(0.0, 2.7133), c2(0.0, 4.14);
+  double psi = 0.0, r = 0.0;  // truth [rad, rad/s], integrated finely
+  double se_aided = 0, se_plain = 0;
+  int n = 0;
+  const double dt = 0.001;
+  for (int k = 0; k < 60000; ++k) {  // 60 s
+    const double t = k * dt;
+    const double omega = (static_cast<int>(t / 4.0) % 2 == 0) ? 100.0 : -100.0;  // reverse every 4 s
+    const std::int64_t stamp = static_cast<std::int64_t>(k) * kMs;
+    if (k % 50 == 0) aided.command(stamp, {omega});  // the controller's 20 Hz commands
+    if (k % 100 == 0) {
+      const double h = wrap_360(psi * 180 / M_PI);
+      aided.update(stamp, wrap_360(h + c1(rng)), 2.7133);
+      plain.update(stamp, wrap_360(h + c1(rng)), 2.7133);
+      aided.update(stamp, wrap_360(h + c2(rng)), 4.14);
+      plain.update(stamp, wrap_360(h + c2(rng)), 4.14);
+      if (t > 10.0) {
+        se_aided += std::pow(wrap_180(aided.at(stamp).heading_deg - h), 2);
+        se_plain += std::pow(wrap_180(plain.at(stamp).heading_deg - h), 2);
+        ++n;
+      }
+    }
+    const double moment = 0.0015 * omega * std::abs(omega);
+    r += (moment - 20.0 * r) / 29.1 * dt;
+    psi += r * dt;
+  }
+  const double rms_aided = std::sqrt(se_aided / n), rms_plain = std::sqrt(se_plain / n);
+  std::printf("rms heading error: model-aided %.2f deg, constant-rate %.2f deg\n", rms_aided, rms_plain);
+  EXPECT_LT(rms_aided, 1.0);
+  EXPECT_LT(rms_aided, 0.5 * rms_plain);
+}
+
 TEST(DeadReckoning, StraightRunAtKnownSpeed) {
   DeadReckoning dr;
   dr.reset(0, 0);

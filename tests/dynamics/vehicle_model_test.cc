@@ -291,11 +291,15 @@ TEST(VehicleModel, ShippedVehicleCruisesAtThreeKnotsAndStaysNearlyLevel) {
   EXPECT_LT(std::abs(f.eta(4)), 5 * kDeg);
 
   // Directionally stable at 3 knots: the linearised sway-yaw equations at speed U,
-  //   (m + Y_vdot) v' = -Y_v v - (m + X_udot) U r,  (Izz + N_rdot) r' = -(Y_vdot - X_udot) U v - N_r r,
-  // are stable when Y_v N_r > (m + X_udot)(Y_vdot - X_udot) U^2 (the Munk moment; garbi.yaml).
+  //   (m + Y_vdot) v' = -Y_v(U) v - (m + X_udot) U r,  (Izz + N_rdot) r' = -(Y_vdot - X_udot) U v - N_r(U) r,
+  // with Y_v(U) = Y_v + Y_uv U and N_r(U) = N_r + N_ur U (linear plus lift), are stable when
+  // Y_v(U) N_r(U) > (m + X_udot)(Y_vdot - X_udot) U^2 (the Munk moment; garbi.yaml).
   const double u = f.nu(0);
-  EXPECT_GT(p.damping_linear(1) * p.damping_linear(5),
-            (p.mass_kg + p.added_mass(0)) * (p.added_mass(1) - p.added_mass(0)) * u * u);
+  const double y_v = p.damping_linear(1) + p.damping_lift(1) * u, n_r = p.damping_linear(5) + p.damping_lift(5) * u;
+  const double munk = (p.mass_kg + p.added_mass(0)) * (p.added_mass(1) - p.added_mass(0));
+  EXPECT_GT(y_v * n_r, munk * u * u);
+  // The lift alone keeps it stable at every speed: both sides grow as U^2.
+  EXPECT_GT(p.damping_lift(1) * p.damping_lift(5), 3.0 * munk);
   // Their slowest eigenvalue is about -2 /s (and the quadratic damping only adds to it), so a yaw
   // kick of 0.5 rad/s has died out below 1e-9 after 30 s: e^(-2 * 30) ~ 1e-26.
   f.nu(5) = 0.5;
@@ -303,6 +307,73 @@ TEST(VehicleModel, ShippedVehicleCruisesAtThreeKnotsAndStaysNearlyLevel) {
   EXPECT_LT(std::abs(f.nu(5)), 1e-9);
   EXPECT_LT(std::abs(f.nu(1)), 1e-9);
   EXPECT_NEAR(f.nu(0), u, 1e-6);  // the cruise resumed
+}
+
+// The positive root of a x^2 + b x = c.
+double balance(double a, double b, double c) {
+  return (-b + std::sqrt(b * b + 4.0 * a * c)) / (2.0 * a);
+}
+
+// At full thrust each axis settles where the thrust equals linear plus quadratic drag from the
+// vehicle file (lift needs surge speed: zero in sway, heave and a hovering turn). Transients die
+// with time constants of at most (m + Y_vdot) / Y_v = 1.6 s (sway, the slowest; heave 1.4 s, yaw
+// near its terminal rate (Izz + N_rdot) / (N_r + 2 N_rr r) = 0.4 s); 200 s is over 100 of them.
+TEST(VehicleModel, TerminalSpeedsAtFullThrustBalanceLinearAndQuadraticDrag) {
+  VehicleParams p = trimmed();
+  ThrusterParams lateral = p.thrusters[0];  // the file's optional lateral thruster, fitted
+  lateral.name = "lateral";
+  lateral.position_G_m = p.cog_G_m;  // through the centre of gravity (garbi.yaml)
+  lateral.direction_G = Eigen::Vector3d::UnitY();
+  p.thrusters.push_back(lateral);
+  const VehicleModel model(p);
+  const double full = p.thrusters[0].max_omega_radps;
+  const double f_max = p.thrusters[0].gain_n_per_radps2 * full * full;  // 81 N
+  const long steps = static_cast<long>(200.0 / p.dt_s);
+  struct Case {
+    const char* axis;
+    int index;
+    ThrusterVector cmd;
+    double force;
+  };
+  const double arm = std::abs(p.thrusters[0].position_G_m.y());  // 0.30 m
+  for (const Case& c : {Case{"surge", 0, command({full, full, 0, 0, 0}), 2 * f_max},
+                        Case{"sway", 1, command({0, 0, 0, 0, full}), f_max},
+                        Case{"heave", 2, command({0, 0, full, full, 0}), 2 * f_max},
+                        Case{"yaw, hovering", 5, command({full, -full, 0, 0, 0}), 2 * arm * f_max}}) {
+    SCOPED_TRACE(c.axis);
+    DynamicsState s = model.make_state(vec6(0, 0, 100, 0, 0, 0));
+    run(model, s, c.cmd, p.dt_s, steps);
+    const double expected = balance(p.damping_quadratic(c.index), p.damping_linear(c.index), c.force);
+    EXPECT_NEAR(s.nu(c.index), expected, 1e-6);
+    EXPECT_EQ(s.saturated_steps, 0u);
+  }
+}
+
+// Lift damps sway, heave, pitch and yaw in proportion to the surge speed and is nothing at rest.
+TEST(VehicleModel, LiftDampingGrowsWithSurgeSpeedAndVanishesAtRest) {
+  const VehicleParams p = garbi();
+  const VehicleModel model(p);
+  Vector6d at_rest = vec6(0, 0.1, 0.1, 0.1, 0.1, 0.1);
+  Vector6d moving = at_rest;
+  moving(0) = 1.2;
+  const Matrix6d d0 = model.damping(at_rest), d1 = model.damping(moving);
+  for (int i = 1; i < 6; ++i) {
+    EXPECT_DOUBLE_EQ(d0(i, i), p.damping_linear(i) + p.damping_quadratic(i) * 0.1) << "axis " << i;
+    EXPECT_DOUBLE_EQ(d1(i, i) - d0(i, i), p.damping_lift(i) * 1.2) << "axis " << i;
+  }
+  EXPECT_EQ(p.damping_lift(0), 0.0);
+  EXPECT_GT(p.damping_lift(1), 0.0);
+  EXPECT_GT(p.damping_lift(5), 0.0);
+  // Backing up, the same lift opposes the cross flow.
+  moving(0) = -1.2;
+  EXPECT_DOUBLE_EQ(model.damping(moving)(5, 5), d1(5, 5));
+  // At speed the yaw rate of full differential thrust is lower than hovering (garbi.yaml: 76 and
+  // 23 deg/s at 0 and 1.2 m/s).
+  const double n_max = 2 * 0.30 * p.thrusters[0].gain_n_per_radps2 * 180 * 180;
+  const double hover = balance(p.damping_quadratic(5), p.damping_linear(5), n_max);
+  const double cruise = balance(p.damping_quadratic(5), p.damping_linear(5) + p.damping_lift(5) * 1.2, n_max);
+  EXPECT_NEAR(hover / kDeg, 76.4, 0.5);
+  EXPECT_NEAR(cruise / kDeg, 22.9, 0.5);
 }
 
 TEST(VehicleModel, PositiveBuoyancyRisesAtTheAnalyticSpeed) {

@@ -172,6 +172,20 @@ TEST(VehicleParams, NegativeAddedMassIsRejectedWithTheSignHint) {
   EXPECT_NE(what.find("Fossen"), std::string::npos) << what;
 }
 
+TEST(VehicleParams, LiftDampingIsOptionalAndHasNoSurgeTerm) {
+  EXPECT_EQ(load(kVehicle).damping_lift, Vector6d::Zero());  // absent: no lift
+  const std::string with_lift = replaced(kVehicle, "  damping_quadratic:", "  damping_lift: [0, 652.1, 394.5, 0, 55.6, 91.8]\n  damping_quadratic:");
+  EXPECT_EQ(load(with_lift).damping_lift(5), 91.8);
+  const std::string surge = replaced(with_lift, "damping_lift: [0,", "damping_lift: [5,");
+  std::string what = expect_error(surge, "dynamics.damping_lift[0]", line_of(surge, "damping_lift"));
+  EXPECT_NE(what.find("surge has no lift"), std::string::npos) << what;
+  const std::string negative = replaced(with_lift, "652.1", "-652.1");
+  what = expect_error(negative, "dynamics.damping_lift[1]", line_of(negative, "damping_lift"));
+  EXPECT_NE(what.find("Fossen"), std::string::npos) << what;
+  const std::string nan = replaced(with_lift, "91.8]", ".nan]");
+  expect_error(nan, "dynamics.damping_lift[5]", line_of(nan, "damping_lift"));
+}
+
 TEST(VehicleParams, MissingCoefficientIsNamed) {
   const std::string text =
       replaced(kVehicle, "  damping_quadratic: [64.6, 359.8, 279.8, 11.2, 23.6, 26.8]\n", "");

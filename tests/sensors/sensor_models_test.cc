@@ -7,21 +7,13 @@
 #include <vector>
 
 #include "sensors/sensor_models.h"
+#include "stats.h"
 
 namespace devre::sensors_core {
 namespace {
 
-struct Stats {
-  double mean, sigma;
-};
-Stats stats(const std::vector<double>& x) {
-  double m = 0;
-  for (double v : x) m += v;
-  m /= static_cast<double>(x.size());
-  double s2 = 0;
-  for (double v : x) s2 += (v - m) * (v - m);
-  return {m, std::sqrt(s2 / static_cast<double>(x.size() - 1))};
-}
+using test::Stats;
+using test::stats;
 
 // Checks that samples have the given mean and sigma within 5 standard errors.
 void expect_distribution(const std::vector<double>& errors, double mean, double sigma) {

@@ -126,7 +126,9 @@ Matrix6d VehicleModel::coriolis_added_mass(const Vector6d& nu_r) const {
 }
 
 Matrix6d VehicleModel::damping(const Vector6d& nu_r) const {
-  return (params_.damping_linear + params_.damping_quadratic.cwiseProduct(nu_r.cwiseAbs())).asDiagonal();
+  return (params_.damping_linear + params_.damping_quadratic.cwiseProduct(nu_r.cwiseAbs()) +
+          std::abs(nu_r(0)) * params_.damping_lift)
+      .asDiagonal();
 }
 
 Vector6d VehicleModel::restoring(const Vector6d& eta) const {
@@ -172,11 +174,13 @@ Vector12d VehicleModel::derivative(const Vector12d& x, const Vector6d& tau, bool
     const double p_a[6] = {a(0) * ur, a(1) * vr, a(2) * wr, a(3) * p, a(4) * q, a(5) * r};  // M_A nu_r
     subtract_coriolis(p_a, ur, vr, wr, p, q, r, k);                                         // C_A(nu_r) nu_r
   }
-  if (params_.terms.damping) {  // D(nu_r) nu_r, diagonal
+  if (params_.terms.damping) {  // D(nu_r) nu_r, diagonal; the lift terms grow with |u_r|
     const Vector6d& dl = params_.damping_linear;
     const Vector6d& dq = params_.damping_quadratic;
+    const Vector6d& lift = params_.damping_lift;
     const double n[6] = {ur, vr, wr, p, q, r};
-    for (int i = 0; i < 6; ++i) k[i] -= (dl(i) + dq(i) * std::abs(n[i])) * n[i];
+    const double speed = std::abs(ur);
+    for (int i = 0; i < 6; ++i) k[i] -= (dl(i) + dq(i) * std::abs(n[i]) + lift(i) * speed) * n[i];
   }
   if (params_.terms.restoring) {  // g(eta): W at r_g, B at r_b, vertical in {E}
     const Eigen::Vector3d down = trig.down_G();

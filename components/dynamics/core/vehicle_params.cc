@@ -140,7 +140,7 @@ VehicleParams load_vehicle(const ConfigNode& vehicle) {
   const ConfigNode dyn = vehicle.child("dynamics");
   dyn.allow_keys({"dimensions_m", "mass_kg", "inertia_kgm2", "cog_m", "cob_m", "displaced_volume_m3",
                   "water_density_kgm3", "gravity_mps2", "added_mass", "damping_linear", "damping_quadratic",
-                  "current_E_mps", "dt_s"});
+                  "damping_lift", "current_E_mps", "dt_s"});
 
   VehicleParams p;
   p.dimensions_m = vector3(dyn, "dimensions_m", Range::positive());
@@ -162,6 +162,13 @@ VehicleParams load_vehicle(const ConfigNode& vehicle) {
   p.added_mass = magnitudes6(dyn, "added_mass", "X_udot etc.");
   p.damping_linear = magnitudes6(dyn, "damping_linear", "X_u etc.");
   p.damping_quadratic = magnitudes6(dyn, "damping_quadratic", "X_u|u| etc.");
+  if (dyn.has("damping_lift")) {
+    p.damping_lift = magnitudes6(dyn, "damping_lift", "Y_uv etc.");
+    if (p.damping_lift(0) != 0.0) {
+      dyn.child("damping_lift").items()[0].fail(
+          "", "must be 0: surge has no lift term (its drag is damping_quadratic[0]), got " + format(p.damping_lift(0)));
+    }
+  }
   if (dyn.has("current_E_mps")) p.current_E_mps = vector3(dyn, "current_E_mps", Range::between(-5.0, 5.0));
   p.dt_s = dyn.number("dt_s", Range{0.0, 0.1, true});
 

@@ -19,6 +19,9 @@
 //         Angles are kept in theta in [-pi/2, pi/2], phi and psi in [-pi, pi) (normalize_pose).
 // Rate:   one step() per dt_s (params().dt_s from the vehicle file, or the caller's).
 //
+// D(nu_r) is diagonal: linear, quadratic (|nu_r,i|) and lift (|u_r|: the hull's cross-flow lift,
+// which damps sway, heave, pitch and yaw in proportion to the surge speed and vanishes at rest).
+//
 // Not modelled: the free surface (at z < 0 the vehicle is still fully submerged; the caller or the
 // world decides what the surface does), thruster-hull interaction, cross-coupled damping.
 //

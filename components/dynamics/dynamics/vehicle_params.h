@@ -26,6 +26,11 @@
 //                                  -Z_wdot (kg), -K_pdot, -M_qdot, -N_rdot (kg m^2); >= 0
 //     damping_linear: [6]          -X_u .. -N_r (N s/m, N m s/rad); >= 0
 //     damping_quadratic: [6]       -X_u|u| .. -N_r|r| (N s^2/m^2, N m s^2/rad^2); >= 0
+//     damping_lift: [6]            optional, default 0: damping that grows with the surge speed
+//                                  (the hull's cross-flow lift), -Y_uv, -Z_uw, -M_uq, -N_ur in
+//                                  Fossen's notation: axis i feels -lift_i |u_r| nu_r_i (kg/m for
+//                                  sway and heave, kg m for the rotations), nothing at rest; >= 0;
+//                                  the surge entry must be 0 (surge drag is damping_quadratic)
 //     current_E_mps: [3]           optional, constant water current in {E}; default 0; each in [-5, 5]
 //     dt_s: dt                     integration step; (0, 0.1]
 //   thrusters:                     1 to kMaxThrusters enabled entries, in command order
@@ -85,6 +90,7 @@ struct VehicleParams {
   Vector6d added_mass = Vector6d::Zero();         // diagonal of M_A (kg, kg m^2), >= 0
   Vector6d damping_linear = Vector6d::Zero();     // N s/m, N m s/rad
   Vector6d damping_quadratic = Vector6d::Zero();  // N s^2/m^2, N m s^2/rad^2
+  Vector6d damping_lift = Vector6d::Zero();       // per |u_r|: kg/m (sway, heave), kg m (rotations); [0] = 0
   Eigen::Vector3d current_E_mps = Eigen::Vector3d::Zero();
   double dt_s = 0.01;
   std::vector<ThrusterParams> thrusters;  // enabled thrusters, command order

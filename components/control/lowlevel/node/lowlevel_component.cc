@@ -31,18 +31,21 @@ bool finite_setpoint(const control::Setpoint& s) {
 void LowLevelComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
   s.allow_keys({"rate_hz", "depth", "heading", "surge", "sway", "mode", "teleop_timeout_s", "setpoint_timeout_s",
-                "nav_timeout_s"});
+                "nav_timeout_s", "surge_feedforward"});
   rate_hz_ = s.number_or("rate_hz", 20.0, {0.0, 1000.0, true});
   teleop_only_ = s.choice_or("mode", "auto", {"auto", "teleop"}) == "teleop";
   depth_g_ = read_gains(s, "depth", {200.0, 1.0, 0.0});
-  heading_g_ = read_gains(s, "heading", {3.0, 0.05, 6.0, 1e9, 10.0});
-  surge_g_ = read_gains(s, "surge", {150.0, 20.0, 0.0});
+  heading_g_ = read_gains(s, "heading", {3.0, 0.05, 2.5, 1e9, 10.0});
+  surge_feedforward_ = s.boolean_or("surge_feedforward", true);
+  surge_g_ = read_gains(s, "surge", {150.0, 20.0, 0.0, 1e9, 0.1});
   sway_g_ = read_gains(s, "sway", {150.0, 0.0, 0.0});  // open loop: no sway speed is measured
   teleop_timeout_ns_ = s_to_ns(s.number_or("teleop_timeout_s", 0.3, Range::positive()));
   setpoint_timeout_ns_ = s_to_ns(s.number_or("setpoint_timeout_s", 2.0, Range::positive()));
   nav_timeout_ns_ = s_to_ns(s.number_or("nav_timeout_s", 0.5, Range::positive()));
   if (config.scenario == nullptr) throw std::logic_error("lowlevel needs its scenario");
   const auto vehicle = dynamics::load_vehicle(config.scenario->require_vehicle(config.name));
+  surge_drag_linear_ = vehicle.damping_linear(0);
+  surge_drag_quadratic_ = vehicle.damping_quadratic(0);
   thrusters_.clear();
   for (const auto& t : vehicle.thrusters) {
     thrusters_.push_back({t.name, t.position_G_m, t.direction_G, t.gain_n_per_radps2, t.max_omega_radps});
@@ -136,7 +139,12 @@ void LowLevelComponent::step(Context& ctx) {
       const double e = std::remainder(sp.heading_deg() - nv.heading_deg(), 360.0);  // shortest way round
       tau(5) = heading_pid_.update(e, nv.yaw_rate_degps(), dt);
     }
-    if (sp.surge_active()) tau(0) = surge_pid_.update(sp.surge_mps() - nv.speed_mps(), 0.0, dt);
+    if (sp.surge_active()) {
+      // The drag at the set speed, fed forward: the PI is left with accelerations and model error.
+      const double u = sp.surge_mps();
+      const double drag = surge_feedforward_ ? surge_drag_linear_ * u + surge_drag_quadratic_ * std::abs(u) * u : 0.0;
+      tau(0) = drag + surge_pid_.update(u - nv.speed_mps(), 0.0, dt);
+    }
     if (sp.sway_active() && allocator_->axis_limits()(1) > 0.0) tau(1) = sway_pid_.update(sp.sway_mps(), 0.0, dt);
   }
   const bool zero = !why_zero.empty();

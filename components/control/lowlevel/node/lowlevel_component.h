@@ -7,8 +7,11 @@
 //           depth:   {kp, ki, kd, integral_band}  heave force per metre of depth error;
 //                                  paper: kp 200, ki 1, kd 0
 //           heading: {kp, ki, kd, integral_band}  yaw moment per degree of heading error;
-//                                  default 3, 0.05, 6, band 10 deg
-//           surge:   {kp, ki, kd}  surge force per m/s of speed error
+//                                  default 3, 0.05, 2.5, band 10 deg (docs/CONTROL.md)
+//           surge:   {kp, ki, kd}  surge force per m/s of speed error, on top of the feed-forward
+//                                  of the hull's drag at the set speed (X_u u + X_uu |u| u from
+//                                  the vehicle file); default 150, 20, 0, band 0.1 m/s
+//           surge_feedforward    default true
 //           sway:    {kp, ki, kd}  sway force per m/s (only with a lateral thruster)
 //           mode                 auto (set points; a fresh teleop with deadman overrides) or
 //                                teleop (set points ignored)
@@ -48,6 +51,8 @@ class LowLevelComponent final : public Component {
 
   std::optional<lowlevel_core::Allocator> allocator_;
   lowlevel_core::Pid depth_pid_, heading_pid_, surge_pid_, sway_pid_;
+  bool surge_feedforward_ = true;
+  double surge_drag_linear_ = 0.0, surge_drag_quadratic_ = 0.0;  // X_u [N s/m], X_uu [N s^2/m^2]
   std::optional<control::Setpoint> setpoint_;
   std::int64_t setpoint_seen_ns_ = 0;
   std::optional<control::Teleop> teleop_;

@@ -1,5 +1,6 @@
 #include "navigation/filters.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace devre::nav_core {
@@ -60,6 +61,127 @@ HeadingFilter::Estimate HeadingFilter::at(std::int64_t stamp_ns) const {
   const auto& p = f.covariance();
   return {wrap_360(f.value()), f.rate(), p(0, 0), p(1, 1), p(0, 1)};
 }
+
+namespace {
+constexpr double kRad = M_PI / 180.0;
+constexpr double kMaxSubstepS = 0.01;     // integration step of the yaw model
+constexpr std::size_t kMaxPending = 256;  // commands ahead of the filter's time
+}  // namespace
+
+ModelHeadingFilter::ModelHeadingFilter(YawModel model, double rate_noise_deg2ps3, double bias_noise_deg2ps5)
+    : model_(std::move(model)),
+      q_rate_(rate_noise_deg2ps3 * kRad * kRad),
+      q_bias_(bias_noise_deg2ps5 * kRad * kRad),
+      omega_(model_.propellers.size(), 0.0),
+      target_(model_.propellers.size(), 0.0) {}
+
+void ModelHeadingFilter::command(std::int64_t stamp_ns, const std::vector<double>& omega_radps) {
+  Command c{stamp_ns, std::vector<double>(model_.propellers.size(), 0.0)};
+  for (std::size_t i = 0; i < c.omega_radps.size() && i < omega_radps.size(); ++i) {
+    const double limit = model_.propellers[i].max_omega_radps;
+    c.omega_radps[i] = std::clamp(omega_radps[i], -limit, limit);
+  }
+  if (!initialized_ || stamp_ns <= stamp_ns_) {  // in force now (a late one: as of now)
+    target_ = std::move(c.omega_radps);
+    return;
+  }
+  const auto at = std::upper_bound(pending_.begin(), pending_.end(), stamp_ns,
+                                   [](std::int64_t t, const Command& x) { return t < x.stamp_ns; });
+  pending_.insert(at, std::move(c));
+  if (pending_.size() > kMaxPending) {  // nobody updates: apply the oldest
+    target_ = std::move(pending_.front().omega_radps);
+    pending_.erase(pending_.begin());
+  }
+}
+
+void ModelHeadingFilter::integrate(double dt) {
+  double moment = 0.0;
+  for (std::size_t i = 0; i < omega_.size(); ++i) {
+    const auto& pr = model_.propellers[i];
+    const double change = pr.max_slew_radps2 * dt;
+    omega_[i] += std::clamp(target_[i] - omega_[i], -change, change);
+    moment += pr.moment_nm_per_radps2 * omega_[i] * std::abs(omega_[i]);
+  }
+  const double r = x_(1), v = sway_mps_, u = surge_mps_;
+  const double speed = std::abs(u);
+  const double damping = model_.damping_linear_nms + model_.damping_lift_kgm * speed;
+  // Yaw and sway accelerations at (r, v); integrated by Heun's method (second order).
+  auto rates = [&](double rr, double vv, double* r_dot, double* v_dot) {
+    *r_dot = (moment - (damping + model_.damping_quadratic_nms2 * std::abs(rr)) * rr - model_.munk_kg * u * vv) /
+                 model_.inertia_kgm2 +
+             x_(2);
+    const double sway_damping =
+        model_.sway_linear_nspm + model_.sway_lift_kgpm * speed + model_.sway_quadratic_kgpm * std::abs(vv);
+    *v_dot = (-sway_damping * vv - model_.surge_mass_kg * u * rr) / model_.sway_mass_kg;
+  };
+  double r1, v1, r2, v2;
+  rates(r, v, &r1, &v1);
+  rates(r + r1 * dt, v + v1 * dt, &r2, &v2);
+  const double r_next = r + 0.5 * (r1 + r2) * dt;
+  sway_mps_ = v + 0.5 * (v1 + v2) * dt;
+  x_(0) += 0.5 * (r + r_next) * dt;
+  x_(1) = r_next;
+  // Linearised about the current rate: d(accel)/dr = -(damping + 2 N_rr |r|) / I.
+  Eigen::Matrix3d f = Eigen::Matrix3d::Identity();
+  const double a_r = -(damping + 2.0 * model_.damping_quadratic_nms2 * std::abs(r)) / model_.inertia_kgm2;
+  f(0, 1) = dt + 0.5 * a_r * dt * dt;
+  f(0, 2) = 0.5 * dt * dt;
+  f(1, 1) = 1.0 + a_r * dt;
+  f(1, 2) = dt;
+  Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
+  q(0, 0) = q_rate_ * dt * dt * dt / 3.0;
+  q(0, 1) = q(1, 0) = q_rate_ * dt * dt / 2.0;
+  q(1, 1) = q_rate_ * dt;
+  q(2, 2) = q_bias_ * dt;
+  p_ = f * p_ * f.transpose() + q;
+}
+
+void ModelHeadingFilter::propagate(std::int64_t to_ns) {
+  while (stamp_ns_ < to_ns) {
+    std::int64_t next = to_ns;
+    if (!pending_.empty() && pending_.front().stamp_ns < next) next = pending_.front().stamp_ns;
+    double left = static_cast<double>(next - stamp_ns_) * 1e-9;
+    while (left > 0.0) {
+      const double h = std::min(left, kMaxSubstepS);
+      integrate(h);
+      left -= h;
+    }
+    stamp_ns_ = next;
+    while (!pending_.empty() && pending_.front().stamp_ns <= stamp_ns_) {
+      target_ = std::move(pending_.front().omega_radps);
+      pending_.erase(pending_.begin());
+    }
+  }
+}
+
+void ModelHeadingFilter::update(std::int64_t stamp_ns, double heading_deg, double sigma_deg) {
+  const double r = sigma_deg * kRad * sigma_deg * kRad;
+  if (!initialized_) {
+    x_ << wrap_360(heading_deg) * kRad, 0.0, 0.0;
+    p_ = Eigen::Vector3d(r, 0.01, 1e-4).asDiagonal();
+    stamp_ns_ = stamp_ns;
+    initialized_ = true;
+    return;
+  }
+  propagate(stamp_ns);  // a reading older than the filter is used as of now
+  const double innovation = wrap_180(heading_deg - x_(0) / kRad) * kRad;
+  const double s = p_(0, 0) + r;
+  const Eigen::Vector3d k = p_.col(0) / s;
+  x_ += k * innovation;
+  Eigen::Matrix3d ikh = Eigen::Matrix3d::Identity();
+  ikh.col(0) -= k;
+  p_ = ikh * p_ * ikh.transpose() + r * k * k.transpose();  // Joseph form
+  x_(0) = wrap_360(x_(0) / kRad) * kRad;
+}
+
+ModelHeadingFilter::Estimate ModelHeadingFilter::at(std::int64_t stamp_ns) const {
+  ModelHeadingFilter f = *this;
+  f.propagate(stamp_ns);
+  const double d2 = 1.0 / (kRad * kRad);
+  return {wrap_360(f.x_(0) / kRad), f.x_(1) / kRad, f.p_(0, 0) * d2, f.p_(1, 1) * d2, f.p_(0, 1) * d2};
+}
+
+double ModelHeadingFilter::bias_degps2() const { return x_(2) / kRad; }
 
 void DepthFilter::update(std::int64_t stamp_ns, double depth_m, double sigma_m) {
   const double r = sigma_m * sigma_m;

@@ -7,13 +7,25 @@ namespace devre::nav_core {
 Navigator::Navigator(NavigatorConfig config)
     : config_(std::move(config)),
       heading_(config_.heading_process_noise_deg2ps3),
-      depth_(config_.depth_process_noise_m2ps3) {}
+      depth_(config_.depth_process_noise_m2ps3) {
+  if (config_.yaw_model) {
+    model_heading_.emplace(*config_.yaw_model, config_.heading_model_noise_deg2ps3, config_.heading_bias_noise_deg2ps5);
+  }
+}
 
 bool Navigator::compass(const std::string& id, std::int64_t stamp_ns, double heading_deg) {
   const auto it = config_.compasses.find(id);
   if (it == config_.compasses.end()) return false;
-  heading_.update(stamp_ns, heading_deg - it->second.bias, it->second.sigma);
+  if (model_heading_) {
+    model_heading_->update(stamp_ns, heading_deg - it->second.bias, it->second.sigma);
+  } else {
+    heading_.update(stamp_ns, heading_deg - it->second.bias, it->second.sigma);
+  }
   return true;
+}
+
+void Navigator::thrusters(std::int64_t stamp_ns, const std::vector<double>& omega_radps) {
+  if (model_heading_) model_heading_->command(stamp_ns, omega_radps);
 }
 
 bool Navigator::speed(const std::string& id, std::int64_t stamp_ns, double speed_mps) {
@@ -24,6 +36,17 @@ bool Navigator::speed(const std::string& id, std::int64_t stamp_ns, double speed
   r.value = speed_mps == 0.0 ? 0.0 : speed_mps - it->second.bias;
   r.stamp_ns = stamp_ns;
   r.seen = true;
+  if (model_heading_) {  // the yaw model's lift term needs the speed through the water
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& [other, x] : speed_readings_) {
+      if (x.seen && stamp_ns - x.stamp_ns <= config_.stale_after_ns) {
+        sum += x.value;
+        ++n;
+      }
+    }
+    model_heading_->speed(sum / n);  // n >= 1: this reading
+  }
   return true;
 }
 
@@ -57,8 +80,8 @@ void Navigator::reset_position(double x_m, double y_m) {
 std::optional<NavEstimate> Navigator::estimate(std::int64_t now_ns) {
   const double dt = last_now_ns_ ? static_cast<double>(now_ns - *last_now_ns_) / 1e9 : 0.0;
   last_now_ns_ = now_ns;
-  if (!heading_.initialized()) return std::nullopt;
-  const auto h = heading_.at(now_ns);
+  if (model_heading_ ? !model_heading_->initialized() : !heading_.initialized()) return std::nullopt;
+  const auto h = model_heading_ ? model_heading_->at(now_ns) : heading_.at(now_ns);
 
   double speed_sum = 0.0, speed_var_sum = 0.0;
   int n = 0;

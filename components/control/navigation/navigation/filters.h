@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <vector>
 
 namespace devre::nav_core {
 
@@ -54,6 +55,75 @@ class HeadingFilter {
  private:
   RateFilter f_;
   std::int64_t stamp_ns_ = 0;
+};
+
+// The vehicle's sway-yaw dynamics at surge speed u, for model-aided heading (from the vehicle
+// file; Fossen's coefficients as positive magnitudes):
+//   (m - Y_vdot) v' = -(Y_v + Y_uv |u| + Y_vv |v|) v - (m - X_udot) u r
+//   (Izz - N_rdot) r' = N_thrust - (N_r + N_ur |u| + N_rr |r|) r - (X_udot - Y_vdot) u v
+//   N_thrust = sum_i moment_i * omega_i |omega_i|,
+// the sway-yaw coupling being the centripetal force of the turn and the Munk moment of the
+// sideslip it causes (about a fifth of the yaw damping at 1.2 m/s);
+// with each propeller's speed following its command within its speed and acceleration limits,
+// as the actuators and the dynamics model do.
+struct YawModel {
+  double inertia_kgm2 = 1.0;             // Izz + added inertia, about the reference point
+  double damping_linear_nms = 0.0;       // N_r  [N m s/rad]
+  double damping_lift_kgm = 0.0;         // N_ur [N m s/rad per m/s of surge]
+  double damping_quadratic_nms2 = 0.0;   // N_rr [N m s^2/rad^2]
+  double sway_mass_kg = 1.0;             // m - Y_vdot
+  double surge_mass_kg = 1.0;            // m - X_udot
+  double munk_kg = 0.0;                  // X_udot - Y_vdot (the yaw moment per u v)
+  double sway_linear_nspm = 0.0;         // Y_v
+  double sway_lift_kgpm = 0.0;           // Y_uv
+  double sway_quadratic_kgpm = 0.0;      // Y_vv
+  struct Propeller {
+    double moment_nm_per_radps2;         // yaw moment per omega |omega| (gain times lever)
+    double max_omega_radps;
+    double max_slew_radps2;
+  };
+  std::vector<Propeller> propellers;     // in command order
+};
+
+// Heading and yaw rate from the compasses, predicted through the vehicle's yaw dynamics driven by
+// the commanded propeller speeds (GARBI has no gyro; its commands are on the bus). State
+// [heading, yaw rate, yaw acceleration bias] (the bias takes up what the model lacks: an
+// asymmetry, a current, the sway-yaw coupling of a turn). Process noise: white acceleration of
+// spectral density rate_noise on the yaw rate (model error), random walk bias_noise on the bias.
+// The compasses correct it; a commanded turn shows in the estimate at once instead of after the
+// lag of a filter that must first see the heading move.
+class ModelHeadingFilter {
+ public:
+  ModelHeadingFilter(YawModel model, double rate_noise_deg2ps3, double bias_noise_deg2ps5);
+  // Commanded propeller speeds from stamp_ns on (in command order; extra entries are ignored,
+  // missing ones are 0).
+  void command(std::int64_t stamp_ns, const std::vector<double>& omega_radps);
+  // Surge speed through the water [m/s] (for the lift term), held until the next call.
+  void speed(double surge_mps) { surge_mps_ = surge_mps; }
+  void update(std::int64_t stamp_ns, double heading_deg, double sigma_deg);
+  using Estimate = HeadingFilter::Estimate;
+  Estimate at(std::int64_t stamp_ns) const;
+  bool initialized() const { return initialized_; }
+  double bias_degps2() const;
+
+ private:
+  struct Command {
+    std::int64_t stamp_ns;
+    std::vector<double> omega_radps;
+  };
+  void propagate(std::int64_t to_ns);
+  void integrate(double dt_s);
+
+  YawModel model_;
+  double q_rate_, q_bias_;  // rad^2/s^3, rad^2/s^5
+  bool initialized_ = false;
+  std::int64_t stamp_ns_ = 0;
+  Eigen::Vector3d x_ = Eigen::Vector3d::Zero();  // heading [rad], yaw rate [rad/s], bias [rad/s^2]
+  Eigen::Matrix3d p_ = Eigen::Matrix3d::Identity();
+  std::vector<double> omega_, target_;  // propeller speeds now, commanded now
+  std::vector<Command> pending_;        // commands after stamp_ns_, by stamp
+  double surge_mps_ = 0.0;
+  double sway_mps_ = 0.0;  // predicted by the model (not measured), not part of the covariance
 };
 
 // Depth from pressure-derived depth measurements.

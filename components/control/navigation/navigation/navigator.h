@@ -10,6 +10,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "navigation/filters.h"
 
@@ -29,7 +30,13 @@ struct NavigatorConfig {
   double gravity_mps2 = 9.81;
   double zero_depth_pressure_bar = 1.01325;
   bool calibrated = false;                       // the zero-depth pressure is a calibration
-  double heading_process_noise_deg2ps3 = 4.0;
+  double heading_process_noise_deg2ps3 = 4.0;   // constant-rate filter (no yaw model)
+  // With a yaw model (from the vehicle file) the heading is predicted through the vehicle's yaw
+  // dynamics from the commanded propeller speeds (ModelHeadingFilter); without, a constant-rate
+  // filter (HeadingFilter) smooths the compasses.
+  std::optional<YawModel> yaw_model;
+  double heading_model_noise_deg2ps3 = 0.5;    // model error, white yaw acceleration
+  double heading_bias_noise_deg2ps5 = 0.05;    // drift of the yaw acceleration bias
   double depth_process_noise_m2ps3 = 0.05;
   std::int64_t stale_after_ns = 1'000'000'000;
 };
@@ -51,6 +58,9 @@ class Navigator {
   bool compass(const std::string& id, std::int64_t stamp_ns, double heading_deg);
   bool speed(const std::string& id, std::int64_t stamp_ns, double speed_mps);
   bool depth(const std::string& id, std::int64_t stamp_ns, double pressure_bar);
+  // The propeller speeds commanded from stamp_ns on (actuators/thrusters); used by the yaw model.
+  void thrusters(std::int64_t stamp_ns, const std::vector<double>& omega_radps);
+  bool model_aided_heading() const { return model_heading_.has_value(); }
 
   // Calibration. Each restarts the depth filter (its depths stood for another zero).
   // The pressure now becomes zero depth; false (nothing changes) before any pressure reading.
@@ -75,6 +85,7 @@ class Navigator {
   };
   NavigatorConfig config_;
   HeadingFilter heading_;
+  std::optional<ModelHeadingFilter> model_heading_;
   DepthFilter depth_;
   DeadReckoning position_;
   std::map<std::string, SpeedReading> speed_readings_;

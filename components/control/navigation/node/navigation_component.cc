@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "devre/runtime/scenario.h"
+#include "dynamics/vehicle_model.h"
 #include "sensors/table1.h"
 #include "state_sensor_component.h"
 
@@ -17,16 +19,45 @@ const std::map<std::string, std::pair<double, double>> kTable1Compass{
     {"compass2", {table1::kCompass2.mean, table1::kCompass2.sigma}}};
 const std::pair<double, double> kTable1Speed{table1::kSpeedometer.mean, table1::kSpeedometer.sigma};
 
+// The yaw row of the vehicle model: inertia with added inertia, yaw damping, each propeller's
+// yaw moment per omega |omega| (its gain times its lever, B(5, i)).
+nav_core::YawModel yaw_model_of(const dynamics::VehicleParams& p) {
+  const dynamics::VehicleModel model(p);
+  nav_core::YawModel y;
+  y.inertia_kgm2 = model.mass_matrix()(5, 5);
+  y.damping_linear_nms = p.damping_linear(5);
+  y.damping_lift_kgm = p.damping_lift(5);
+  y.damping_quadratic_nms2 = p.damping_quadratic(5);
+  y.sway_mass_kg = model.mass_matrix()(1, 1);
+  y.surge_mass_kg = model.mass_matrix()(0, 0);
+  y.munk_kg = p.added_mass(1) - p.added_mass(0);
+  y.sway_linear_nspm = p.damping_linear(1);
+  y.sway_lift_kgpm = p.damping_lift(1);
+  y.sway_quadratic_kgpm = p.damping_quadratic(1);
+  for (int i = 0; i < model.thruster_count(); ++i) {
+    const auto& t = p.thrusters[static_cast<std::size_t>(i)];
+    y.propellers.push_back({model.thruster_matrix()(5, i) * t.gain_n_per_radps2, t.max_omega_radps, t.max_slew_radps2});
+  }
+  return y;
+}
+
 }  // namespace
 
 void NavigationComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
   s.allow_keys({"rate_hz", "compasses", "speed_sensors", "depth", "heading_process_noise_deg2ps3",
+                "heading_model", "heading_model_noise_deg2ps3", "heading_bias_noise_deg2ps5",
                 "depth_process_noise_m2ps3", "stale_after_s"});
   nav_core::NavigatorConfig& c = config_;
   c = nav_core::NavigatorConfig{};
   rate_hz_ = s.number_or("rate_hz", 20.0, {0.0, 1000.0, true});
   c.heading_process_noise_deg2ps3 = s.number_or("heading_process_noise_deg2ps3", 4.0, Range::positive());
+  const bool has_vehicle = config.scenario != nullptr && config.scenario->vehicle().has_value();
+  if (s.boolean_or("heading_model", has_vehicle)) {
+    c.yaw_model = yaw_model_of(dynamics::load_vehicle(config.scenario->require_vehicle(config.name)));
+  }
+  c.heading_model_noise_deg2ps3 = s.number_or("heading_model_noise_deg2ps3", c.heading_model_noise_deg2ps3, Range::positive());
+  c.heading_bias_noise_deg2ps5 = s.number_or("heading_bias_noise_deg2ps5", c.heading_bias_noise_deg2ps5, Range::positive());
   c.depth_process_noise_m2ps3 = s.number_or("depth_process_noise_m2ps3", 0.05, Range::positive());
   c.stale_after_ns = s_to_ns(s.number_or("stale_after_s", 1.0, Range::positive()));
   const auto water = scenario_water(config);
@@ -73,6 +104,7 @@ void NavigationComponent::activate(Context& ctx) {
   compass_in_ = ctx.bus().reader(topics::kCompass, 256);
   speed_in_ = ctx.bus().reader(topics::kWaterSpeed, 256);
   depth_in_ = ctx.bus().reader(topics::kDepthPressure, 256);
+  if (config_.yaw_model) thrusters_in_ = ctx.bus().reader(topics::kThrusterCommand, 256);
   calibration_in_ = ctx.bus().reader(topics::kCalibrationCommand, 16, &ctx.wakeup());
   state_out_ = ctx.bus().writer(topics::kNavState, ctx.identity());
   calibration_out_ = ctx.bus().writer(topics::kNavCalibration, ctx.identity());
@@ -92,6 +124,12 @@ void NavigationComponent::publish_calibration(Context& ctx) {
 
 void NavigationComponent::step(Context& ctx) {
   // The readers have validated every value; what is left to check is who sent it.
+  // Commands first: a compass reading is predicted through the commands stamped before it.
+  if (config_.yaw_model) {
+    for (const auto& m : thrusters_in_.take()) {
+      navigator_->thrusters(m.header().stamp_ns(), std::vector<double>(m.omega_radps().begin(), m.omega_radps().end()));
+    }
+  }
   const std::string compass_topic(topics::kCompass.info.name);
   for (const auto& m : compass_in_.take()) {
     if (!navigator_->compass(m.header().source_id(), m.header().stamp_ns(), m.heading_deg())) {
@@ -155,6 +193,7 @@ void NavigationComponent::shutdown() {
   speed_in_.reset();
   depth_in_.reset();
   calibration_in_.reset();
+  thrusters_in_.reset();
   state_out_.reset();
   calibration_out_.reset();
 }

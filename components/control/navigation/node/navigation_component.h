@@ -3,14 +3,19 @@
 // logical sensors the behaviours use. It never reads sim/state: the same code runs on the real
 // vehicle and on the simulated one.
 //
-//   reads   sensors/compass, sensors/water_speed, sensors/depth, hmi/calibration
+//   reads   sensors/compass, sensors/water_speed, sensors/depth, hmi/calibration,
+//           actuators/thrusters (the commanded propeller speeds, for the yaw model)
 //   writes  nav/state (rate_hz), nav/calibration (latched: the calibration in force)
 //   params  rate_hz                 nav/state rate [Hz], default 20
 //           compasses: {ID: {bias_deg, sigma_deg}}   default compass1, compass2 of Table 1
 //           speed_sensors: {ID: {bias_mps, sigma_mps}} default speed1, speed2 of Table 1
 //           depth: {sensor, bias_m, sigma_m, water_density_kgm3, gravity_mps2,
 //                   zero_depth_pressure_bar}    default: depth, Table 1, the vehicle file's water
-//           heading_process_noise_deg2ps3, depth_process_noise_m2ps3   filter tuning
+//           heading_model           predict the heading through the vehicle's yaw dynamics from
+//                                   the commanded propeller speeds (default: true when the
+//                                   scenario has a vehicle file); false: a constant-rate filter
+//           heading_model_noise_deg2ps3, heading_bias_noise_deg2ps5   its tuning (0.5, 0.05)
+//           heading_process_noise_deg2ps3 (constant-rate filter), depth_process_noise_m2ps3
 //           stale_after_s           a sensor silent this long is dropped from the fusion, 1.0
 // Bad samples (not finite, heading outside [0, 360), pressure <= 0, unknown sensor id) are
 // rejected and counted.
@@ -45,6 +50,7 @@ class NavigationComponent final : public Component {
   Reader<sensors::WaterSpeed> speed_in_;
   Reader<sensors::Pressure> depth_in_;
   Reader<nav::Calibration> calibration_in_;
+  Reader<actuators::ThrusterCommand> thrusters_in_;
   Writer<nav::NavState> state_out_;
   Writer<nav::Calibration> calibration_out_;
 };

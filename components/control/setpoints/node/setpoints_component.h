@@ -6,8 +6,10 @@
 //   params  rate_hz      [Hz], default 5
 //           heading_deg  heading to hold throughout, optional (no heading control without it)
 //           surge_mps    surge speed to hold, optional
-//           steps        list of {at_s, depth_m}: from at_s on (time since activation) the depth
-//                        set point is depth_m; at_s strictly increasing, the first at 0
+//           steps        list of {at_s, depth_m, heading_deg}: from at_s on (time since
+//                        activation) the depth set point is depth_m and, where given, the heading
+//                        set point heading_deg (else the one before, or heading_deg above); at_s
+//                        strictly increasing, the first at 0
 //           repeat       start again after the last step's hold, default false
 //           hold_last_s  how long the last step lasts when repeating [s], default: the first
 //                        interval
@@ -23,6 +25,7 @@ class SetpointsComponent final : public Component {
  public:
   struct Step {
     double at_s, depth_m;
+    std::optional<double> heading_deg;
   };
   void configure(const ComponentConfig& config) override;
   void activate(Context& ctx) override;
@@ -32,6 +35,8 @@ class SetpointsComponent final : public Component {
 
   // The depth set point at time t since activation.
   double depth_at(double t_s) const;
+  // The heading set point at time t since activation (nullopt: no heading control).
+  std::optional<double> heading_at(double t_s) const;
 
  private:
   double rate_hz_ = 5.0;

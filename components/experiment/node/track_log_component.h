@@ -1,0 +1,68 @@
+#pragma once
+// track_log: records what the vehicle did against what navigation believed and what it was asked,
+// for post-mission study and for tests of the control loops.
+//
+//   reads   nav/state, control/setpoint, sim/state (the truth: virtual runs only)
+//   writes  at shutdown, in output_dir: track.csv, one row per nav/state sample:
+//             t_s, nav_x_m, nav_y_m, nav_depth_m, nav_heading_deg, nav_yaw_rate_degps, nav_speed_mps,
+//             true_x_m, true_y_m, true_depth_m, true_heading_deg, true_yaw_rate_degps, true_speed_mps,
+//             setpoint_heading_deg, setpoint_depth_m
+//           (the truth interpolated at the navigation sample's stamp from the sim/state samples on
+//           either side; empty without sim/state; set points empty while inactive), and
+//           heading.png (heading against time: truth, navigation, set point) and track.png (the
+//           XY track, true and as navigated).
+//   params  rate_hz     [Hz], default 20
+//           output_dir  default out/<scenario name>
+
+#include <deque>
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "devre/runtime/component.h"
+
+namespace devre {
+
+class TrackLogComponent final : public Component {
+ public:
+  struct Truth {
+    std::int64_t stamp_ns;
+    double x_m, y_m, depth_m, heading_deg, yaw_rate_degps, speed_mps;
+  };
+  struct Row {
+    double t_s;
+    double nav[6];  // x, y, depth, heading, yaw rate, speed
+    std::optional<Truth> truth;
+    std::optional<double> setpoint_heading_deg, setpoint_depth_m;
+  };
+  void configure(const ComponentConfig& config) override;
+  void activate(Context& ctx) override;
+  void step(Context& ctx) override;
+  void shutdown() override;
+  double rate_hz() const override { return rate_hz_; }
+
+  // Writes track.csv, heading.png and track.png into output_dir.
+  void write(const std::vector<Row>& rows) const;
+
+ private:
+  struct Pending {
+    std::int64_t stamp_ns;
+    Row row;
+  };
+  void settle(bool final);
+
+  double rate_hz_ = 20.0;
+  std::filesystem::path output_dir_;
+  std::string scenario_;
+  std::int64_t start_ns_ = 0;
+  std::optional<double> sp_heading_, sp_depth_;
+  std::deque<Truth> truth_;      // the last samples, to interpolate
+  std::deque<Pending> pending_;  // nav samples waiting for the truth after them
+  std::vector<Row> rows_;
+  bool any_truth_ = false;
+  Reader<nav::NavState> nav_in_;
+  Reader<control::Setpoint> setpoint_in_;
+  Reader<sim::State> truth_in_;
+};
+
+}  // namespace devre
