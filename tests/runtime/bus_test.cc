@@ -185,7 +185,8 @@ TEST(SharedMemory, StaleFilesFromACrashNeverBreakALaterStart) {
   {
     test::Process crashed({DEVRE_EXECUTABLE, "run", std::string(DEVRE_SOURCE_DIR) + "/scenarios/smoke.yaml",
                            "--domain", domain});
-    std::this_thread::sleep_for(1500ms);
+    ASSERT_TRUE(test::eventually([&] { return crashed.err().find("info running ") != std::string::npos; }, 10s))
+        << crashed.err();
     ASSERT_TRUE(crashed.running()) << crashed.err();
     crashed.signal(SIGKILL);
     ASSERT_TRUE(crashed.wait(5s));

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "devre/runtime/topics.h"
+#include "eventually.h"
 #include "process.h"
 
 namespace devre {
@@ -19,7 +20,8 @@ const std::string kSmoke = std::string(DEVRE_SOURCE_DIR) + "/scenarios/smoke.yam
 
 TEST(Cli, SigtermStopsEveryComponentWithinTwoSeconds) {
   test::Process run({DEVRE_EXECUTABLE, "run", kSmoke, "--domain", test::domain()});
-  std::this_thread::sleep_for(2s);
+  // Every component active ("running ..." is logged after the last one started).
+  ASSERT_TRUE(test::eventually([&] { return run.err().find("info running ") != std::string::npos; }, 10s)) << run.err();
   ASSERT_TRUE(run.running()) << run.err();
   const auto t0 = std::chrono::steady_clock::now();
   run.signal(SIGTERM);
@@ -34,7 +36,7 @@ TEST(Cli, SigtermStopsEveryComponentWithinTwoSeconds) {
 
 TEST(Cli, SigintStopsToo) {
   test::Process run({DEVRE_EXECUTABLE, "run", kSmoke, "--domain", test::domain()});
-  std::this_thread::sleep_for(1500ms);
+  ASSERT_TRUE(test::eventually([&] { return run.err().find("info running ") != std::string::npos; }, 10s)) << run.err();
   run.signal(SIGINT);
   ASSERT_TRUE(run.wait(2s));
   EXPECT_EQ(run.exit_code(), 0) << run.err();

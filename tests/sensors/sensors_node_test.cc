@@ -66,11 +66,17 @@ TEST_F(SensorsTest, EverySensorPublishesOnItsTopicMarkedVirtual) {
   auto depth = probe.reader(topics::kDepthPressure, 1024);
   auto bottle = probe.reader(topics::kBottlePressure, 1024);
   auto sources = probe.reader(topics::kSources, 16);
-  std::this_thread::sleep_for(2500ms);
-  const auto c = by_source(compass.take());
-  const auto v = by_source(speed.take());
-  const auto d = depth.take();
-  const auto b = bottle.take();
+  // Until every sensor has been heard, each compass more than 20 times (20 Hz, about a second).
+  const auto c = by_source(test::collect(compass, [](const auto& all) {
+    const auto m = by_source(all);
+    return m.count("compass1") && m.count("compass2") && m.at("compass1").size() > 20 && m.at("compass2").size() > 20;
+  }));
+  const auto v = by_source(test::collect(speed, [](const auto& all) {
+    const auto m = by_source(all);
+    return m.count("speed1") && m.count("speed2");
+  }));
+  const auto d = test::collect(depth, [](const auto& all) { return !all.empty(); });
+  const auto b = test::collect(bottle, [](const auto& all) { return !all.empty(); });
   ASSERT_EQ(c.count("compass1"), 1u);
   ASSERT_EQ(c.count("compass2"), 1u);
   ASSERT_EQ(v.count("speed1"), 1u);
@@ -78,7 +84,7 @@ TEST_F(SensorsTest, EverySensorPublishesOnItsTopicMarkedVirtual) {
   ASSERT_FALSE(d.empty());
   ASSERT_FALSE(b.empty());
   for (const auto& [id, list] : c) {
-    EXPECT_GT(list.size(), 20u) << id;  // 20 Hz for about 2 s
+    EXPECT_GT(list.size(), 20u) << id;
     for (const auto& s : list) {
       EXPECT_EQ(s.header().source(), common::SOURCE_VIRTUAL);
       EXPECT_NEAR(s.heading_deg(), 57.2958, 25.0);  // yaw 1 rad plus a few sigma of error
@@ -150,9 +156,9 @@ TEST_F(SensorsTest, DevreSourceSwitchesFromTheCommandLine) {
   const auto r = test::run({DEVRE_EXECUTABLE, "source", "speed2", "off", "--domain", test::domain()}, 15s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "speed2 -> off\n");
-  std::this_thread::sleep_for(300ms);
+  std::this_thread::sleep_for(300ms);  // the bound on the switch's latency (real-time behaviour)
   speed.take();
-  std::this_thread::sleep_for(1s);
+  std::this_thread::sleep_for(1s);  // the observation window: speed2 silent, speed1 at 20 Hz
   const auto got = by_source(speed.take());
   EXPECT_EQ(got.count("speed2"), 0u);
   EXPECT_GT(got.at("speed1").size(), 10u);

@@ -19,4 +19,18 @@ bool eventually(Pred&& pred, std::chrono::milliseconds timeout = std::chrono::se
   return pred();
 }
 
+// Takes samples from `reader` until done(all samples so far) holds or the timeout passes, and
+// returns them all: a collection that ends when it has what the test needs, not after a guess.
+template <typename Reader, typename Done>
+auto collect(Reader& reader, Done&& done, std::chrono::milliseconds timeout = std::chrono::seconds(10)) {
+  decltype(reader.take()) all;
+  eventually(
+      [&] {
+        for (auto& s : reader.take()) all.push_back(std::move(s));
+        return done(all);
+      },
+      timeout);
+  return all;
+}
+
 }  // namespace devre::test

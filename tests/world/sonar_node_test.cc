@@ -16,6 +16,7 @@
 #include <set>
 #include <thread>
 
+#include "eventually.h"
 #include "scenario_host.h"
 #include "sonar_component.h"
 #include "world/ray_tracer.h"
@@ -143,10 +144,12 @@ TEST_F(SonarVirtualTest, PortReadsTheDistanceToThePierWithTableOneNoise) {
   Participant probe(domain_id(), "probe");
   auto sonar = probe.reader(topics::kSonar, 4096);
   auto maps = probe.reader(topics::kLocalMap, 16);
-  std::this_thread::sleep_for(1500ms);
-  sonar.take();
-  std::this_thread::sleep_for(4000ms);
-  const auto got = by_transducer(sonar.take());
+  // Discovery: the first readings; then at least 50 of the port transducer's (20 Hz, ~2.5 s).
+  ASSERT_TRUE(test::eventually([&] { return !sonar.take().empty(); }, 10s));
+  const auto got = by_transducer(test::collect(sonar, [](const auto& all) {
+    const auto b = by_transducer(all);
+    return b.size() == 4 && b.count(1) && b.at(1).size() > 50;
+  }));
 
   // Every transducer of the vehicle file, by index, marked VIRTUAL with the instance's name,
   // carrying its cone, stamped with a pose sample's stamp.
@@ -166,7 +169,7 @@ TEST_F(SonarVirtualTest, PortReadsTheDistanceToThePierWithTableOneNoise) {
       EXPECT_DOUBLE_EQ(s.axis_G().y(), t.axis_G.y());
     }
   }
-  EXPECT_GT(got.at(1).size(), 50u);  // 20 Hz for 4 s
+  EXPECT_GT(got.at(1).size(), 50u);
 
   // Port (index 1): the pier's south wall, x = 39, from the transducer 0.35 m to port of 35.
   const world::SonarReading port = ideal(1, kBesidePier);
@@ -181,8 +184,11 @@ TEST_F(SonarVirtualTest, PortReadsTheDistanceToThePierWithTableOneNoise) {
   for (const auto& s : got.at(2)) EXPECT_EQ(s.status(), sensors::RANGE_NO_ECHO);
 
   // The mapper: the pier's wall occupied, the water between it and the vehicle free.
-  std::this_thread::sleep_for(600ms);
-  const auto map = test::last_of(maps);
+  std::optional<world::LocalMap> map;
+  ASSERT_TRUE(test::eventually([&] {
+    if (auto m = test::last_of(maps)) map = std::move(m);
+    return map.has_value();
+  }));
   ASSERT_TRUE(map.has_value());
   EXPECT_EQ(map->size_x(), 400u);
   EXPECT_EQ(map->size_y(), 400u);
@@ -207,20 +213,23 @@ TEST_F(SonarVirtualTest, NonFinitePosesAreRejectedAndDoNotStopTheSonar) {
   auto sonar = probe.reader(topics::kSonar, 4096);
   auto health = probe.reader(topics::kHealth, 1024);
   auto truth = probe.writer(topics::kSimState, {common::SOURCE_VIRTUAL, "dynamics"});
-  std::this_thread::sleep_for(1500ms);
+  ASSERT_TRUE(test::eventually([&] { return truth.matched() > 0 && sonar.matched() > 0; }, 10s));
   for (int k = 0; k < 20; ++k) {
     sim::State s;
     s.position_E_m().x(std::nan(""));
     truth.write(s);
     std::this_thread::sleep_for(20ms);
   }
-  std::this_thread::sleep_for(300ms);
+  std::this_thread::sleep_for(300ms);  // the observation window: six sonar periods of silence
   EXPECT_TRUE(sonar.take().empty()) << "published from a non-finite pose";
+  std::map<unsigned, std::vector<sensors::SonarRange>> after;
   {
     PosePublisher poses(kBesidePier, std::nullopt);
-    std::this_thread::sleep_for(1500ms);
+    after = by_transducer(test::collect(sonar, [](const auto& all) {
+      const auto b = by_transducer(all);
+      return b.count(1) && b.at(1).size() > 10;
+    }));
   }
-  const auto after = by_transducer(sonar.take());
   EXPECT_GT(after.count(1) != 0 ? after.at(1).size() : 0u, 10u) << "the sonar stopped after bad input";
   std::uint64_t rejected = 0;
   for (const auto& h : health.take()) {
@@ -240,10 +249,11 @@ TEST_F(SonarHybridTest, ReadingsFollowTheNavigationPoseNotTheTruth) {
   PosePublisher poses(kBesidePier, nav);
   Participant probe(domain_id(), "probe-hybrid");
   auto sonar = probe.reader(topics::kSonar, 4096);
-  std::this_thread::sleep_for(1500ms);
-  sonar.take();
-  std::this_thread::sleep_for(3000ms);
-  const auto got = by_transducer(sonar.take());
+  ASSERT_TRUE(test::eventually([&] { return !sonar.take().empty(); }, 10s));
+  const auto got = by_transducer(test::collect(sonar, [](const auto& all) {
+    const auto b = by_transducer(all);
+    return b.count(1) && b.at(1).size() > 40;
+  }));
   ASSERT_EQ(got.count(1), 1u);
   const world::SonarReading from_nav = ideal(1, nav);
   const world::SonarReading from_truth = ideal(1, kBesidePier);
