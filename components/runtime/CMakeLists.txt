@@ -4,6 +4,11 @@ add_library(devre_config STATIC src/config.cc)
 target_include_directories(devre_config PUBLIC include)
 target_link_libraries(devre_config PUBLIC yaml-cpp PRIVATE devre_warnings)
 
+# Scenario files and what they say about each component instance: no DDS either.
+add_library(devre_scenario STATIC src/scenario.cc src/component_config.cc)
+target_include_directories(devre_scenario PUBLIC include)
+target_link_libraries(devre_scenario PUBLIC devre_config yaml-cpp PRIVATE devre_warnings)
+
 add_library(devre_runtime STATIC
   src/bus.cc
   src/clock.cc
@@ -12,12 +17,11 @@ add_library(devre_runtime STATIC
   src/host.cc
   src/introspect.cc
   src/raw.cc
-  src/scenario.cc
   src/shm.cc
   src/sources.cc
   src/topics.cc
   src/validate.cc)
 target_include_directories(devre_runtime PUBLIC include)
 target_link_libraries(devre_runtime
-  PUBLIC devre_config devre_idl yaml-cpp nlohmann_json::nlohmann_json fastrtps fastcdr Threads::Threads
+  PUBLIC devre_config devre_scenario devre_idl yaml-cpp nlohmann_json::nlohmann_json fastrtps fastcdr Threads::Threads
   PRIVATE devre_embedded spdlog::spdlog devre_warnings)

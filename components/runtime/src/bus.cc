@@ -12,12 +12,6 @@ namespace devre {
 
 using eprosima::fastdds::dds::DomainParticipantFactory;
 
-Network parse_network(const std::string& name) {
-  if (name == "local") return Network::kLocal;
-  if (name == "lab") return Network::kLab;
-  throw std::invalid_argument("unknown network '" + name + "' (allowed: local, lab)");
-}
-
 void load_qos_profiles() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -62,6 +56,12 @@ Participant::Participant(int domain_id, const std::string& name, Network network
     throw BusError("participant profile " + profile + " missing from the QoS profiles");
   }
   qos.name(name);
+  // One participant at a time per process: a lockstep run's components start their
+  // participants from 14 threads at once, and about one start in 700 crashed inside Fast DDS 2.9
+  // (like concurrent deletion, see ComponentHost's teardown). Creation is CPU-bound: serialised,
+  // the 14 participants of virtual_depth still start in about 0.2 s on 2 cores.
+  static std::mutex creation;
+  std::lock_guard<std::mutex> one_at_a_time(creation);
   participant_ = factory->create_participant(
       static_cast<eprosima::fastdds::dds::DomainId_t>(domain_id), qos, listener,
       listener != nullptr ? eprosima::fastdds::dds::StatusMask::all() : eprosima::fastdds::dds::StatusMask::none());

@@ -1,27 +1,10 @@
 #include "devre/runtime/component.h"
 
+#include "devre/runtime/scenario.h"
+
 #include <spdlog/spdlog.h>
 
 namespace devre {
-
-const char* to_string(SourceMode mode) {
-  switch (mode) {
-    case SourceMode::kOff: return "off";
-    case SourceMode::kReal: return "real";
-    case SourceMode::kVirtual: return "virtual";
-  }
-  return "?";
-}
-
-const char* to_string(Role role) {
-  switch (role) {
-    case Role::kControl: return "control";
-    case Role::kModel: return "model";
-    case Role::kSensor: return "sensor";
-    case Role::kActuator: return "actuator";
-  }
-  return "?";
-}
 
 WriterIdentity Context::identity() const {
   // Control software derives what it writes from its inputs: it starts as REAL and follows
@@ -110,7 +93,7 @@ void Context::error(const std::string& what) {
 
 void ComponentRegistry::add(std::string kind, Role role, std::string summary, Factory make) {
   std::string key = kind;
-  entries_.emplace(std::move(key), Entry{std::move(kind), role, std::move(summary), std::move(make)});
+  entries_.emplace(std::move(key), Entry{{std::move(kind), role, std::move(summary)}, std::move(make)});
 }
 
 const ComponentRegistry::Entry* ComponentRegistry::find(const std::string& kind) const {
@@ -122,6 +105,39 @@ std::vector<std::string> ComponentRegistry::kinds(Role role) const {
   std::vector<std::string> out;
   for (const auto& [k, e] : entries_) {
     if (e.role == role) out.push_back(k);
+  }
+  return out;
+}
+
+std::vector<std::pair<const ComponentConfig*, std::unique_ptr<Component>>> instantiate(
+    const Scenario& scenario, const ComponentRegistry& registry, const std::vector<std::string>& names) {
+  std::vector<std::pair<const ComponentConfig*, std::unique_ptr<Component>>> out;
+  std::vector<const ComponentConfig*> chosen;
+  if (names.empty()) {
+    for (const auto& i : scenario.instances()) chosen.push_back(&i);
+  } else {
+    for (const auto& n : names) {
+      const ComponentConfig* c = scenario.instance(n);
+      if (c == nullptr) {
+        std::vector<std::string> all;
+        for (const auto& i : scenario.instances()) all.push_back(i.name);
+        throw ConfigError(scenario.file().string(), 1, 1, "components." + n,
+                          "no such component in the scenario (allowed: " + join(all) + ")");
+      }
+      chosen.push_back(c);
+    }
+  }
+  for (const ComponentConfig* c : chosen) {
+    auto component = registry.find(c->kind)->make();
+    try {
+      component->configure(*c);
+    } catch (const ConfigError&) {
+      throw;
+    } catch (const std::exception& e) {
+      // Not a bad key but a failure of the component's own: still one line naming the section.
+      c->section.fail("", std::string("configure failed: ") + e.what());
+    }
+    out.emplace_back(c, std::move(component));
   }
   return out;
 }

@@ -44,7 +44,7 @@ std::uint64_t mix64(std::uint64_t x) {
 }  // namespace
 
 std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file,
-                                         const ComponentRegistry& registry) {
+                                         const ComponentKinds& kinds) {
   auto s = std::make_shared<Scenario>();
   s->file_ = file;
   s->root_ = ConfigNode::load_file(file);
@@ -85,22 +85,22 @@ std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file,
   if (root.has("vehicle")) s->vehicle_ = root.include("vehicle");
   if (root.has("mission")) s->mission_ = root.include("mission");
 
-  if (auto c = root.find("components")) s->load_instances(*c, Role::kControl, registry);
-  if (auto c = root.find("sensors")) s->load_instances(*c, Role::kSensor, registry);
-  if (auto c = root.find("actuators")) s->load_instances(*c, Role::kActuator, registry);
+  if (auto c = root.find("components")) s->load_instances(*c, Role::kControl, kinds);
+  if (auto c = root.find("sensors")) s->load_instances(*c, Role::kSensor, kinds);
+  if (auto c = root.find("actuators")) s->load_instances(*c, Role::kActuator, kinds);
   if (s->instances_.empty()) root.fail("components", "a scenario must run at least one component");
   // A scenario with sensors or actuators gets the keeper of the source selection unless it
   // names one itself.
   const bool has_devices = std::any_of(s->instances_.begin(), s->instances_.end(), [](const ComponentConfig& c) {
     return c.role == Role::kSensor || c.role == Role::kActuator;
   });
-  if (has_devices && registry.find(kSourcesKind) != nullptr &&
+  if (has_devices && kinds.find_kind(kSourcesKind) != nullptr &&
       std::none_of(s->instances_.begin(), s->instances_.end(),
                    [](const ComponentConfig& c) { return c.kind == kSourcesKind; })) {
     ComponentConfig keeper;
     keeper.name = kSourcesKind;
     keeper.kind = kSourcesKind;
-    keeper.role = registry.find(kSourcesKind)->role;
+    keeper.role = kinds.find_kind(kSourcesKind)->role;
     keeper.section = ConfigNode();
     s->instances_.push_back(std::move(keeper));
     s->implicit_.push_back(kSourcesKind);
@@ -111,7 +111,7 @@ std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file,
 }
 
 void Scenario::load_instances(const ConfigNode& section, Role section_role,
-                              const ComponentRegistry& registry) {
+                              const ComponentKinds& kinds) {
   const bool sourced = section_role == Role::kSensor || section_role == Role::kActuator;
   for (auto& [name, node] : section.entries()) {
     if (!valid_name(name)) {
@@ -124,11 +124,11 @@ void Scenario::load_instances(const ConfigNode& section, Role section_role,
     ComponentConfig cfg;
     cfg.name = name;
     cfg.kind = node.string_or("kind", "");
-    if (cfg.kind.empty()) cfg.kind = registry.find(name) ? name : strip_digits(name);
-    const ComponentRegistry::Entry* entry = registry.find(cfg.kind);
-    std::vector<std::string> allowed = registry.kinds(section_role);
+    if (cfg.kind.empty()) cfg.kind = kinds.find_kind(name) ? name : strip_digits(name);
+    const KindInfo* entry = kinds.find_kind(cfg.kind);
+    std::vector<std::string> allowed = kinds.kinds(section_role);
     if (section_role == Role::kControl) {
-      for (const auto& k : registry.kinds(Role::kModel)) allowed.push_back(k);
+      for (const auto& k : kinds.kinds(Role::kModel)) allowed.push_back(k);
     }
     const bool role_ok = entry != nullptr && (entry->role == section_role ||
                                               (section_role == Role::kControl && entry->role == Role::kModel));
@@ -225,39 +225,6 @@ std::uint64_t Scenario::seed_for(const std::string& id) const {
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a of the id
   for (unsigned char c : id) h = (h ^ c) * 1099511628211ULL;
   return mix64(mix64(seed_) ^ h);
-}
-
-std::vector<std::pair<const ComponentConfig*, std::unique_ptr<Component>>> instantiate(
-    const Scenario& scenario, const ComponentRegistry& registry, const std::vector<std::string>& names) {
-  std::vector<std::pair<const ComponentConfig*, std::unique_ptr<Component>>> out;
-  std::vector<const ComponentConfig*> chosen;
-  if (names.empty()) {
-    for (const auto& i : scenario.instances()) chosen.push_back(&i);
-  } else {
-    for (const auto& n : names) {
-      const ComponentConfig* c = scenario.instance(n);
-      if (c == nullptr) {
-        std::vector<std::string> all;
-        for (const auto& i : scenario.instances()) all.push_back(i.name);
-        throw ConfigError(scenario.file().string(), 1, 1, "components." + n,
-                          "no such component in the scenario (allowed: " + join(all) + ")");
-      }
-      chosen.push_back(c);
-    }
-  }
-  for (const ComponentConfig* c : chosen) {
-    auto component = registry.find(c->kind)->make();
-    try {
-      component->configure(*c);
-    } catch (const ConfigError&) {
-      throw;
-    } catch (const std::exception& e) {
-      // Not a bad key but a failure of the component's own: still one line naming the section.
-      c->section.fail("", std::string("configure failed: ") + e.what());
-    }
-    out.emplace_back(c, std::move(component));
-  }
-  return out;
 }
 
 }  // namespace devre

@@ -39,6 +39,7 @@
 #include <string>
 #include <vector>
 
+#include "devre/runtime/component_config.h"
 #include "devre/runtime/clock.h"
 #include "devre/runtime/raw.h"
 #include "devre/runtime/topics.h"
@@ -52,14 +53,7 @@ class BusError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Which participant profile to use (idl/qos/profiles.xml).
-enum class Network {
-  kLocal,  // this machine only: loopback UDP + shared memory
-  kLab,    // several machines: default transports, multicast or a discovery server
-};
-
-// Parses "local" / "lab"; throws std::invalid_argument otherwise.
-Network parse_network(const std::string& name);
+// Network (which participant profile) and parse_network: component_config.h.
 
 // Loads the embedded QoS profiles once per process (loading twice is an error in Fast DDS).
 void load_qos_profiles();

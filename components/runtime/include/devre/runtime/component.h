@@ -21,35 +21,10 @@
 #include <vector>
 
 #include "devre/runtime/bus.h"
+#include "devre/runtime/component_config.h"
 #include "devre/runtime/config.h"
 
 namespace devre {
-
-class Scenario;
-
-// What a component is in the system. It decides the scenario section an instance lives in and
-// the header.source of what it writes.
-enum class Role {
-  kControl,   // control software, the same in real and virtual runs (writes SOURCE_REAL)
-  kModel,     // part of the simulator: dynamics, world service (writes SOURCE_VIRTUAL)
-  kSensor,    // a sensor; real or virtual publisher chosen per scenario
-  kActuator,  // an actuator; real or virtual chosen per scenario
-};
-const char* to_string(Role role);
-
-// The source selected for a sensor or actuator instance.
-enum class SourceMode { kOff, kReal, kVirtual };
-const char* to_string(SourceMode mode);
-
-// Everything a component gets to configure itself.
-struct ComponentConfig {
-  std::string name;          // instance name, unique in the scenario ("compass1")
-  std::string kind;          // registered kind ("compass")
-  Role role = Role::kControl;
-  SourceMode source = SourceMode::kVirtual;  // sensors and actuators only
-  ConfigNode section;        // the instance's own section (reserved keys already accepted)
-  const Scenario* scenario = nullptr;
-};
 
 class Context;
 
@@ -136,23 +111,26 @@ class Context {
 };
 
 // Kind name -> factory. The devre executable registers every kind it can host.
-class ComponentRegistry {
+class ComponentRegistry final : public ComponentKinds {
  public:
   using Factory = std::function<std::unique_ptr<Component>()>;
-  struct Entry {
-    std::string kind;
-    Role role;
-    std::string summary;
+  struct Entry : KindInfo {
     Factory make;
   };
 
   void add(std::string kind, Role role, std::string summary, Factory make);
   const Entry* find(const std::string& kind) const;
-  std::vector<std::string> kinds(Role role) const;
+  const KindInfo* find_kind(const std::string& kind) const override { return find(kind); }
+  std::vector<std::string> kinds(Role role) const override;
   const std::map<std::string, Entry>& entries() const { return entries_; }
 
  private:
   std::map<std::string, Entry> entries_;
 };
+
+// Creates and configures the named instances of a scenario (all if `names` is empty). Each
+// component validates its own section: this is what `devre check` runs. Throws ConfigError.
+std::vector<std::pair<const ComponentConfig*, std::unique_ptr<Component>>> instantiate(
+    const Scenario& scenario, const ComponentRegistry& registry, const std::vector<std::string>& names = {});
 
 }  // namespace devre

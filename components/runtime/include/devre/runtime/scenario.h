@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/component_config.h"
 #include "devre/runtime/config.h"
 
 namespace devre {
@@ -48,7 +48,7 @@ class Scenario {
   // Loads and validates the scenario's own keys and the structure of its sections.
   // Throws ConfigError.
   static std::shared_ptr<Scenario> load(const std::filesystem::path& file,
-                                        const ComponentRegistry& registry);
+                                        const ComponentKinds& kinds);
 
   const std::filesystem::path& file() const { return file_; }
   const std::string& name() const { return name_; }
@@ -85,7 +85,7 @@ class Scenario {
   std::uint64_t seed_for(const std::string& id) const;
 
  private:
-  void load_instances(const ConfigNode& section, Role section_role, const ComponentRegistry& registry);
+  void load_instances(const ConfigNode& section, Role section_role, const ComponentKinds& kinds);
   void load_deploy(const ConfigNode& deploy);
 
   std::filesystem::path file_;
@@ -105,11 +105,5 @@ class Scenario {
   std::vector<std::string> implicit_;  // instances the loader added (the sources keeper)
   std::vector<Site> sites_;
 };
-
-// Creates and configures the named instances (all if `names` is empty). Each component
-// validates its own section: this is what `devre check` runs. Throws ConfigError.
-std::vector<std::pair<const ComponentConfig*, std::unique_ptr<Component>>> instantiate(
-    const Scenario& scenario, const ComponentRegistry& registry,
-    const std::vector<std::string>& names = {});
 
 }  // namespace devre

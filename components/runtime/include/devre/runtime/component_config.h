@@ -1,0 +1,64 @@
+#pragma once
+// What a scenario says about a component instance, without DDS: its role, its source, its
+// configuration section, and the catalogue of kinds a scenario may name. The scenario parser
+// (scenario.h) and every core library can use it without linking Fast DDS; the component model
+// itself (component.h) builds on it.
+
+#include <string>
+#include <vector>
+
+#include "devre/runtime/config.h"
+
+namespace devre {
+
+class Scenario;
+
+// What a component is in the system. It decides the scenario section an instance lives in and
+// the header.source of what it writes.
+enum class Role {
+  kControl,   // control software, the same in real and virtual runs (writes SOURCE_REAL)
+  kModel,     // part of the simulator: dynamics, world service (writes SOURCE_VIRTUAL)
+  kSensor,    // a sensor; real or virtual publisher chosen per scenario
+  kActuator,  // an actuator; real or virtual chosen per scenario
+};
+const char* to_string(Role role);
+
+// The source selected for a sensor or actuator instance.
+enum class SourceMode { kOff, kReal, kVirtual };
+const char* to_string(SourceMode mode);
+
+// Which participant profile to use (idl/qos/profiles.xml).
+enum class Network {
+  kLocal,  // this machine only: loopback UDP + shared memory
+  kLab,    // several machines: default transports, multicast or a discovery server
+};
+
+// Parses "local" / "lab"; throws std::invalid_argument otherwise.
+Network parse_network(const std::string& name);
+
+// Everything a component gets to configure itself.
+struct ComponentConfig {
+  std::string name;          // instance name, unique in the scenario ("compass1")
+  std::string kind;          // registered kind ("compass")
+  Role role = Role::kControl;
+  SourceMode source = SourceMode::kVirtual;  // sensors and actuators only
+  ConfigNode section;        // the instance's own section (reserved keys already accepted)
+  const Scenario* scenario = nullptr;
+};
+
+// A kind of component a scenario may name.
+struct KindInfo {
+  std::string kind;
+  Role role;
+  std::string summary;
+};
+
+// The kinds a scenario may name (the component registry is one; a test may have its own).
+class ComponentKinds {
+ public:
+  virtual ~ComponentKinds() = default;
+  virtual const KindInfo* find_kind(const std::string& kind) const = 0;
+  virtual std::vector<std::string> kinds(Role role) const = 0;
+};
+
+}  // namespace devre
