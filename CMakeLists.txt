@@ -29,6 +29,9 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# fuzzylite 6 (Debian's libfuzzylite-dev) ships a pkg-config file only.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FUZZYLITE REQUIRED IMPORTED_TARGET fuzzylite)
 
 # The topic contract: C++ type support generated from idl/*.idl into the build tree.
 file(GLOB DEVRE_IDL_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/idl/*.idl)

@@ -20,7 +20,7 @@ PACKAGES=(
   build-essential cmake pkg-config git bc
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
   libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libpng-dev
-  libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
+  libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev libfuzzylite-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 
