@@ -4,3 +4,4 @@ devre_add_test(control_node_test DOMAIN 15 SOURCES control_node_test.cc LIBS dev
 devre_add_test(experiment1_test DOMAIN 16 TIMEOUT 300 SOURCES experiment1_test.cc LIBS devre_runtime devre_test_support)
 devre_add_test(heading_test DOMAIN 23 TIMEOUT 120 SOURCES heading_test.cc LIBS devre_test_support)
 devre_add_test(reactive_core_test SOURCES reactive_core_test.cc LIBS devre_reactive_core)
+devre_add_test(reactive_test DOMAIN 24 TIMEOUT 120 SOURCES reactive_test.cc LIBS devre_components devre_test_support)

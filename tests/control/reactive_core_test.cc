@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "devre/runtime/config.h"
+#include "reactive/behaviors.h"
 #include "reactive/coordinator.h"
 #include "reactive/rule_base.h"
 
@@ -52,6 +53,25 @@ TEST(RuleBase, KeepDepthStepsTowardsTheGoalAtMostAMetreAhead) {
   EXPECT_NEAR(dive(50.0), 1.0, 1e-9);
   EXPECT_NEAR(dive(-50.0), -1.0, 1e-9);
   EXPECT_NEAR(dive(0.0), 0.0, 1e-9);
+}
+
+TEST(RuleBase, GoToPointCruisesFarSlowsNearAndStopsAtTheGoal) {
+  RuleBase rb = RuleBase::load(kRules / "go_to_point.fll", reactive_vocabulary());
+  auto at = [&](double bearing, double distance) {
+    return rb.evaluate({{"bearing_error_deg", bearing}, {"distance_m", distance}, {"speed_goal_mps", 1.2}}).outputs;
+  };
+  EXPECT_NEAR(at(0, 100).at("surge_mps"), 1.2, 1e-9);   // far alone: cruise = the goal speed
+  EXPECT_NEAR(at(0, 100).at("turn_deg"), 0.0, 1e-9);
+  EXPECT_NEAR(at(10, 100).at("turn_deg"), 10.0, 1e-9);  // as keep_heading
+  // 10 m: near (15 - 10) / 10 = 0.5 and far (10 - 5) / 10 = 0.5: (0.5 * 0.36 + 0.5 * 1.2) / 1.
+  EXPECT_NEAR(at(0, 10).at("surge_mps"), 0.5 * 0.36 + 0.5 * 1.2, 1e-9);
+  // 2 m: near alone ((2 - 0.5) / 4.5): slow. 1 m: at (1.5 - 1) / 1.5 = 1/3, near 0.5 / 4.5.
+  EXPECT_NEAR(at(0, 2).at("surge_mps"), 0.36, 1e-9);
+  EXPECT_NEAR(at(0, 1).at("surge_mps"), (0.5 / 4.5) * 0.36 / (1.0 / 3.0 + 0.5 / 4.5), 1e-9);
+  EXPECT_NEAR(at(0, 0).at("surge_mps"), 0.0, 1e-9);
+  // Goal right behind, far: turning hard (far_starboard 1) and slow: far 1 and behind 1 (cruise, slow).
+  EXPECT_NEAR(at(180, 100).at("turn_deg"), 45.0, 1e-9);
+  EXPECT_NEAR(at(180, 100).at("surge_mps"), (1.2 + 0.36) / 2, 1e-9);
 }
 
 TEST(RuleBase, InputsMustBeThereAndFinite) {
@@ -174,6 +194,65 @@ TEST(Coordinator, AnAxisNobodyControlsIsLeftOut) {
   EXPECT_EQ(d.count("dive_m"), 0u);    // NaN: no rule fired for it
   EXPECT_EQ(d.count("surge_mps"), 0u); // activation 0
   EXPECT_TRUE(coordinate({}).empty());
+}
+
+BehaviorConfig goto_config() {
+  BehaviorConfig c;
+  c.name = "goto";
+  c.kind = "go_to_point";
+  c.rules = kRules / "go_to_point.fll";
+  c.params = {{"x_m", 10.0}, {"y_m", 0.0}, {"speed_mps", 1.0}, {"radius_m", 1.0}};
+  return c;
+}
+
+TEST(Behavior, GoToPointFeedsBearingAndDistanceFromTheNavigationEstimate) {
+  Behavior b(goto_config());
+  // At the origin heading north (0 deg), the goal 10 m north: straight ahead.
+  auto p = b.propose({0, 0, 3, 0, 0.5});
+  EXPECT_NEAR(p.outputs.at("turn_deg"), 0.0, 1e-9);
+  EXPECT_NEAR(p.outputs.at("surge_mps"), 0.5 * 0.3 + 0.5 * 1.0, 1e-9);  // 10 m: near 0.5, far 0.5
+  // Heading east (90 deg): the goal is 90 deg to port.
+  p = b.propose({0, 0, 3, 90, 0.5});
+  EXPECT_NEAR(p.outputs.at("turn_deg"), -45.0, 1e-9);
+  // Within the radius: reached, and from then on no opinion on any axis.
+  p = b.propose({9.5, 0.2, 3, 0, 0.1});
+  EXPECT_TRUE(b.reached());
+  EXPECT_TRUE(coordinate({p}).empty());
+  // A new goal starts it again.
+  b.update(true, 1.0, {{"x_m", 50.0}});
+  EXPECT_FALSE(b.reached());
+  EXPECT_FALSE(coordinate({b.propose({9.5, 0.2, 3, 0, 0.1})}).empty());
+}
+
+TEST(Behavior, ParameterUpdatesAreChecked) {
+  Behavior b(goto_config());
+  EXPECT_EQ(b.check_update({{"x_m", 3.0}}), "");
+  EXPECT_NE(b.check_update({{"heading_deg", 3.0}}).find("unknown parameter 'heading_deg'"), std::string::npos);
+  EXPECT_NE(b.check_update({{"x_m", kNaN}}).find("not finite"), std::string::npos);
+  EXPECT_NE(b.check_update({{"radius_m", 0.0}}).find("> 0"), std::string::npos);
+}
+
+TEST(Behavior, ARuleBaseNeedingAnInputTheKindDoesNotFeedIsRefused) {
+  BehaviorConfig c = goto_config();
+  c.kind = "keep_depth";  // feeds depth_error_m, not bearing_error_deg
+  c.params = {{"depth_m", 3.0}};
+  try {
+    Behavior b(c);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'bearing_error_deg' is not fed to a keep_depth behaviour"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Behavior, TheSetPointIsTheNavigationStatePlusTheMergedChanges) {
+  const std::map<std::string, Decision> d{{"turn_deg", {-20.0, 1.0, false, {"a"}}}, {"dive_m", {1.0, 1.0, false, {"b"}}}};
+  const auto s = make_setpoint(d, {0, 0, 2.5, 10.0, 0});
+  ASSERT_TRUE(s.heading_deg && s.depth_m);
+  EXPECT_DOUBLE_EQ(*s.heading_deg, 350.0);  // across north
+  EXPECT_DOUBLE_EQ(*s.depth_m, 3.5);
+  EXPECT_FALSE(s.surge_mps.has_value());
+  EXPECT_DOUBLE_EQ(*make_setpoint({{"dive_m", {-5.0, 1.0, false, {"b"}}}}, {0, 0, 2.0, 0, 0}).depth_m, 0.0);  // not above the surface
 }
 
 }  // namespace

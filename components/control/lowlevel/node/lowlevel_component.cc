@@ -134,6 +134,10 @@ void LowLevelComponent::step(Context& ctx) {
   } else if (decision.authority == lowlevel_core::Authority::kAutomatic) {
     const auto& sp = *setpoint_;
     const auto& nv = *nav_;
+    // An axis nobody controls gets no thrust, and its loop starts afresh when it is controlled again.
+    if (!sp.depth_active()) depth_pid_.reset();
+    if (!sp.heading_active()) heading_pid_.reset();
+    if (!sp.surge_active()) surge_pid_.reset();
     if (sp.depth_active()) tau(2) = depth_pid_.update(sp.depth_m() - nv.depth_m(), nv.depth_rate_mps(), dt);
     if (sp.heading_active()) {
       const double e = std::remainder(sp.heading_deg() - nv.heading_deg(), 360.0);  // shortest way round

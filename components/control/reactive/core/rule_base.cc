@@ -91,6 +91,7 @@ const Vocabulary& reactive_vocabulary() {
           {"range_starboard_m", "starboard sonar range [m]"},
           {"range_down_m", "down-looking sonar range (altitude) [m]"},
           {"standoff_error_m", "wall-side sonar range minus the standoff distance [m]"},
+          {"speed_goal_mps", "the behaviour's speed parameter [m/s]"},
       },
       {
           {"turn_deg", "heading change: heading set point = navigation heading + turn [deg]"},
