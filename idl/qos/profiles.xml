@@ -13,6 +13,8 @@
     safety   reliable, volatile, keep last 1, deadline 250 ms, manual-by-topic liveliness 0.5 s
              (every write asserts it): actuator set points and teleoperation; silence means
              stop, and the actuator acts on the missed deadline or lost liveliness itself
+  Every reliable writer heartbeats every 0.1 s (lockstep: 20 ms), so that a sample sent while a
+  new reader was still discovering its writer is repaired at once rather than after 3 s.
 
   Participant profiles:
     devre.participant.local  everything on this machine: UDP on loopback only plus shared memory,
@@ -99,6 +101,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <!-- a sample the reader dropped while it was still discovering this writer is sent again at
+           the next heartbeat: 0.1 s, not Fast DDS's default 3 s -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="state">
@@ -117,6 +122,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <!-- a sample the reader dropped while it was still discovering this writer is sent again at
+           the next heartbeat: 0.1 s, not Fast DDS's default 3 s -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="command">
@@ -135,6 +143,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <!-- a sample the reader dropped while it was still discovering this writer is sent again at
+           the next heartbeat: 0.1 s, not Fast DDS's default 3 s -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="event">
@@ -153,6 +164,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <!-- a sample the reader dropped while it was still discovering this writer is sent again at
+           the next heartbeat: 0.1 s, not Fast DDS's default 3 s -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="latched">
@@ -176,6 +190,9 @@
           <lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration>
         </liveliness>
       </qos>
+      <!-- a sample the reader dropped while it was still discovering this writer is sent again at
+           the next heartbeat: 0.1 s, not Fast DDS's default 3 s -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="safety">

@@ -231,7 +231,20 @@ TEST(ValidatedReads, BadSamplesAreCountedPerReasonAndNeverTaken) {
     h.heading_deg(heading);
     writer.write_stamped(h, clock.now_ns() + ahead_ns);
   };
-  send(10.0);
+  // Discovery is asymmetric: the writer can have matched the reader before the reader knows the
+  // writer, and a best-effort sample (the sensor profile) sent then is dropped. So a good sample
+  // goes out until the consumer has taken one: the path is up both ways.
+  auto consumer_took_one = [&] {
+    std::lock_guard<std::mutex> lock(log.mutex);
+    for (const auto& seen : log.consumer) {
+      if (!seen.samples.empty()) return true;
+    }
+    return false;
+  };
+  ASSERT_TRUE(eventually([&] {
+    send(10.0);
+    return consumer_took_one();
+  }));
   send(std::nan(""));
   send(std::numeric_limits<double>::infinity());
   send(400.0);
@@ -260,7 +273,11 @@ TEST(ValidatedReads, BadSamplesAreCountedPerReasonAndNeverTaken) {
   for (const auto& seen : log.consumer) {
     for (const auto& s : seen.samples) taken.push_back(s.second);
   }
-  EXPECT_EQ(taken, (std::vector<double>{10.0, 30.0}));
+  // The good samples only: the 10s of the handshake, then 30.
+  ASSERT_GE(taken.size(), 2u);
+  EXPECT_EQ(taken.back(), 30.0);
+  taken.pop_back();
+  for (double h : taken) EXPECT_EQ(h, 10.0);
 }
 
 }  // namespace
