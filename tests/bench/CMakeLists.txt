@@ -5,3 +5,7 @@ add_executable(bench_dynamics bench_dynamics.cc)
 target_link_libraries(bench_dynamics PRIVATE devre_dynamics_core benchmark::benchmark devre_warnings)
 target_compile_definitions(bench_dynamics PRIVATE DEVRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench_sonar.cmake)
+
+add_executable(bench_reactive bench_reactive.cc)
+target_link_libraries(bench_reactive PRIVATE devre_reactive_core benchmark::benchmark devre_warnings)
+target_compile_definitions(bench_reactive PRIVATE DEVRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
