@@ -224,6 +224,29 @@ TEST(Behavior, GoToPointFeedsBearingAndDistanceFromTheNavigationEstimate) {
   EXPECT_FALSE(coordinate({b.propose({9.5, 0.2, 3, 0, 0.1})}).empty());
 }
 
+TEST(Behavior, AGoalReachedIsReportedOncePerGoal) {
+  BehaviorConfig c;
+  c.name = "depth";
+  c.kind = "keep_depth";
+  c.rules = kRules / "keep_depth.fll";
+  c.params = {{"depth_m", 3.0}, {"tolerance_m", 0.3}};
+  Behavior b(c);
+  b.propose({0, 0, 1.0, 0, 0});
+  EXPECT_FALSE(b.just_reached());
+  b.propose({0, 0, 2.75, 0, 0});
+  EXPECT_TRUE(b.just_reached());
+  // Still holding depth (it keeps proposing), but the event does not repeat.
+  EXPECT_FALSE(coordinate({b.propose({0, 0, 2.9, 0, 0})}).empty());
+  EXPECT_FALSE(b.just_reached());
+  b.propose({0, 0, 1.0, 0, 0});  // leaving the band does not re-arm it
+  b.propose({0, 0, 3.0, 0, 0});
+  EXPECT_FALSE(b.just_reached());
+  // A new goal does.
+  b.update(true, 1.0, {{"depth_m", 5.0}});
+  b.propose({0, 0, 4.8, 0, 0});
+  EXPECT_TRUE(b.just_reached());
+}
+
 TEST(Behavior, ParameterUpdatesAreChecked) {
   Behavior b(goto_config());
   EXPECT_EQ(b.check_update({{"x_m", 3.0}}), "");

@@ -2,7 +2,8 @@
 // the reactive component above the low level, with keep_depth (3 m) and go_to_point (25, 15) at
 // 1 m/s within 1 m. From track.csv: the navigation position ends within the radius of the goal
 // and so does the true one (the vehicle coasts to rest once there; the dead reckoning's error
-// over 30 m is a few decimetres), and the depth is held.
+// over 30 m is a few decimetres), and the depth is held; from events.csv, each monitor fires
+// once, at the right moment.
 
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -45,6 +47,35 @@ TEST(Reactive, GoToPointEndsWithinItsRadiusWhileKeepDepthHoldsThreeMetres) {
     rows.push_back({std::stod(f[0]), std::stod(f[1]), std::stod(f[2]), std::stod(f[7]), std::stod(f[8]), std::stod(f[9])});
   }
   ASSERT_GT(rows.size(), 1000u);
+  // The monitors: each goal's event once, within one reactive period (0.1 s) of the first
+  // navigation sample that met it.
+  std::ifstream events(out / "events.csv");
+  std::getline(events, line);
+  ASSERT_EQ(line, "t_s,kind,task_id,detail");
+  std::map<int, std::vector<double>> at;
+  while (std::getline(events, line)) {
+    const auto c1 = line.find(','), c2 = line.find(',', c1 + 1);
+    at[std::stoi(line.substr(c1 + 1, c2 - c1 - 1))].push_back(std::stod(line.substr(0, c1)));
+  }
+  ASSERT_EQ(at[mission::EVENT_POSITION_REACHED].size(), 1u);
+  ASSERT_EQ(at[mission::EVENT_DEPTH_REACHED].size(), 1u);
+  std::ifstream track(out / "track.csv");
+  std::getline(track, line);
+  double first_there = -1, first_deep = -1;
+  while (std::getline(track, line)) {
+    std::vector<double> f;
+    std::stringstream s(line);
+    std::string x;
+    for (int i = 0; i < 4 && std::getline(s, x, ','); ++i) f.push_back(std::stod(x));
+    if (first_there < 0 && std::hypot(f[1] - 25.0, f[2] - 15.0) <= 1.0) first_there = f[0];
+    if (first_deep < 0 && std::abs(f[3] - 3.0) <= 0.3) first_deep = f[0];
+  }
+  std::printf("position reached at %.2f s (first within 1 m at %.2f s), depth at %.2f s (%.2f s)\n",
+              at[mission::EVENT_POSITION_REACHED][0], first_there, at[mission::EVENT_DEPTH_REACHED][0], first_deep);
+  EXPECT_GE(at[mission::EVENT_POSITION_REACHED][0], first_there);
+  EXPECT_LE(at[mission::EVENT_POSITION_REACHED][0], first_there + 0.1 + 1e-6);
+  EXPECT_GE(at[mission::EVENT_DEPTH_REACHED][0], first_deep);
+  EXPECT_LE(at[mission::EVENT_DEPTH_REACHED][0], first_deep + 0.1 + 1e-6);
   const Row& end = rows.back();
   const double nav_miss = std::hypot(end.nav_x - 25.0, end.nav_y - 15.0);
   const double true_miss = std::hypot(end.true_x - 25.0, end.true_y - 15.0);

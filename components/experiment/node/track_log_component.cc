@@ -49,6 +49,8 @@ void TrackLogComponent::activate(Context& ctx) {
   nav_in_ = ctx.bus().reader(topics::kNavState, 256);
   setpoint_in_ = ctx.bus().reader(topics::kSetpoint, 64);
   truth_in_ = ctx.bus().reader(topics::kSimState, 256);
+  events_in_ = ctx.bus().reader(topics::kMissionEvents, 64);
+  events_.clear();
   start_ns_ = ctx.now_ns();
   rows_.clear();
 }
@@ -57,6 +59,9 @@ void TrackLogComponent::step(Context&) {
   for (const auto& s : setpoint_in_.take()) {
     sp_heading_ = s.heading_active() ? std::optional(s.heading_deg()) : std::nullopt;
     sp_depth_ = s.depth_active() ? std::optional(s.depth_m()) : std::nullopt;
+  }
+  for (const auto& e : events_in_.take()) {
+    events_.push_back({ns_to_s(e.header().stamp_ns() - start_ns_), static_cast<int>(e.kind()), e.task_id(), e.detail()});
   }
   for (const auto& t : truth_in_.take()) {
     const auto& v = t.linear_velocity_G_mps();
@@ -119,6 +124,10 @@ void TrackLogComponent::write(const std::vector<Row>& rows) const {
     out << '\n';
   }
 
+  std::ofstream ev(output_dir_ / "events.csv");
+  ev << "t_s,kind,task_id,detail\n";
+  for (const auto& e : events_) ev << e.t_s << ',' << e.kind << ',' << e.task_id << ",\"" << e.detail << "\"\n";
+
   plot::Series truth{"true heading", cv::Scalar(200, 120, 30), {}, false, false};
   plot::Series nav{"navigation heading", cv::Scalar(40, 160, 40), {}, false, false};
   plot::Series sp{"set point", cv::Scalar(30, 30, 220), {}, true, false};
@@ -167,6 +176,7 @@ void TrackLogComponent::shutdown() {
   nav_in_.reset();
   setpoint_in_.reset();
   truth_in_.reset();
+  events_in_.reset();
 }
 
 }  // namespace devre

@@ -10,7 +10,8 @@
 //           (the truth interpolated at the navigation sample's stamp from the sim/state samples on
 //           either side; empty without sim/state; set points empty while inactive), and
 //           heading.png (heading against time: truth, navigation, set point) and track.png (the
-//           XY track, true and as navigated).
+//           XY track, true and as navigated), and events.csv (t_s, kind, task_id, detail: each
+//           mission/events sample).
 //   params  rate_hz     [Hz], default 20
 //           output_dir  default out/<scenario name>
 
@@ -63,6 +64,13 @@ class TrackLogComponent final : public Component {
   Reader<nav::NavState> nav_in_;
   Reader<control::Setpoint> setpoint_in_;
   Reader<sim::State> truth_in_;
+  Reader<mission::MissionEvent> events_in_;
+  struct Event {
+    double t_s;
+    int kind;
+    std::string task_id, detail;
+  };
+  std::vector<Event> events_;
 };
 
 }  // namespace devre

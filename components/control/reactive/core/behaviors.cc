@@ -17,7 +17,7 @@ double wrap360(double deg) {
 const std::map<std::string, KindSpec>& behavior_kinds() {
   static const std::map<std::string, KindSpec> kinds{
       {"keep_heading", {{{"heading_deg", std::nullopt}}, {"heading_error_deg"}}},
-      {"keep_depth", {{{"depth_m", std::nullopt}}, {"depth_error_m"}}},
+      {"keep_depth", {{{"depth_m", std::nullopt}, {"tolerance_m", 0.3}}, {"depth_error_m"}}},
       {"go_to_point",
        {{{"x_m", std::nullopt}, {"y_m", std::nullopt}, {"speed_mps", 1.0}, {"radius_m", 1.0}},
         {"bearing_error_deg", "distance_m", "speed_goal_mps"}}},
@@ -43,7 +43,8 @@ BehaviorConfig read_behavior(const std::string& name, const ConfigNode& s, const
   c.dominant = s.boolean_or("dominant", false);
   c.enabled = s.boolean_or("enabled", true);
   for (const auto& [p, def] : spec.params) {
-    const Range range = p == "radius_m" || p == "speed_mps" ? Range::positive() : Range::between(-1e6, 1e6);
+    const bool positive = p == "radius_m" || p == "speed_mps" || p == "tolerance_m";
+    const Range range = positive ? Range::positive() : Range::between(-1e6, 1e6);
     if (def) c.params[p] = s.number_or(p, *def, range);
     else if (s.has(p)) c.params[p] = s.number(p, range);
     else s.fail(p, "missing: a " + c.kind + " behaviour needs it");
@@ -70,7 +71,7 @@ std::string Behavior::check_update(const std::map<std::string, double>& params) 
   for (const auto& [k, v] : params) {
     if (!spec.params.count(k)) return "unknown parameter '" + k + "' for a " + config_.kind + " behaviour";
     if (!std::isfinite(v)) return "parameter '" + k + "' not finite";
-    if ((k == "radius_m" || k == "speed_mps") && !(v > 0)) return "parameter '" + k + "' must be > 0";
+    if ((k == "radius_m" || k == "speed_mps" || k == "tolerance_m") && !(v > 0)) return "parameter '" + k + "' must be > 0";
   }
   return "";
 }
@@ -87,6 +88,8 @@ Proposal Behavior::propose(const NavSample& nav) {
   p.behavior = config_.name;
   p.priority = config_.priority;
   p.dominant = config_.dominant;
+  const bool was_reached = reached_;
+  just_reached_ = false;
   if (!config_.enabled) {
     last_ = p;
     return p;
@@ -97,10 +100,12 @@ Proposal Behavior::propose(const NavSample& nav) {
     in["heading_error_deg"] = wrap180(prm.at("heading_deg") - nav.heading_deg);
   } else if (config_.kind == "keep_depth") {
     in["depth_error_m"] = prm.at("depth_m") - nav.depth_m;
+    if (std::abs(prm.at("depth_m") - nav.depth_m) <= prm.at("tolerance_m")) reached_ = true;
   } else if (config_.kind == "go_to_point") {
     const double dx = prm.at("x_m") - nav.x_m, dy = prm.at("y_m") - nav.y_m;
     const double distance = std::hypot(dx, dy);
     if (distance <= prm.at("radius_m")) reached_ = true;
+    just_reached_ = reached_ && !was_reached;
     if (reached_) {  // there: no opinion on any axis any more, so the vehicle coasts to rest
       p.activation = 1.0;
       p.outputs = {{"turn_deg", NAN}, {"surge_mps", NAN}};
@@ -112,6 +117,7 @@ Proposal Behavior::propose(const NavSample& nav) {
     in["distance_m"] = distance;
     in["speed_goal_mps"] = prm.at("speed_mps");
   }
+  just_reached_ = reached_ && !was_reached;
   const auto r = rules_.evaluate(in);
   p.activation = r.activation;
   p.outputs = r.outputs;

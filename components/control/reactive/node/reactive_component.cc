@@ -40,6 +40,7 @@ void ReactiveComponent::activate(Context& ctx) {
   commands_in_ = ctx.bus().reader(topics::kBehaviors, 16);
   setpoint_out_ = ctx.bus().writer(topics::kSetpoint, ctx.identity());
   status_out_ = ctx.bus().writer(topics::kBehaviorStatus, ctx.identity());
+  events_out_ = ctx.bus().writer(topics::kMissionEvents, ctx.identity());
 }
 
 void ReactiveComponent::apply(Context& ctx, const control::BehaviorCommand& command) {
@@ -55,6 +56,7 @@ void ReactiveComponent::apply(Context& ctx, const control::BehaviorCommand& comm
     if (const auto why = it->check_update(params); !why.empty()) return ctx.reject(topic, at + ".parameters", why);
     listed[a.name()] = &a;
   }
+  task_id_ = command.task_id();
   std::string on;
   for (auto& b : behaviors_) {
     const auto it = listed.find(b.config().name);
@@ -84,6 +86,24 @@ void ReactiveComponent::step(Context& ctx) {
       ctx.error(b.config().name + ": " + e.what());
     }
   }
+  // Monitors: a goal reached raises its event, once.
+  for (const auto& b : behaviors_) {
+    if (!b.just_reached()) continue;
+    mission::MissionEvent ev;
+    const auto& prm = b.config().params;
+    if (b.config().kind == "go_to_point") {
+      ev.kind(mission::EVENT_POSITION_REACHED);
+      ev.detail(fmt::format("{}: within {:.2f} m of ({:.2f}, {:.2f})", b.config().name, prm.at("radius_m"), prm.at("x_m"),
+                            prm.at("y_m")));
+    } else {
+      ev.kind(mission::EVENT_DEPTH_REACHED);
+      ev.detail(fmt::format("{}: within {:.2f} m of {:.2f} m", b.config().name, prm.at("tolerance_m"), prm.at("depth_m")));
+    }
+    ev.task_id(task_id_);
+    events_out_.set_source(derived_source({nav_->header().source()}));
+    events_out_.write(ev);
+    spdlog::info("{}: event: {}", ctx.name(), ev.detail());
+  }
   const auto decisions = reactive_core::coordinate(proposals);
   control::Setpoint sp = to_idl(reactive_core::make_setpoint(decisions, nav));
   setpoint_out_.set_source(derived_source({nav_->header().source()}));
@@ -107,6 +127,7 @@ void ReactiveComponent::shutdown() {
   commands_in_.reset();
   setpoint_out_.reset();
   status_out_.reset();
+  events_out_.reset();
 }
 
 }  // namespace devre

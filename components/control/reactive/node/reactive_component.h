@@ -3,7 +3,9 @@
 // by the cooperative coordinator into the one set point.
 //
 //   reads   nav/state, control/behaviors (enable/disable, priority, parameters)
-//   writes  control/setpoint, control/behavior_status (at rate_hz)
+//   writes  control/setpoint, control/behavior_status (at rate_hz), mission/events (monitors:
+//           EVENT_POSITION_REACHED when a go_to_point comes within its radius, EVENT_DEPTH_REACHED
+//           when a keep_depth comes within its tolerance; once per goal)
 //   params  rate_hz      [Hz], default 10
 //           rules_dir    where the rule files are, relative to the scenario file; default
 //                        rules/ beside the scenario
@@ -41,6 +43,8 @@ class ReactiveComponent final : public Component {
   Reader<control::BehaviorCommand> commands_in_;
   Writer<control::Setpoint> setpoint_out_;
   Writer<control::BehaviorStatus> status_out_;
+  Writer<mission::MissionEvent> events_out_;
+  std::string task_id_;
 };
 
 }  // namespace devre

@@ -5,7 +5,8 @@
 //
 // Kinds and their parameters (defaults in brackets; a required one has none):
 //   keep_heading  heading_deg                       feeds heading_error_deg
-//   keep_depth    depth_m                           feeds depth_error_m
+//   keep_depth    depth_m, tolerance_m [0.3]        feeds depth_error_m; "reached" once within
+//                                                   tolerance_m of depth_m (it keeps holding)
 //   go_to_point   x_m, y_m, speed_mps [1.0], radius_m [1.0]
 //                                                   feeds bearing_error_deg, distance_m,
 //                                                   speed_goal_mps; within radius_m of the goal
@@ -58,6 +59,9 @@ class Behavior {
   const BehaviorConfig& config() const { return config_; }
   bool enabled() const { return config_.enabled; }
   bool reached() const { return reached_; }
+  // True once, at the proposal in which the behaviour's goal was first reached (since it was
+  // enabled or given a new goal): the monitor's event.
+  bool just_reached() const { return just_reached_; }
 
   // Changes enable, priority and parameters (already validated by check_update).
   void update(bool enabled, double priority, const std::map<std::string, double>& params);
@@ -73,6 +77,7 @@ class Behavior {
   RuleBase rules_;
   Proposal last_;
   bool reached_ = false;
+  bool just_reached_ = false;
 };
 
 // The set point of one cycle: an axis is active when some behaviour decided it.
