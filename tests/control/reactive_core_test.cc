@@ -74,6 +74,15 @@ TEST(RuleBase, GoToPointCruisesFarSlowsNearAndStopsAtTheGoal) {
   EXPECT_NEAR(at(180, 100).at("surge_mps"), (1.2 + 0.36) / 2, 1e-9);
 }
 
+TEST(RuleBase, SurfaceRisesAMetreAtATimeAndStops) {
+  RuleBase rb = RuleBase::load(kRules / "surface.fll", reactive_vocabulary());
+  auto out = [&](double depth) { return rb.evaluate({{"depth_m", depth}}).outputs; };
+  EXPECT_NEAR(out(3.0).at("dive_m"), -1.0, 1e-9);                      // deep alone
+  EXPECT_NEAR(out(0.5).at("dive_m"), (0.5 * -0.5 + 0.5 * -1.0) / 1.0, 1e-9);  // shallow 0.5 (-depth), deep 0.5
+  EXPECT_NEAR(out(0.0).at("dive_m"), 0.0, 1e-9);                       // shallow alone: -0
+  EXPECT_NEAR(out(3.0).at("surge_mps"), 0.0, 1e-9);
+}
+
 TEST(RuleBase, InputsMustBeThereAndFinite) {
   RuleBase rb = RuleBase::load(kRules / "keep_heading.fll", reactive_vocabulary());
   EXPECT_THROW(rb.evaluate({}), std::invalid_argument);

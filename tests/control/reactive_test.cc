@@ -89,6 +89,55 @@ TEST(Reactive, GoToPointEndsWithinItsRadiusWhileKeepDepthHoldsThreeMetres) {
   EXPECT_LE(worst_depth, 0.3);
 }
 
+// An event handler (tests/data/scenarios/reactive_surface.yaml): once go-to-point raises
+// position reached, surface (dominant) takes over and keep-depth and go-to-point stop. The
+// vehicle then comes up: the set point rises a metre ahead of it at a time and the depth loop
+// (at most 0.65 m/s in heave) follows, so 3 m take well under 15 s; surface raises its own
+// event once.
+TEST(Reactive, OnPositionReachedTheHandlerSurfacesTheVehicle) {
+  const auto out = std::filesystem::current_path() / "out/reactive_surface";
+  std::filesystem::remove_all(out);
+  const auto r = test::run({DEVRE_EXECUTABLE, "run", std::string(DEVRE_SOURCE_DIR) + "/tests/data/scenarios/reactive_surface.yaml",
+                            "--domain", test::domain(), "--clock", "lockstep"},
+                           std::chrono::seconds(60));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream events(out / "events.csv");
+  std::string line;
+  std::getline(events, line);
+  std::vector<std::pair<int, double>> seen;
+  while (std::getline(events, line)) {
+    const auto c1 = line.find(','), c2 = line.find(',', c1 + 1);
+    seen.emplace_back(std::stoi(line.substr(c1 + 1, c2 - c1 - 1)), std::stod(line.substr(0, c1)));
+  }
+  // keep_depth at 3 m, then go_to_point, then surface: three events, in that order.
+  ASSERT_EQ(seen.size(), 3u) << r.err;
+  EXPECT_EQ(seen[0].first, mission::EVENT_DEPTH_REACHED);
+  EXPECT_EQ(seen[1].first, mission::EVENT_POSITION_REACHED);
+  EXPECT_EQ(seen[2].first, mission::EVENT_DEPTH_REACHED);
+  const double there = seen[1].second, surfaced = seen[2].second;
+  std::printf("position reached at %.2f s, surfaced at %.2f s\n", there, surfaced);
+  EXPECT_GT(surfaced, there);
+  EXPECT_LT(surfaced - there, 15.0);
+  // And it stays up: from the surface event on, the true depth stays below 0.3 m; above the
+  // surface the model has no free surface (garbi rises on), so the bound there is the depth
+  // loop's derived overshoot, 0.69 m (lowlevel_control_test).
+  std::ifstream track(out / "track.csv");
+  std::getline(track, line);
+  double deepest = -1e9, highest = 1e9;
+  while (std::getline(track, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    if (f.size() > 9 && !f[9].empty() && std::stod(f[0]) > surfaced) {
+      deepest = std::max(deepest, std::stod(f[9]));
+      highest = std::min(highest, std::stod(f[9]));
+    }
+  }
+  EXPECT_LE(deepest, 0.3);
+  EXPECT_GE(highest, -0.69);
+}
+
 // Over a real bus, in real time: the reactive component fed a navigation estimate, commanded
 // over control/behaviors; bad commands are rejected and counted and change nothing.
 class ReactiveNode : public test::ScenarioHostTest {

@@ -22,7 +22,7 @@ control::Setpoint to_idl(const reactive_core::SetpointOut& out) {
 
 void ReactiveComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
-  s.allow_keys({"rate_hz", "rules_dir", "behaviors"});
+  s.allow_keys({"rate_hz", "rules_dir", "behaviors", "on"});
   rate_hz_ = s.number_or("rate_hz", 10.0, {0.0, 1000.0, true});
   const std::filesystem::path base = config.scenario != nullptr ? config.scenario->file().parent_path() : ".";
   const std::filesystem::path rules_dir = (base / s.string_or("rules_dir", "rules")).lexically_normal();
@@ -33,6 +33,24 @@ void ReactiveComponent::configure(const ComponentConfig& config) {
     behaviors_.emplace_back(configs_.back());  // loads and checks the rule file
   }
   if (behaviors_.empty()) s.fail("behaviors", "needs at least one behaviour");
+  on_.clear();
+  if (auto on = s.find("on")) {
+    on->allow_keys({"position_reached", "depth_reached"});
+    for (const auto& [event, node] : on->entries()) {
+      node.allow_keys({"enable", "disable"});
+      Reaction r;
+      for (const char* key : {"enable", "disable"}) {
+        if (!node.has(key)) continue;
+        for (const auto& item : node.child(key).items()) {
+          const std::string name = item.as_string();
+          const bool known = std::any_of(configs_.begin(), configs_.end(), [&](const auto& c) { return c.name == name; });
+          if (!known) item.fail("", "no behaviour '" + name + "' in behaviors");
+          (std::string(key) == "enable" ? r.enable : r.disable).push_back(name);
+        }
+      }
+      on_[event == "position_reached" ? mission::EVENT_POSITION_REACHED : mission::EVENT_DEPTH_REACHED] = r;
+    }
+  }
 }
 
 void ReactiveComponent::activate(Context& ctx) {
@@ -87,11 +105,15 @@ void ReactiveComponent::step(Context& ctx) {
     }
   }
   // Monitors: a goal reached raises its event, once.
+  std::vector<mission::EventKind> pending;
   for (const auto& b : behaviors_) {
     if (!b.just_reached()) continue;
     mission::MissionEvent ev;
     const auto& prm = b.config().params;
-    if (b.config().kind == "go_to_point") {
+    if (b.config().kind == "surface") {
+      ev.kind(mission::EVENT_DEPTH_REACHED);
+      ev.detail(fmt::format("{}: at the surface (within {:.2f} m)", b.config().name, prm.at("tolerance_m")));
+    } else if (b.config().kind == "go_to_point") {
       ev.kind(mission::EVENT_POSITION_REACHED);
       ev.detail(fmt::format("{}: within {:.2f} m of ({:.2f}, {:.2f})", b.config().name, prm.at("radius_m"), prm.at("x_m"),
                             prm.at("y_m")));
@@ -103,6 +125,21 @@ void ReactiveComponent::step(Context& ctx) {
     events_out_.set_source(derived_source({nav_->header().source()}));
     events_out_.write(ev);
     spdlog::info("{}: event: {}", ctx.name(), ev.detail());
+    pending.push_back(ev.kind());
+  }
+  // Event handlers: their reactions take effect from the next cycle.
+  for (const auto kind : pending) {
+    const auto it = on_.find(kind);
+    if (it == on_.end()) continue;
+    for (auto& b : behaviors_) {
+      const auto& n = b.config().name;
+      if (std::find(it->second.disable.begin(), it->second.disable.end(), n) != it->second.disable.end()) {
+        b.update(false, 0.0, {});
+      }
+      if (std::find(it->second.enable.begin(), it->second.enable.end(), n) != it->second.enable.end()) {
+        b.update(true, 0.0, {});
+      }
+    }
   }
   const auto decisions = reactive_core::coordinate(proposals);
   control::Setpoint sp = to_idl(reactive_core::make_setpoint(decisions, nav));

@@ -11,6 +11,9 @@
 //                        rules/ beside the scenario
 //           behaviors    {NAME: {kind, rules, priority, dominant, enabled, <kind's parameters>}}
 //                        kinds and parameters: reactive/behaviors.h; rules default <kind>.fll
+//           on           event handlers: {position_reached | depth_reached:
+//                        {enable: [NAME...], disable: [NAME...]}}, the pre-programmed reaction
+//                        to this component's own monitors (e.g. there -> surface)
 // A behaviour command is the complete set (a behaviour not listed is turned off); one naming an
 // unknown behaviour or parameter, or a bad value, is rejected and counted as a whole, and the
 // configuration in force stays.
@@ -34,6 +37,9 @@ class ReactiveComponent final : public Component {
 
  private:
   void apply(Context& ctx, const control::BehaviorCommand& command);
+  struct Reaction {
+    std::vector<std::string> enable, disable;
+  };
 
   double rate_hz_ = 10.0;
   std::vector<reactive_core::BehaviorConfig> configs_;
@@ -45,6 +51,7 @@ class ReactiveComponent final : public Component {
   Writer<control::BehaviorStatus> status_out_;
   Writer<mission::MissionEvent> events_out_;
   std::string task_id_;
+  std::map<int, Reaction> on_;  // mission::EventKind -> reaction
 };
 
 }  // namespace devre

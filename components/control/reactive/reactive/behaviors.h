@@ -13,6 +13,9 @@
 //                                                   it is "reached": it then proposes nothing
 //                                                   (no surge, no turn: the vehicle coasts to
 //                                                   rest; the low level has no position loop)
+//   surface       tolerance_m [0.2]                 feeds only the common inputs; "reached" at
+//                                                   depth <= tolerance_m (a safety behaviour:
+//                                                   give it dominant: true)
 // Every kind also feeds depth_m and speed_mps.
 
 #include <filesystem>
