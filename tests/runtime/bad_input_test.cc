@@ -96,7 +96,7 @@ TEST_F(BadInput, EveryBadSampleIsCountedByItsReaderAndGoesNowhere) {
     return seen[name(topics::kNavState)] > 10 && seen[name(topics::kThrusterCommand)] > 10;
   }));
   const auto before = seen;
-  for (int k = 0; k < 3; ++k) {
+  auto inject = [&] {
     sim::State s;
     s.position_E_m().z(kNaN);
     state.write(s);
@@ -132,11 +132,13 @@ TEST_F(BadInput, EveryBadSampleIsCountedByItsReaderAndGoesNowhere) {
     nav::Calibration cal;
     cal.kind(static_cast<nav::CalibrationKind>(7));
     calibration.write(cal);
-    std::this_thread::sleep_for(100ms);  // the stimulus: spread over the components' periods
-    watch();
-  }
+  };
 
-  // Each reject under its component, topic and reason.
+  // Each reject under its component, topic and reason. The bad set is injected again every
+  // 0.1 s until every reject has been counted: on keep-last topics (the state and safety
+  // profiles, where the latest sample is what matters) a bad sample that good ones from the
+  // running components supersede before the reader's listener runs is never delivered, which
+  // under CPU load happens (seen: 2 of 3 on actuators/thrusters, 0 of 3 on sim/state at depth).
   const std::map<std::string, std::set<std::pair<std::string, std::string>>> expected{
       {"compass1", {{name(topics::kSimState), "position_E_m: not finite"}}},
       {"depth", {{name(topics::kSimState), "position_E_m: not finite"}}},
@@ -154,21 +156,22 @@ TEST_F(BadInput, EveryBadSampleIsCountedByItsReaderAndGoesNowhere) {
         {name(topics::kTeleop), "surge: outside [-1, 1]"}}},
   };
   std::map<std::string, system::Health> last;
-  const bool all = test::eventually([&] {
+  auto all_counted = [&] {
+    inject();
     watch();
     for (auto& h : health.take()) last[h.header().source_id()] = h;
     for (const auto& [component, reasons] : expected) {
       if (!last.count(component)) return false;
       std::set<std::pair<std::string, std::string>> got;
-      for (const auto& r : last[component].rejects()) {
-        if (r.count() >= 3) got.insert({r.topic(), r.reason()});
-      }
+      for (const auto& r : last[component].rejects()) got.insert({r.topic(), r.reason()});
       for (const auto& want : reasons) {
         if (!got.count(want)) return false;
       }
     }
     return true;
-  });
+  };
+  const bool all = test::eventually(all_counted,
+      std::chrono::seconds(30), std::chrono::milliseconds(100));
   for (const auto& [component, reasons] : expected) {
     std::string got;
     for (const auto& r : last[component].rejects()) got += r.topic() + " | " + r.reason() + " x" + std::to_string(r.count()) + "\n";
