@@ -36,18 +36,26 @@ bool Navigator::speed(const std::string& id, std::int64_t stamp_ns, double speed
   r.value = speed_mps == 0.0 ? 0.0 : speed_mps - it->second.bias;
   r.stamp_ns = stamp_ns;
   r.seen = true;
-  if (model_heading_) {  // the yaw model's lift term needs the speed through the water
-    double sum = 0.0;
-    int n = 0;
-    for (const auto& [other, x] : speed_readings_) {
-      if (x.seen && stamp_ns - x.stamp_ns <= config_.stale_after_ns) {
-        sum += x.value;
-        ++n;
-      }
-    }
-    model_heading_->speed(sum / n);  // n >= 1: this reading
-  }
+  // The yaw model's lift term needs the speed through the water (this reading is fresh).
+  if (model_heading_) model_heading_->speed(fused_speed(stamp_ns).mps);
   return true;
+}
+
+Navigator::FusedSpeed Navigator::fused_speed(std::int64_t now_ns) const {
+  FusedSpeed f;
+  double sum = 0.0, var_sum = 0.0;
+  for (const auto& [id, r] : speed_readings_) {
+    if (!r.seen || now_ns - r.stamp_ns > config_.stale_after_ns) continue;
+    const double sigma = config_.speeds.at(id).sigma;
+    sum += r.value;
+    var_sum += sigma * sigma;
+    ++f.n;
+  }
+  if (f.n > 0) {
+    f.mps = sum / f.n;
+    f.var = var_sum / (f.n * f.n);
+  }
+  return f;
 }
 
 bool Navigator::depth(const std::string& id, std::int64_t stamp_ns, double pressure_bar) {
@@ -83,18 +91,9 @@ std::optional<NavEstimate> Navigator::estimate(std::int64_t now_ns) {
   if (model_heading_ ? !model_heading_->initialized() : !heading_.initialized()) return std::nullopt;
   const auto h = model_heading_ ? model_heading_->at(now_ns) : heading_.at(now_ns);
 
-  double speed_sum = 0.0, speed_var_sum = 0.0;
-  int n = 0;
-  for (const auto& [id, r] : speed_readings_) {
-    if (!r.seen || now_ns - r.stamp_ns > config_.stale_after_ns) continue;
-    const double sigma = config_.speeds.at(id).sigma;
-    speed_sum += r.value;
-    speed_var_sum += sigma * sigma;
-    ++n;
-  }
-  const double speed = n > 0 ? speed_sum / n : 0.0;
-  const double speed_var = n > 0 ? speed_var_sum / (n * n) : 1.0;
-  if (n > 0) position_.advance(dt, speed, speed_var, h.heading_deg, h.heading_var_deg2);
+  const FusedSpeed s = fused_speed(now_ns);
+  const double speed = s.mps, speed_var = s.var;
+  if (s.n > 0) position_.advance(dt, speed, speed_var, h.heading_deg, h.heading_var_deg2);
 
   NavEstimate e{};
   e.x_m = position_.x_m();

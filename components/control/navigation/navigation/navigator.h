@@ -83,6 +83,13 @@ class Navigator {
     std::int64_t stamp_ns = 0;
     bool seen = false;
   };
+  // The mean of the speed readings fresh at now_ns and its variance; n = 0: none fresh.
+  struct FusedSpeed {
+    double mps = 0.0, var = 1.0;
+    int n = 0;
+  };
+  FusedSpeed fused_speed(std::int64_t now_ns) const;
+
   NavigatorConfig config_;
   HeadingFilter heading_;
   std::optional<ModelHeadingFilter> model_heading_;

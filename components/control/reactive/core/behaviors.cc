@@ -7,6 +7,11 @@ namespace devre::reactive_core {
 namespace {
 
 double wrap180(double deg) { return std::remainder(deg, 360.0); }
+
+// Parameters that must be > 0 (the others may be any finite number).
+bool must_be_positive(const std::string& param) {
+  return param == "radius_m" || param == "speed_mps" || param == "tolerance_m";
+}
 double wrap360(double deg) {
   const double w = std::fmod(deg, 360.0);
   return w < 0 ? w + 360.0 : w;
@@ -44,8 +49,7 @@ BehaviorConfig read_behavior(const std::string& name, const ConfigNode& s, const
   c.dominant = s.boolean_or("dominant", false);
   c.enabled = s.boolean_or("enabled", true);
   for (const auto& [p, def] : spec.params) {
-    const bool positive = p == "radius_m" || p == "speed_mps" || p == "tolerance_m";
-    const Range range = positive ? Range::positive() : Range::between(-1e6, 1e6);
+    const Range range = must_be_positive(p) ? Range::positive() : Range::between(-1e6, 1e6);
     if (def) c.params[p] = s.number_or(p, *def, range);
     else if (s.has(p)) c.params[p] = s.number(p, range);
     else s.fail(p, "missing: a " + c.kind + " behaviour needs it");
@@ -72,7 +76,7 @@ std::string Behavior::check_update(const std::map<std::string, double>& params) 
   for (const auto& [k, v] : params) {
     if (!spec.params.count(k)) return "unknown parameter '" + k + "' for a " + config_.kind + " behaviour";
     if (!std::isfinite(v)) return "parameter '" + k + "' not finite";
-    if ((k == "radius_m" || k == "speed_mps" || k == "tolerance_m") && !(v > 0)) return "parameter '" + k + "' must be > 0";
+    if (must_be_positive(k) && !(v > 0)) return "parameter '" + k + "' must be > 0";
   }
   return "";
 }

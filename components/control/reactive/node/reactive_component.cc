@@ -63,7 +63,12 @@ void ReactiveComponent::activate(Context& ctx) {
 
 void ReactiveComponent::apply(Context& ctx, const control::BehaviorCommand& command) {
   const std::string topic(topics::kBehaviors.info.name);
-  std::map<std::string, const control::BehaviorActivation*> listed;
+  struct Listed {
+    bool enabled;
+    double priority;
+    std::map<std::string, double> params;
+  };
+  std::map<std::string, Listed> listed;  // all checked before any is applied
   for (std::size_t i = 0; i < command.behaviors().size(); ++i) {
     const auto& a = command.behaviors()[i];
     const std::string at = "behaviors[" + std::to_string(i) + "]";
@@ -72,7 +77,7 @@ void ReactiveComponent::apply(Context& ctx, const control::BehaviorCommand& comm
     std::map<std::string, double> params;
     for (const auto& p : a.parameters()) params[p.key()] = p.value();
     if (const auto why = it->check_update(params); !why.empty()) return ctx.reject(topic, at + ".parameters", why);
-    listed[a.name()] = &a;
+    listed[a.name()] = {a.enabled(), a.priority(), std::move(params)};
   }
   task_id_ = command.task_id();
   std::string on;
@@ -82,9 +87,7 @@ void ReactiveComponent::apply(Context& ctx, const control::BehaviorCommand& comm
       b.update(false, 0.0, {});
       continue;
     }
-    std::map<std::string, double> params;
-    for (const auto& p : it->second->parameters()) params[p.key()] = p.value();
-    b.update(it->second->enabled(), it->second->priority(), params);
+    b.update(it->second.enabled, it->second.priority, it->second.params);
     if (b.enabled()) on += (on.empty() ? "" : ", ") + b.config().name;
   }
   spdlog::info("{}: behaviours on: {}{}", ctx.name(), on.empty() ? "none" : on,
