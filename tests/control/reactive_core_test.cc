@@ -217,20 +217,20 @@ BehaviorConfig goto_config() {
 TEST(Behavior, GoToPointFeedsBearingAndDistanceFromTheNavigationEstimate) {
   Behavior b(goto_config());
   // At the origin heading north (0 deg), the goal 10 m north: straight ahead.
-  auto p = b.propose({0, 0, 3, 0, 0.5});
+  auto p = b.propose(NavSample{0, 0, 3, 0, 0.5});
   EXPECT_NEAR(p.outputs.at("turn_deg"), 0.0, 1e-9);
   EXPECT_NEAR(p.outputs.at("surge_mps"), 0.5 * 0.3 + 0.5 * 1.0, 1e-9);  // 10 m: near 0.5, far 0.5
   // Heading east (90 deg): the goal is 90 deg to port.
-  p = b.propose({0, 0, 3, 90, 0.5});
+  p = b.propose(NavSample{0, 0, 3, 90, 0.5});
   EXPECT_NEAR(p.outputs.at("turn_deg"), -45.0, 1e-9);
   // Within the radius: reached, and from then on no opinion on any axis.
-  p = b.propose({9.5, 0.2, 3, 0, 0.1});
+  p = b.propose(NavSample{9.5, 0.2, 3, 0, 0.1});
   EXPECT_TRUE(b.reached());
   EXPECT_TRUE(coordinate({p}).empty());
   // A new goal starts it again.
   b.update(true, 1.0, {{"x_m", 50.0}});
   EXPECT_FALSE(b.reached());
-  EXPECT_FALSE(coordinate({b.propose({9.5, 0.2, 3, 0, 0.1})}).empty());
+  EXPECT_FALSE(coordinate({b.propose(NavSample{9.5, 0.2, 3, 0, 0.1})}).empty());
 }
 
 TEST(Behavior, AGoalReachedIsReportedOncePerGoal) {
@@ -240,19 +240,19 @@ TEST(Behavior, AGoalReachedIsReportedOncePerGoal) {
   c.rules = kRules / "keep_depth.fll";
   c.params = {{"depth_m", 3.0}, {"tolerance_m", 0.3}};
   Behavior b(c);
-  b.propose({0, 0, 1.0, 0, 0});
+  b.propose(NavSample{0, 0, 1.0, 0, 0});
   EXPECT_FALSE(b.just_reached());
-  b.propose({0, 0, 2.75, 0, 0});
+  b.propose(NavSample{0, 0, 2.75, 0, 0});
   EXPECT_TRUE(b.just_reached());
   // Still holding depth (it keeps proposing), but the event does not repeat.
-  EXPECT_FALSE(coordinate({b.propose({0, 0, 2.9, 0, 0})}).empty());
+  EXPECT_FALSE(coordinate({b.propose(NavSample{0, 0, 2.9, 0, 0})}).empty());
   EXPECT_FALSE(b.just_reached());
-  b.propose({0, 0, 1.0, 0, 0});  // leaving the band does not re-arm it
-  b.propose({0, 0, 3.0, 0, 0});
+  b.propose(NavSample{0, 0, 1.0, 0, 0});  // leaving the band does not re-arm it
+  b.propose(NavSample{0, 0, 3.0, 0, 0});
   EXPECT_FALSE(b.just_reached());
   // A new goal does.
   b.update(true, 1.0, {{"depth_m", 5.0}});
-  b.propose({0, 0, 4.8, 0, 0});
+  b.propose(NavSample{0, 0, 4.8, 0, 0});
   EXPECT_TRUE(b.just_reached());
 }
 

@@ -200,7 +200,7 @@ Result invalid(const mission::MissionPlan& s) {
     if (auto r = task(s.tasks()[i], "tasks[" + std::to_string(i) + "].")) return r;
   }
   for (std::size_t i = 0; i < s.transitions().size(); ++i) {
-    if (auto r = known("on", s.transitions()[i].on(), mission::EVENT_OPERATOR)) {
+    if (auto r = known("on", s.transitions()[i].on(), mission::EVENT_BOTTLE_LOW)) {
       r->field = "transitions[" + std::to_string(i) + "]." + r->field;
       return r;
     }
@@ -214,7 +214,7 @@ Result invalid(const mission::MissionStatus& s) {
                 in_range("task_progress", s.task_progress(), 0.0, 1.0, "[0, 1]")});
 }
 
-Result invalid(const mission::MissionEvent& s) { return known("kind", s.kind(), mission::EVENT_OPERATOR); }
+Result invalid(const mission::MissionEvent& s) { return known("kind", s.kind(), mission::EVENT_BOTTLE_LOW); }
 
 Result invalid(const mission::MissionRequest& s) {
   auto r = known("kind", s.kind(), mission::REQUEST_REPLAN);

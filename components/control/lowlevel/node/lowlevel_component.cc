@@ -33,7 +33,9 @@ void LowLevelComponent::configure(const ComponentConfig& config) {
   s.allow_keys({"rate_hz", "depth", "heading", "surge", "sway", "mode", "teleop_timeout_s", "setpoint_timeout_s",
                 "nav_timeout_s", "surge_feedforward"});
   rate_hz_ = s.number_or("rate_hz", 20.0, {0.0, 1000.0, true});
-  teleop_only_ = s.choice_or("mode", "auto", {"auto", "teleop"}) == "teleop";
+  const std::string mode = s.choice_or("mode", "auto", {"auto", "teleop", "setpoints"});
+  teleop_only_ = mode == "teleop";
+  teleop_ignored_ = mode == "setpoints";
   depth_g_ = read_gains(s, "depth", {200.0, 1.0, 0.0});
   heading_g_ = read_gains(s, "heading", {3.0, 0.05, 2.5, 1e9, 10.0});
   surge_feedforward_ = s.boolean_or("surge_feedforward", true);
@@ -112,7 +114,7 @@ void LowLevelComponent::step(Context& ctx) {
   Eigen::Matrix<double, 6, 1> tau = Eigen::Matrix<double, 6, 1>::Zero();
   lowlevel_core::ArbiterInputs in;
   in.teleop_only = teleop_only_;
-  if (teleop_) {
+  if (teleop_ && !teleop_ignored_) {
     in.teleop_age_ns = now - teleop_seen_ns_;
     in.deadman = teleop_->deadman();
   }

@@ -13,8 +13,10 @@
 //                                  the vehicle file); default 150, 20, 0, band 0.1 m/s
 //           surge_feedforward    default true
 //           sway:    {kp, ki, kd}  sway force per m/s (only with a lateral thruster)
-//           mode                 auto (set points; a fresh teleop with deadman overrides) or
-//                                teleop (set points ignored)
+//           mode                 auto (set points; a fresh teleop with deadman overrides),
+//                                teleop (set points ignored) or setpoints (teleop ignored: the
+//                                reactive layer's teleop behaviour turns the joystick into set
+//                                points, assisted teleoperation)
 //           teleop_timeout_s     teleop older than this is no teleop [s], default 0.3
 //           setpoint_timeout_s   set point older than this is none [s], default 2
 //           nav_timeout_s        navigation older than this: zero thrust and FAULT [s], 0.5
@@ -44,7 +46,7 @@ class LowLevelComponent final : public Component {
   void command(const Eigen::VectorXd& omega);
 
   double rate_hz_ = 20.0;
-  bool teleop_only_ = false;
+  bool teleop_only_ = false, teleop_ignored_ = false;
   lowlevel_core::PidGains depth_g_{200.0, 1.0, 0.0}, heading_g_{}, surge_g_{}, sway_g_{};
   std::int64_t teleop_timeout_ns_ = 300'000'000, setpoint_timeout_ns_ = 2'000'000'000, nav_timeout_ns_ = 500'000'000;
   std::vector<lowlevel_core::Thruster> thrusters_;

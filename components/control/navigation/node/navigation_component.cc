@@ -47,7 +47,7 @@ void NavigationComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
   s.allow_keys({"rate_hz", "compasses", "speed_sensors", "depth", "heading_process_noise_deg2ps3",
                 "heading_model", "heading_model_noise_deg2ps3", "heading_bias_noise_deg2ps5",
-                "depth_process_noise_m2ps3", "stale_after_s"});
+                "depth_process_noise_m2ps3", "stale_after_s", "initial_position_m"});
   nav_core::NavigatorConfig& c = config_;
   c = nav_core::NavigatorConfig{};
   rate_hz_ = s.number_or("rate_hz", 20.0, {0.0, 1000.0, true});
@@ -97,10 +97,16 @@ void NavigationComponent::configure(const ComponentConfig& config) {
       c.calibrated = true;
     }
   }
+  initial_position_m_.reset();
+  if (s.has("initial_position_m")) {
+    const auto p = s.numbers("initial_position_m", 2, Range::between(-1e7, 1e7));
+    initial_position_m_ = std::array<double, 2>{p[0], p[1]};
+  }
 }
 
 void NavigationComponent::activate(Context& ctx) {
   navigator_.emplace(config_);
+  if (initial_position_m_) navigator_->reset_position((*initial_position_m_)[0], (*initial_position_m_)[1]);
   compass_in_ = ctx.bus().reader(topics::kCompass, 256);
   speed_in_ = ctx.bus().reader(topics::kWaterSpeed, 256);
   depth_in_ = ctx.bus().reader(topics::kDepthPressure, 256);

@@ -17,9 +17,13 @@
 //           heading_model_noise_deg2ps3, heading_bias_noise_deg2ps5   its tuning (0.5, 0.05)
 //           heading_process_noise_deg2ps3 (constant-rate filter), depth_process_noise_m2ps3
 //           stale_after_s           a sensor silent this long is dropped from the fusion, 1.0
+//           initial_position_m      [x, y] in {E} where dead reckoning starts [m], default [0, 0]
+//                                   (where the vehicle is put in the water; hmi/calibration
+//                                   CALIBRATE_RESET_POSITION moves it at run time)
 // Bad samples (not finite, heading outside [0, 360), pressure <= 0, unknown sensor id) are
 // rejected and counted.
 
+#include <array>
 #include <map>
 #include <optional>
 
@@ -42,6 +46,7 @@ class NavigationComponent final : public Component {
 
   double rate_hz_ = 20.0;
   nav_core::NavigatorConfig config_;
+  std::optional<std::array<double, 2>> initial_position_m_;  // nullopt: (0, 0)
   std::optional<nav_core::Navigator> navigator_;
   common::Source heading_source_ = common::SOURCE_REAL, speed_source_ = common::SOURCE_REAL,
                  depth_source_ = common::SOURCE_REAL;

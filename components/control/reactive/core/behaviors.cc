@@ -10,8 +10,18 @@ double wrap180(double deg) { return std::remainder(deg, 360.0); }
 
 // Parameters that must be > 0 (the others may be any finite number).
 bool must_be_positive(const std::string& param) {
-  return param == "radius_m" || param == "speed_mps" || param == "tolerance_m";
+  return param == "radius_m" || param == "speed_mps" || param == "tolerance_m" || param == "distance_m" ||
+         param == "standoff_m" || param == "window_s";
 }
+// Why a parameter's value cannot be used ("" if it can).
+std::string check_value(const std::string& param, double v) {
+  if (!std::isfinite(v)) return "parameter '" + param + "' not finite";
+  if (must_be_positive(param) && !(v > 0)) return "parameter '" + param + "' must be > 0";
+  if (param == "timeout_s" && v < 0) return "parameter 'timeout_s' must be >= 0 (0: none)";
+  if (param == "side" && v != 1.0 && v != -1.0) return "parameter 'side' must be 1 (starboard) or -1 (port)";
+  return "";
+}
+bool needs_sonar(const std::string& kind) { return kind == "avoid_obstacle" || kind == "follow_wall"; }
 double wrap360(double deg) {
   const double w = std::fmod(deg, 360.0);
   return w < 0 ? w + 360.0 : w;
@@ -27,6 +37,12 @@ const std::map<std::string, KindSpec>& behavior_kinds() {
       {"go_to_point",
        {{{"x_m", std::nullopt}, {"y_m", std::nullopt}, {"speed_mps", 1.0}, {"radius_m", 1.0}},
         {"bearing_error_deg", "distance_m", "speed_goal_mps"}}},
+      {"avoid_obstacle",
+       {{{"distance_m", 3.0}}, {"clearance_forward_m", "clearance_port_m", "clearance_starboard_m", "side_balance_m"}}},
+      {"follow_wall",
+       {{{"standoff_m", 3.0}, {"side", 1.0}, {"speed_mps", 0.8}, {"window_s", 3.0}},
+        {"standoff_error_m", "wall_angle_deg", "range_forward_m", "speed_goal_mps"}}},
+      {"teleop", {{}, {"deadman", "joy_surge", "joy_yaw", "joy_heave"}}},
   };
   return kinds;
 }
@@ -41,14 +57,19 @@ BehaviorConfig read_behavior(const std::string& name, const ConfigNode& s, const
     s.fail(s.has("kind") ? "kind" : "", "unknown behaviour kind '" + c.kind + "' (allowed: " + join(kind_names) + ")");
   }
   const KindSpec& spec = behavior_kinds().at(c.kind);
-  std::vector<std::string> keys{"kind", "rules", "priority", "dominant", "enabled"};
+  std::vector<std::string> keys{"kind", "rules", "priority", "dominant", "enabled", "timeout_s"};
   for (const auto& [p, def] : spec.params) keys.push_back(p);
   s.allow_keys(keys);
   c.rules = rules_dir / s.string_or("rules", c.kind + ".fll");
   c.priority = s.number_or("priority", 1.0, Range::positive());
   c.dominant = s.boolean_or("dominant", false);
   c.enabled = s.boolean_or("enabled", true);
+  c.params["timeout_s"] = s.number_or("timeout_s", 0.0, Range::between(0.0, 1e9));
   for (const auto& [p, def] : spec.params) {
+    if (p == "side") {  // port | starboard in a file; -1 | 1 in a command
+      c.params[p] = s.choice_or("side", "starboard", {"port", "starboard"}) == "port" ? -1.0 : 1.0;
+      continue;
+    }
     const Range range = must_be_positive(p) ? Range::positive() : Range::between(-1e6, 1e6);
     if (def) c.params[p] = s.number_or(p, *def, range);
     else if (s.has(p)) c.params[p] = s.number(p, range);
@@ -69,14 +90,21 @@ Behavior::Behavior(BehaviorConfig config)
                       "'" + in + "' is not fed to a " + config_.kind + " behaviour (it feeds: " + join(fed) + ")");
   }
   last_.behavior = config_.name;
+  // A configuration built in code rather than read: the kind's defaults where a value is missing.
+  config_.params.emplace("timeout_s", 0.0);
+  for (const auto& [k, def] : spec.params) {
+    if (config_.params.count(k)) continue;
+    if (!def) throw std::invalid_argument(config_.name + ": parameter " + k + " missing");
+    config_.params[k] = *def;
+  }
+  if (config_.kind == "follow_wall") wall_.reset(static_cast<int>(config_.params.at("side")), config_.params.at("window_s"));
 }
 
 std::string Behavior::check_update(const std::map<std::string, double>& params) const {
   const KindSpec& spec = behavior_kinds().at(config_.kind);
   for (const auto& [k, v] : params) {
-    if (!spec.params.count(k)) return "unknown parameter '" + k + "' for a " + config_.kind + " behaviour";
-    if (!std::isfinite(v)) return "parameter '" + k + "' not finite";
-    if (must_be_positive(k) && !(v > 0)) return "parameter '" + k + "' must be > 0";
+    if (!spec.params.count(k) && k != "timeout_s") return "unknown parameter '" + k + "' for a " + config_.kind + " behaviour";
+    if (const auto why = check_value(k, v); !why.empty()) return why;
   }
   return "";
 }
@@ -86,25 +114,45 @@ void Behavior::update(bool enabled, double priority, const std::map<std::string,
   if (priority > 0) config_.priority = priority;
   for (const auto& [k, v] : params) config_.params[k] = v;
   reached_ = false;
+  timed_out_ = false;
+  since_s_.reset();
+  if (config_.kind == "follow_wall") wall_.reset(static_cast<int>(config_.params.at("side")), config_.params.at("window_s"));
 }
 
-Proposal Behavior::propose(const NavSample& nav) {
+Proposal Behavior::propose(const Perception& in) {
+  const NavSample& nav = in.nav;
   Proposal p;
   p.behavior = config_.name;
   p.priority = config_.priority;
   p.dominant = config_.dominant;
   const bool was_reached = reached_;
   just_reached_ = false;
+  just_timed_out_ = false;
+  starved_ = false;
   if (!config_.enabled) {
     last_ = p;
     return p;
   }
-  std::map<std::string, double> in{{"depth_m", nav.depth_m}, {"speed_mps", nav.speed_mps}};
+  // The deadline timer runs from the first cycle with this goal enabled.
+  if (!since_s_) since_s_ = in.t_s;
+  const double timeout_s = config_.params.at("timeout_s");
+  std::map<std::string, double> rin{{"depth_m", nav.depth_m}, {"speed_mps", nav.speed_mps}};
   const auto& prm = config_.params;
+  bool has_wall = false;
+  if (needs_sonar(config_.kind)) {
+    const bool fresh = config_.kind == "follow_wall"
+                           ? in.forward.fresh && (prm.at("side") > 0 ? in.starboard.fresh : in.port.fresh)
+                           : in.forward.fresh && in.port.fresh && in.starboard.fresh;
+    if (!fresh) {  // blind: no opinion rather than one from old readings
+      starved_ = true;
+      last_ = p;
+      return p;
+    }
+  }
   if (config_.kind == "keep_heading") {
-    in["heading_error_deg"] = wrap180(prm.at("heading_deg") - nav.heading_deg);
+    rin["heading_error_deg"] = wrap180(prm.at("heading_deg") - nav.heading_deg);
   } else if (config_.kind == "keep_depth") {
-    in["depth_error_m"] = prm.at("depth_m") - nav.depth_m;
+    rin["depth_error_m"] = prm.at("depth_m") - nav.depth_m;
     if (std::abs(prm.at("depth_m") - nav.depth_m) <= prm.at("tolerance_m")) reached_ = true;
   } else if (config_.kind == "surface") {
     if (nav.depth_m <= prm.at("tolerance_m")) reached_ = true;
@@ -112,22 +160,61 @@ Proposal Behavior::propose(const NavSample& nav) {
     const double dx = prm.at("x_m") - nav.x_m, dy = prm.at("y_m") - nav.y_m;
     const double distance = std::hypot(dx, dy);
     if (distance <= prm.at("radius_m")) reached_ = true;
-    just_reached_ = reached_ && !was_reached;
     if (reached_) {  // there: no opinion on any axis any more, so the vehicle coasts to rest
+      just_reached_ = !was_reached;
       p.activation = 1.0;
       p.outputs = {{"turn_deg", NAN}, {"surge_mps", NAN}};
       last_ = p;
       return p;
     }
     const double bearing = std::atan2(dy, dx) * 180.0 / M_PI;  // {E}: x north, y east
-    in["bearing_error_deg"] = wrap180(bearing - nav.heading_deg);
-    in["distance_m"] = distance;
-    in["speed_goal_mps"] = prm.at("speed_mps");
+    rin["bearing_error_deg"] = wrap180(bearing - nav.heading_deg);
+    rin["distance_m"] = distance;
+    rin["speed_goal_mps"] = prm.at("speed_mps");
+  } else if (config_.kind == "avoid_obstacle") {
+    const double d = prm.at("distance_m");
+    rin["clearance_forward_m"] = in.forward.seen_m() - d;
+    rin["clearance_port_m"] = in.port.seen_m() - d;
+    rin["clearance_starboard_m"] = in.starboard.seen_m() - d;
+    rin["side_balance_m"] = in.starboard.seen_m() - in.port.seen_m();
+  } else if (config_.kind == "follow_wall") {
+    const Echo& e = prm.at("side") > 0 ? in.starboard : in.port;
+    if (e.fresh_reading) {
+      if (e.status == Echo::kEcho) {
+        wall_.add_echo(e.t_s, hit_point(nav.x_m, nav.y_m, nav.heading_deg, e.mount_x_m, e.mount_y_m, e.axis_x, e.axis_y,
+                                        e.range_m));
+      } else {
+        wall_.add_no_echo(e.t_s);
+      }
+    }
+    const double standoff = prm.at("standoff_m");
+    const auto w = wall_.wall(nav.x_m, nav.y_m, nav.heading_deg);
+    has_wall = w.has_value();
+    // No wall seen yet: the error the rules see is the range's (nothing there: the maximum).
+    rin["standoff_error_m"] = (w ? w->distance_m : e.seen_m() + std::abs(e.mount_y_m)) - standoff;
+    rin["wall_angle_deg"] = w ? w->angle_deg : 0.0;
+    rin["range_forward_m"] = in.forward.seen_m();
+    rin["speed_goal_mps"] = prm.at("speed_mps");
+  } else if (config_.kind == "teleop") {
+    rin["deadman"] = in.joystick.held ? 1.0 : 0.0;
+    rin["joy_surge"] = in.joystick.surge;
+    rin["joy_yaw"] = in.joystick.yaw;
+    rin["joy_heave"] = in.joystick.heave;
   }
   just_reached_ = reached_ && !was_reached;
-  const auto r = rules_.evaluate(in);
+  if (timeout_s > 0 && !reached_ && !timed_out_ && in.t_s - *since_s_ >= timeout_s) {
+    timed_out_ = true;
+    just_timed_out_ = true;
+  }
+  const auto r = rules_.evaluate(rin);
   p.activation = r.activation;
   p.outputs = r.outputs;
+  if (config_.kind == "follow_wall") {
+    if (auto it = p.outputs.find("turn_deg"); it != p.outputs.end()) {
+      if (!has_wall) it->second = NAN;  // no wall seen yet: no opinion on where to turn
+      else if (prm.at("side") < 0) it->second = -it->second;  // rules written for a starboard wall
+    }
+  }
   last_ = p;
   return p;
 }

@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "devre/runtime/scenario.h"
 
 namespace devre {
@@ -20,9 +23,22 @@ control::Setpoint to_idl(const reactive_core::SetpointOut& out) {
 
 }  // namespace
 
+namespace {
+
+const std::map<std::string, mission::EventKind>& handled_events() {
+  static const std::map<std::string, mission::EventKind> m{
+      {"position_reached", mission::EVENT_POSITION_REACHED}, {"depth_reached", mission::EVENT_DEPTH_REACHED},
+      {"timeout", mission::EVENT_TIMEOUT},                   {"obstacle", mission::EVENT_OBSTACLE},
+      {"sensor_stale", mission::EVENT_SENSOR_STALE},         {"bottle_low", mission::EVENT_BOTTLE_LOW}};
+  return m;
+}
+constexpr const char* kRoles[4] = {"forward", "port", "starboard", "down"};
+
+}  // namespace
+
 void ReactiveComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
-  s.allow_keys({"rate_hz", "rules_dir", "behaviors", "on"});
+  s.allow_keys({"rate_hz", "rules_dir", "behaviors", "on", "sonar", "teleop_timeout_s", "monitors"});
   rate_hz_ = s.number_or("rate_hz", 10.0, {0.0, 1000.0, true});
   const std::filesystem::path base = config.scenario != nullptr ? config.scenario->file().parent_path() : ".";
   const std::filesystem::path rules_dir = (base / s.string_or("rules_dir", "rules")).lexically_normal();
@@ -33,9 +49,29 @@ void ReactiveComponent::configure(const ComponentConfig& config) {
     behaviors_.emplace_back(configs_.back());  // loads and checks the rule file
   }
   if (behaviors_.empty()) s.fail("behaviors", "needs at least one behaviour");
+  if (auto sonar = s.find("sonar")) {
+    sonar->allow_keys({"forward", "port", "starboard", "down", "stale_s"});
+    for (int i = 0; i < 4; ++i) {
+      const double index = sonar->number_or(kRoles[i], i, Range::between(0, 65535));
+      if (index != std::floor(index)) sonar->fail(kRoles[i], "must be a whole transducer index");
+      sonar_index_[i] = static_cast<int>(index);
+    }
+    sonar_stale_ns_ = s_to_ns(sonar->number_or("stale_s", 1.0, Range::positive()));
+  }
+  teleop_timeout_ns_ = s_to_ns(s.number_or("teleop_timeout_s", 0.3, Range::positive()));
+  obstacle_m_.reset();
+  bottle_low_bar_.reset();
+  if (auto m = s.find("monitors")) {
+    m->allow_keys({"obstacle_m", "nav_stale_s", "bottle_low_bar"});
+    if (m->has("obstacle_m")) obstacle_m_ = m->number("obstacle_m", Range::positive());
+    if (m->has("bottle_low_bar")) bottle_low_bar_ = m->number("bottle_low_bar", Range::positive());
+    nav_stale_ns_ = s_to_ns(m->number_or("nav_stale_s", 1.0, Range::positive()));
+  }
   on_.clear();
   if (auto on = s.find("on")) {
-    on->allow_keys({"position_reached", "depth_reached"});
+    std::vector<std::string> events;
+    for (const auto& [name, kind] : handled_events()) events.push_back(name);
+    on->allow_keys(events);
     for (const auto& [event, node] : on->entries()) {
       node.allow_keys({"enable", "disable"});
       Reaction r;
@@ -48,7 +84,7 @@ void ReactiveComponent::configure(const ComponentConfig& config) {
           (std::string(key) == "enable" ? r.enable : r.disable).push_back(name);
         }
       }
-      on_[event == "position_reached" ? mission::EVENT_POSITION_REACHED : mission::EVENT_DEPTH_REACHED] = r;
+      on_[handled_events().at(event)] = r;
     }
   }
 }
@@ -56,6 +92,9 @@ void ReactiveComponent::configure(const ComponentConfig& config) {
 void ReactiveComponent::activate(Context& ctx) {
   nav_in_ = ctx.bus().reader(topics::kNavState, 32);
   commands_in_ = ctx.bus().reader(topics::kBehaviors, 16);
+  sonar_in_ = ctx.bus().reader(topics::kSonar, 64);
+  teleop_in_ = ctx.bus().reader(topics::kTeleop, 16);
+  bottle_in_ = ctx.bus().reader(topics::kBottlePressure, 8);
   setpoint_out_ = ctx.bus().writer(topics::kSetpoint, ctx.identity());
   status_out_ = ctx.bus().writer(topics::kBehaviorStatus, ctx.identity());
   events_out_ = ctx.bus().writer(topics::kMissionEvents, ctx.identity());
@@ -94,72 +133,175 @@ void ReactiveComponent::apply(Context& ctx, const control::BehaviorCommand& comm
                command.task_id().empty() ? "" : " (task " + command.task_id() + ")");
 }
 
+void ReactiveComponent::raise(Context& ctx, mission::EventKind kind, const std::string& detail) {
+  mission::MissionEvent ev;
+  ev.kind(kind);
+  ev.detail(detail);
+  ev.task_id(task_id_);
+  if (nav_) events_out_.set_source(derived_source({nav_->header().source()}));
+  events_out_.write(ev);
+  spdlog::info("{}: event: {}", ctx.name(), detail);
+  pending_.push_back(kind);
+}
+
+void ReactiveComponent::react(mission::EventKind kind) {
+  const auto it = on_.find(kind);
+  if (it == on_.end()) return;
+  const auto listed = [](const std::vector<std::string>& v, const std::string& n) {
+    return std::find(v.begin(), v.end(), n) != v.end();
+  };
+  for (auto& b : behaviors_) {
+    const auto& n = b.config().name;
+    if (listed(it->second.disable, n)) b.update(false, 0.0, {});
+    if (listed(it->second.enable, n)) b.update(true, 0.0, {});
+  }
+}
+
+void ReactiveComponent::read_sonar(Context& ctx) {
+  for (auto& e : echoes_) e.fresh_reading = false;
+  for (const auto& r : sonar_in_.take()) {
+    for (int i = 0; i < 4; ++i) {
+      if (r.transducer() != sonar_index_[i]) continue;
+      reactive_core::Echo& e = echoes_[i];
+      e.fresh_reading = true;
+      e.status = r.status() == sensors::RANGE_ECHO     ? reactive_core::Echo::kEcho
+                 : r.status() == sensors::RANGE_BLANKED ? reactive_core::Echo::kBlanked
+                                                        : reactive_core::Echo::kNoEcho;
+      e.range_m = r.range_m();
+      e.min_range_m = r.min_range_m();
+      e.max_range_m = r.max_range_m();
+      e.mount_x_m = r.mount_G_m().x();
+      e.mount_y_m = r.mount_G_m().y();
+      e.axis_x = r.axis_G().x();
+      e.axis_y = r.axis_G().y();
+      e.t_s = static_cast<double>(r.header().stamp_ns()) * 1e-9;
+      echo_seen_ns_[i] = ctx.now_ns();
+    }
+  }
+  for (int i = 0; i < 4; ++i) echoes_[i].fresh = echo_seen_ns_[i] > 0 && ctx.now_ns() - echo_seen_ns_[i] <= sonar_stale_ns_;
+}
+
+void ReactiveComponent::run_monitors(Context& ctx) {
+  const std::int64_t now = ctx.now_ns();
+  // Navigation stale: once when it falls silent, re-armed when it comes back.
+  const bool nav_stale = nav_ && now - nav_seen_ns_ > nav_stale_ns_;
+  if (nav_stale && !nav_stale_latched_) {
+    raise(ctx, mission::EVENT_SENSOR_STALE,
+          fmt::format("nav/state silent for {:.1f} s", static_cast<double>(now - nav_seen_ns_) * 1e-9));
+  }
+  nav_stale_latched_ = nav_stale;
+  // Sonar stale: a horizontal transducer heard before and silent now.
+  std::string silent;
+  for (int i = 0; i < 3; ++i) {
+    if (echo_seen_ns_[i] > 0 && !echoes_[i].fresh) silent += std::string(silent.empty() ? "" : ", ") + kRoles[i];
+  }
+  if (!silent.empty() && !sonar_stale_latched_) raise(ctx, mission::EVENT_SENSOR_STALE, "sensors/sonar silent: " + silent);
+  sonar_stale_latched_ = !silent.empty();
+  // Obstacle: an echo closer than obstacle_m; re-armed once every fresh one is 1 m further.
+  if (obstacle_m_) {
+    int closest = -1;
+    bool all_clear = true;
+    for (int i = 0; i < 3; ++i) {
+      const auto& e = echoes_[i];
+      if (!e.fresh) continue;
+      if (e.seen_m() < *obstacle_m_ && (closest < 0 || e.seen_m() < echoes_[closest].seen_m())) closest = i;
+      if (e.seen_m() < *obstacle_m_ + 1.0) all_clear = false;
+    }
+    if (closest >= 0 && !obstacle_latched_) {
+      obstacle_latched_ = true;
+      raise(ctx, mission::EVENT_OBSTACLE, fmt::format("{} sonar: echo at {:.2f} m (closer than {:.2f} m)", kRoles[closest],
+                                                      echoes_[closest].seen_m(), *obstacle_m_));
+    } else if (all_clear) {
+      obstacle_latched_ = false;
+    }
+  }
+  // Bottle low: below the limit; re-armed 1 bar above it.
+  for (const auto& b : bottle_in_.take()) bottle_bar_ = b.pressure_bar();
+  if (bottle_low_bar_ && bottle_bar_) {
+    if (*bottle_bar_ < *bottle_low_bar_ && !bottle_latched_) {
+      bottle_latched_ = true;
+      raise(ctx, mission::EVENT_BOTTLE_LOW,
+            fmt::format("air bottle at {:.2f} bar (below {:.2f} bar)", *bottle_bar_, *bottle_low_bar_));
+    } else if (*bottle_bar_ > *bottle_low_bar_ + 1.0) {
+      bottle_latched_ = false;
+    }
+  }
+}
+
 void ReactiveComponent::step(Context& ctx) {
   for (const auto& c : commands_in_.take()) apply(ctx, c);
-  for (auto& n : nav_in_.take()) nav_ = std::move(n);
-  if (!nav_) return;  // nothing to react to yet
-  const reactive_core::NavSample nav{nav_->x_m(), nav_->y_m(), nav_->depth_m(), nav_->heading_deg(), nav_->speed_mps()};
-  std::vector<reactive_core::Proposal> proposals;
-  for (auto& b : behaviors_) {
-    try {
-      proposals.push_back(b.propose(nav));
-    } catch (const std::exception& e) {  // an input the rules cannot take: that behaviour sits out
-      ctx.error(b.config().name + ": " + e.what());
-    }
+  for (auto& n : nav_in_.take()) {
+    nav_ = std::move(n);
+    nav_seen_ns_ = ctx.now_ns();
   }
-  // Monitors: a goal reached raises its event, once.
-  std::vector<mission::EventKind> pending;
-  for (const auto& b : behaviors_) {
-    if (!b.just_reached()) continue;
-    mission::MissionEvent ev;
-    const auto& prm = b.config().params;
-    if (b.config().kind == "surface") {
-      ev.kind(mission::EVENT_DEPTH_REACHED);
-      ev.detail(fmt::format("{}: at the surface (within {:.2f} m)", b.config().name, prm.at("tolerance_m")));
-    } else if (b.config().kind == "go_to_point") {
-      ev.kind(mission::EVENT_POSITION_REACHED);
-      ev.detail(fmt::format("{}: within {:.2f} m of ({:.2f}, {:.2f})", b.config().name, prm.at("radius_m"), prm.at("x_m"),
-                            prm.at("y_m")));
-    } else {
-      ev.kind(mission::EVENT_DEPTH_REACHED);
-      ev.detail(fmt::format("{}: within {:.2f} m of {:.2f} m", b.config().name, prm.at("tolerance_m"), prm.at("depth_m")));
+  read_sonar(ctx);
+  for (auto& t : teleop_in_.take()) {
+    teleop_ = std::move(t);
+    teleop_seen_ns_ = ctx.now_ns();
+  }
+  const double now_s = static_cast<double>(ctx.now_ns()) * 1e-9;
+  pending_.clear();
+  run_monitors(ctx);
+  const bool nav_fresh = nav_ && ctx.now_ns() - nav_seen_ns_ <= nav_stale_ns_;
+  if (nav_fresh) {
+    reactive_core::Perception in;
+    in.t_s = now_s;
+    in.nav = {nav_->x_m(), nav_->y_m(), nav_->depth_m(), nav_->heading_deg(), nav_->speed_mps()};
+    in.forward = echoes_[0];
+    in.port = echoes_[1];
+    in.starboard = echoes_[2];
+    in.down = echoes_[3];
+    if (teleop_ && ctx.now_ns() - teleop_seen_ns_ <= teleop_timeout_ns_) {
+      in.joystick = {teleop_->deadman(), teleop_->surge(), teleop_->sway(), teleop_->heave(), teleop_->yaw()};
     }
-    ev.task_id(task_id_);
-    events_out_.set_source(derived_source({nav_->header().source()}));
-    events_out_.write(ev);
-    spdlog::info("{}: event: {}", ctx.name(), ev.detail());
-    pending.push_back(ev.kind());
+    std::vector<reactive_core::Proposal> proposals;
+    for (auto& b : behaviors_) {
+      try {
+        proposals.push_back(b.propose(in));
+      } catch (const std::exception& e) {  // an input the rules cannot take: that behaviour sits out
+        ctx.error(b.config().name + ": " + e.what());
+      }
+    }
+    // Monitors of the goals and timers: each once per goal.
+    for (const auto& b : behaviors_) {
+      const auto& prm = b.config().params;
+      if (b.just_reached()) {
+        if (b.config().kind == "surface") {
+          raise(ctx, mission::EVENT_DEPTH_REACHED,
+                fmt::format("{}: at the surface (within {:.2f} m)", b.config().name, prm.at("tolerance_m")));
+        } else if (b.config().kind == "go_to_point") {
+          raise(ctx, mission::EVENT_POSITION_REACHED,
+                fmt::format("{}: within {:.2f} m of ({:.2f}, {:.2f})", b.config().name, prm.at("radius_m"), prm.at("x_m"),
+                            prm.at("y_m")));
+        } else {
+          raise(ctx, mission::EVENT_DEPTH_REACHED,
+                fmt::format("{}: within {:.2f} m of {:.2f} m", b.config().name, prm.at("tolerance_m"), prm.at("depth_m")));
+        }
+      }
+      if (b.just_timed_out()) {
+        raise(ctx, mission::EVENT_TIMEOUT, fmt::format("{}: goal not reached within {:.1f} s", b.config().name, prm.at("timeout_s")));
+      }
+    }
+    const reactive_core::NavSample& nav = in.nav;
+    const auto decisions = reactive_core::coordinate(proposals);
+    control::Setpoint sp = to_idl(reactive_core::make_setpoint(decisions, nav));
+    setpoint_out_.set_source(derived_source({nav_->header().source()}));
+    setpoint_out_.write(sp);
+
+    control::BehaviorStatus status;
+    for (const auto& b : behaviors_) {
+      control::BehaviorState st;
+      st.name(b.config().name);
+      st.enabled(b.enabled());
+      st.activation(b.last().activation);
+      st.contribution(to_idl(reactive_core::make_setpoint(reactive_core::coordinate({b.last()}), nav)));
+      status.behaviors().push_back(st);
+    }
+    status_out_.set_source(derived_source({nav_->header().source()}));
+    status_out_.write(status);
   }
   // Event handlers: their reactions take effect from the next cycle.
-  for (const auto kind : pending) {
-    const auto it = on_.find(kind);
-    if (it == on_.end()) continue;
-    for (auto& b : behaviors_) {
-      const auto& n = b.config().name;
-      if (std::find(it->second.disable.begin(), it->second.disable.end(), n) != it->second.disable.end()) {
-        b.update(false, 0.0, {});
-      }
-      if (std::find(it->second.enable.begin(), it->second.enable.end(), n) != it->second.enable.end()) {
-        b.update(true, 0.0, {});
-      }
-    }
-  }
-  const auto decisions = reactive_core::coordinate(proposals);
-  control::Setpoint sp = to_idl(reactive_core::make_setpoint(decisions, nav));
-  setpoint_out_.set_source(derived_source({nav_->header().source()}));
-  setpoint_out_.write(sp);
-
-  control::BehaviorStatus status;
-  for (const auto& b : behaviors_) {
-    control::BehaviorState st;
-    st.name(b.config().name);
-    st.enabled(b.enabled());
-    st.activation(b.last().activation);
-    st.contribution(to_idl(reactive_core::make_setpoint(reactive_core::coordinate({b.last()}), nav)));
-    status.behaviors().push_back(st);
-  }
-  status_out_.set_source(derived_source({nav_->header().source()}));
-  status_out_.write(status);
+  for (const auto kind : pending_) react(kind);
 }
 
 void ReactiveComponent::shutdown() {
@@ -168,6 +310,9 @@ void ReactiveComponent::shutdown() {
   setpoint_out_.reset();
   status_out_.reset();
   events_out_.reset();
+  sonar_in_.reset();
+  teleop_in_.reset();
+  bottle_in_.reset();
 }
 
 }  // namespace devre

@@ -1,22 +1,42 @@
 #pragma once
 // reactive: the reactive layer of O2CA2 (paper section 5.2): behaviours with fuzzy rules, merged
-// by the cooperative coordinator into the one set point.
+// by the cooperative coordinator into the one set point, monitors that recognise situations and
+// raise mission/events, event handlers with the pre-programmed reactions, and deadline timers.
 //
-//   reads   nav/state, control/behaviors (enable/disable, priority, parameters)
-//   writes  control/setpoint, control/behavior_status (at rate_hz), mission/events (monitors:
-//           EVENT_POSITION_REACHED when a go_to_point comes within its radius, EVENT_DEPTH_REACHED
-//           when a keep_depth comes within its tolerance; once per goal)
-//   params  rate_hz      [Hz], default 10
-//           rules_dir    where the rule files are, relative to the scenario file; default
-//                        rules/ beside the scenario
-//           behaviors    {NAME: {kind, rules, priority, dominant, enabled, <kind's parameters>}}
-//                        kinds and parameters: reactive/behaviors.h; rules default <kind>.fll
-//           on           event handlers: {position_reached | depth_reached:
-//                        {enable: [NAME...], disable: [NAME...]}}, the pre-programmed reaction
-//                        to this component's own monitors (e.g. there -> surface)
+//   reads   nav/state, sensors/sonar, hmi/teleop (the teleop behaviour), sensors/bottle
+//           (the bottle monitor), control/behaviors (enable/disable, priority, parameters)
+//   writes  control/setpoint, control/behavior_status (at rate_hz), mission/events
+//   params  rate_hz           [Hz], default 10
+//           rules_dir         where the rule files are, relative to the scenario file; default
+//                             rules/ beside the scenario
+//           behaviors         {NAME: {kind, rules, priority, dominant, enabled, timeout_s,
+//                             <kind's parameters>}}: kinds and parameters in reactive/behaviors.h;
+//                             rules default <kind>.fll
+//           sonar             {forward, port, starboard, down}: the transducer index of each
+//                             (SonarRange.transducer), default 0, 1, 2, 3 (the vehicle file's
+//                             order); stale_s: a reading older than this is none, default 1
+//           teleop_timeout_s  joystick samples older than this: deadman released, default 0.3
+//           monitors          obstacle_m     an echo of the forward, port or starboard sonar
+//                                            closer than this raises EVENT_OBSTACLE (again once
+//                                            all are 1 m further); default: no obstacle monitor
+//                             nav_stale_s    nav/state silent this long raises
+//                                            EVENT_SENSOR_STALE, default 1
+//                             bottle_low_bar the air bottle below this raises EVENT_BOTTLE_LOW;
+//                                            default: no bottle monitor
+//                             (the sonar, once heard, silent for sonar.stale_s raises
+//                             EVENT_SENSOR_STALE too)
+//           on                event handlers: {EVENT: {enable: [NAME...], disable: [NAME...]}}
+//                             with EVENT one of position_reached, depth_reached, timeout,
+//                             obstacle, sensor_stale, bottle_low (e.g. obstacle -> avoid,
+//                             bottle_low -> surface); a reaction takes effect from the next cycle
+// Monitors: EVENT_POSITION_REACHED when a go_to_point comes within its radius,
+// EVENT_DEPTH_REACHED when a keep_depth comes within its tolerance (or a surface reaches the
+// surface), once per goal; EVENT_TIMEOUT when a behaviour with timeout_s has not reached its
+// goal that long after it was enabled (or given a new goal), once.
 // A behaviour command is the complete set (a behaviour not listed is turned off); one naming an
 // unknown behaviour or parameter, or a bad value, is rejected and counted as a whole, and the
-// configuration in force stays.
+// configuration in force stays. While nav/state is stale no set point is written (the low level
+// then holds nothing: its own set-point timeout applies).
 
 #include <map>
 #include <optional>
@@ -37,6 +57,10 @@ class ReactiveComponent final : public Component {
 
  private:
   void apply(Context& ctx, const control::BehaviorCommand& command);
+  void raise(Context& ctx, mission::EventKind kind, const std::string& detail);
+  void react(mission::EventKind kind);
+  void read_sonar(Context& ctx);
+  void run_monitors(Context& ctx);
   struct Reaction {
     std::vector<std::string> enable, disable;
   };
@@ -45,13 +69,32 @@ class ReactiveComponent final : public Component {
   std::vector<reactive_core::BehaviorConfig> configs_;
   std::vector<reactive_core::Behavior> behaviors_;
   std::optional<nav::NavState> nav_;
+  std::int64_t nav_seen_ns_ = 0;
   Reader<nav::NavState> nav_in_;
   Reader<control::BehaviorCommand> commands_in_;
+  Reader<sensors::SonarRange> sonar_in_;
+  Reader<control::Teleop> teleop_in_;
+  Reader<sensors::BottlePressure> bottle_in_;
   Writer<control::Setpoint> setpoint_out_;
   Writer<control::BehaviorStatus> status_out_;
   Writer<mission::MissionEvent> events_out_;
   std::string task_id_;
   std::map<int, Reaction> on_;  // mission::EventKind -> reaction
+  std::vector<mission::EventKind> pending_;  // raised this cycle, reacted to at its end
+
+  // Sonar: transducer index per role, the latest reading of each and when it arrived.
+  int sonar_index_[4] = {0, 1, 2, 3};  // forward, port, starboard, down
+  reactive_core::Echo echoes_[4];
+  std::int64_t echo_seen_ns_[4] = {0, 0, 0, 0};
+  std::int64_t sonar_stale_ns_ = 1'000'000'000;
+  // Teleop.
+  std::optional<control::Teleop> teleop_;
+  std::int64_t teleop_seen_ns_ = 0, teleop_timeout_ns_ = 300'000'000;
+  // Monitors and their latches (true: raised, waiting to be re-armed).
+  std::optional<double> obstacle_m_, bottle_low_bar_;
+  std::int64_t nav_stale_ns_ = 1'000'000'000;
+  bool obstacle_latched_ = false, nav_stale_latched_ = false, sonar_stale_latched_ = false, bottle_latched_ = false;
+  std::optional<double> bottle_bar_;
 };
 
 }  // namespace devre
