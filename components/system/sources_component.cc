@@ -2,14 +2,36 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include "devre/runtime/scenario.h"
 
 namespace devre {
 
 void SourcesComponent::configure(const ComponentConfig& config) {
-  config.section.allow_keys({"rate_hz"});
-  rate_hz_ = config.section.number_or("rate_hz", 10.0, {0.0, 1000.0, true});
+  const ConfigNode& s = config.section;
+  s.allow_keys({"rate_hz", "schedule"});
+  rate_hz_ = s.number_or("rate_hz", 10.0, {0.0, 1000.0, true});
   if (config.scenario != nullptr) current_ = selection_of(*config.scenario);
+  schedule_.clear();
+  next_ = 0;
+  if (!s.has("schedule")) return;
+  double previous_s = 0.0;
+  for (const auto& item : s.child("schedule").items()) {
+    item.allow_keys({"at_s", "set"});
+    Change c;
+    c.at_ns = s_to_ns(item.number("at_s", Range::between(previous_s, 1e9)));
+    previous_s = item.number("at_s");
+    for (const auto& [device, mode] : item.child("set").entries()) {
+      const bool known = std::any_of(current_.entries().begin(), current_.entries().end(),
+                                     [&](const auto& e) { return e.device_id() == device; });
+      if (!known) mode.fail("", "no sensor or actuator '" + device + "' in the scenario");
+      const auto m = parse_source_mode(mode.as_string());
+      if (!m) mode.fail("", "unknown source '" + mode.as_string() + "' (allowed: real, virtual, off)");
+      c.set.emplace_back(device, to_idl(*m));
+    }
+    schedule_.push_back(std::move(c));
+  }
 }
 
 void SourcesComponent::activate(Context& ctx) {
@@ -17,9 +39,25 @@ void SourcesComponent::activate(Context& ctx) {
   reader_ = ctx.bus().reader(topics::kSources, 16, &ctx.wakeup());
   writer_.write(current_);
   current_stamp_ns_ = current_.header().stamp_ns();
+  start_ns_ = ctx.now_ns();
 }
 
 void SourcesComponent::step(Context& ctx) {
+  // The scenario's scheduled changes (fault injection: a sensor falls silent at a given time).
+  while (next_ < schedule_.size() && ctx.now_ns() - start_ns_ >= schedule_[next_].at_ns) {
+    std::string changes;
+    for (const auto& [device, mode] : schedule_[next_].set) {
+      for (auto& e : current_.entries()) {
+        if (e.device_id() == device) e.mode(mode);
+      }
+      changes += " " + device + "=" + to_string(from_idl(mode));
+    }
+    spdlog::info("{}: scheduled selection:{}", ctx.name(), changes);
+    current_.mode("custom");
+    writer_.write(current_);
+    current_stamp_ns_ = current_.header().stamp_ns();
+    ++next_;
+  }
   for (auto& sel : reader_.take()) {
     if (sel.header().source_id() == ctx.name() || sel.header().stamp_ns() <= current_stamp_ns_) continue;
     std::string changes;

@@ -9,12 +9,14 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <sstream>
 
 #include "devre/runtime/config.h"
 #include "reactive/behaviors.h"
 #include "reactive/coordinator.h"
 #include "reactive/rule_base.h"
+#include "reactive/wall_tracker.h"
 
 namespace devre::reactive_core {
 namespace {
@@ -81,6 +83,80 @@ TEST(RuleBase, SurfaceRisesAMetreAtATimeAndStops) {
   EXPECT_NEAR(out(0.5).at("dive_m"), (0.5 * -0.5 + 0.5 * -1.0) / 1.0, 1e-9);  // shallow 0.5 (-depth), deep 0.5
   EXPECT_NEAR(out(0.0).at("dive_m"), 0.0, 1e-9);                       // shallow alone: -0
   EXPECT_NEAR(out(3.0).at("surge_mps"), 0.0, 1e-9);
+}
+
+// follow_wall (written for a wall on starboard, turn > 0 towards it): Takagi-Sugeno, each turn
+// consequent is a desired angle to the wall minus the present one, wall_angle_deg.
+std::map<std::string, double> wall_in(double error_m, double angle_deg, double forward_m, double speed = 0.8) {
+  return {{"standoff_error_m", error_m}, {"wall_angle_deg", angle_deg}, {"range_forward_m", forward_m}, {"speed_goal_mps", speed}};
+}
+
+TEST(RuleBase, FollowWallHoldsTheLineApproachesAndBacksOff) {
+  auto rb = RuleBase::load(kRules / "follow_wall.fll", reactive_vocabulary());
+  const auto turn = [&](double e, double a, double f = 30.0) { return rb.evaluate(wall_in(e, a, f)).outputs.at("turn_deg"); };
+  // On the line (only on_line fires, desired angle 30 deg per metre of error): turn = 30 e - angle.
+  EXPECT_NEAR(turn(0.0, 0.0), 0.0, 1e-9);
+  EXPECT_NEAR(turn(0.0, 10.0), -10.0, 1e-9);      // closing on the wall at 10 deg: turn away by 10
+  EXPECT_NEAR(turn(1.0, 0.0), 30.0, 1e-9);        // 1 m too far: on_line 2/3, far 0
+  EXPECT_NEAR(turn(-0.5, 0.0), -15.0, 1e-9);      // half a metre too close
+  // 2 m too far, 5 deg towards it: on_line 1/3 (30*2 - 5 = 55), far 1/2 (30 - 5 = 25).
+  EXPECT_NEAR(turn(2.0, 5.0), (55.0 / 3 + 25.0 / 2) / (1.0 / 3 + 0.5), 1e-9);
+  EXPECT_NEAR(turn(-5.0, 0.0), -30.0, 1e-9);      // much too close: back off at 30 deg
+  EXPECT_NEAR(turn(27.0, 0.0), 30.0, 1e-9);       // nothing on the side: approach at 30 deg
+  EXPECT_NEAR(turn(500.0, 0.0), 30.0, 1e-9);      // beyond the universe: its edge holds
+  EXPECT_NEAR(turn(0.0, -90.0), 60.0, 1e-9);      // the turn is bounded (lock-range) at 60 deg
+  // A wall ahead (blocked from 8 m, fully at 3 m) turns away, -45, averaged with holding the line.
+  EXPECT_NEAR(turn(0.0, 0.0, 3.0), -22.5, 1e-9);
+  EXPECT_NEAR(turn(0.0, 0.0, 5.5), 0.5 * -45.0 / 1.5, 1e-9);
+  // Surge: the goal speed when clear ahead, 0.4 of it blocked, blended between.
+  EXPECT_NEAR(rb.evaluate(wall_in(0.0, 0.0, 30.0)).outputs.at("surge_mps"), 0.8, 1e-9);
+  EXPECT_NEAR(rb.evaluate(wall_in(0.0, 0.0, 3.0)).outputs.at("surge_mps"), 0.32, 1e-9);
+  EXPECT_NEAR(rb.evaluate(wall_in(0.0, 0.0, 5.5)).outputs.at("surge_mps"), 0.5 * 0.8 + 0.5 * 0.32, 1e-9);
+}
+
+std::map<std::string, double> avoid_in(double forward, double port, double starboard) {
+  return {{"clearance_forward_m", forward}, {"clearance_port_m", port}, {"clearance_starboard_m", starboard},
+          {"side_balance_m", starboard - port}};
+}
+
+TEST(RuleBase, AvoidObstacleIsQuietWhenClearAndTurnsAwayWhenNot) {
+  auto rb = RuleBase::load(kRules / "avoid_obstacle.fll", reactive_vocabulary());
+  auto r = rb.evaluate(avoid_in(10.0, 10.0, 10.0));  // everything 3 m beyond the distance or more
+  EXPECT_EQ(r.activation, 0.0);
+  EXPECT_TRUE(std::isnan(r.outputs.at("turn_deg")));
+  EXPECT_TRUE(std::isnan(r.outputs.at("surge_mps")));
+  // Ahead 1.5 m beyond the distance (near 0.5), the sides even: hard starboard, slow.
+  r = rb.evaluate(avoid_in(1.5, 10.0, 10.0));
+  EXPECT_DOUBLE_EQ(r.activation, 0.5);
+  EXPECT_NEAR(r.outputs.at("turn_deg"), 45.0, 1e-9);
+  EXPECT_NEAR(r.outputs.at("surge_mps"), 0.3, 1e-9);
+  // At the distance ahead (near 1, inside 0.5) with 5 m more room to port: hard port, and the
+  // surge between slow (1) and stop (0.5).
+  r = rb.evaluate(avoid_in(0.0, 10.0, 5.0));
+  EXPECT_NEAR(r.outputs.at("turn_deg"), -45.0, 1e-9);
+  EXPECT_NEAR(r.outputs.at("surge_mps"), 0.3 / 1.5, 1e-9);
+  // Something abeam to port within the band: a gentle turn to starboard, no opinion on surge.
+  r = rb.evaluate(avoid_in(10.0, 1.5, 10.0));
+  EXPECT_NEAR(r.outputs.at("turn_deg"), 20.0, 1e-9);
+  EXPECT_TRUE(std::isnan(r.outputs.at("surge_mps")));
+  // Ahead (0.5) and to port (1.0) together: (0.5 * 45 + 1.0 * 20) / 1.5.
+  EXPECT_NEAR(rb.evaluate(avoid_in(1.5, 0.0, 10.0)).outputs.at("turn_deg"), (22.5 + 20.0) / 1.5, 1e-9);
+  // Far inside the universe's edge: the edge holds.
+  EXPECT_NEAR(rb.evaluate(avoid_in(-100.0, 30.0, 30.0)).outputs.at("turn_deg"), 45.0, 1e-9);
+}
+
+TEST(RuleBase, TeleopPassesTheJoystickWhileTheDeadmanIsHeld) {
+  auto rb = RuleBase::load(kRules / "teleop.fll", reactive_vocabulary());
+  auto r = rb.evaluate({{"deadman", 1.0}, {"joy_surge", 0.5}, {"joy_yaw", -0.5}, {"joy_heave", 0.25}});
+  EXPECT_DOUBLE_EQ(r.activation, 1.0);
+  EXPECT_NEAR(r.outputs.at("surge_mps"), 0.6, 1e-9);
+  EXPECT_NEAR(r.outputs.at("turn_deg"), -15.0, 1e-9);
+  EXPECT_NEAR(r.outputs.at("dive_m"), 0.25, 1e-9);
+  EXPECT_NEAR(rb.evaluate({{"deadman", 1.0}, {"joy_surge", -1.0}, {"joy_yaw", 1.0}, {"joy_heave", -1.0}}).outputs.at("surge_mps"),
+              -0.5, 1e-9);  // astern at most 0.5 m/s
+  r = rb.evaluate({{"deadman", 0.0}, {"joy_surge", 1.0}, {"joy_yaw", 1.0}, {"joy_heave", 1.0}});
+  EXPECT_EQ(r.activation, 0.0);  // released: no opinion on anything
+  EXPECT_TRUE(std::isnan(r.outputs.at("surge_mps")) && std::isnan(r.outputs.at("turn_deg")) && std::isnan(r.outputs.at("dive_m")));
 }
 
 TEST(RuleBase, InputsMustBeThereAndFinite) {
@@ -285,6 +361,146 @@ TEST(Behavior, TheSetPointIsTheNavigationStatePlusTheMergedChanges) {
   EXPECT_DOUBLE_EQ(*s.depth_m, 3.5);
   EXPECT_FALSE(s.surge_mps.has_value());
   EXPECT_DOUBLE_EQ(*make_setpoint({{"dive_m", {-5.0, 1.0, false, {"b"}}}}, {0, 0, 2.0, 0, 0}).depth_m, 0.0);  // not above the surface
+}
+
+TEST(WallTracker, HitPointsAreInTheEarthFrame) {
+  // Heading east (90 deg) at (10, 5): the port transducer (mount (0, -0.35), axis (0, -1)) looks
+  // north; a 3 m echo is 3.35 m north of the vehicle.
+  const Point2 p = hit_point(10.0, 5.0, 90.0, 0.0, -0.35, 0.0, -1.0, 3.0);
+  EXPECT_NEAR(p.x_m, 13.35, 1e-12);
+  EXPECT_NEAR(p.y_m, 5.0, 1e-12);
+}
+
+TEST(WallTracker, FitsTheWallAndGivesDistanceAndAngle) {
+  // A wall along x = 39 (running east), on the port side of a vehicle heading east at x = 36.
+  WallTracker t(-1, 3.0);
+  EXPECT_FALSE(t.wall(36, 10, 90).has_value());  // nothing seen yet
+  for (int i = 0; i < 20; ++i) t.add_echo(0.1 * i, {39.0, 10.0 + 0.08 * i});
+  auto w = t.wall(36.0, 11.6, 90.0);
+  ASSERT_TRUE(w.has_value());
+  EXPECT_FALSE(w->corner);
+  EXPECT_NEAR(w->distance_m, 3.0, 1e-9);
+  EXPECT_NEAR(w->direction_deg, 90.0, 1e-9);
+  EXPECT_NEAR(w->angle_deg, 0.0, 1e-9);
+  // Turned 10 deg to port (heading 80): closing on the port wall, +10; to starboard, -10.
+  EXPECT_NEAR(t.wall(36.0, 11.6, 80.0)->angle_deg, 10.0, 1e-9);
+  EXPECT_NEAR(t.wall(36.0, 11.6, 100.0)->angle_deg, -10.0, 1e-9);
+  // With the sonar's noise (sigma 0.057 m) on each of the 20 hits over 1.5 m the direction's
+  // standard error is 0.057 / sqrt(sum (s - mean)^2) = 0.057 / 2.06 rad = 1.6 deg; within 3 sigma.
+  WallTracker noisy(-1, 3.0);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.057);
+  for (int i = 0; i < 20; ++i) noisy.add_echo(0.1 * i, {39.0 + noise(rng), 10.0 + 0.08 * i});
+  EXPECT_NEAR(noisy.wall(36.0, 11.6, 90.0)->direction_deg, 90.0, 3 * 1.6);
+  // The distance, 0.84 m past the hits' centroid: sqrt(0.057^2 / 20 + (0.84 * 0.057 / 2.06)^2) = 0.027 m.
+  EXPECT_NEAR(noisy.wall(36.0, 11.6, 90.0)->distance_m, 3.0, 3 * 0.027);
+  // Points older than the window are forgotten.
+  t.add_echo(10.0, {39.0, 20.0});
+  EXPECT_EQ(t.points(), 1u);
+}
+
+TEST(WallTracker, AtTheWallsEndItGoesRoundTheLastHitOnACircle) {
+  WallTracker t(-1, 3.0);
+  for (int i = 0; i < 20; ++i) t.add_echo(0.1 * i, {39.0, 10.0 + 0.08 * i});
+  t.add_no_echo(2.0);  // the wall ends: the last hit (39, 11.52) is the corner
+  // Abeam of it, 3 m south: the tangent runs east, distance 3, angle 0.
+  auto w = t.wall(36.0, 11.52, 90.0);
+  ASSERT_TRUE(w && w->corner);
+  EXPECT_NEAR(w->distance_m, 3.0, 1e-9);
+  EXPECT_NEAR(w->angle_deg, 0.0, 1e-9);
+  // Past it (3 m east, 3 m south): the corner is 45 deg behind the port beam; keeping the circle
+  // means heading north-east (45 deg): angle 0 there, heading east is 45 deg off it (turn to port).
+  w = t.wall(36.0, 14.52, 45.0);
+  EXPECT_NEAR(w->distance_m, std::sqrt(18.0), 1e-9);
+  EXPECT_NEAR(w->angle_deg, 0.0, 1e-9);
+  EXPECT_NEAR(t.wall(36.0, 14.52, 90.0)->angle_deg, -45.0, 1e-9);
+  // Echoes after a gap are a new wall: the old points do not enter its fit.
+  t.add_echo(3.0, {40.0, 15.0});
+  EXPECT_EQ(t.points(), 1u);
+  EXPECT_TRUE(t.wall(36.0, 14.52, 45.0)->corner);  // too few for a line yet
+}
+
+BehaviorConfig wall_config() {
+  BehaviorConfig c;
+  c.name = "wall";
+  c.kind = "follow_wall";
+  c.rules = kRules / "follow_wall.fll";
+  c.params = {{"side", -1.0}, {"standoff_m", 3.0}};
+  return c;
+}
+
+Echo echo(double range_m, double mount_y, double axis_y, double t_s, Echo::Status status = Echo::kEcho) {
+  Echo e;
+  e.fresh = e.fresh_reading = true;
+  e.status = status;
+  e.range_m = range_m;
+  e.mount_y_m = mount_y;
+  e.axis_x = axis_y == 0 ? 1.0 : 0.0;
+  e.axis_y = axis_y;
+  e.t_s = t_s;
+  return e;
+}
+
+TEST(Behavior, FollowWallOnPortMirrorsItsRulesAndSitsOutBlind) {
+  Behavior b(wall_config());
+  Perception in;
+  in.nav = {36.0, 10.0, 3.0, 90.0, 0.8};
+  in.forward = echo(0, 0, 0, 0, Echo::kNoEcho);
+  in.starboard = echo(0, 0.35, 1.0, 0, Echo::kNoEcho);
+  // Nothing on the port side yet: an opinion on surge, none on the turn.
+  in.port = echo(0, -0.35, -1.0, 0.0, Echo::kNoEcho);
+  auto p = b.propose(in);
+  EXPECT_TRUE(std::isnan(p.outputs.at("turn_deg")));
+  EXPECT_NEAR(p.outputs.at("surge_mps"), 0.8, 1e-9);
+  // The pier's wall 4 m north (the vehicle's centre 4 m from it, 1 m too far), along its path:
+  // desired angle 30 deg towards a port wall, i.e. a turn of -30 deg.
+  for (int i = 0; i < 20; ++i) {
+    in.t_s = 0.1 * (i + 1);
+    in.nav.y_m = 10.0 + 0.08 * i;
+    in.port = echo(4.0 - 0.35, -0.35, -1.0, in.t_s);
+    p = b.propose(in);
+  }
+  EXPECT_NEAR(p.outputs.at("turn_deg"), -30.0, 1e-6);
+  // A stale side sonar: it sits out.
+  in.port.fresh = false;
+  p = b.propose(in);
+  EXPECT_TRUE(b.starved());
+  EXPECT_EQ(p.activation, 0.0);
+}
+
+TEST(Behavior, ADeadlineTimesOutOnceUnlessTheGoalIsReachedFirst) {
+  BehaviorConfig c = goto_config();
+  c.params["timeout_s"] = 5.0;
+  Behavior b(c);
+  Perception in;
+  in.nav = {0, 0, 3, 0, 1.0};
+  for (double t = 1.0; t < 5.95; t += 0.1) {  // enabled at 1 s
+    in.t_s = t;
+    b.propose(in);
+    EXPECT_FALSE(b.just_timed_out()) << t;
+  }
+  in.t_s = 6.0;
+  b.propose(in);
+  EXPECT_TRUE(b.just_timed_out());
+  in.t_s = 6.1;
+  b.propose(in);
+  EXPECT_FALSE(b.just_timed_out());  // once
+  // A new goal restarts the timer; reached before the deadline, it never times out.
+  b.update(true, 1.0, {{"x_m", 0.5}});
+  for (double t = 7.0; t < 20.0; t += 0.1) {
+    in.t_s = t;
+    b.propose(in);
+    EXPECT_FALSE(b.just_timed_out()) << t;
+  }
+  EXPECT_TRUE(b.reached());
+}
+
+TEST(Behavior, SideAndTimeoutParametersAreChecked) {
+  Behavior b(wall_config());
+  EXPECT_EQ(b.check_update({{"side", 1.0}, {"timeout_s", 30.0}}), "");
+  EXPECT_NE(b.check_update({{"side", 0.5}}).find("'side' must be 1 (starboard) or -1 (port)"), std::string::npos);
+  EXPECT_NE(b.check_update({{"timeout_s", -1.0}}).find("'timeout_s' must be >= 0"), std::string::npos);
+  EXPECT_NE(b.check_update({{"standoff_m", 0.0}}).find("> 0"), std::string::npos);
 }
 
 }  // namespace

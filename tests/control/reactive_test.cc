@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -19,9 +20,64 @@
 #include "eventually.h"
 #include "process.h"
 #include "scenario_host.h"
+#include "devre/image/png.h"
 
 namespace devre {
 namespace {
+
+// A CSV file the track log left: the header's names and the rows (a quoted field may hold commas).
+struct Table {
+  std::vector<std::string> names;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t col(const std::string& name) const {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) throw std::runtime_error("no column " + name);
+    return static_cast<std::size_t>(it - names.begin());
+  }
+  double num(std::size_t row, const std::string& name) const { return std::stod(rows[row][col(name)]); }
+  bool has(std::size_t row, const std::string& name) const { return !rows[row][col(name)].empty(); }
+};
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> f(1);
+  bool quoted = false;
+  for (const char c : line) {
+    if (c == '"') quoted = !quoted;
+    else if (c == ',' && !quoted) f.emplace_back();
+    else f.back() += c;
+  }
+  return f;
+}
+
+Table read_table(const std::filesystem::path& file) {
+  Table t;
+  std::ifstream in(file);
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error("empty " + file.string());
+  t.names = split_csv(line);
+  while (std::getline(in, line)) {
+    t.rows.push_back(split_csv(line));
+    t.rows.back().resize(t.names.size());
+  }
+  return t;
+}
+
+test::Result run_lockstep(const std::string& scenario) {
+  return test::run({DEVRE_EXECUTABLE, "run", std::string(DEVRE_SOURCE_DIR) + "/" + scenario, "--domain", test::domain(),
+                    "--clock", "lockstep"},
+                   std::chrono::seconds(120));
+}
+
+// The first time (from t_after on) a behaviour's row in behaviors.csv shows `enabled`.
+double first_status(const Table& b, const std::string& name, bool enabled, double t_after) {
+  for (std::size_t i = 0; i < b.rows.size(); ++i) {
+    if (b.rows[i][b.col("name")] == name && (b.num(i, "enabled") != 0) == enabled && b.num(i, "t_s") >= t_after) return b.num(i, "t_s");
+  }
+  return -1.0;
+}
+
+// Horizontal distance from (x, y) to the pier of worlds/dock.yaml (x 39..44, y 12..31).
+double to_pier(double x, double y) { return std::hypot(std::max({39.0 - x, 0.0, x - 44.0}), std::max({12.0 - y, 0.0, y - 31.0})); }
 
 TEST(Reactive, GoToPointEndsWithinItsRadiusWhileKeepDepthHoldsThreeMetres) {
   const auto out = std::filesystem::current_path() / "out/reactive_goto";
@@ -138,6 +194,129 @@ TEST(Reactive, OnPositionReachedTheHandlerSurfacesTheVehicle) {
   EXPECT_GE(highest, -0.69);
 }
 
+// Wall following (scenarios/virtual_wall.yaml, the shipped scenario): the pier on port at a 3 m
+// standoff. Along the pier's long south side (x = 39) the true track holds x = 36 within 0.5 m
+// once the corner before it is behind (from y = 18, 6 m past the corner's end: the corner's own
+// circle widens by the heading loop's lag and the approach takes a few metres to settle), on
+// every pass; the vehicle goes round the pier (a full turn of heading, anticlockwise) and never
+// touches it (the mooring piles 2.3 m off the north wall are echoes too: round the pier's north-west
+// corner the behaviour circles the last pile, 2 m from the pier's end, and cuts inside the
+// standoff there, to 1.6 m in the worst of four seeds tried); the map and the track are left as PNG.
+TEST(Reactive, WallFollowingHoldsItsStandoffAlongThePiersLongSide) {
+  const auto out = std::filesystem::current_path() / "out/virtual_wall";
+  std::filesystem::remove_all(out);
+  const auto r = run_lockstep("scenarios/virtual_wall.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Table t = read_table(out / "track.csv");
+  ASSERT_GT(t.rows.size(), 2000u);
+  int passes = 0;
+  bool on_side = false;
+  double worst = 0.0, turned_deg = 0.0, previous_heading = t.num(0, "true_heading_deg"), closest = 1e9;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    if (!t.has(i, "true_x_m")) continue;
+    const double x = t.num(i, "true_x_m"), y = t.num(i, "true_y_m"), h = t.num(i, "true_heading_deg");
+    turned_deg += std::remainder(h - previous_heading, 360.0);
+    previous_heading = h;
+    closest = std::min(closest, to_pier(x, y));
+    const bool side = x < 39.0 && x > 33.0 && y >= 18.0 && y <= 29.0 && std::abs(std::remainder(h - 90.0, 360.0)) < 45.0;
+    if (side) worst = std::max(worst, std::abs((39.0 - x) - 3.0));
+    if (side && !on_side) ++passes;
+    on_side = side;
+  }
+  std::printf("%d passes along the south side, worst standoff error %.2f m; turned %.0f deg; closest to the pier %.2f m\n",
+              passes, worst, turned_deg, closest);
+  EXPECT_GE(passes, 2);
+  EXPECT_LE(worst, 0.5);
+  EXPECT_LE(turned_deg, -360.0);  // anticlockwise: the heading decreases
+  EXPECT_GE(closest, 1.0);
+  for (const char* png : {"track.png", "local_map.png"}) {
+    const auto img = image::read_png(out / png);
+    EXPECT_GT(img.cols, 100) << png;
+  }
+}
+
+// Avoid obstacle (tests/data/scenarios/reactive_avoid.yaml): sent to a point behind the pier, the
+// vehicle never comes closer than the behaviour's 3 m to it. The obstacle monitor fires when the
+// forward sonar first sees the pier within 7 m (its true axial distance then is 7 m within the
+// sonar's noise and one cycle's run at 1 m/s), and its handler's reaction, avoid enabled, shows
+// on control/behavior_status from the next cycle; the goal is still reached.
+TEST(Reactive, AvoidObstacleNeverComesCloserThanItsDistanceToThePier) {
+  const auto out = std::filesystem::current_path() / "out/reactive_avoid";
+  std::filesystem::remove_all(out);
+  const auto r = run_lockstep("tests/data/scenarios/reactive_avoid.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Table t = read_table(out / "track.csv");
+  double closest = 1e9;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    if (t.has(i, "true_x_m")) closest = std::min(closest, to_pier(t.num(i, "true_x_m"), t.num(i, "true_y_m")));
+  }
+  const Table ev = read_table(out / "events.csv");
+  double obstacle = -1, reached = -1;
+  for (std::size_t i = 0; i < ev.rows.size(); ++i) {
+    const int kind = static_cast<int>(ev.num(i, "kind"));
+    if (kind == mission::EVENT_OBSTACLE && obstacle < 0) obstacle = ev.num(i, "t_s");
+    if (kind == mission::EVENT_POSITION_REACHED) reached = ev.num(i, "t_s");
+  }
+  ASSERT_GT(obstacle, 0.0);
+  // The true axial distance from the bow transducer (0.65 m ahead) to the pier's south wall then.
+  double axial = -1;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    if (t.has(i, "true_x_m") && t.num(i, "t_s") >= obstacle) {
+      const double psi = t.num(i, "true_heading_deg") * M_PI / 180.0;
+      axial = (39.0 - t.num(i, "true_x_m") - 0.65 * std::cos(psi)) / std::cos(psi);
+      break;
+    }
+  }
+  const Table b = read_table(out / "behaviors.csv");
+  const double avoid_on = first_status(b, "avoid", true, 0.0);
+  std::printf("closest to the pier %.2f m; obstacle at %.1f s, %.2f m ahead; avoid on at %.1f s; goal at %.1f s\n", closest,
+              obstacle, axial, avoid_on, reached);
+  EXPECT_GE(closest, 3.0);
+  EXPECT_NEAR(axial, 7.0, 3 * 0.057 + 0.1 + 0.05);
+  EXPECT_NEAR(avoid_on, obstacle + 0.1, 1e-6);
+  EXPECT_GT(reached, obstacle);
+}
+
+// Monitors, a timer and their handlers (tests/data/scenarios/reactive_monitors.yaml): each fires
+// once, at the right moment, and its reaction shows on control/behavior_status at the next cycle.
+TEST(Reactive, MonitorsAndTimersFireOnceAndTheirHandlersReact) {
+  const auto out = std::filesystem::current_path() / "out/reactive_monitors";
+  std::filesystem::remove_all(out);
+  const auto r = run_lockstep("tests/data/scenarios/reactive_monitors.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Table ev = read_table(out / "events.csv");
+  std::map<int, std::vector<double>> at;
+  for (std::size_t i = 0; i < ev.rows.size(); ++i) at[static_cast<int>(ev.num(i, "kind"))].push_back(ev.num(i, "t_s"));
+  ASSERT_EQ(at[mission::EVENT_BOTTLE_LOW].size(), 1u);
+  ASSERT_EQ(at[mission::EVENT_TIMEOUT].size(), 1u);
+  ASSERT_EQ(at[mission::EVENT_SENSOR_STALE].size(), 1u);
+  const Table b = read_table(out / "behaviors.csv");
+  const Table t = read_table(out / "track.csv");
+  // Bottle: 199.8 bar less 5 x the outside pressure rise (rho g = 0.10055 bar/m): below 198.5 bar
+  // from 2.585 m of depth; the bottle sensor reads at 1 Hz, so the event comes within 1 s (and a
+  // cycle) after the true depth passes it.
+  double deep = -1;
+  for (std::size_t i = 0; i < t.rows.size() && deep < 0; ++i) {
+    if (t.has(i, "true_depth_m") && t.num(i, "true_depth_m") >= 1.3 / (5 * 1025 * 9.81e-5)) deep = t.num(i, "t_s");
+  }
+  const double low = at[mission::EVENT_BOTTLE_LOW][0];
+  EXPECT_GE(low, deep - 0.1);
+  EXPECT_LE(low, deep + 1.0 + 0.1 + 1e-6);
+  EXPECT_NEAR(first_status(b, "up", true, 0.0), low + 0.1, 1e-6);     // surface takes over
+  EXPECT_NEAR(first_status(b, "depth", false, 0.0), low + 0.1, 1e-6);
+  // Timer: 12 s after go_to_point's first cycle.
+  const double timeout = at[mission::EVENT_TIMEOUT][0];
+  EXPECT_NEAR(timeout, first_status(b, "goto", true, 0.0) + 12.0, 1e-6);
+  EXPECT_NEAR(first_status(b, "goto", false, 0.0), timeout + 0.1, 1e-6);
+  EXPECT_NEAR(first_status(b, "turn", true, 0.0), timeout + 0.1, 1e-6);
+  // Stale sonar: switched off at 20 s, its last reading at most one period (0.1 s) before; stale
+  // 1 s after that.
+  const double stale = at[mission::EVENT_SENSOR_STALE][0];
+  EXPECT_GT(stale, 20.0 + 1.0 - 0.1);
+  EXPECT_LE(stale, 20.0 + 1.0 + 0.2 + 1e-6);
+  EXPECT_NEAR(first_status(b, "turn", false, timeout + 0.2), stale + 0.1, 1e-6);
+}
+
 // Over a real bus, in real time: the reactive component fed a navigation estimate, commanded
 // over control/behaviors; bad commands are rejected and counted and change nothing.
 class ReactiveNode : public test::ScenarioHostTest {
@@ -213,6 +392,79 @@ TEST_F(ReactiveNode, CommandsSwitchBehavioursAndBadOnesChangeNothing) {
   // And the configuration in force stayed: still going to the point.
   setpoints.take();
   EXPECT_TRUE(latest_setpoint([](const auto& s) { return s.surge_active(); }));
+  stop = true;
+  feeder.join();
+}
+
+// Teleoperation pass-through and the navigation-stale monitor, over the bus in real time: while
+// the operator holds the deadman the joystick's set point wins (dominant); released, or silent
+// longer than 0.3 s, the other behaviours decide again. Navigation falling silent raises
+// EVENT_SENSOR_STALE once, and the set points stop.
+TEST_F(ReactiveNode, TheJoystickWinsWhileItsDeadmanIsHeldAndSilentNavigationIsAnEvent) {
+  Participant probe(domain_id(), "probe-teleop");
+  auto nav = probe.writer(topics::kNavState, {common::SOURCE_VIRTUAL, "navigation"});
+  auto teleop = probe.writer(topics::kTeleop, {common::SOURCE_REAL, "console"});
+  auto setpoints = probe.reader(topics::kSetpoint, 256);
+  auto events = probe.reader(topics::kMissionEvents, 64);
+  std::atomic<bool> feeding{true}, stop{false};
+  std::atomic<int> stick{0};  // 0: silent, 1: held, 2: released
+  std::thread feeder([&] {
+    while (!stop.load()) {
+      if (feeding.load()) {
+        nav::NavState n;
+        n.depth_m(3.0);
+        nav.write(n);
+      }
+      if (stick.load() != 0) {
+        control::Teleop t;
+        t.deadman(stick.load() == 1);
+        t.surge(0.5);
+        t.yaw(0.5);
+        teleop.write(t);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  auto latest_setpoint = [&](auto&& pred) {
+    std::optional<control::Setpoint> seen;
+    return test::eventually([&] {
+      for (auto& s : setpoints.take()) seen = s;
+      return seen && pred(*seen);
+    }, std::chrono::seconds(10));
+  };
+  const auto joystick = [](const control::Setpoint& s) {  // 1.2 m/s x 0.5, 30 deg x 0.5, dive 0
+    return s.surge_active() && std::abs(s.surge_mps() - 0.6) < 1e-9 && std::abs(s.heading_deg() - 15.0) < 1e-9 &&
+           s.depth_active() && std::abs(s.depth_m() - 3.0) < 1e-9;
+  };
+  const auto heading_alone = [](const control::Setpoint& s) {
+    return s.heading_active() && std::abs(s.heading_deg() - 45.0) < 1e-9 && !s.surge_active() && !s.depth_active();
+  };
+  EXPECT_TRUE(latest_setpoint(heading_alone));
+  stick = 1;
+  EXPECT_TRUE(latest_setpoint(joystick));
+  stick = 2;  // deadman released
+  EXPECT_TRUE(latest_setpoint(heading_alone));
+  stick = 1;
+  EXPECT_TRUE(latest_setpoint(joystick));
+  stick = 0;  // the console stops sending
+  EXPECT_TRUE(latest_setpoint(heading_alone));
+
+  feeding = false;
+  std::vector<mission::MissionEvent> stale;
+  EXPECT_TRUE(test::eventually([&] {
+    for (auto& e : events.take()) {
+      if (e.kind() == mission::EVENT_SENSOR_STALE) stale.push_back(e);
+    }
+    return !stale.empty();
+  }, std::chrono::seconds(10)));
+  ASSERT_FALSE(stale.empty());
+  EXPECT_NE(stale[0].detail().find("nav/state silent"), std::string::npos) << stale[0].detail();
+  // No set point from a stale estimate, and the event is not repeated.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  setpoints.take();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_TRUE(setpoints.take().empty());
+  for (auto& e : events.take()) EXPECT_NE(e.kind(), mission::EVENT_SENSOR_STALE) << e.detail();
   stop = true;
   feeder.join();
 }

@@ -51,6 +51,8 @@ void TrackLogComponent::activate(Context& ctx) {
   truth_in_ = ctx.bus().reader(topics::kSimState, 256);
   events_in_ = ctx.bus().reader(topics::kMissionEvents, 64);
   events_.clear();
+  behaviors_in_ = ctx.bus().reader(topics::kBehaviorStatus, 64);
+  behavior_rows_.clear();
   start_ns_ = ctx.now_ns();
   rows_.clear();
 }
@@ -59,6 +61,16 @@ void TrackLogComponent::step(Context&) {
   for (const auto& s : setpoint_in_.take()) {
     sp_heading_ = s.heading_active() ? std::optional(s.heading_deg()) : std::nullopt;
     sp_depth_ = s.depth_active() ? std::optional(s.depth_m()) : std::nullopt;
+  }
+  for (const auto& st : behaviors_in_.take()) {
+    const double t = ns_to_s(st.header().stamp_ns() - start_ns_);
+    for (const auto& b : st.behaviors()) {
+      const auto& c = b.contribution();
+      const auto axis = [](bool active, double v) { return active ? fmt::format("{:.4f}", v) : std::string(); };
+      behavior_rows_.push_back(fmt::format("{:.3f},{},{},{:.4f},{},{},{}", t, b.name(), b.enabled() ? 1 : 0, b.activation(),
+                                           axis(c.heading_active(), c.heading_deg()), axis(c.depth_active(), c.depth_m()),
+                                           axis(c.surge_active(), c.surge_mps())));
+    }
   }
   for (const auto& e : events_in_.take()) {
     events_.push_back({ns_to_s(e.header().stamp_ns() - start_ns_), static_cast<int>(e.kind()), e.task_id(), e.detail()});
@@ -127,6 +139,9 @@ void TrackLogComponent::write(const std::vector<Row>& rows) const {
   std::ofstream ev(output_dir_ / "events.csv");
   ev << "t_s,kind,task_id,detail\n";
   for (const auto& e : events_) ev << e.t_s << ',' << e.kind << ',' << e.task_id << ",\"" << e.detail << "\"\n";
+  std::ofstream bh(output_dir_ / "behaviors.csv");
+  bh << "t_s,name,enabled,activation,heading_deg,depth_m,surge_mps\n";
+  for (const auto& row : behavior_rows_) bh << row << '\n';
 
   plot::Series truth{"true heading", cv::Scalar(200, 120, 30), {}, false, false};
   plot::Series nav{"navigation heading", cv::Scalar(40, 160, 40), {}, false, false};
@@ -177,6 +192,7 @@ void TrackLogComponent::shutdown() {
   setpoint_in_.reset();
   truth_in_.reset();
   events_in_.reset();
+  behaviors_in_.reset();
 }
 
 }  // namespace devre

@@ -2,7 +2,8 @@
 // track_log: records what the vehicle did against what navigation believed and what it was asked,
 // for post-mission study and for tests of the control loops.
 //
-//   reads   nav/state, control/setpoint, sim/state (the truth: virtual runs only)
+//   reads   nav/state, control/setpoint, sim/state (the truth: virtual runs only),
+//           mission/events, control/behavior_status
 //   writes  at shutdown, in output_dir: track.csv, one row per nav/state sample:
 //             t_s, nav_x_m, nav_y_m, nav_depth_m, nav_heading_deg, nav_yaw_rate_degps, nav_speed_mps,
 //             true_x_m, true_y_m, true_depth_m, true_heading_deg, true_yaw_rate_degps, true_speed_mps,
@@ -10,14 +11,17 @@
 //           (the truth interpolated at the navigation sample's stamp from the sim/state samples on
 //           either side; empty without sim/state; set points empty while inactive), and
 //           heading.png (heading against time: truth, navigation, set point) and track.png (the
-//           XY track, true and as navigated), and events.csv (t_s, kind, task_id, detail: each
-//           mission/events sample).
+//           XY track, true and as navigated), events.csv (t_s, kind, task_id, detail: each
+//           mission/events sample) and behaviors.csv (t_s, name, enabled, activation,
+//           heading_deg, depth_m, surge_mps: each behaviour of each control/behavior_status
+//           sample, with the set point it proposes, empty on an axis it leaves alone)
 //   params  rate_hz     [Hz], default 20
 //           output_dir  default out/<scenario name>
 
 #include <deque>
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "devre/runtime/component.h"
@@ -71,6 +75,8 @@ class TrackLogComponent final : public Component {
     std::string task_id, detail;
   };
   std::vector<Event> events_;
+  Reader<control::BehaviorStatus> behaviors_in_;
+  std::vector<std::string> behavior_rows_;  // behaviors.csv, formatted as they arrive
 };
 
 }  // namespace devre

@@ -6,4 +6,4 @@ components:
     rules_dir: ../../../scenarios/rules
     behaviors:
       wall:
-        kind: follow_wall
+        kind: hover

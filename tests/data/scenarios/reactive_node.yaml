@@ -9,3 +9,4 @@ components:
     behaviors:
       heading: {kind: keep_heading, heading_deg: 90}
       goto: {kind: go_to_point, x_m: 100, y_m: 0, enabled: false}
+      joystick: {kind: teleop, dominant: true}

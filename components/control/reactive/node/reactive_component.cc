@@ -197,21 +197,13 @@ void ReactiveComponent::run_monitors(Context& ctx) {
   }
   if (!silent.empty() && !sonar_stale_latched_) raise(ctx, mission::EVENT_SENSOR_STALE, "sensors/sonar silent: " + silent);
   sonar_stale_latched_ = !silent.empty();
-  // Obstacle: an echo closer than obstacle_m; re-armed once every fresh one is 1 m further.
-  if (obstacle_m_) {
-    int closest = -1;
-    bool all_clear = true;
-    for (int i = 0; i < 3; ++i) {
-      const auto& e = echoes_[i];
-      if (!e.fresh) continue;
-      if (e.seen_m() < *obstacle_m_ && (closest < 0 || e.seen_m() < echoes_[closest].seen_m())) closest = i;
-      if (e.seen_m() < *obstacle_m_ + 1.0) all_clear = false;
-    }
-    if (closest >= 0 && !obstacle_latched_) {
+  // Obstacle ahead: a forward echo closer than obstacle_m; re-armed once it is 1 m further.
+  if (obstacle_m_ && echoes_[0].fresh) {
+    const double range = echoes_[0].seen_m();
+    if (range < *obstacle_m_ && !obstacle_latched_) {
       obstacle_latched_ = true;
-      raise(ctx, mission::EVENT_OBSTACLE, fmt::format("{} sonar: echo at {:.2f} m (closer than {:.2f} m)", kRoles[closest],
-                                                      echoes_[closest].seen_m(), *obstacle_m_));
-    } else if (all_clear) {
+      raise(ctx, mission::EVENT_OBSTACLE, fmt::format("forward sonar: echo at {:.2f} m (closer than {:.2f} m)", range, *obstacle_m_));
+    } else if (range >= *obstacle_m_ + 1.0) {
       obstacle_latched_ = false;
     }
   }

@@ -16,9 +16,9 @@
 //                             (SonarRange.transducer), default 0, 1, 2, 3 (the vehicle file's
 //                             order); stale_s: a reading older than this is none, default 1
 //           teleop_timeout_s  joystick samples older than this: deadman released, default 0.3
-//           monitors          obstacle_m     an echo of the forward, port or starboard sonar
-//                                            closer than this raises EVENT_OBSTACLE (again once
-//                                            all are 1 m further); default: no obstacle monitor
+//           monitors          obstacle_m     a forward sonar echo closer than this raises
+//                                            EVENT_OBSTACLE (again once it is 1 m further);
+//                                            default: no obstacle monitor
 //                             nav_stale_s    nav/state silent this long raises
 //                                            EVENT_SENSOR_STALE, default 1
 //                             bottle_low_bar the air bottle below this raises EVENT_BOTTLE_LOW;
