@@ -16,6 +16,7 @@
 #include "reactive/behaviors.h"
 #include "reactive/coordinator.h"
 #include "reactive/rule_base.h"
+#include "reactive/monitors.h"
 #include "reactive/wall_tracker.h"
 
 namespace devre::reactive_core {
@@ -501,6 +502,67 @@ TEST(Behavior, SideAndTimeoutParametersAreChecked) {
   EXPECT_NE(b.check_update({{"side", 0.5}}).find("'side' must be 1 (starboard) or -1 (port)"), std::string::npos);
   EXPECT_NE(b.check_update({{"timeout_s", -1.0}}).find("'timeout_s' must be >= 0"), std::string::npos);
   EXPECT_NE(b.check_update({{"standoff_m", 0.0}}).find("> 0"), std::string::npos);
+}
+
+TEST(Monitors, EachSituationIsRaisedOnceAndReArmedWhenOver) {
+  Monitors m({3.0, 150.0, 1.0});
+  Echo forward = echo(10.0, 0, 0, 0), port = echo(10.0, -0.35, -1, 0), starboard = echo(10.0, 0.35, 1, 0);
+  MonitorInputs in;
+  in.forward = &forward, in.port = &port, in.starboard = &starboard;
+  in.heard[0] = in.heard[1] = in.heard[2] = true;
+  in.nav_age_s = 0.05;
+  in.bottle_bar = 200.0;
+  EXPECT_TRUE(m.update(in).empty());
+  const auto only = [](const std::vector<Raised>& r, Situation s) { return r.size() == 1 && r[0].situation == s; };
+  // Obstacle: within 3 m ahead, once; not again at 3.5 m (not 1 m further); again after 4 m.
+  forward.range_m = 2.9;
+  EXPECT_TRUE(only(m.update(in), Situation::kObstacle));
+  EXPECT_TRUE(m.update(in).empty());
+  forward.range_m = 3.5;
+  EXPECT_TRUE(m.update(in).empty());
+  forward.range_m = 2.5;
+  EXPECT_TRUE(m.update(in).empty());
+  forward.range_m = 4.0;
+  EXPECT_TRUE(m.update(in).empty());
+  forward.range_m = 2.5;
+  EXPECT_TRUE(only(m.update(in), Situation::kObstacle));
+  forward.status = Echo::kNoEcho;  // nothing ahead: clear
+  EXPECT_TRUE(m.update(in).empty());
+  // Navigation silent over 1 s: once, and again after it came back.
+  in.nav_age_s = 1.2;
+  auto r = m.update(in);
+  ASSERT_TRUE(only(r, Situation::kNavStale));
+  EXPECT_EQ(r[0].detail, "nav/state silent for 1.2 s");
+  EXPECT_TRUE(m.update(in).empty());
+  in.nav_age_s = 0.05;
+  EXPECT_TRUE(m.update(in).empty());
+  in.nav_age_s = 2.0;
+  EXPECT_TRUE(only(m.update(in), Situation::kNavStale));
+  in.nav_age_s = 0.05;
+  // A transducer heard before falls silent; one never heard is not missed.
+  port.fresh = false;
+  r = m.update(in);
+  ASSERT_TRUE(only(r, Situation::kSonarStale));
+  EXPECT_EQ(r[0].detail, "sensors/sonar silent: port");
+  EXPECT_TRUE(m.update(in).empty());
+  in.heard[1] = false;
+  EXPECT_TRUE(m.update(in).empty());
+  // Bottle below 150 bar once; re-armed above 151.
+  in.bottle_bar = 149.9;
+  EXPECT_TRUE(only(m.update(in), Situation::kBottleLow));
+  in.bottle_bar = 150.5;
+  EXPECT_TRUE(m.update(in).empty());
+  in.bottle_bar = 149.0;
+  EXPECT_TRUE(m.update(in).empty());
+  in.bottle_bar = 151.5;
+  m.update(in);
+  in.bottle_bar = 149.0;
+  EXPECT_TRUE(only(m.update(in), Situation::kBottleLow));
+  // Without limits configured, neither obstacle nor bottle is watched.
+  Monitors quiet(MonitorConfig{});
+  forward.status = Echo::kEcho;
+  forward.range_m = 0.5;
+  EXPECT_TRUE(quiet.update(in).empty());
 }
 
 }  // namespace

@@ -59,14 +59,15 @@ void ReactiveComponent::configure(const ComponentConfig& config) {
     sonar_stale_ns_ = s_to_ns(sonar->number_or("stale_s", 1.0, Range::positive()));
   }
   teleop_timeout_ns_ = s_to_ns(s.number_or("teleop_timeout_s", 0.3, Range::positive()));
-  obstacle_m_.reset();
-  bottle_low_bar_.reset();
+  reactive_core::MonitorConfig monitors;
   if (auto m = s.find("monitors")) {
     m->allow_keys({"obstacle_m", "nav_stale_s", "bottle_low_bar"});
-    if (m->has("obstacle_m")) obstacle_m_ = m->number("obstacle_m", Range::positive());
-    if (m->has("bottle_low_bar")) bottle_low_bar_ = m->number("bottle_low_bar", Range::positive());
-    nav_stale_ns_ = s_to_ns(m->number_or("nav_stale_s", 1.0, Range::positive()));
+    if (m->has("obstacle_m")) monitors.obstacle_m = m->number("obstacle_m", Range::positive());
+    if (m->has("bottle_low_bar")) monitors.bottle_low_bar = m->number("bottle_low_bar", Range::positive());
+    monitors.nav_stale_s = m->number_or("nav_stale_s", 1.0, Range::positive());
   }
+  monitors_ = reactive_core::Monitors(monitors);
+  nav_stale_ns_ = s_to_ns(monitors.nav_stale_s);
   on_.clear();
   if (auto on = s.find("on")) {
     std::vector<std::string> events;
@@ -182,41 +183,20 @@ void ReactiveComponent::read_sonar(Context& ctx) {
 }
 
 void ReactiveComponent::run_monitors(Context& ctx) {
-  const std::int64_t now = ctx.now_ns();
-  // Navigation stale: once when it falls silent, re-armed when it comes back.
-  const bool nav_stale = nav_ && now - nav_seen_ns_ > nav_stale_ns_;
-  if (nav_stale && !nav_stale_latched_) {
-    raise(ctx, mission::EVENT_SENSOR_STALE,
-          fmt::format("nav/state silent for {:.1f} s", static_cast<double>(now - nav_seen_ns_) * 1e-9));
-  }
-  nav_stale_latched_ = nav_stale;
-  // Sonar stale: a horizontal transducer heard before and silent now.
-  std::string silent;
-  for (int i = 0; i < 3; ++i) {
-    if (echo_seen_ns_[i] > 0 && !echoes_[i].fresh) silent += std::string(silent.empty() ? "" : ", ") + kRoles[i];
-  }
-  if (!silent.empty() && !sonar_stale_latched_) raise(ctx, mission::EVENT_SENSOR_STALE, "sensors/sonar silent: " + silent);
-  sonar_stale_latched_ = !silent.empty();
-  // Obstacle ahead: a forward echo closer than obstacle_m; re-armed once it is 1 m further.
-  if (obstacle_m_ && echoes_[0].fresh) {
-    const double range = echoes_[0].seen_m();
-    if (range < *obstacle_m_ && !obstacle_latched_) {
-      obstacle_latched_ = true;
-      raise(ctx, mission::EVENT_OBSTACLE, fmt::format("forward sonar: echo at {:.2f} m (closer than {:.2f} m)", range, *obstacle_m_));
-    } else if (range >= *obstacle_m_ + 1.0) {
-      obstacle_latched_ = false;
-    }
-  }
-  // Bottle low: below the limit; re-armed 1 bar above it.
   for (const auto& b : bottle_in_.take()) bottle_bar_ = b.pressure_bar();
-  if (bottle_low_bar_ && bottle_bar_) {
-    if (*bottle_bar_ < *bottle_low_bar_ && !bottle_latched_) {
-      bottle_latched_ = true;
-      raise(ctx, mission::EVENT_BOTTLE_LOW,
-            fmt::format("air bottle at {:.2f} bar (below {:.2f} bar)", *bottle_bar_, *bottle_low_bar_));
-    } else if (*bottle_bar_ > *bottle_low_bar_ + 1.0) {
-      bottle_latched_ = false;
-    }
+  reactive_core::MonitorInputs in;
+  if (nav_) in.nav_age_s = static_cast<double>(ctx.now_ns() - nav_seen_ns_) * 1e-9;
+  in.forward = &echoes_[0];
+  in.port = &echoes_[1];
+  in.starboard = &echoes_[2];
+  for (int i = 0; i < 3; ++i) in.heard[i] = echo_seen_ns_[i] > 0;
+  in.bottle_bar = bottle_bar_;
+  for (const auto& r : monitors_.update(in)) {
+    using S = reactive_core::Situation;
+    const auto kind = r.situation == S::kObstacle    ? mission::EVENT_OBSTACLE
+                      : r.situation == S::kBottleLow ? mission::EVENT_BOTTLE_LOW
+                                                     : mission::EVENT_SENSOR_STALE;
+    raise(ctx, kind, r.detail);
   }
 }
 

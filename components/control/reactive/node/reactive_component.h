@@ -44,6 +44,7 @@
 
 #include "devre/runtime/component.h"
 #include "reactive/behaviors.h"
+#include "reactive/monitors.h"
 
 namespace devre {
 
@@ -90,10 +91,9 @@ class ReactiveComponent final : public Component {
   // Teleop.
   std::optional<control::Teleop> teleop_;
   std::int64_t teleop_seen_ns_ = 0, teleop_timeout_ns_ = 300'000'000;
-  // Monitors and their latches (true: raised, waiting to be re-armed).
-  std::optional<double> obstacle_m_, bottle_low_bar_;
+  // Monitors (reactive/monitors.h).
+  reactive_core::Monitors monitors_;
   std::int64_t nav_stale_ns_ = 1'000'000'000;
-  bool obstacle_latched_ = false, nav_stale_latched_ = false, sonar_stale_latched_ = false, bottle_latched_ = false;
   std::optional<double> bottle_bar_;
 };
 
