@@ -27,7 +27,7 @@ void BM_FuzzyliteGoToPointAlone(benchmark::State& state) {
   double bearing = -170;
   for (auto _ : state) {
     bearing = bearing > 170 ? -170 : bearing + 0.7;
-    auto r = rb.evaluate({{"bearing_error_deg", bearing}, {"distance_m", 12.0}, {"speed_goal_mps", 1.0}});
+    auto r = rb.evaluate({{"bearing_error_deg", bearing}, {"distance_m", 12.0}, {"speed_goal_mps", 1.0}, {"depth_error_m", 0.5}});
     benchmark::DoNotOptimize(r);
   }
 }

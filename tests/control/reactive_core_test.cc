@@ -60,8 +60,10 @@ TEST(RuleBase, KeepDepthStepsTowardsTheGoalAtMostAMetreAhead) {
 
 TEST(RuleBase, GoToPointCruisesFarSlowsNearAndStopsAtTheGoal) {
   RuleBase rb = RuleBase::load(kRules / "go_to_point.fll", reactive_vocabulary());
-  auto at = [&](double bearing, double distance) {
-    return rb.evaluate({{"bearing_error_deg", bearing}, {"distance_m", distance}, {"speed_goal_mps", 1.2}}).outputs;
+  auto at = [&](double bearing, double distance, double depth_error = 0.0) {
+    return rb.evaluate({{"bearing_error_deg", bearing}, {"distance_m", distance}, {"speed_goal_mps", 1.2},
+                        {"depth_error_m", depth_error}})
+        .outputs;
   };
   EXPECT_NEAR(at(0, 100).at("surge_mps"), 1.2, 1e-9);   // far alone: cruise = the goal speed
   EXPECT_NEAR(at(0, 100).at("turn_deg"), 0.0, 1e-9);
@@ -75,6 +77,11 @@ TEST(RuleBase, GoToPointCruisesFarSlowsNearAndStopsAtTheGoal) {
   // Goal right behind, far: turning hard (far_starboard 1) and slow: far 1 and behind 1 (cruise, slow).
   EXPECT_NEAR(at(180, 100).at("turn_deg"), 45.0, 1e-9);
   EXPECT_NEAR(at(180, 100).at("surge_mps"), (1.2 + 0.36) / 2, 1e-9);
+  // The goal depth as keep_depth: the error within a metre, at most a metre; the universe's edge.
+  EXPECT_NEAR(at(0, 100, 0.0).at("dive_m"), 0.0, 1e-9);
+  EXPECT_NEAR(at(0, 100, 0.4).at("dive_m"), 0.4, 1e-9);
+  EXPECT_NEAR(at(0, 100, -3.0).at("dive_m"), -1.0, 1e-9);
+  EXPECT_NEAR(at(0, 100, 80.0).at("dive_m"), 1.0, 1e-9);
 }
 
 TEST(RuleBase, SurfaceRisesAMetreAtATimeAndStops) {
@@ -308,6 +315,25 @@ TEST(Behavior, GoToPointFeedsBearingAndDistanceFromTheNavigationEstimate) {
   b.update(true, 1.0, {{"x_m", 50.0}});
   EXPECT_FALSE(b.reached());
   EXPECT_FALSE(coordinate({b.propose(NavSample{9.5, 0.2, 3, 0, 0.1})}).empty());
+}
+
+TEST(Behavior, GoToPointWithAGoalDepthGoesThereInThreeDimensions) {
+  BehaviorConfig c = goto_config();
+  Behavior flat(c);
+  // Without a goal depth it leaves the depth alone.
+  auto p = flat.propose(NavSample{0, 0, 1.0, 0, 0.5});
+  EXPECT_TRUE(std::isnan(p.outputs.at("dive_m")));
+  c.params["depth_m"] = 3.0;
+  Behavior b(c);
+  p = b.propose(NavSample{0, 0, 1.0, 0, 0.5});  // 2 m too shallow: sink a metre
+  EXPECT_NEAR(p.outputs.at("dive_m"), 1.0, 1e-9);
+  p = b.propose(NavSample{0, 0, 3.5, 0, 0.5});  // half a metre too deep: rise half a metre
+  EXPECT_NEAR(p.outputs.at("dive_m"), -0.5, 1e-9);
+  // Within 1 m horizontally but 2 m above the goal: not there yet.
+  b.propose(NavSample{9.5, 0, 1.0, 0, 0.1});
+  EXPECT_FALSE(b.reached());
+  b.propose(NavSample{9.5, 0, 2.5, 0, 0.1});  // sqrt(0.5^2 + 0.5^2) = 0.71 m from it
+  EXPECT_TRUE(b.reached());
 }
 
 TEST(Behavior, AGoalReachedIsReportedOncePerGoal) {

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <thread>
@@ -375,20 +376,25 @@ TEST_F(ReactiveNode, CommandsSwitchBehavioursAndBadOnesChangeNothing) {
     return s.surge_active() && s.heading_active() && std::abs(s.heading_deg() - 10.0) < 1e-6;  // turn = bearing error
   }));
 
-  // Bad commands: an unknown behaviour, an unknown parameter. Each is rejected whole.
-  control::BehaviorCommand unknown;
+  // Bad commands: an unknown behaviour, an unknown parameter, a NaN (refused by the validated
+  // read itself). Each is rejected whole and counted; each is sent until its count is seen (a
+  // keep-last topic may drop a command that the next one supersedes before the reader runs).
+  control::BehaviorCommand unknown, param, nan;
   unknown.behaviors().push_back(activation("wall", true));
-  commands.write(unknown);
-  control::BehaviorCommand param;
   param.behaviors().push_back(activation("heading", true, {{"depth_m", 2.0}}));
-  commands.write(param);
+  nan.behaviors().push_back(activation("goto", true, {{"x_m", std::numeric_limits<double>::quiet_NaN()}}));
   std::uint64_t rejected = 0;
-  EXPECT_TRUE(test::eventually([&] {
-    for (const auto& h : health.take()) {
-      if (h.header().source_id() == "reactive") rejected = h.rejected();
-    }
-    return rejected >= 2;
-  }, std::chrono::seconds(10)));
+  for (auto* bad : {&unknown, &param, &nan}) {
+    const std::uint64_t before = rejected;
+    EXPECT_TRUE(test::eventually([&] {
+      commands.write(*bad);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      for (const auto& h : health.take()) {
+        if (h.header().source_id() == "reactive") rejected = h.rejected();
+      }
+      return rejected > before;
+    }, std::chrono::seconds(10)));
+  }
   // And the configuration in force stayed: still going to the point.
   setpoints.take();
   EXPECT_TRUE(latest_setpoint([](const auto& s) { return s.surge_active(); }));

@@ -35,8 +35,8 @@ const std::map<std::string, KindSpec>& behavior_kinds() {
       {"keep_depth", {{{"depth_m", std::nullopt}, {"tolerance_m", 0.3}}, {"depth_error_m"}}},
       {"surface", {{{"tolerance_m", 0.2}}, {}}},
       {"go_to_point",
-       {{{"x_m", std::nullopt}, {"y_m", std::nullopt}, {"speed_mps", 1.0}, {"radius_m", 1.0}},
-        {"bearing_error_deg", "distance_m", "speed_goal_mps"}}},
+       {{{"x_m", std::nullopt}, {"y_m", std::nullopt}, {"depth_m", NAN}, {"speed_mps", 1.0}, {"radius_m", 1.0}},
+        {"bearing_error_deg", "distance_m", "speed_goal_mps", "depth_error_m"}}},
       {"avoid_obstacle",
        {{{"distance_m", 3.0}}, {"clearance_forward_m", "clearance_port_m", "clearance_starboard_m", "side_balance_m"}}},
       {"follow_wall",
@@ -71,7 +71,8 @@ BehaviorConfig read_behavior(const std::string& name, const ConfigNode& s, const
       continue;
     }
     const Range range = must_be_positive(p) ? Range::positive() : Range::between(-1e6, 1e6);
-    if (def) c.params[p] = s.number_or(p, *def, range);
+    if (def && std::isnan(*def)) c.params[p] = s.has(p) ? s.number(p, range) : *def;  // optional, no default
+    else if (def) c.params[p] = s.number_or(p, *def, range);
     else if (s.has(p)) c.params[p] = s.number(p, range);
     else s.fail(p, "missing: a " + c.kind + " behaviour needs it");
   }
@@ -159,7 +160,9 @@ Proposal Behavior::propose(const Perception& in) {
   } else if (config_.kind == "go_to_point") {
     const double dx = prm.at("x_m") - nav.x_m, dy = prm.at("y_m") - nav.y_m;
     const double distance = std::hypot(dx, dy);
-    if (distance <= prm.at("radius_m")) reached_ = true;
+    const bool with_depth = std::isfinite(prm.at("depth_m"));  // NaN: no goal depth
+    const double dz = with_depth ? prm.at("depth_m") - nav.depth_m : 0.0;
+    if (std::hypot(distance, dz) <= prm.at("radius_m")) reached_ = true;
     if (reached_) {  // there: no opinion on any axis any more, so the vehicle coasts to rest
       just_reached_ = !was_reached;
       p.activation = 1.0;
@@ -171,6 +174,7 @@ Proposal Behavior::propose(const Perception& in) {
     rin["bearing_error_deg"] = wrap180(bearing - nav.heading_deg);
     rin["distance_m"] = distance;
     rin["speed_goal_mps"] = prm.at("speed_mps");
+    rin["depth_error_m"] = dz;
   } else if (config_.kind == "avoid_obstacle") {
     const double d = prm.at("distance_m");
     rin["clearance_forward_m"] = in.forward.seen_m() - d;
@@ -209,6 +213,9 @@ Proposal Behavior::propose(const Perception& in) {
   const auto r = rules_.evaluate(rin);
   p.activation = r.activation;
   p.outputs = r.outputs;
+  if (config_.kind == "go_to_point" && !std::isfinite(prm.at("depth_m"))) {
+    if (auto it = p.outputs.find("dive_m"); it != p.outputs.end()) it->second = NAN;  // depth left to others
+  }
   if (config_.kind == "follow_wall") {
     if (auto it = p.outputs.find("turn_deg"); it != p.outputs.end()) {
       if (!has_wall) it->second = NAN;  // no wall seen yet: no opinion on where to turn

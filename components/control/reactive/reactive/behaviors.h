@@ -8,9 +8,12 @@
 //   keep_heading  heading_deg                       feeds heading_error_deg
 //   keep_depth    depth_m, tolerance_m [0.3]        feeds depth_error_m; "reached" once within
 //                                                   tolerance_m of depth_m (it keeps holding)
-//   go_to_point   x_m, y_m, speed_mps [1.0], radius_m [1.0]
+//   go_to_point   x_m, y_m, depth_m [none], speed_mps [1.0], radius_m [1.0]
 //                                                   feeds bearing_error_deg, distance_m,
-//                                                   speed_goal_mps; within radius_m of the goal
+//                                                   speed_goal_mps, depth_error_m (0 without a
+//                                                   goal depth, and then no opinion on the
+//                                                   depth); within radius_m of the goal (in 3D
+//                                                   with a goal depth)
 //                                                   it is "reached": it then proposes nothing
 //                                                   (no surge, no turn: the vehicle coasts to
 //                                                   rest; the low level has no position loop)
