@@ -8,6 +8,7 @@ add_subdirectory(control/navigation)
 add_subdirectory(control/lowlevel)
 add_subdirectory(control/setpoints)
 add_subdirectory(control/reactive)
+add_subdirectory(control/execution)
 add_subdirectory(experiment)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/world/CMakeLists.txt)
   add_subdirectory(world)
@@ -22,6 +23,6 @@ target_link_libraries(devre_dynamics PUBLIC devre_runtime devre_dynamics_core PR
 add_library(devre_components STATIC registry.cc)
 target_include_directories(devre_components PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(devre_components PUBLIC devre_runtime devre_system devre_sensors devre_dynamics devre_actuators
-  devre_navigation devre_lowlevel devre_setpoints devre_reactive devre_experiment devre_world_nodes PRIVATE devre_warnings)
+  devre_navigation devre_lowlevel devre_setpoints devre_reactive devre_execution devre_experiment devre_world_nodes PRIVATE devre_warnings)
 
 add_subdirectory(cli)

@@ -6,6 +6,7 @@
 #include "dynamics_component.h"
 #include "depth_log_component.h"
 #include "reactive_component.h"
+#include "execution_component.h"
 #include "track_log_component.h"
 #include "lowlevel_component.h"
 #include "mapper_component.h"
@@ -36,6 +37,8 @@ void register_builtin_components(ComponentRegistry& registry) {
                [] { return std::make_unique<SetpointsComponent>(); });
   registry.add("reactive", Role::kControl, "behaviours with fuzzy rules, merged by the coordinator -> control/setpoint",
                [] { return std::make_unique<ReactiveComponent>(); });
+  registry.add("execution", Role::kControl, "runs the mission's state machine: mission/events -> control/behaviors, mission/status",
+               [] { return std::make_unique<ExecutionComponent>(); });
   registry.add("depth_log", Role::kControl, "records a depth experiment: CSV and figure at the end",
                [] { return std::make_unique<DepthLogComponent>(); });
   registry.add("track_log", Role::kControl, "records heading and track, navigated and true: CSV and figures at the end",

@@ -1,25 +1,23 @@
-# The dock of the paper's experiment 2 (section 6, Fig. 7c/7d) in virtual mode: the vehicle dives
-# to 3 m and runs north-east from the start (0, 0) past the pier (x 39..44, y 12..31 in
-# worlds/dock.yaml) while the sonar casts its four cones against the world and the mapper builds the
-# local map from the sonar readings and the navigation estimate. Heading 45 deg passes 5.7 m from
-# the pier's south-east corner: the port transducer sweeps the pier's whole south wall from about
-# 25 s into the run and its south-east corner near the end of the minute; the starboard one sees
-# the basin's south and east shores. Navigation dead-reckons from (0, 0), the world's start, so a
-# heading of 90 deg from there would stay 39 m south of the pier. The run stops after a minute,
-# before the vehicle (which the dynamics do not stop at the terrain) reaches the shore slope
-# north-east of the pier. The map, with the track, is left in
-#   out/virtual_dock/local_map.png   (every 10 s and at the end)
-# and the heading and track, navigated against true, in out/virtual_dock/heading.png, track.png
-# and track.csv.
+# The paper's experiment 2 (section 6, Fig. 7c) in virtual mode: from the start (0, 0, 0) the
+# vehicle tracks (35, 10, 0), (35, 10, 3), (35, 33, 3), (35, 33, 0) while it circumnavigates the
+# dock's pier (x 39..44, y 12..31 in worlds/dock.yaml), its south wall 4 m to port on the leg at
+# 3 m, with the sonar mapping it. The plan is scenarios/missions/dock.yaml, run by the execution
+# layer; the reactive layer's behaviours carry each task out (go to point, keep depth, follow the
+# wall, avoid obstacles, surface). Left in out/virtual_dock/:
+#   fig7c.png          the paper's figure: the world's contours, the trajectory as navigated and
+#                      as simulated, the waypoints and the local map built from the sonar
+#   local_map.png      the mapper's map with the track (every 10 s and at the end)
+#   track.csv, events.csv, behaviors.csv, heading.png, track.png
 #
 #   devre run scenarios/virtual_dock.yaml
 name: virtual_dock
-description: paper experiment 2, virtual mode - pass the dock at 3 m and map it with the sonar
+description: paper experiment 2, virtual mode - the dock mission, mapping the pier with the sonar
 seed: 2002
 mode: virtual
-duration_s: 60
+duration_s: 110
 world: ../worlds/dock.yaml
 vehicle: vehicles/garbi.yaml
+mission: missions/dock.yaml
 
 components:
   dynamics:
@@ -28,11 +26,17 @@ components:
     rate_hz: 20
   lowlevel:
     rate_hz: 20
-  setpoints:
-    heading_deg: 45
-    surge_mps: 1.2
-    steps:
-      - {at_s: 0, depth_m: 3}
+  reactive:
+    rate_hz: 10
+    monitors: {obstacle_m: 6}
+    behaviors:
+      goto: {kind: go_to_point, x_m: 0, y_m: 0, enabled: false}
+      depth: {kind: keep_depth, depth_m: 0, enabled: false}
+      wall: {kind: follow_wall, side: port, standoff_m: 4, enabled: false}
+      avoid: {kind: avoid_obstacle, distance_m: 2.0, dominant: true, enabled: false}
+      up: {kind: surface, dominant: true, enabled: false}
+  execution:
+    rate_hz: 10
   mapper:
     resolution_m: 0.25
     size_m: [100, 100]
@@ -40,6 +44,7 @@ components:
     output_dir: out/virtual_dock
   track_log:
     output_dir: out/virtual_dock
+    map_png: fig7c.png
 
 sensors:
   compass1: {}

@@ -93,18 +93,19 @@ TEST(WorldCli, VirtualDockRunLeavesTheLocalMap) {
   const fs::path out = fs::current_path() / "out/virtual_dock/local_map.png";
   fs::remove(out);
   const auto r = test::run({DEVRE_EXECUTABLE, "run", (kSource / "scenarios/virtual_dock.yaml").string(),
-                            "--domain", test::domain(), "--duration", "12"},
-                           40s);
+                            "--domain", test::domain(), "--clock", "lockstep"},
+                           60s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("mapper: "), std::string::npos) << r.err;
   const cv::Mat image = devre::image::read_png(out);
   ASSERT_FALSE(image.empty()) << out;
   EXPECT_GE(std::max(image.cols, image.rows), 800);
-  // 12 s of three horizontal transducers at 10 Hz (the first readings come near the surface).
+  // The mission: three horizontal transducers at 10 Hz for the 40 s below 0.5 m (the mapper
+  // ignores readings near the surface) at least.
   std::smatch m;
   ASSERT_TRUE(std::regex_search(r.err, m, std::regex(R"(mapper: (\d+) sonar beams, (\d+) cells known)")))
       << r.err;
-  EXPECT_GT(std::stoi(m[1].str()), 150);
+  EXPECT_GT(std::stoi(m[1].str()), 3 * 10 * 40);
   EXPECT_GT(std::stoi(m[2].str()), 1000);
 }
 

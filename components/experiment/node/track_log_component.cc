@@ -1,13 +1,18 @@
 #include "track_log_component.h"
 
+#include <opencv2/imgproc.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
 #include "devre/image/png.h"
 #include "devre/runtime/scenario.h"
+#include "execution/mission.h"
 #include "experiment/plot.h"
+#include "world/render.h"
+#include "world/world_file.h"
 
 namespace devre {
 namespace {
@@ -39,10 +44,35 @@ TrackLogComponent::Truth lerp(const TrackLogComponent::Truth& a, const TrackLogC
 
 void TrackLogComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
-  s.allow_keys({"rate_hz", "output_dir"});
+  s.allow_keys({"rate_hz", "output_dir", "map_png"});
   rate_hz_ = s.number_or("rate_hz", 20.0, {0.0, 1000.0, true});
   scenario_ = config.scenario != nullptr ? config.scenario->name() : "experiment";
   output_dir_ = s.string_or("output_dir", "out/" + scenario_);
+  map_png_ = s.string_or("map_png", "map.png");
+  world_.reset();
+  waypoints_.clear();
+  if (config.scenario != nullptr && config.scenario->world()) {
+    world_ = std::make_shared<world::HeightMap>(world::load_world(*config.scenario->world()).map);
+  }
+  if (config.scenario != nullptr && config.scenario->mission()) {
+    // The mission's waypoints in 3D, in order: a dive or a surfacing happens where the vehicle is.
+    const auto m = execution_core::read_mission(*config.scenario->mission());
+    double x = 0, y = 0;
+    bool known = false;
+    int n = 0;
+    for (const auto& t : m.tasks) {
+      double depth = t.depth_m;
+      if (std::isfinite(t.x_m)) {
+        x = t.x_m, y = t.y_m, known = true;
+      } else if (t.kind == execution_core::TaskKind::kSurface) {
+        depth = 0.0;
+      } else if (t.kind != execution_core::TaskKind::kDive) {
+        continue;
+      }
+      if (!known || !std::isfinite(depth)) continue;
+      waypoints_.push_back({fmt::format("{} ({:g}, {:g}, {:g})", ++n, x, y, depth), x, y});
+    }
+  }
 }
 
 void TrackLogComponent::activate(Context& ctx) {
@@ -53,6 +83,8 @@ void TrackLogComponent::activate(Context& ctx) {
   events_.clear();
   behaviors_in_ = ctx.bus().reader(topics::kBehaviorStatus, 64);
   behavior_rows_.clear();
+  if (world_) map_in_ = ctx.bus().reader(topics::kLocalMap, 4);
+  local_map_.reset();
   start_ns_ = ctx.now_ns();
   rows_.clear();
 }
@@ -61,6 +93,9 @@ void TrackLogComponent::step(Context&) {
   for (const auto& s : setpoint_in_.take()) {
     sp_heading_ = s.heading_active() ? std::optional(s.heading_deg()) : std::nullopt;
     sp_depth_ = s.depth_active() ? std::optional(s.depth_m()) : std::nullopt;
+  }
+  if (world_) {
+    for (auto& m : map_in_.take()) local_map_ = std::move(m);
   }
   for (const auto& st : behaviors_in_.take()) {
     const double t = ns_to_s(st.header().stamp_ns() - start_ns_);
@@ -180,11 +215,79 @@ void TrackLogComponent::write(const std::vector<Row>& rows) const {
   image::write_png(output_dir_ / "track.png", plot::time_series({true_xy, nav_xy}, xy));
 }
 
+void TrackLogComponent::write_map(const std::vector<Row>& rows) const {
+  world::RenderOptions o;
+  o.title = scenario_ + ": world, local map from the sonar, track navigated and true, waypoints";
+  o.contour_interval_m = 1.0;
+  world::MapFrame f;
+  cv::Mat img = world::render_map(*world_, o, &f);
+  const double px = 1.0 / f.metres_per_px;
+  const auto polyline = [&](auto&& point_of, const cv::Scalar& colour, int thickness) {
+    std::vector<cv::Point> pts;
+    for (const auto& r : rows) {
+      if (const auto p = point_of(r)) pts.push_back(f.to_px(*p));
+    }
+    if (pts.size() > 1) cv::polylines(img, pts, false, colour, thickness, cv::LINE_AA);
+  };
+  const cv::Scalar truth_colour(230, 120, 0), nav_colour(0, 170, 0), waypoint_colour(0, 0, 220), map_colour(160, 0, 160);
+  if (local_map_) {  // occupied cells of the map the vehicle built
+    const auto& m = *local_map_;
+    const double side = std::max(2.0, m.resolution_m() * px);
+    for (std::uint32_t i = 0; i < m.size_x(); ++i) {
+      for (std::uint32_t j = 0; j < m.size_y(); ++j) {
+        const std::uint8_t occ = m.occupancy()[i * m.size_y() + j];
+        if (occ == 255 || occ < 65) continue;
+        const cv::Point2d a = f.to_px(world::Vec2(m.origin_x_m() + (i + 1) * m.resolution_m(), m.origin_y_m() + j * m.resolution_m()));
+        cv::rectangle(img, cv::Rect2d(a.x, a.y, side, side), map_colour, cv::FILLED);
+      }
+    }
+  }
+  polyline([](const Row& r) { return r.truth ? std::optional(world::Vec2(r.truth->x_m, r.truth->y_m)) : std::nullopt; },
+           truth_colour, 5);
+  polyline([](const Row& r) { return std::optional(world::Vec2(r.nav[0], r.nav[1])); }, nav_colour, 2);
+  // Waypoints: one circle per place, its points (in order) beside it.
+  std::vector<std::pair<world::Vec2, std::vector<std::string>>> places;
+  for (const auto& w : waypoints_) {
+    const world::Vec2 p(w.x_m, w.y_m);
+    auto it = std::find_if(places.begin(), places.end(), [&](const auto& q) { return (q.first - p).norm() < 0.5; });
+    if (it == places.end()) places.push_back({p, {w.label}});
+    else it->second.push_back(w.label);
+  }
+  for (const auto& [p, labels] : places) {  // a circle, its points (in order) stacked below it
+    const cv::Point2d c = f.to_px(p);
+    cv::circle(img, c, 8, waypoint_colour, 2, cv::LINE_AA);
+    int line_y = static_cast<int>(c.y) + 28;
+    for (const auto& label : labels) {
+      const cv::Size size = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, nullptr);
+      const cv::Point at(static_cast<int>(c.x) - size.width / 2, line_y);
+      cv::rectangle(img, cv::Rect(at.x - 3, at.y - size.height - 4, size.width + 6, size.height + 8), cv::Scalar(255, 255, 255),
+                    cv::FILLED);
+      cv::putText(img, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, waypoint_colour, 1, cv::LINE_AA);
+      line_y += size.height + 8;
+    }
+  }
+  // Legend, on white, at the top left of the map area.
+  const std::pair<std::string, cv::Scalar> legend[] = {{"true track (simulator)", truth_colour},
+                                                       {"navigated track (vehicle)", nav_colour},
+                                                       {"waypoints (x, y, depth)", waypoint_colour},
+                                                       {"local map from the sonar: occupied", map_colour}};
+  cv::rectangle(img, cv::Rect(f.area_px.x + 4, f.area_px.y + 4, 300, 8 + 18 * 4), cv::Scalar(255, 255, 255), cv::FILLED);
+  int y = f.area_px.y + 22;
+  for (const auto& [text, colour] : legend) {
+    cv::rectangle(img, cv::Rect(f.area_px.x + 10, y - 10, 22, 10), colour, cv::FILLED);
+    cv::putText(img, text, cv::Point(f.area_px.x + 38, y), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    y += 18;
+  }
+  image::write_png(output_dir_ / map_png_, img);
+}
+
 void TrackLogComponent::shutdown() {
   try {
     settle(true);
     write(rows_);
-    spdlog::info("track_log: {} samples -> {}/track.csv, heading.png, track.png", rows_.size(), output_dir_.string());
+    if (world_) write_map(rows_);
+    spdlog::info("track_log: {} samples -> {}/track.csv, heading.png, track.png{}", rows_.size(), output_dir_.string(),
+                 world_ ? ", " + map_png_ : "");
   } catch (const std::exception& e) {
     spdlog::error("track_log: cannot write {}: {}", output_dir_.string(), e.what());
   }
@@ -193,6 +296,7 @@ void TrackLogComponent::shutdown() {
   truth_in_.reset();
   events_in_.reset();
   behaviors_in_.reset();
+  map_in_.reset();
 }
 
 }  // namespace devre

@@ -3,7 +3,7 @@
 // for post-mission study and for tests of the control loops.
 //
 //   reads   nav/state, control/setpoint, sim/state (the truth: virtual runs only),
-//           mission/events, control/behavior_status
+//           mission/events, control/behavior_status, map/local
 //   writes  at shutdown, in output_dir: track.csv, one row per nav/state sample:
 //             t_s, nav_x_m, nav_y_m, nav_depth_m, nav_heading_deg, nav_yaw_rate_degps, nav_speed_mps,
 //             true_x_m, true_y_m, true_depth_m, true_heading_deg, true_yaw_rate_degps, true_speed_mps,
@@ -15,8 +15,12 @@
 //           mission/events sample) and behaviors.csv (t_s, name, enabled, activation,
 //           heading_deg, depth_m, surge_mps: each behaviour of each control/behavior_status
 //           sample, with the set point it proposes, empty on an axis it leaves alone)
+//           With a world in the scenario, also map.png (the paper's Fig. 7c/7d view): the
+//           world's depth and contour lines, the local map's occupied cells (map/local, the
+//           latest), the track as navigated and as simulated, and the mission's waypoints.
 //   params  rate_hz     [Hz], default 20
 //           output_dir  default out/<scenario name>
+//           map_png     the name of that figure, default map.png
 
 #include <deque>
 #include <filesystem>
@@ -24,7 +28,10 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
 #include "devre/runtime/component.h"
+#include "world/height_map.h"
 
 namespace devre {
 
@@ -75,7 +82,17 @@ class TrackLogComponent final : public Component {
     std::string task_id, detail;
   };
   std::vector<Event> events_;
+  void write_map(const std::vector<Row>& rows) const;
   Reader<control::BehaviorStatus> behaviors_in_;
+  Reader<world::LocalMap> map_in_;
+  std::optional<world::LocalMap> local_map_;
+  std::shared_ptr<const world::HeightMap> world_;
+  std::string map_png_ = "map.png";
+  struct Waypoint {
+    std::string label;
+    double x_m, y_m;
+  };
+  std::vector<Waypoint> waypoints_;
   std::vector<std::string> behavior_rows_;  // behaviors.csv, formatted as they arrive
 };
 

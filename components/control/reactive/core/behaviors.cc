@@ -11,7 +11,7 @@ double wrap180(double deg) { return std::remainder(deg, 360.0); }
 // Parameters that must be > 0 (the others may be any finite number).
 bool must_be_positive(const std::string& param) {
   return param == "radius_m" || param == "speed_mps" || param == "tolerance_m" || param == "distance_m" ||
-         param == "standoff_m" || param == "window_s";
+         param == "standoff_m" || param == "window_s" || param == "acquire_m";
 }
 // Why a parameter's value cannot be used ("" if it can).
 std::string check_value(const std::string& param, double v) {
@@ -21,6 +21,7 @@ std::string check_value(const std::string& param, double v) {
   if (param == "side" && v != 1.0 && v != -1.0) return "parameter 'side' must be 1 (starboard) or -1 (port)";
   return "";
 }
+constexpr double kNoDefault = NAN;  // an optional parameter without a default value
 bool needs_sonar(const std::string& kind) { return kind == "avoid_obstacle" || kind == "follow_wall"; }
 double wrap360(double deg) {
   const double w = std::fmod(deg, 360.0);
@@ -35,12 +36,12 @@ const std::map<std::string, KindSpec>& behavior_kinds() {
       {"keep_depth", {{{"depth_m", std::nullopt}, {"tolerance_m", 0.3}}, {"depth_error_m"}}},
       {"surface", {{{"tolerance_m", 0.2}}, {}}},
       {"go_to_point",
-       {{{"x_m", std::nullopt}, {"y_m", std::nullopt}, {"depth_m", NAN}, {"speed_mps", 1.0}, {"radius_m", 1.0}},
+       {{{"x_m", std::nullopt}, {"y_m", std::nullopt}, {"depth_m", kNoDefault}, {"speed_mps", 1.0}, {"radius_m", 1.0}},
         {"bearing_error_deg", "distance_m", "speed_goal_mps", "depth_error_m"}}},
       {"avoid_obstacle",
        {{{"distance_m", 3.0}}, {"clearance_forward_m", "clearance_port_m", "clearance_starboard_m", "side_balance_m"}}},
       {"follow_wall",
-       {{{"standoff_m", 3.0}, {"side", 1.0}, {"speed_mps", 0.8}, {"window_s", 3.0}},
+       {{{"standoff_m", 3.0}, {"side", 1.0}, {"speed_mps", 0.8}, {"window_s", 3.0}, {"acquire_m", kNoDefault}},
         {"standoff_error_m", "wall_angle_deg", "range_forward_m", "speed_goal_mps"}}},
       {"teleop", {{}, {"deadman", "joy_surge", "joy_yaw", "joy_heave"}}},
   };
@@ -183,8 +184,10 @@ Proposal Behavior::propose(const Perception& in) {
     rin["side_balance_m"] = in.starboard.seen_m() - in.port.seen_m();
   } else if (config_.kind == "follow_wall") {
     const Echo& e = prm.at("side") > 0 ? in.starboard : in.port;
+    // A wall further than acquire_m (default twice the standoff) is not the one to follow.
+    const double acquire = std::isfinite(prm.at("acquire_m")) ? prm.at("acquire_m") : 2.0 * prm.at("standoff_m");
     if (e.fresh_reading) {
-      if (e.status == Echo::kEcho) {
+      if (e.status == Echo::kEcho && e.range_m <= acquire) {
         wall_.add_echo(e.t_s, hit_point(nav.x_m, nav.y_m, nav.heading_deg, e.mount_x_m, e.mount_y_m, e.axis_x, e.axis_y,
                                         e.range_m));
       } else {
@@ -195,7 +198,8 @@ Proposal Behavior::propose(const Perception& in) {
     const auto w = wall_.wall(nav.x_m, nav.y_m, nav.heading_deg);
     has_wall = w.has_value();
     // No wall seen yet: the error the rules see is the range's (nothing there: the maximum).
-    rin["standoff_error_m"] = (w ? w->distance_m : e.seen_m() + std::abs(e.mount_y_m)) - standoff;
+    const double side_range = e.status == Echo::kEcho && e.range_m <= acquire ? e.range_m : e.max_range_m;
+    rin["standoff_error_m"] = (w ? w->distance_m : side_range + std::abs(e.mount_y_m)) - standoff;
     rin["wall_angle_deg"] = w ? w->angle_deg : 0.0;
     rin["range_forward_m"] = in.forward.seen_m();
     rin["speed_goal_mps"] = prm.at("speed_mps");

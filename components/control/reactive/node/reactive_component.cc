@@ -121,13 +121,18 @@ void ReactiveComponent::apply(Context& ctx, const control::BehaviorCommand& comm
   }
   task_id_ = command.task_id();
   std::string on;
-  for (auto& b : behaviors_) {
+  for (std::size_t i = 0; i < behaviors_.size(); ++i) {
+    auto& b = behaviors_[i];
     const auto it = listed.find(b.config().name);
     if (it == listed.end()) {
       b.update(false, 0.0, {});
       continue;
     }
-    b.update(it->second.enabled, it->second.priority, it->second.params);
+    // The parameters a command leaves out take the behaviour's values from the scenario, not
+    // those of an earlier command: each command says the whole goal.
+    std::map<std::string, double> params = configs_[i].params;
+    for (const auto& [k, v] : it->second.params) params[k] = v;
+    b.update(it->second.enabled, it->second.priority, params);
     if (b.enabled()) on += (on.empty() ? "" : ", ") + b.config().name;
   }
   spdlog::info("{}: behaviours on: {}{}", ctx.name(), on.empty() ? "none" : on,
@@ -151,10 +156,10 @@ void ReactiveComponent::react(mission::EventKind kind) {
   const auto listed = [](const std::vector<std::string>& v, const std::string& n) {
     return std::find(v.begin(), v.end(), n) != v.end();
   };
-  for (auto& b : behaviors_) {
+  for (auto& b : behaviors_) {  // one already in the state asked for is left as it is (its goal too)
     const auto& n = b.config().name;
-    if (listed(it->second.disable, n)) b.update(false, 0.0, {});
-    if (listed(it->second.enable, n)) b.update(true, 0.0, {});
+    if (listed(it->second.disable, n) && b.enabled()) b.update(false, 0.0, {});
+    if (listed(it->second.enable, n) && !b.enabled()) b.update(true, 0.0, {});
   }
 }
 

@@ -33,7 +33,8 @@
 // EVENT_DEPTH_REACHED when a keep_depth comes within its tolerance (or a surface reaches the
 // surface), once per goal; EVENT_TIMEOUT when a behaviour with timeout_s has not reached its
 // goal that long after it was enabled (or given a new goal), once.
-// A behaviour command is the complete set (a behaviour not listed is turned off); one naming an
+// A behaviour command is the complete set (a behaviour not listed is turned off) and says each
+// listed behaviour's whole goal (a parameter it leaves out takes the scenario's value); one naming an
 // unknown behaviour or parameter, or a bad value, is rejected and counted as a whole, and the
 // configuration in force stays. While nav/state is stale no set point is written (the low level
 // then holds nothing: its own set-point timeout applies).

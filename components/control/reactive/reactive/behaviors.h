@@ -25,7 +25,8 @@
 //                                                   side_balance_m (starboard minus port range);
 //                                                   a safety behaviour (dominant: true)
 //   follow_wall   standoff_m [3.0], side [1: starboard, -1: port], speed_mps [0.8],
-//                 window_s [3.0]                    feeds standoff_error_m, wall_angle_deg,
+//                 window_s [3.0], acquire_m [2 x standoff: echoes further away are no wall]
+//                                                   feeds standoff_error_m, wall_angle_deg,
 //                                                   range_forward_m, speed_goal_mps from the
 //                                                   side sonar's wall (wall_tracker.h). Its
 //                                                   rules are written for a wall on starboard

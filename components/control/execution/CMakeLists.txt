@@ -1,0 +1,9 @@
+# The control execution layer of O2CA2 (paper section 5.2). core/: missions as data and the plan's
+# state machine, no DDS; node/: the execution component.
+add_library(devre_execution_core STATIC core/mission.cc core/executor.cc)
+target_include_directories(devre_execution_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(devre_execution_core PUBLIC devre_config PRIVATE devre_warnings)
+
+add_library(devre_execution STATIC node/execution_component.cc)
+target_include_directories(devre_execution PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
+target_link_libraries(devre_execution PUBLIC devre_runtime devre_execution_core PRIVATE devre_world_core spdlog::spdlog devre_warnings)

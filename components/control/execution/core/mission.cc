@@ -1,0 +1,246 @@
+#include "execution/mission.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+
+#include "devre/runtime/config.h"
+
+namespace devre::execution_core {
+namespace {
+
+const std::map<std::string, TaskKind>& kinds() {
+  static const std::map<std::string, TaskKind> k{
+      {"goto", TaskKind::kGoto}, {"dive", TaskKind::kDive}, {"surface", TaskKind::kSurface},
+      {"circumnavigate", TaskKind::kCircumnavigate}, {"hold", TaskKind::kHold}, {"teleop", TaskKind::kTeleop},
+      {"behaviors", TaskKind::kBehaviors}};
+  return k;
+}
+
+const std::map<std::string, Event>& events() {
+  static const std::map<std::string, Event> e{
+      {"position_reached", Event::kPositionReached}, {"depth_reached", Event::kDepthReached}, {"timeout", Event::kTimeout},
+      {"obstacle", Event::kObstacle}, {"sensor_stale", Event::kSensorStale}, {"bottle_low", Event::kBottleLow},
+      {"operator", Event::kOperator}};
+  return e;
+}
+
+// The roles a mission uses in the reactive layer, with the behaviour kind each must be.
+const std::map<std::string, std::pair<std::string, std::string>>& roles() {  // role -> {default name, kind}
+  static const std::map<std::string, std::pair<std::string, std::string>> r{
+      {"goto", {"goto", "go_to_point"}}, {"depth", {"depth", "keep_depth"}}, {"wall", {"wall", "follow_wall"}},
+      {"avoid", {"avoid", "avoid_obstacle"}}, {"surface", {"up", "surface"}}, {"teleop", {"joystick", "teleop"}}};
+  return r;
+}
+
+std::vector<std::string> keys_of(TaskKind kind) {
+  std::vector<std::string> k{"kind", "timeout_s", "on"};
+  const auto add = [&](std::initializer_list<const char*> more) { k.insert(k.end(), more.begin(), more.end()); };
+  switch (kind) {
+    case TaskKind::kGoto: add({"x_m", "y_m", "depth_m", "speed_mps", "tolerance_m"}); break;
+    case TaskKind::kDive: add({"depth_m", "tolerance_m"}); break;
+    case TaskKind::kSurface: break;
+    case TaskKind::kCircumnavigate: add({"side", "standoff_m", "depth_m", "speed_mps", "x_m", "y_m", "tolerance_m", "duration_s"}); break;
+    case TaskKind::kHold: add({"depth_m", "duration_s"}); break;
+    case TaskKind::kTeleop: add({"depth_m", "duration_s"}); break;
+    case TaskKind::kBehaviors: add({"behaviors", "until", "duration_s"}); break;
+  }
+  return k;
+}
+
+}  // namespace
+
+const char* to_string(TaskKind kind) {
+  for (const auto& [name, k] : kinds()) {
+    if (k == kind) return name.c_str();
+  }
+  return "?";
+}
+
+const char* to_string(Event event) {
+  for (const auto& [name, e] : events()) {
+    if (e == event) return name.c_str();
+  }
+  return "?";
+}
+
+const Task* Mission::find(const std::string& id) const {
+  const auto it = std::find_if(tasks.begin(), tasks.end(), [&](const Task& t) { return t.id == id; });
+  return it == tasks.end() ? nullptr : &*it;
+}
+
+Mission load_mission(const std::filesystem::path& file, const MissionChecks& checks) {
+  return read_mission(ConfigNode::load_file(file), checks);
+}
+
+Mission read_mission(const ConfigNode& root, const MissionChecks& checks) {
+  root.allow_keys({"mission", "start", "names", "avoid_distance_m", "fail_on", "tasks"});
+  Mission m;
+  m.id = root.string("mission");
+  std::map<std::string, std::string> name;  // role -> behaviour instance
+  for (const auto& [role, def] : roles()) name[role] = def.first;
+  if (auto n = root.find("names")) {
+    std::vector<std::string> allowed;
+    for (const auto& [role, def] : roles()) allowed.push_back(role);
+    n->allow_keys(allowed);
+    for (const auto& [role, def] : roles()) name[role] = n->string_or(role, def.first);
+  }
+  m.depth_behavior = name.at("depth");
+  m.surface_behavior = name.at("surface");
+  std::optional<double> avoid_m;
+  if (root.has("avoid_distance_m")) avoid_m = root.number("avoid_distance_m", Range::positive());
+  if (root.has("fail_on")) {
+    m.fail_on.clear();
+    for (const auto& item : root.child("fail_on").items()) {
+      const auto it = events().find(item.as_string());
+      if (it == events().end()) item.fail("", "unknown event '" + item.as_string() + "'");
+      m.fail_on.insert(it->second);
+    }
+  }
+  // A role used by a task must be a behaviour of that kind in the reactive layer.
+  const auto use = [&](const ConfigNode& at, const std::string& role) {
+    const std::string& n = name.at(role);
+    if (checks.known_behaviors) {
+      const auto it = checks.known_behaviors->find(n);
+      const std::string& kind = roles().at(role).second;
+      if (it == checks.known_behaviors->end()) at.fail("kind", "needs a " + kind + " behaviour '" + n + "' in the reactive layer");
+      if (it->second != kind) at.fail("kind", "behaviour '" + n + "' is a " + it->second + ", not a " + kind);
+    }
+    return n;
+  };
+  const ConfigNode tasks = root.child("tasks");
+  const auto entries = tasks.entries();
+  if (entries.empty()) tasks.fail("", "a mission needs at least one task");
+  std::vector<ConfigNode> nodes;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const auto& [id, s] = entries[i];
+    if (id == kEnd || id == kAbort) s.fail("", "'" + id + "' is a transition target, not a task id");
+    Task t;
+    t.id = id;
+    const std::string kind = s.string("kind");
+    const auto k = kinds().find(kind);
+    if (k == kinds().end()) {
+      std::vector<std::string> allowed;
+      for (const auto& [n, _] : kinds()) allowed.push_back(n);
+      s.fail("kind", "unknown task kind '" + kind + "' (allowed: " + join(allowed) + ")");
+    }
+    t.kind = k->second;
+    s.allow_keys(keys_of(t.kind));
+    t.timeout_s = s.number_or("timeout_s", 0.0, Range::between(0.0, 1e9));
+    const Range anywhere = Range::between(-1e6, 1e6), depth = Range::between(0.0, 11000.0);
+    const auto with_avoid = [&] {
+      if (avoid_m) t.behaviors.push_back({use(s, "avoid"), 1.0, {{"distance_m", *avoid_m}}});
+    };
+    switch (t.kind) {
+      case TaskKind::kGoto:
+        t.x_m = s.number("x_m", anywhere);
+        t.y_m = s.number("y_m", anywhere);
+        t.depth_m = s.number("depth_m", depth);
+        t.speed_mps = s.number_or("speed_mps", 1.0, Range::positive());
+        t.tolerance_m = s.number_or("tolerance_m", 1.5, Range::positive());
+        t.done_on = Event::kPositionReached;
+        t.behaviors.push_back({use(s, "goto"), 1.0,
+                               {{"x_m", t.x_m}, {"y_m", t.y_m}, {"depth_m", t.depth_m}, {"speed_mps", t.speed_mps},
+                                {"radius_m", t.tolerance_m}}});
+        with_avoid();
+        break;
+      case TaskKind::kDive:
+        t.depth_m = s.number("depth_m", depth);
+        t.tolerance_m = s.number_or("tolerance_m", 0.3, Range::positive());
+        t.done_on = Event::kDepthReached;
+        t.behaviors.push_back({use(s, "depth"), 1.0, {{"depth_m", t.depth_m}, {"tolerance_m", t.tolerance_m}}});
+        break;
+      case TaskKind::kSurface:
+        t.done_on = Event::kDepthReached;
+        t.behaviors.push_back({use(s, "surface"), 1.0, {}});
+        break;
+      case TaskKind::kCircumnavigate: {
+        t.side = s.choice_or("side", "port", {"port", "starboard"}) == "port" ? -1.0 : 1.0;
+        t.standoff_m = s.number_or("standoff_m", 4.0, Range::positive());
+        t.depth_m = s.number("depth_m", depth);
+        t.speed_mps = s.number_or("speed_mps", 0.8, Range::positive());
+        t.behaviors.push_back({use(s, "wall"), 1.0, {{"side", t.side}, {"standoff_m", t.standoff_m}, {"speed_mps", t.speed_mps}}});
+        t.behaviors.push_back({use(s, "depth"), 1.0, {{"depth_m", t.depth_m}}});
+        if (s.has("x_m") || s.has("y_m")) {  // where to leave the wall: its go-to only says when
+          t.x_m = s.number("x_m", anywhere);
+          t.y_m = s.number("y_m", anywhere);
+          t.tolerance_m = s.number_or("tolerance_m", 1.5, Range::positive());
+          t.done_on = Event::kPositionReached;
+          t.behaviors.push_back({use(s, "goto"), 0.2,
+                                 {{"x_m", t.x_m}, {"y_m", t.y_m}, {"speed_mps", t.speed_mps}, {"radius_m", t.tolerance_m}}});
+        } else {
+          t.duration_s = s.number("duration_s", Range::positive());
+        }
+        break;
+      }
+      case TaskKind::kHold:
+        t.depth_m = s.number("depth_m", depth);
+        t.duration_s = s.number("duration_s", Range::positive());
+        t.behaviors.push_back({use(s, "depth"), 1.0, {{"depth_m", t.depth_m}}});
+        break;
+      case TaskKind::kTeleop:
+        t.duration_s = s.number("duration_s", Range::positive());
+        t.behaviors.push_back({use(s, "teleop"), 1.0, {}});
+        if (s.has("depth_m")) {
+          t.depth_m = s.number("depth_m", depth);
+          t.behaviors.push_back({use(s, "depth"), 1.0, {{"depth_m", t.depth_m}}});
+        }
+        break;
+      case TaskKind::kBehaviors: {
+        for (const auto& item : s.child("behaviors").items()) {
+          item.allow_keys({"name", "priority", "parameters"});
+          Activation a{item.string("name"), item.number_or("priority", 1.0, Range::positive()), {}};
+          if (checks.known_behaviors && !checks.known_behaviors->count(a.name)) {
+            item.fail("name", "no behaviour '" + a.name + "' in the reactive layer");
+          }
+          if (auto p = item.find("parameters")) {
+            for (const auto& [key, value] : p->entries()) a.params[key] = value.as_number(Range::between(-1e6, 1e6));
+          }
+          t.behaviors.push_back(std::move(a));
+        }
+        const std::string until = s.choice_or("until", "duration", {"position_reached", "depth_reached", "duration"});
+        if (until == "duration") t.duration_s = s.number("duration_s", Range::positive());
+        else t.done_on = events().at(until);
+        break;
+      }
+    }
+    if (checks.inside_terrain && std::isfinite(t.x_m) && std::isfinite(t.y_m)) {
+      const double z = std::isfinite(t.depth_m) ? t.depth_m : 0.0;
+      if (checks.inside_terrain(t.x_m, t.y_m, z)) s.fail("x_m", "the waypoint is inside the world's terrain");
+    }
+    t.on_done = i + 1 < entries.size() ? entries[i + 1].first : kEnd;
+    m.tasks.push_back(std::move(t));
+    nodes.push_back(s);
+  }
+  // Transitions, now that every id is known.
+  for (std::size_t i = 0; i < m.tasks.size(); ++i) {
+    Task& t = m.tasks[i];
+    const ConfigNode& s = nodes[i];
+    const auto on = s.find("on");
+    if (!on) continue;
+    on->allow_keys({"done", "failed", "timeout"});
+    for (const auto& [outcome, target] : on->entries()) {
+      const std::string to = target.as_string();
+      if (to != kEnd && to != kAbort && !m.find(to)) target.fail("", "no task '" + to + "' in the mission");
+      (outcome == "done" ? t.on_done : outcome == "failed" ? t.on_failed : t.on_timeout) = to;
+    }
+  }
+  m.start = root.string_or("start", m.tasks.front().id);
+  if (!m.find(m.start)) root.fail("start", "no task '" + m.start + "' in the mission");
+  // Every task must be reachable from the start.
+  std::set<std::string> seen{m.start};
+  std::deque<std::string> todo{m.start};
+  while (!todo.empty()) {
+    const Task* t = m.find(todo.front());
+    todo.pop_front();
+    for (const auto& to : {t->on_done, t->on_failed, t->on_timeout}) {
+      if (m.find(to) && seen.insert(to).second) todo.push_back(to);
+    }
+  }
+  for (std::size_t i = 0; i < m.tasks.size(); ++i) {
+    if (!seen.count(m.tasks[i].id)) nodes[i].fail("", "task '" + m.tasks[i].id + "' is unreachable from the start '" + m.start + "'");
+  }
+  return m;
+}
+
+}  // namespace devre::execution_core

@@ -1,0 +1,99 @@
+#pragma once
+// Missions as data (paper section 5.2, control execution layer): a plan is a finite state
+// machine whose states are tasks. Entering a task turns a set of the reactive layer's behaviours
+// on (one control/behaviors command, the complete set); leaving it is driven by the events the
+// reactive layer's monitors and timers raise (done), failures and deadlines. No DDS.
+//
+// A mission file (scenarios/missions/*.yaml):
+//   mission: NAME
+//   start: TASK                       default: the first task
+//   names: {goto, depth, wall, avoid, surface, teleop}   the reactive layer's behaviour instances
+//                                     each kind uses; defaults: goto, depth, wall, avoid, up,
+//                                     joystick
+//   avoid_distance_m: D               avoid obstacle on (distance D) in goto tasks (along a wall
+//                                     the wall follower keeps its standoff itself); default: off
+//   fail_on: [sensor_stale, bottle_low]  events that fail the task in force (default both)
+//   tasks:
+//     ID: {kind, <kind's keys>, timeout_s, on: {done: ID|end, failed: ID|abort, timeout: ID|abort}}
+// Kinds and their keys (done when):
+//   goto            x_m, y_m, depth_m, speed_mps [1], tolerance_m [1.5]   position reached
+//   dive            depth_m, tolerance_m [0.3]                            depth reached
+//   surface         (none)                                                at the surface
+//   circumnavigate  side (port | starboard), standoff_m [4], depth_m, speed_mps [0.8], and x_m,
+//                   y_m, tolerance_m [1.5] of where to leave the wall      position reached, or
+//                   duration_s without an end point                        duration
+//   hold            depth_m, duration_s                                   duration
+//   teleop          duration_s (depth_m: held meanwhile)                  duration
+//   behaviors       behaviors: [{name, priority, parameters: {K: V}}], until: position_reached |
+//                   depth_reached | duration (with duration_s)
+// Transitions default to: done -> the next task in the file (the last: end, the mission done),
+// failed -> abort, timeout -> abort (the mission failed). timeout_s 0 is no deadline.
+// Errors: ConfigError "FILE:LINE:COL: KEY: problem".
+
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace devre {
+class ConfigNode;
+}
+
+namespace devre::execution_core {
+
+inline constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+inline constexpr const char* kEnd = "end";      // transition target: the mission is done
+inline constexpr const char* kAbort = "abort";  // transition target: the mission failed
+
+enum class TaskKind { kGoto, kDive, kSurface, kCircumnavigate, kHold, kTeleop, kBehaviors };
+const char* to_string(TaskKind kind);
+
+// What the executor reacts to (the reactive layer's mission/events, by kind).
+enum class Event { kPositionReached, kDepthReached, kTimeout, kObstacle, kSensorStale, kBottleLow, kOperator };
+const char* to_string(Event event);
+
+struct Activation {
+  std::string name;
+  double priority = 1.0;
+  std::map<std::string, double> params;
+};
+
+struct Task {
+  std::string id;
+  TaskKind kind = TaskKind::kGoto;
+  double x_m = kNone, y_m = kNone, depth_m = kNone;
+  double speed_mps = 1.0, tolerance_m = 1.5, standoff_m = 4.0, side = -1.0;
+  double duration_s = 0.0, timeout_s = 0.0;
+  std::optional<Event> done_on;  // none: done when duration_s has passed
+  std::string on_done, on_failed = kAbort, on_timeout = kAbort;
+  std::vector<Activation> behaviors;  // the command on entry: the complete set
+};
+
+struct Mission {
+  std::string id;
+  std::string start;
+  std::vector<Task> tasks;
+  std::set<Event> fail_on{Event::kSensorStale, Event::kBottleLow};
+  unsigned revision = 0;
+  std::string depth_behavior = "depth", surface_behavior = "up";  // for pause (hold) and abort
+  const Task* find(const std::string& id) const;
+};
+
+// Reads a mission file. `known_behaviors`, when given, are the reactive layer's behaviour
+// instances (name -> kind): a task that needs one that is not there is an error at its line.
+// Checks: unknown kinds and keys, transitions to tasks that do not exist, tasks no transition
+// reaches from the start, negative timeouts, and (with `inside_terrain`) waypoints inside the
+// world's terrain. Throws ConfigError.
+struct MissionChecks {
+  std::optional<std::map<std::string, std::string>> known_behaviors;
+  // true if (x, y, depth) is inside the terrain (below the bottom or within an obstacle).
+  std::function<bool(double, double, double)> inside_terrain;
+};
+Mission load_mission(const std::filesystem::path& file, const MissionChecks& checks = {});
+Mission read_mission(const ConfigNode& root, const MissionChecks& checks = {});
+
+}  // namespace devre::execution_core

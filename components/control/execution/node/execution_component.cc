@@ -1,0 +1,153 @@
+#include "execution_component.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+#include "devre/runtime/scenario.h"
+#include "world/world_file.h"
+
+namespace devre {
+namespace {
+
+using execution_core::Event;
+
+std::optional<Event> to_core(mission::EventKind kind) {
+  switch (kind) {
+    case mission::EVENT_POSITION_REACHED: return Event::kPositionReached;
+    case mission::EVENT_DEPTH_REACHED: return Event::kDepthReached;
+    case mission::EVENT_TIMEOUT: return Event::kTimeout;
+    case mission::EVENT_OBSTACLE: return Event::kObstacle;
+    case mission::EVENT_SENSOR_STALE: return Event::kSensorStale;
+    case mission::EVENT_BOTTLE_LOW: return Event::kBottleLow;
+    case mission::EVENT_OPERATOR: return Event::kOperator;
+    default: return std::nullopt;  // task done / failed: ours
+  }
+}
+
+mission::MissionState to_idl(execution_core::MissionState s) {
+  using S = execution_core::MissionState;
+  switch (s) {
+    case S::kIdle: return mission::MISSION_IDLE;
+    case S::kRunning: return mission::MISSION_RUNNING;
+    case S::kPaused: return mission::MISSION_PAUSED;
+    case S::kDone: return mission::MISSION_DONE;
+    case S::kFailed: return mission::MISSION_FAILED;
+    case S::kAborted: return mission::MISSION_ABORTED;
+  }
+  return mission::MISSION_IDLE;
+}
+
+}  // namespace
+
+void ExecutionComponent::configure(const ComponentConfig& config) {
+  const ConfigNode& s = config.section;
+  s.allow_keys({"rate_hz", "autostart"});
+  rate_hz_ = s.number_or("rate_hz", 10.0, {0.0, 1000.0, true});
+  autostart_ = s.boolean_or("autostart", true);
+  if (config.scenario == nullptr) s.fail("", "the execution layer needs a scenario with a mission");
+  const Scenario& scenario = *config.scenario;
+  execution_core::MissionChecks checks;
+  // The reactive layer's behaviours (name -> kind), from its section in this scenario.
+  for (const auto& c : scenario.instances()) {
+    if (c.kind != "reactive") continue;
+    std::map<std::string, std::string> known;
+    if (auto b = c.section.find("behaviors")) {
+      for (const auto& [name, node] : b->entries()) known[name] = node.string_or("kind", name);
+    }
+    checks.known_behaviors = known;
+  }
+  std::shared_ptr<world::HeightMap> map;
+  if (scenario.world()) {
+    map = std::make_shared<world::HeightMap>(world::load_world(*scenario.world()).map);
+    checks.inside_terrain = [map](double x, double y, double z) {
+      const auto bottom = map->depth_at(x, y);
+      return bottom && *bottom < z;  // the bottom (or the pier's top, above the surface) is above it
+    };
+  }
+  mission_ = execution_core::read_mission(scenario.require_mission(config.name), checks);
+}
+
+void ExecutionComponent::activate(Context& ctx) {
+  events_in_ = ctx.bus().reader(topics::kMissionEvents, 64);
+  requests_in_ = ctx.bus().reader(topics::kMissionRequest, 16);
+  nav_in_ = ctx.bus().reader(topics::kNavState, 32);
+  commands_out_ = ctx.bus().writer(topics::kBehaviors, ctx.identity());
+  status_out_ = ctx.bus().writer(topics::kMissionStatus, ctx.identity());
+  events_out_ = ctx.bus().writer(topics::kMissionEvents, ctx.identity());
+  executor_.emplace(*mission_);
+  start_ns_ = ctx.now_ns();
+  if (autostart_) apply(ctx, executor_->start(0.0));
+}
+
+void ExecutionComponent::apply(Context& ctx, const execution_core::Step& step) {
+  for (const auto& e : step.ended) {
+    mission::MissionEvent ev;
+    ev.kind(e.outcome == execution_core::Outcome::kDone ? mission::EVENT_TASK_DONE : mission::EVENT_TASK_FAILED);
+    ev.task_id(e.task);
+    ev.detail(e.task + ": " + execution_core::to_string(e.outcome) + " (" + e.why + ")");
+    events_out_.write(ev);
+    spdlog::info("{}: task {}", ctx.name(), ev.detail());
+  }
+  if (!step.command) return;
+  control::BehaviorCommand c;
+  c.task_id(step.command->task_id);
+  std::string on;
+  for (const auto& a : step.command->behaviors) {
+    control::BehaviorActivation act;
+    act.name(a.name);
+    act.enabled(true);
+    act.priority(a.priority);
+    for (const auto& [k, v] : a.params) {
+      if (!std::isfinite(v)) continue;  // an optional parameter left out
+      common::Parameter p;
+      p.key(k);
+      p.value(v);
+      act.parameters().push_back(p);
+    }
+    c.behaviors().push_back(act);
+    on += (on.empty() ? "" : ", ") + a.name;
+  }
+  commands_out_.write(c);
+  spdlog::info("{}: {} {}: behaviours {}", ctx.name(), execution_core::to_string(executor_->state()),
+               step.command->task_id, on.empty() ? "none" : on);
+}
+
+void ExecutionComponent::step(Context& ctx) {
+  const double t = static_cast<double>(ctx.now_ns() - start_ns_) * 1e-9;
+  for (auto& n : nav_in_.take()) nav_ = std::move(n);
+  for (const auto& r : requests_in_.take()) {
+    switch (r.kind()) {
+      case mission::REQUEST_START: apply(ctx, executor_->start(t)); break;
+      case mission::REQUEST_PAUSE: apply(ctx, executor_->pause(t)); break;
+      case mission::REQUEST_RESUME: apply(ctx, executor_->resume(t)); break;
+      case mission::REQUEST_ABORT: apply(ctx, executor_->abort(t, "abort requested by " + r.header().source_id())); break;
+      default: break;  // the deliberative layer's
+    }
+  }
+  for (const auto& e : events_in_.take()) {
+    if (const auto ev = to_core(e.kind())) apply(ctx, executor_->event(t, *ev, e.task_id(), e.detail()));
+  }
+  apply(ctx, executor_->tick(t));
+
+  mission::MissionStatus st;
+  st.mission_id(executor_->mission().id);
+  st.revision(executor_->mission().revision);
+  st.state(to_idl(executor_->state()));
+  st.current_task(executor_->current() ? executor_->current()->id : "");
+  st.task_elapsed_s(executor_->task_elapsed_s(t));
+  st.task_progress(nav_ ? executor_->progress(t, nav_->x_m(), nav_->y_m(), nav_->depth_m()) : 0.0);
+  for (const auto& h : executor_->history()) st.history().push_back(h);
+  status_out_.write(st);
+}
+
+void ExecutionComponent::shutdown() {
+  events_in_.reset();
+  requests_in_.reset();
+  nav_in_.reset();
+  commands_out_.reset();
+  status_out_.reset();
+  events_out_.reset();
+}
+
+}  // namespace devre
