@@ -55,13 +55,16 @@ build() {
 }
 
 main_job() {
-  # The embedded default: every component on this machine, virtual mode: the paper's experiment 1
-  # (alternate depths 1, 3, 4 m; 160 s of scenario time in lockstep, about a second of wall time;
-  # `devre run scenarios/virtual_depth.yaml` alone runs it in real time). It leaves
-  # out/virtual_depth/depth.png.
+  # The embedded default: every component on this machine, virtual mode, both of the paper's
+  # experiments in lockstep (a couple of seconds of wall time each; `devre run SCENARIO` alone runs
+  # one in real time). Experiment 1 alternates the depths 1, 3, 4 m (160 s of scenario time) and
+  # leaves out/virtual_depth/depth.png (Fig. 7b); experiment 2 runs the dock mission (about 100 s)
+  # and leaves out/virtual_dock/fig7c.png (Fig. 7c).
   "$BUILD_DIR/bin/devre" check scenarios/*.yaml
   "$BUILD_DIR/bin/devre" run scenarios/virtual_depth.yaml --clock lockstep
-  echo "setup: figure and data in $ROOT/out/virtual_depth/ (depth.png, depth.csv)"
+  echo "setup: experiment 1: figure and data in $ROOT/out/virtual_depth/ (depth.png, depth.csv)"
+  "$BUILD_DIR/bin/devre" run scenarios/virtual_dock.yaml --clock lockstep
+  echo "setup: experiment 2: figure and data in $ROOT/out/virtual_dock/ (fig7c.png, local_map.png, track.csv, events.csv)"
 }
 
 run_tests() {

@@ -5,3 +5,5 @@ devre_add_test(experiment1_test DOMAIN 16 TIMEOUT 300 SOURCES experiment1_test.c
 devre_add_test(heading_test DOMAIN 23 TIMEOUT 120 SOURCES heading_test.cc LIBS devre_test_support)
 devre_add_test(reactive_core_test SOURCES reactive_core_test.cc LIBS devre_reactive_core)
 devre_add_test(reactive_test DOMAIN 24 TIMEOUT 120 SOURCES reactive_test.cc LIBS devre_components devre_test_support)
+devre_add_test(execution_core_test SOURCES execution_core_test.cc LIBS devre_execution_core)
+devre_add_test(experiment2_test DOMAIN 25 TIMEOUT 180 SOURCES experiment2_test.cc LIBS devre_runtime devre_image devre_test_support)

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <fstream>
+
 #include <cmath>
 
 #include "devre/image/png.h"
@@ -185,9 +187,24 @@ std::optional<std::filesystem::path> MapperComponent::write_png() const {
   return png;
 }
 
+void MapperComponent::write_csv() const {
+  std::ofstream out(output_dir_ / "local_map.csv");
+  out << "x_m,y_m,occupancy\n";  // the centre of every known cell, 0 free .. 100 occupied
+  const auto occ = grid_->occupancy();
+  const double r = grid_->resolution_m();
+  for (int i = 0; i < grid_->size_x(); ++i) {
+    for (int j = 0; j < grid_->size_y(); ++j) {
+      const std::uint8_t o = occ[static_cast<std::size_t>(i) * static_cast<std::size_t>(grid_->size_y()) + static_cast<std::size_t>(j)];
+      if (o == 255) continue;
+      out << grid_->origin_E_m().x() + (i + 0.5) * r << ',' << grid_->origin_E_m().y() + (j + 0.5) * r << ',' << int(o) << '\n';
+    }
+  }
+}
+
 void MapperComponent::shutdown() {
   try {
     if (const auto png = write_png()) {
+      write_csv();
       spdlog::info("mapper: {} sonar beams, {} cells known -> {}", grid_->beams(), grid_->known_cells(),
                    png->string());
     } else {

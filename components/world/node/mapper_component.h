@@ -7,7 +7,8 @@
 //   reads   sensors/sonar, nav/state
 //   writes  map/local (world::LocalMap, occupancy 0..100, 255 unknown) at publish_rate_hz;
 //           output_dir/local_map.png (free white, occupied black, unknown grey, track in red)
-//           every png_period_s and at shutdown
+//           every png_period_s and at shutdown; output_dir/local_map.csv at shutdown (x_m, y_m,
+//           occupancy of every known cell's centre)
 //   params  rate_hz          loop rate [Hz], default 10
 //           publish_rate_hz  map/local rate [Hz], default 1
 //           resolution_m     cell size [m], default 0.25
@@ -47,6 +48,7 @@ class MapperComponent final : public Component {
 
   // Writes local_map.png into output_dir; returns its path (nullopt before the grid exists).
   std::optional<std::filesystem::path> write_png() const;
+  void write_csv() const;
   const std::optional<world::OccupancyGrid>& grid() const { return grid_; }
 
  private:

@@ -1,0 +1,243 @@
+// The control execution layer's core without DDS: mission files (the shipped one and bad ones as
+// file:line:key errors) and the plan's state machine on synthetic events and times: transitions
+// on done, failure and timeout, durations, pause and resume (the task's clock stops), abort, and a
+// new plan taken at the next task boundary, never mid-task.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "devre/runtime/config.h"
+#include "execution/executor.h"
+#include "execution/mission.h"
+
+namespace devre::execution_core {
+namespace {
+
+const std::filesystem::path kSource(DEVRE_SOURCE_DIR);
+
+class MissionFile : public ::testing::Test {
+ protected:
+  std::filesystem::path write(const std::string& text) {
+    const auto p = dir_ / "mission.yaml";
+    std::ofstream(p) << text;
+    return p;
+  }
+  // The error's "FILE:LINE:COL: KEY: problem", or "" if the file loads.
+  std::string error_of(const std::string& text, const MissionChecks& checks = {}) {
+    try {
+      load_mission(write(text), checks);
+      return "";
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+  }
+  std::filesystem::path dir_ = std::filesystem::temp_directory_path() / ("devre_mission_" + std::to_string(::getpid()));
+  void SetUp() override { std::filesystem::create_directories(dir_); }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+};
+
+TEST_F(MissionFile, TheDockMissionIsThePapersWaypointsWithTheirBehaviours) {
+  const Mission m = load_mission(kSource / "scenarios/missions/dock.yaml",
+                                 {std::map<std::string, std::string>{{"goto", "go_to_point"}, {"depth", "keep_depth"},
+                                                                     {"wall", "follow_wall"}, {"avoid", "avoid_obstacle"},
+                                                                     {"up", "surface"}},
+                                  {}});
+  ASSERT_EQ(m.tasks.size(), 4u);
+  EXPECT_EQ(m.start, "approach");
+  EXPECT_EQ(m.tasks[0].kind, TaskKind::kGoto);
+  EXPECT_EQ(m.tasks[0].x_m, 35.0);
+  EXPECT_EQ(m.tasks[0].y_m, 10.0);
+  EXPECT_EQ(m.tasks[0].on_done, "dive");
+  EXPECT_EQ(m.tasks[0].on_failed, kAbort);
+  ASSERT_EQ(m.tasks[0].behaviors.size(), 2u);  // goto and avoid
+  EXPECT_EQ(m.tasks[0].behaviors[1].params.at("distance_m"), 2.0);
+  EXPECT_EQ(m.tasks[2].kind, TaskKind::kCircumnavigate);
+  EXPECT_EQ(m.tasks[2].side, -1.0);  // port
+  EXPECT_EQ(*m.tasks[2].done_on, Event::kPositionReached);
+  EXPECT_EQ(m.tasks[3].on_done, kEnd);
+}
+
+TEST_F(MissionFile, BadMissionsAreOneLineErrorsWithFileLineAndKey) {
+  const std::string head = "mission: m\ntasks:\n";
+  const auto expect = [&](const std::string& body, const std::string& where, const std::string& what, const MissionChecks& c = {}) {
+    const std::string e = error_of(head + body, c);
+    EXPECT_NE(e.find(where), std::string::npos) << e;
+    EXPECT_NE(e.find(what), std::string::npos) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  };
+  expect("  a: {kind: fly}\n", "mission.yaml:3:", "tasks.a.kind: unknown task kind 'fly'");
+  expect("  a: {kind: dive, depth_m: 3, on: {done: b}}\n", "mission.yaml:3:", "tasks.a.on.done: no task 'b' in the mission");
+  expect("  a: {kind: dive, depth_m: 3, on: {done: end}}\n  b: {kind: surface}\n", "mission.yaml:4:",
+         "task 'b' is unreachable from the start 'a'");
+  expect("  a: {kind: dive, depth_m: 3, timeout_s: -5}\n", "mission.yaml:3:", "tasks.a.timeout_s: out of range");
+  expect("  a: {kind: goto, x_m: 1, y_m: 2}\n", "mission.yaml:3:", "tasks.a.depth_m");
+  expect("  a: {kind: dive, depth_m: 3, speed: 2}\n", "mission.yaml:3:", "tasks.a.speed: unknown key");
+  // A waypoint in the terrain, and a behaviour the reactive layer does not have.
+  MissionChecks terrain;
+  terrain.inside_terrain = [](double x, double, double) { return x > 10; };
+  expect("  a: {kind: goto, x_m: 20, y_m: 0, depth_m: 3}\n", "mission.yaml:3:", "tasks.a.x_m: the waypoint is inside", terrain);
+  MissionChecks reactive;
+  reactive.known_behaviors = std::map<std::string, std::string>{{"depth", "keep_heading"}};
+  expect("  a: {kind: dive, depth_m: 3}\n", "mission.yaml:3:", "behaviour 'depth' is a keep_heading, not a keep_depth", reactive);
+  reactive.known_behaviors = std::map<std::string, std::string>{};
+  expect("  a: {kind: surface}\n", "mission.yaml:3:", "needs a surface behaviour 'up' in the reactive layer", reactive);
+}
+
+Mission three_tasks() {
+  Mission m;
+  m.id = "m";
+  Task go;
+  go.id = "go";
+  go.kind = TaskKind::kGoto;
+  go.x_m = 10, go.y_m = 0, go.depth_m = 2;
+  go.done_on = Event::kPositionReached;
+  go.timeout_s = 30;
+  go.on_done = "hold";
+  go.on_timeout = "up";
+  go.behaviors = {{"goto", 1.0, {{"x_m", 10.0}}}, {"depth", 1.0, {{"depth_m", 2.0}}}};
+  Task hold;
+  hold.id = "hold";
+  hold.kind = TaskKind::kHold;
+  hold.depth_m = 2;
+  hold.duration_s = 10;
+  hold.on_done = "up";
+  hold.behaviors = {{"depth", 1.0, {{"depth_m", 2.0}}}};
+  Task up;
+  up.id = "up";
+  up.kind = TaskKind::kSurface;
+  up.done_on = Event::kDepthReached;
+  up.on_done = kEnd;
+  up.behaviors = {{"up", 1.0, {}}};
+  m.tasks = {go, hold, up};
+  m.start = "go";
+  return m;
+}
+
+TEST(Executor, RunsTheTasksOnTheirEventsAndDurations) {
+  Executor x(three_tasks());
+  EXPECT_EQ(x.state(), MissionState::kIdle);
+  auto s = x.start(0.0);
+  ASSERT_TRUE(s.command);
+  EXPECT_EQ(s.command->task_id, "go");
+  EXPECT_EQ(s.command->behaviors.size(), 2u);
+  EXPECT_EQ(x.state(), MissionState::kRunning);
+  // An event for another task, or one that is not this task's, changes nothing.
+  EXPECT_FALSE(x.event(1.0, Event::kPositionReached, "hold").command);
+  EXPECT_FALSE(x.event(1.0, Event::kDepthReached, "go").command);
+  EXPECT_FALSE(x.event(1.0, Event::kObstacle, "go").command);
+  // Its done event: on to hold, whose command is the depth alone.
+  s = x.event(12.0, Event::kPositionReached, "go", "within 1.5 m");
+  ASSERT_EQ(s.ended.size(), 1u);
+  EXPECT_EQ(s.ended[0].task, "go");
+  EXPECT_EQ(s.ended[0].outcome, Outcome::kDone);
+  EXPECT_EQ(s.command->task_id, "hold");
+  // hold lasts 10 s on its own clock.
+  EXPECT_FALSE(x.tick(21.9).command);
+  s = x.tick(22.0);
+  ASSERT_TRUE(s.command);
+  EXPECT_EQ(s.command->task_id, "up");
+  // Surfaced: the mission is done and every behaviour off.
+  s = x.event(30.0, Event::kDepthReached, "up");
+  EXPECT_EQ(x.state(), MissionState::kDone);
+  ASSERT_TRUE(s.command);
+  EXPECT_TRUE(s.command->behaviors.empty());
+  ASSERT_EQ(x.history().size(), 3u);
+  EXPECT_EQ(x.history()[0], "go: done at 12.0 s (position_reached: within 1.5 m)");
+  EXPECT_EQ(x.history()[1], "hold: done at 22.0 s (10.0 s held)");
+  // Done is final.
+  EXPECT_FALSE(x.start(31.0).command);
+  EXPECT_FALSE(x.event(31.0, Event::kDepthReached, "up").command);
+}
+
+TEST(Executor, ADeadlineOrAFailureTakesItsTransition) {
+  Executor x(three_tasks());
+  x.start(0.0);
+  EXPECT_FALSE(x.tick(29.9).command);
+  auto s = x.tick(30.0);  // go's 30 s deadline: on_timeout -> up
+  ASSERT_EQ(s.ended.size(), 1u);
+  EXPECT_EQ(s.ended[0].outcome, Outcome::kTimeout);
+  EXPECT_EQ(s.command->task_id, "up");
+  // The reactive layer's own timer counts as the deadline too; a failure event fails the task:
+  // up's failure goes to abort, the mission failed, the command is surface alone.
+  Executor y(three_tasks());
+  y.start(0.0);
+  s = y.event(5.0, Event::kTimeout, "go");
+  EXPECT_EQ(s.ended[0].outcome, Outcome::kTimeout);
+  s = y.event(6.0, Event::kBottleLow, "up", "air bottle at 40 bar");
+  EXPECT_EQ(s.ended[0].outcome, Outcome::kFailed);
+  EXPECT_EQ(y.state(), MissionState::kFailed);
+  ASSERT_EQ(s.command->behaviors.size(), 1u);
+  EXPECT_EQ(s.command->behaviors[0].name, "up");
+}
+
+TEST(Executor, PauseStopsTheTasksClockAndResumeGoesOn) {
+  Executor x(three_tasks());
+  x.start(0.0);
+  x.event(2.0, Event::kPositionReached, "go");  // hold from 2 s, for 10 s
+  auto s = x.pause(5.0);
+  EXPECT_EQ(x.state(), MissionState::kPaused);
+  ASSERT_TRUE(s.command);
+  ASSERT_EQ(s.command->behaviors.size(), 1u);  // hold: the task's depth only
+  EXPECT_EQ(s.command->behaviors[0].name, "depth");
+  EXPECT_FALSE(x.tick(100.0).command);  // paused: no duration runs out
+  EXPECT_FALSE(x.event(100.0, Event::kDepthReached, "hold").command);
+  EXPECT_DOUBLE_EQ(x.task_elapsed_s(100.0), 3.0);
+  s = x.resume(100.0);
+  ASSERT_TRUE(s.command);
+  EXPECT_EQ(s.command->task_id, "hold");
+  EXPECT_FALSE(x.tick(106.9).command);  // 3 s before the pause + 6.9 after
+  EXPECT_TRUE(x.tick(107.0).command);   // 10 s of its own clock
+  // Pausing what is not running, or resuming what is not paused, does nothing.
+  EXPECT_FALSE(x.resume(108.0).command);
+  // Abort: surface alone, from running or paused.
+  x.pause(109.0);
+  s = x.abort(110.0, "operator");
+  EXPECT_EQ(x.state(), MissionState::kAborted);
+  ASSERT_EQ(s.command->behaviors.size(), 1u);
+  EXPECT_EQ(s.command->behaviors[0].name, "up");
+  EXPECT_FALSE(x.resume(111.0).command);
+}
+
+TEST(Executor, ANewPlanIsTakenAtTheNextTaskBoundaryNeverMidTask) {
+  Executor x(three_tasks());
+  x.start(0.0);
+  Mission plan = three_tasks();
+  plan.revision = 1;
+  plan.tasks[1].duration_s = 2.0;  // a shorter hold
+  plan.tasks[1].behaviors[0].params["depth_m"] = 4.0;
+  x.offer(plan);
+  // Mid-task nothing changes: still revision 0, go's command stands.
+  EXPECT_EQ(x.mission().revision, 0u);
+  EXPECT_FALSE(x.tick(1.0).command);
+  // At the boundary the new plan is in force, and its hold is the one entered.
+  auto s = x.event(3.0, Event::kPositionReached, "go");
+  EXPECT_EQ(x.mission().revision, 1u);
+  EXPECT_EQ(s.command->task_id, "hold");
+  EXPECT_EQ(s.command->behaviors[0].params.at("depth_m"), 4.0);
+  EXPECT_TRUE(x.tick(5.0).command);  // its 2 s
+  // A plan without the next task's id: its start task.
+  Executor y(three_tasks());
+  y.start(0.0);
+  Mission other = three_tasks();
+  other.tasks.erase(other.tasks.begin() + 1);  // no hold
+  other.tasks[0].on_done = "up";
+  other.start = "up";
+  y.offer(other);
+  s = y.event(1.0, Event::kPositionReached, "go");
+  EXPECT_EQ(s.command->task_id, "up");
+}
+
+TEST(Executor, ProgressFollowsTheGoal) {
+  Executor x(three_tasks());
+  x.start(0.0);
+  EXPECT_DOUBLE_EQ(x.progress(0.0, 0.0, 0.0, 0.0), 0.0);  // 10 m to go: the reference
+  EXPECT_DOUBLE_EQ(x.progress(1.0, 7.5, 0.0, 1.0), 0.75);
+  x.event(2.0, Event::kPositionReached, "go");
+  EXPECT_DOUBLE_EQ(x.progress(7.0, 10.0, 0.0, 2.0), 0.5);  // hold: 5 of 10 s
+}
+
+}  // namespace
+}  // namespace devre::execution_core

@@ -1,0 +1,135 @@
+// The paper's experiment 2 in virtual mode, end to end and in lockstep (scenarios/virtual_dock.yaml
+// with scenarios/missions/dock.yaml): every process and participant real, the plan run by the
+// execution layer over the reactive layer. Checked from the run's files: the tasks end done, in
+// order; the true track passes every waypoint within 1.5 m, in order; it never comes closer to the
+// pier than the mission's avoidance distance (2 m); and the local map the mapper built from the
+// sonar matches the pier's true walls where the sonar swept them.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "devre/image/png.h"
+#include "devre/runtime/topics.h"
+#include "process.h"
+
+namespace devre {
+namespace {
+
+std::vector<std::vector<double>> read_numbers(const std::filesystem::path& file, std::size_t columns) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream s(line);
+    std::string f;
+    while (row.size() < columns && std::getline(s, f, ',')) row.push_back(f.empty() ? NAN : std::stod(f));
+    if (row.size() == columns) rows.push_back(row);
+  }
+  return rows;
+}
+
+// Distance from (x, y) to the pier's outline (x 39..44, y 12..31 in worlds/dock.yaml), from
+// outside or inside.
+double to_pier_walls(double x, double y) {
+  const double dx = std::max({39.0 - x, 0.0, x - 44.0}), dy = std::max({12.0 - y, 0.0, y - 31.0});
+  if (dx > 0 || dy > 0) return std::hypot(dx, dy);
+  return std::min({x - 39.0, 44.0 - x, y - 12.0, 31.0 - y});
+}
+
+TEST(Experiment2, TheDockMissionPassesItsWaypointsKeepsOffThePierAndMapsIt) {
+  const auto out = std::filesystem::current_path() / "out/virtual_dock";
+  std::filesystem::remove_all(out);
+  const auto r = test::run({DEVRE_EXECUTABLE, "run", std::string(DEVRE_SOURCE_DIR) + "/scenarios/virtual_dock.yaml", "--domain",
+                            test::domain(), "--clock", "lockstep"},
+                           std::chrono::seconds(120));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+
+  // The tasks, each done once, in the mission's order, and nothing failed.
+  std::ifstream events(out / "events.csv");
+  std::string line;
+  std::getline(events, line);
+  std::vector<std::string> done;
+  while (std::getline(events, line)) {
+    const auto c1 = line.find(','), c2 = line.find(',', c1 + 1), c3 = line.find(',', c2 + 1);
+    const int kind = std::stoi(line.substr(c1 + 1, c2 - c1 - 1));
+    EXPECT_NE(kind, mission::EVENT_TASK_FAILED) << line;
+    if (kind == mission::EVENT_TASK_DONE) done.push_back(line.substr(c2 + 1, c3 - c2 - 1));
+  }
+  EXPECT_EQ(done, (std::vector<std::string>{"approach", "dive", "along_pier", "up"}));
+
+  // The true track: each waypoint within 1.5 m, in order.
+  const auto track = read_numbers(out / "track.csv", 10);  // t, nav x y depth ..., true x y depth
+  ASSERT_GT(track.size(), 1000u);
+  const std::array<std::array<double, 3>, 4> waypoints{{{35, 10, 0}, {35, 10, 3}, {35, 33, 3}, {35, 33, 0}}};
+  std::size_t next = 0, i = 0;
+  double closest = 1e9;
+  for (; i < track.size(); ++i) {
+    const auto& row = track[i];
+    if (std::isnan(row[7])) continue;
+    closest = std::min(closest, to_pier_walls(row[7], row[8]));
+    if (next < waypoints.size()) {
+      const auto& w = waypoints[next];
+      if (std::hypot(row[7] - w[0], row[8] - w[1], row[9] - w[2]) <= 1.5) {
+        std::printf("waypoint %zu (%g, %g, %g) at %.1f s\n", next + 1, w[0], w[1], w[2], row[0]);
+        ++next;
+      }
+    }
+  }
+  EXPECT_EQ(next, waypoints.size()) << "waypoints passed in order";
+  std::printf("closest to the pier %.2f m\n", closest);
+  EXPECT_GE(closest, 2.0);
+
+  // The local map against the pier's true walls, near the pier (the shores and rocks are other
+  // walls): precision, occupied cells within 0.5 m of a wall; recall, points of the walls every
+  // 0.1 m, where the sonar swept (a known cell within 0.5 m), with an occupied cell within 0.5 m.
+  const auto cells = read_numbers(out / "local_map.csv", 3);
+  ASSERT_FALSE(cells.empty());
+  std::vector<std::array<double, 2>> occupied, known;
+  for (const auto& c : cells) {
+    if (to_pier_walls(c[0], c[1]) > 6.0) continue;
+    known.push_back({c[0], c[1]});
+    if (c[2] >= 65) occupied.push_back({c[0], c[1]});
+  }
+  std::size_t good = 0;
+  for (const auto& c : occupied) good += to_pier_walls(c[0], c[1]) <= 0.5;
+  const auto near = [](const std::vector<std::array<double, 2>>& set, double x, double y) {
+    return std::any_of(set.begin(), set.end(), [&](const auto& c) { return std::hypot(c[0] - x, c[1] - y) <= 0.5; });
+  };
+  std::size_t swept = 0, found = 0;
+  const auto walk = [&](double x0, double y0, double x1, double y1) {
+    const int n = static_cast<int>(std::hypot(x1 - x0, y1 - y0) / 0.1);
+    for (int k = 0; k <= n; ++k) {
+      const double x = x0 + (x1 - x0) * k / n, y = y0 + (y1 - y0) * k / n;
+      if (!near(known, x, y)) continue;
+      ++swept;
+      found += near(occupied, x, y);
+    }
+  };
+  walk(39, 12, 39, 31);
+  walk(39, 31, 44, 31);
+  walk(44, 31, 44, 12);
+  walk(44, 12, 39, 12);
+  ASSERT_GT(occupied.size(), 0u);
+  ASSERT_GT(swept, 100u);  // at least 10 m of wall seen
+  const double precision = static_cast<double>(good) / static_cast<double>(occupied.size());
+  const double recall = static_cast<double>(found) / static_cast<double>(swept);
+  std::printf("local map: %zu occupied cells near the pier, precision %.2f; %.1f m of wall swept, recall %.2f\n",
+              occupied.size(), precision, 0.1 * static_cast<double>(swept), recall);
+  EXPECT_GE(precision, 0.8);
+  EXPECT_GE(recall, 0.8);
+
+  // And the figure.
+  EXPECT_GT(image::read_png(out / "fig7c.png").cols, 500);
+}
+
+}  // namespace
+}  // namespace devre
