@@ -8,10 +8,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <numeric>
+#include <random>
 
 #include "devre/runtime/config.h"
 #include "execution/executor.h"
 #include "execution/mission.h"
+#include "execution/planner.h"
 
 namespace devre::execution_core {
 namespace {
@@ -237,6 +240,135 @@ TEST(Executor, ProgressFollowsTheGoal) {
   EXPECT_DOUBLE_EQ(x.progress(1.0, 7.5, 0.0, 1.0), 0.75);
   x.event(2.0, Event::kPositionReached, "go");
   EXPECT_DOUBLE_EQ(x.progress(7.0, 10.0, 0.0, 2.0), 0.5);  // hold: 5 of 10 s
+}
+
+Task waypoint(const std::string& id, double x, double y, bool free) {
+  Task t;
+  t.id = id;
+  t.kind = TaskKind::kGoto;
+  t.x_m = x, t.y_m = y, t.depth_m = 3.0;
+  t.done_on = Event::kPositionReached;
+  t.free = free;
+  t.behaviors = {{"goto", 1.0, {{"x_m", x}, {"y_m", y}}}};
+  return t;
+}
+
+// now -> free waypoints (in the file's order) -> home, linked by their done transitions.
+Mission survey(std::mt19937& rng, std::size_t n) {
+  std::uniform_real_distribution<double> coord(-50.0, 50.0);
+  Mission m;
+  m.id = "survey";
+  m.tasks.push_back(waypoint("now", 0.0, 0.0, false));
+  for (std::size_t i = 0; i < n; ++i) m.tasks.push_back(waypoint("w" + std::to_string(i), coord(rng), coord(rng), true));
+  m.tasks.push_back(waypoint("home", coord(rng), coord(rng), false));
+  for (std::size_t i = 0; i + 1 < m.tasks.size(); ++i) m.tasks[i].on_done = m.tasks[i + 1].id;
+  m.tasks.back().on_done = kEnd;
+  m.start = "now";
+  return m;
+}
+
+// A round island of radius 8 m at (10, 10): legs through it pay the penalty.
+CostModel island() {
+  CostModel c;
+  c.penalty_m = 200.0;
+  c.bottom_m = [](double x, double y) -> std::optional<double> { return std::hypot(x - 10.0, y - 10.0) < 8.0 ? -1.0 : 9.0; };
+  return c;
+}
+
+// The brute-force optimum: every order of the free tasks between "now" and "home".
+double brute_force(const Mission& m, const Point3& from, const CostModel& cost) {
+  std::vector<Task> free(m.tasks.begin() + 1, m.tasks.end() - 1);
+  std::vector<std::size_t> order(free.size());
+  std::iota(order.begin(), order.end(), 0);
+  double best = std::numeric_limits<double>::infinity();
+  do {
+    std::vector<Task> plan{m.tasks.front()};
+    for (const auto i : order) plan.push_back(free[i]);
+    plan.push_back(m.tasks.back());
+    best = std::min(best, plan_cost(plan, from, cost));
+  } while (std::next_permutation(order.begin(), order.end()));
+  return best;
+}
+
+// The chain of ids along the done transitions from the start.
+std::vector<std::string> chain(const Mission& m) {
+  std::vector<std::string> ids;
+  for (const Task* t = m.find(m.start); t != nullptr && ids.size() <= m.tasks.size(); t = m.find(t->on_done)) ids.push_back(t->id);
+  return ids;
+}
+
+TEST(Planner, TheFreeTasksOrderIsTheBruteForceOptimumOnRandomInstances) {
+  std::mt19937 rng(11);
+  const CostModel cost = island();
+  for (std::size_t n = 1; n <= 8; ++n) {
+    for (int instance = 0; instance < (n <= 6 ? 20 : 4); ++instance) {
+      const Mission m = survey(rng, n);
+      const Point3 from{0.0, 0.0, 3.0};
+      const Replan r = replan(m, "now", from, cost);
+      const double optimum = brute_force(m, from, cost);
+      ASSERT_NEAR(r.cost_m, optimum, 1e-6) << n << " tasks, instance " << instance;
+      // A valid plan: every task once, from now to home, then the end; one revision more.
+      const auto ids = chain(r.mission);
+      ASSERT_EQ(ids.size(), n + 2);
+      EXPECT_EQ(ids.front(), "now");
+      EXPECT_EQ(ids.back(), "home");
+      EXPECT_EQ(r.mission.find("home")->on_done, kEnd);
+      EXPECT_EQ(r.mission.revision, m.revision + 1);
+      std::vector<std::string> sorted = ids;
+      std::sort(sorted.begin(), sorted.end());
+      EXPECT_EQ(std::unique(sorted.begin(), sorted.end()), sorted.end());
+    }
+  }
+}
+
+TEST(Planner, AnAddedTaskGoesWhereItCostsLeastAndAFailedOneIsSkipped) {
+  std::mt19937 rng(5);
+  const CostModel cost = island();
+  Mission m = survey(rng, 5);
+  const Point3 from{0.0, 0.0, 3.0};
+  const Replan added = replan(m, "now", from, cost, waypoint("extra", 30.0, -20.0, false));
+  EXPECT_TRUE(added.mission.find("extra") && added.mission.find("extra")->free);
+  EXPECT_NEAR(added.cost_m, brute_force([&] {
+                Mission with = m;
+                with.tasks.insert(with.tasks.end() - 1, waypoint("extra", 30.0, -20.0, true));
+                return with;
+              }(), from, cost), 1e-6);
+  EXPECT_NE(added.reason.find("added extra"), std::string::npos) << added.reason;
+  // The vehicle is on its way to the first free task; the third one after it fails: it is taken
+  // out, whatever led to it leads past it, and the rest is re-ordered from where the vehicle is.
+  const auto order = chain(added.mission);
+  ASSERT_EQ(order.size(), 8u);
+  const std::string current = order[1], bad = order[3];
+  const Point3 there{20.0, 5.0, 3.0};
+  const Replan r = replan(added.mission, current, there, cost, std::nullopt, bad);
+  EXPECT_EQ(r.mission.find(bad), nullptr);
+  EXPECT_NE(r.reason.find("skipped " + bad + " (failed)"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.mission.revision, added.mission.revision + 1);
+  Mission from_current = r.mission;
+  from_current.start = current;
+  const auto ids = chain(from_current);
+  EXPECT_EQ(std::find(ids.begin(), ids.end(), bad), ids.end());
+  EXPECT_EQ(ids.back(), "home");
+  EXPECT_EQ(ids.size(), 6u);  // the current one, the 4 other free ones after it, home
+  for (const auto& t : r.mission.tasks) {
+    EXPECT_NE(t.on_done, bad);
+    EXPECT_NE(t.on_failed, bad);
+  }
+  // And the executor runs the new plan to its end.
+  Executor x(from_current);
+  x.start(0.0);
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    ASSERT_NE(x.current(), nullptr);
+    x.event(1.0 + k, Event::kPositionReached, x.current()->id);
+  }
+  EXPECT_EQ(x.state(), MissionState::kDone);
+}
+
+TEST(Planner, ALegThroughTheTerrainPaysThePenalty) {
+  const CostModel cost = island();
+  EXPECT_NEAR(cost.leg({0, 0, 3}, {0, 30, 3}), 30.0, 1e-9);           // south of the island
+  EXPECT_NEAR(cost.leg({0, 10, 3}, {20, 10, 3}), 20.0 + 200.0, 1e-9);  // across it
+  EXPECT_NEAR(CostModel{}.leg({0, 10, 3}, {20, 10, 3}), 20.0, 1e-9);   // no world: straight
 }
 
 }  // namespace

@@ -37,7 +37,7 @@ std::vector<std::string> keys_of(TaskKind kind) {
   std::vector<std::string> k{"kind", "timeout_s", "on"};
   const auto add = [&](std::initializer_list<const char*> more) { k.insert(k.end(), more.begin(), more.end()); };
   switch (kind) {
-    case TaskKind::kGoto: add({"x_m", "y_m", "depth_m", "speed_mps", "tolerance_m"}); break;
+    case TaskKind::kGoto: add({"x_m", "y_m", "depth_m", "speed_mps", "tolerance_m", "free"}); break;
     case TaskKind::kDive: add({"depth_m", "tolerance_m"}); break;
     case TaskKind::kSurface: break;
     case TaskKind::kCircumnavigate: add({"side", "standoff_m", "depth_m", "speed_mps", "x_m", "y_m", "tolerance_m", "duration_s"}); break;
@@ -139,6 +139,7 @@ Mission read_mission(const ConfigNode& root, const MissionChecks& checks) {
         t.speed_mps = s.number_or("speed_mps", 1.0, Range::positive());
         t.tolerance_m = s.number_or("tolerance_m", 1.5, Range::positive());
         t.done_on = Event::kPositionReached;
+        t.free = s.boolean_or("free", false);
         t.behaviors.push_back({use(s, "goto"), 1.0,
                                {{"x_m", t.x_m}, {"y_m", t.y_m}, {"depth_m", t.depth_m}, {"speed_mps", t.speed_mps},
                                 {"radius_m", t.tolerance_m}}});
@@ -209,6 +210,7 @@ Mission read_mission(const ConfigNode& root, const MissionChecks& checks) {
       if (checks.inside_terrain(t.x_m, t.y_m, z)) s.fail("x_m", "the waypoint is inside the world's terrain");
     }
     t.on_done = i + 1 < entries.size() ? entries[i + 1].first : kEnd;
+    if (t.free) t.on_failed = t.on_timeout = t.on_done;  // a free waypoint that fails is skipped
     m.tasks.push_back(std::move(t));
     nodes.push_back(s);
   }
@@ -219,6 +221,7 @@ Mission read_mission(const ConfigNode& root, const MissionChecks& checks) {
     const auto on = s.find("on");
     if (!on) continue;
     on->allow_keys({"done", "failed", "timeout"});
+    if (t.free && on->has("done")) t.on_failed = t.on_timeout = on->string("done");
     for (const auto& [outcome, target] : on->entries()) {
       const std::string to = target.as_string();
       if (to != kEnd && to != kAbort && !m.find(to)) target.fail("", "no task '" + to + "' in the mission");

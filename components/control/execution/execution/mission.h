@@ -16,7 +16,9 @@
 //   tasks:
 //     ID: {kind, <kind's keys>, timeout_s, on: {done: ID|end, failed: ID|abort, timeout: ID|abort}}
 // Kinds and their keys (done when):
-//   goto            x_m, y_m, depth_m, speed_mps [1], tolerance_m [1.5]   position reached
+//   goto            x_m, y_m, depth_m, speed_mps [1], tolerance_m [1.5],  position reached
+//                   free [false]: the deliberative layer may reorder a run of free gotos (its
+//                   failure or timeout then skips it, by default, rather than abort)
 //   dive            depth_m, tolerance_m [0.3]                            depth reached
 //   surface         (none)                                                at the surface
 //   circumnavigate  side (port | starboard), standoff_m [4], depth_m, speed_mps [0.8], and x_m,
@@ -71,6 +73,7 @@ struct Task {
   std::optional<Event> done_on;  // none: done when duration_s has passed
   std::string on_done, on_failed = kAbort, on_timeout = kAbort;
   std::vector<Activation> behaviors;  // the command on entry: the complete set
+  bool free = false;  // goto only: the planner may move it within its run of free tasks
 };
 
 struct Mission {
