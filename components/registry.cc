@@ -6,6 +6,7 @@
 #include "dynamics_component.h"
 #include "depth_log_component.h"
 #include "reactive_component.h"
+#include "deliberative_component.h"
 #include "execution_component.h"
 #include "track_log_component.h"
 #include "lowlevel_component.h"
@@ -39,6 +40,8 @@ void register_builtin_components(ComponentRegistry& registry) {
                [] { return std::make_unique<ReactiveComponent>(); });
   registry.add("execution", Role::kControl, "runs the mission's state machine: mission/events -> control/behaviors, mission/status",
                [] { return std::make_unique<ExecutionComponent>(); });
+  registry.add("deliberative", Role::kControl, "re-plans the mission (free waypoints, added tasks, failures) -> mission/plan",
+               [] { return std::make_unique<DeliberativeComponent>(); });
   registry.add("depth_log", Role::kControl, "records a depth experiment: CSV and figure at the end",
                [] { return std::make_unique<DepthLogComponent>(); });
   registry.add("track_log", Role::kControl, "records heading and track, navigated and true: CSV and figures at the end",

@@ -221,6 +221,14 @@ TEST(Executor, ANewPlanIsTakenAtTheNextTaskBoundaryNeverMidTask) {
   EXPECT_EQ(s.command->task_id, "hold");
   EXPECT_EQ(s.command->behaviors[0].params.at("depth_m"), 4.0);
   EXPECT_TRUE(x.tick(5.0).command);  // its 2 s
+  // The ended task's transition is the new plan's: one that sends go straight to up.
+  Executor z(three_tasks());
+  z.start(0.0);
+  Mission skip = three_tasks();
+  skip.revision = 1;
+  skip.tasks[0].on_done = "up";
+  z.offer(skip);
+  EXPECT_EQ(z.event(1.0, Event::kPositionReached, "go").command->task_id, "up");
   // A plan without the next task's id: its start task.
   Executor y(three_tasks());
   y.start(0.0);

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <string>
 #include <sstream>
 #include <vector>
 
@@ -129,6 +131,54 @@ TEST(Experiment2, TheDockMissionPassesItsWaypointsKeepsOffThePierAndMapsIt) {
 
   // And the figure.
   EXPECT_GT(image::read_png(out / "fig7c.png").cols, 500);
+}
+
+// The deliberative layer end to end, in lockstep (tests/data/scenarios/survey.yaml): four free
+// waypoints listed in a poor order; the planner orders them at the start, the execution layer
+// takes the plan at its first task boundary, and the vehicle visits them in the planned order,
+// which is the shortest of the 24 (brute force here, over the same legs: open water, straight).
+TEST(Experiment2, TheDeliberativeLayerOrdersTheFreeWaypointsAndTheVehicleFollows) {
+  const auto out = std::filesystem::current_path() / "out/survey";
+  std::filesystem::remove_all(out);
+  const auto r = test::run({DEVRE_EXECUTABLE, "run", std::string(DEVRE_SOURCE_DIR) + "/tests/data/scenarios/survey.yaml",
+                            "--domain", test::domain(), "--clock", "lockstep"},
+                           std::chrono::seconds(120));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream events(out / "events.csv");
+  std::string line, planned;
+  std::getline(events, line);
+  std::vector<std::string> done;
+  while (std::getline(events, line)) {
+    const auto c1 = line.find(','), c2 = line.find(',', c1 + 1), c3 = line.find(',', c2 + 1);
+    const int kind = std::stoi(line.substr(c1 + 1, c2 - c1 - 1));
+    if (kind == mission::EVENT_TASK_DONE) done.push_back(line.substr(c2 + 1, c3 - c2 - 1));
+    if (kind == mission::EVENT_REPLANNED && planned.empty()) planned = line.substr(c3 + 1);
+  }
+  std::printf("planned: %s\nvisited:", planned.c_str());
+  std::string visited;
+  for (const auto& d : done) visited += (visited.empty() ? "" : " -> ") + d;
+  std::printf(" %s\n", visited.c_str());
+  EXPECT_NE(planned.find("order " + visited + " "), std::string::npos) << planned;
+  // The shortest order of the four, from (0, 0) (the dive) back home to (0, 0).
+  const std::map<std::string, std::array<double, 2>> w{{"w1", {25, 15}}, {"w2", {5, 3}}, {"w3", {25, -3}}, {"w4", {8, 16}}};
+  std::vector<std::string> ids{"w1", "w2", "w3", "w4"};
+  const auto length = [&](const std::vector<std::string>& order) {
+    double total = 0, x = 0, y = 0;
+    for (const auto& id : order) {
+      total += std::hypot(w.at(id)[0] - x, w.at(id)[1] - y);
+      x = w.at(id)[0], y = w.at(id)[1];
+    }
+    return total + std::hypot(x, y);
+  };
+  double best = 1e9;
+  do best = std::min(best, length(ids));
+  while (std::next_permutation(ids.begin(), ids.end()));
+  ASSERT_EQ(done.size(), 7u);
+  const std::vector<std::string> route(done.begin() + 1, done.begin() + 5);
+  std::printf("route %.1f m, shortest %.1f m, file order %.1f m\n", length(route), best, length({"w1", "w2", "w3", "w4"}));
+  EXPECT_NEAR(length(route), best, 1e-9);
+  EXPECT_LT(best, length({"w1", "w2", "w3", "w4"}));
+  EXPECT_EQ(done.back(), "up");
 }
 
 }  // namespace

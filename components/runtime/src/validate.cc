@@ -69,7 +69,7 @@ Result activations(const std::vector<control::BehaviorActivation>& list, const s
 }
 
 Result task(const mission::Task& t, const std::string& prefix) {
-  auto r = first({known("kind", t.kind(), mission::TASK_TELEOP), vec("target_E_m", t.target_E_m()),
+  auto r = first({known("kind", t.kind(), mission::TASK_BEHAVIORS), vec("target_E_m", t.target_E_m()),
                   finite({{"speed_mps", t.speed_mps()},
                           {"tolerance_m", t.tolerance_m()},
                           {"standoff_m", t.standoff_m()},
@@ -200,7 +200,7 @@ Result invalid(const mission::MissionPlan& s) {
     if (auto r = task(s.tasks()[i], "tasks[" + std::to_string(i) + "].")) return r;
   }
   for (std::size_t i = 0; i < s.transitions().size(); ++i) {
-    if (auto r = known("on", s.transitions()[i].on(), mission::EVENT_BOTTLE_LOW)) {
+    if (auto r = known("on", s.transitions()[i].on(), mission::EVENT_REPLANNED)) {
       r->field = "transitions[" + std::to_string(i) + "]." + r->field;
       return r;
     }
@@ -214,7 +214,7 @@ Result invalid(const mission::MissionStatus& s) {
                 in_range("task_progress", s.task_progress(), 0.0, 1.0, "[0, 1]")});
 }
 
-Result invalid(const mission::MissionEvent& s) { return known("kind", s.kind(), mission::EVENT_BOTTLE_LOW); }
+Result invalid(const mission::MissionEvent& s) { return known("kind", s.kind(), mission::EVENT_REPLANNED); }
 
 Result invalid(const mission::MissionRequest& s) {
   auto r = known("kind", s.kind(), mission::REQUEST_REPLAN);

@@ -37,10 +37,6 @@ double Executor::task_elapsed_s(double t_s) const {
 
 Step Executor::enter(double t_s, const std::string& id) {
   Step s;
-  if (offered_) {  // a task boundary: a new plan is taken here
-    mission_ = std::move(*offered_);
-    offered_.reset();
-  }
   const std::string next = mission_.find(id) ? id : mission_.start;
   current_ = next;
   entered_s_ = t_s;
@@ -97,8 +93,16 @@ Step Executor::abort(double t_s, const std::string& why) {
 }
 
 Step Executor::finish(double t_s, Outcome outcome, const std::string& why) {
-  const Task* t = current();
-  const std::string& to = outcome == Outcome::kDone ? t->on_done : outcome == Outcome::kFailed ? t->on_failed : t->on_timeout;
+  // A task boundary: a plan offered meanwhile is taken here, and the task's transition is the new
+  // plan's (if the new plan still has the task; else the old one's).
+  Task ended = *current();
+  if (offered_) {
+    mission_ = std::move(*offered_);
+    offered_.reset();
+    if (const Task* in_new = mission_.find(ended.id)) ended = *in_new;
+  }
+  const Task* t = &ended;
+  const std::string to = outcome == Outcome::kDone ? t->on_done : outcome == Outcome::kFailed ? t->on_failed : t->on_timeout;
   char line[256];
   std::snprintf(line, sizeof line, "%s: %s at %.1f s (%s)", current_.c_str(), to_string(outcome), t_s, why.c_str());
   history_.push_back(line);

@@ -5,25 +5,11 @@
 #include <cmath>
 
 #include "devre/runtime/scenario.h"
+#include "plan_idl.h"
 #include "world/world_file.h"
 
 namespace devre {
 namespace {
-
-using execution_core::Event;
-
-std::optional<Event> to_core(mission::EventKind kind) {
-  switch (kind) {
-    case mission::EVENT_POSITION_REACHED: return Event::kPositionReached;
-    case mission::EVENT_DEPTH_REACHED: return Event::kDepthReached;
-    case mission::EVENT_TIMEOUT: return Event::kTimeout;
-    case mission::EVENT_OBSTACLE: return Event::kObstacle;
-    case mission::EVENT_SENSOR_STALE: return Event::kSensorStale;
-    case mission::EVENT_BOTTLE_LOW: return Event::kBottleLow;
-    case mission::EVENT_OPERATOR: return Event::kOperator;
-    default: return std::nullopt;  // task done / failed: ours
-  }
-}
 
 mission::MissionState to_idl(execution_core::MissionState s) {
   using S = execution_core::MissionState;
@@ -70,6 +56,7 @@ void ExecutionComponent::configure(const ComponentConfig& config) {
 
 void ExecutionComponent::activate(Context& ctx) {
   events_in_ = ctx.bus().reader(topics::kMissionEvents, 64);
+  plans_in_ = ctx.bus().reader(topics::kMissionPlan, 8);
   requests_in_ = ctx.bus().reader(topics::kMissionRequest, 16);
   nav_in_ = ctx.bus().reader(topics::kNavState, 32);
   commands_out_ = ctx.bus().writer(topics::kBehaviors, ctx.identity());
@@ -77,7 +64,7 @@ void ExecutionComponent::activate(Context& ctx) {
   events_out_ = ctx.bus().writer(topics::kMissionEvents, ctx.identity());
   executor_.emplace(*mission_);
   start_ns_ = ctx.now_ns();
-  if (autostart_) apply(ctx, executor_->start(0.0));
+  autostarted_ = !autostart_;
 }
 
 void ExecutionComponent::apply(Context& ctx, const execution_core::Step& step) {
@@ -116,6 +103,10 @@ void ExecutionComponent::apply(Context& ctx, const execution_core::Step& step) {
 void ExecutionComponent::step(Context& ctx) {
   const double t = static_cast<double>(ctx.now_ns() - start_ns_) * 1e-9;
   for (auto& n : nav_in_.take()) nav_ = std::move(n);
+  if (!autostarted_) {  // in the first step, not at activation: every reader is there by then
+    autostarted_ = true;
+    apply(ctx, executor_->start(t));
+  }
   for (const auto& r : requests_in_.take()) {
     switch (r.kind()) {
       case mission::REQUEST_START: apply(ctx, executor_->start(t)); break;
@@ -125,8 +116,14 @@ void ExecutionComponent::step(Context& ctx) {
       default: break;  // the deliberative layer's
     }
   }
+  for (const auto& p : plans_in_.take()) {  // the deliberative layer's: taken at the next boundary
+    if (p.revision() <= offered_revision_) continue;
+    offered_revision_ = p.revision();
+    executor_->offer(from_idl(p));
+    spdlog::info("{}: plan revision {} offered ({}); taken at the next task boundary", ctx.name(), p.revision(), p.reason());
+  }
   for (const auto& e : events_in_.take()) {
-    if (const auto ev = to_core(e.kind())) apply(ctx, executor_->event(t, *ev, e.task_id(), e.detail()));
+    if (const auto ev = event_from_idl(e.kind())) apply(ctx, executor_->event(t, *ev, e.task_id(), e.detail()));
   }
   apply(ctx, executor_->tick(t));
 
@@ -143,6 +140,7 @@ void ExecutionComponent::step(Context& ctx) {
 
 void ExecutionComponent::shutdown() {
   events_in_.reset();
+  plans_in_.reset();
   requests_in_.reset();
   nav_in_.reset();
   commands_out_.reset();

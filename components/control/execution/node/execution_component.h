@@ -5,12 +5,13 @@
 // duration.
 //
 //   reads   mission/events (the task in force's: its id), mission/request (start, pause,
-//           resume, abort), nav/state (progress)
+//           resume, abort), nav/state (progress), mission/plan (the deliberative layer's
+//           revisions: each taken at the next task boundary, never mid-task)
 //   writes  control/behaviors (one command per state entered, the complete set, task_id = the
 //           task), mission/status (at rate_hz: state, current task, elapsed, progress, history),
 //           mission/events (EVENT_TASK_DONE / EVENT_TASK_FAILED when a task ends)
 //   params  rate_hz    [Hz], default 10
-//           autostart  start the mission at activation, default true (false: wait for
+//           autostart  start the mission at the first step, default true (false: wait for
 //                      REQUEST_START)
 // The mission is the scenario's `mission:` file. Its tasks' behaviours must be the reactive
 // layer's (the scenario's reactive section, when it has one) and its waypoints in water (the
@@ -37,12 +38,14 @@ class ExecutionComponent final : public Component {
   void apply(Context& ctx, const execution_core::Step& step);
 
   double rate_hz_ = 10.0;
-  bool autostart_ = true;
+  bool autostart_ = true, autostarted_ = false;
   std::optional<execution_core::Mission> mission_;
   std::optional<execution_core::Executor> executor_;
   std::optional<nav::NavState> nav_;
   std::int64_t start_ns_ = 0;
   Reader<mission::MissionEvent> events_in_;
+  Reader<mission::MissionPlan> plans_in_;
+  std::uint32_t offered_revision_ = 0;
   Reader<mission::MissionRequest> requests_in_;
   Reader<nav::NavState> nav_in_;
   Writer<control::BehaviorCommand> commands_out_;
