@@ -91,8 +91,10 @@ TEST(Experiment2, TheDockMissionPassesItsWaypointsKeepsOffThePierAndMapsIt) {
   EXPECT_GE(closest, 2.0);
 
   // The local map against the pier's true walls, near the pier (the shores and rocks are other
-  // walls): precision, occupied cells within 0.5 m of a wall; recall, points of the walls every
-  // 0.1 m, where the sonar swept (a known cell within 0.5 m), with an occupied cell within 0.5 m.
+  // walls): precision, occupied cells within 0.5 m of a wall; recall, points every 0.1 m of the
+  // wall the sonar swept, the south one the leg's port transducer faces (the others it sees only
+  // edge-on, at the corners, which returns no echo), where the map knows a cell within 0.5 m,
+  // with an occupied cell within 0.5 m.
   const auto cells = read_numbers(out / "local_map.csv", 3);
   ASSERT_FALSE(cells.empty());
   std::vector<std::array<double, 2>> occupied, known;
@@ -117,9 +119,6 @@ TEST(Experiment2, TheDockMissionPassesItsWaypointsKeepsOffThePierAndMapsIt) {
     }
   };
   walk(39, 12, 39, 31);
-  walk(39, 31, 44, 31);
-  walk(44, 31, 44, 12);
-  walk(44, 12, 39, 12);
   ASSERT_GT(occupied.size(), 0u);
   ASSERT_GT(swept, 100u);  // at least 10 m of wall seen
   const double precision = static_cast<double>(good) / static_cast<double>(occupied.size());

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -116,23 +117,40 @@ TEST(Reactive, GoToPointEndsWithinItsRadiusWhileKeepDepthHoldsThreeMetres) {
   }
   ASSERT_EQ(at[mission::EVENT_POSITION_REACHED].size(), 1u);
   ASSERT_EQ(at[mission::EVENT_DEPTH_REACHED].size(), 1u);
+  // "At the right moment": not before the navigation estimate first met the goal, and at most one
+  // reactive period (0.1 s, plus the 0.05 s between navigation samples) after it met it for good
+  // (every sample of the next 0.2 s: the estimate's noise can graze a threshold it then leaves).
   std::ifstream track(out / "track.csv");
   std::getline(track, line);
-  double first_there = -1, first_deep = -1;
+  std::vector<std::array<double, 4>> nav;  // t, x, y, depth
   while (std::getline(track, line)) {
-    std::vector<double> f;
     std::stringstream s(line);
     std::string x;
-    for (int i = 0; i < 4 && std::getline(s, x, ','); ++i) f.push_back(std::stod(x));
-    if (first_there < 0 && std::hypot(f[1] - 25.0, f[2] - 15.0) <= 1.0) first_there = f[0];
-    if (first_deep < 0 && std::abs(f[3] - 3.0) <= 0.3) first_deep = f[0];
+    std::array<double, 4> f{};
+    for (int i = 0; i < 4 && std::getline(s, x, ','); ++i) f[static_cast<std::size_t>(i)] = std::stod(x);
+    nav.push_back(f);
   }
-  std::printf("position reached at %.2f s (first within 1 m at %.2f s), depth at %.2f s (%.2f s)\n",
-              at[mission::EVENT_POSITION_REACHED][0], first_there, at[mission::EVENT_DEPTH_REACHED][0], first_deep);
+  const auto first_and_steady = [&](auto&& met) {
+    double first = -1, steady = -1;
+    for (std::size_t i = 0; i < nav.size() && steady < 0; ++i) {
+      if (!met(nav[i])) continue;
+      if (first < 0) first = nav[i][0];
+      bool holds = true;
+      for (std::size_t j = i; j < nav.size() && nav[j][0] <= nav[i][0] + 0.2; ++j) holds = holds && met(nav[j]);
+      if (holds) steady = nav[i][0];
+    }
+    return std::pair{first, steady};
+  };
+  const auto [first_there, steady_there] =
+      first_and_steady([](const auto& f) { return std::hypot(f[1] - 25.0, f[2] - 15.0) <= 1.0; });
+  const auto [first_deep, steady_deep] = first_and_steady([](const auto& f) { return std::abs(f[3] - 3.0) <= 0.3; });
+  std::printf("position reached at %.2f s (first within 1 m at %.2f s, for good at %.2f s), depth at %.2f s (%.2f s, %.2f s)\n",
+              at[mission::EVENT_POSITION_REACHED][0], first_there, steady_there, at[mission::EVENT_DEPTH_REACHED][0], first_deep,
+              steady_deep);
   EXPECT_GE(at[mission::EVENT_POSITION_REACHED][0], first_there);
-  EXPECT_LE(at[mission::EVENT_POSITION_REACHED][0], first_there + 0.1 + 1e-6);
+  EXPECT_LE(at[mission::EVENT_POSITION_REACHED][0], steady_there + 0.15 + 1e-6);
   EXPECT_GE(at[mission::EVENT_DEPTH_REACHED][0], first_deep);
-  EXPECT_LE(at[mission::EVENT_DEPTH_REACHED][0], first_deep + 0.1 + 1e-6);
+  EXPECT_LE(at[mission::EVENT_DEPTH_REACHED][0], steady_deep + 0.15 + 1e-6);
   const Row& end = rows.back();
   const double nav_miss = std::hypot(end.nav_x - 25.0, end.nav_y - 15.0);
   const double true_miss = std::hypot(end.true_x - 25.0, end.true_y - 15.0);
@@ -175,9 +193,11 @@ TEST(Reactive, OnPositionReachedTheHandlerSurfacesTheVehicle) {
   std::printf("position reached at %.2f s, surfaced at %.2f s\n", there, surfaced);
   EXPECT_GT(surfaced, there);
   EXPECT_LT(surfaced - there, 15.0);
-  // And it stays up: from the surface event on, the true depth stays below 0.3 m; above the
-  // surface the model has no free surface (garbi rises on), so the bound there is the depth
-  // loop's derived overshoot, 0.69 m (lowlevel_control_test).
+  // And it stays up: from the surface event on, the true depth of the hull's centre stays near
+  // its waterline, 0.447 m (the top at the surface: vehicle_model_test). It arrives there at up to
+  // the depth loop's 0.65 m/s of heave, into the waterline's spring k = B / H on the heave mass
+  // m + Z_wdot, lightly damped: it bobs by at most 0.65 sqrt(227 / 1640) = 0.24 m about it, and
+  // never leaves the water.
   std::ifstream track(out / "track.csv");
   std::getline(track, line);
   double deepest = -1e9, highest = 1e9;
@@ -191,8 +211,9 @@ TEST(Reactive, OnPositionReachedTheHandlerSurfacesTheVehicle) {
       highest = std::min(highest, std::stod(f[9]));
     }
   }
-  EXPECT_LE(deepest, 0.3);
-  EXPECT_GE(highest, -0.69);
+  std::printf("after surfacing: true depth between %.3f and %.3f m\n", highest, deepest);
+  EXPECT_LE(deepest, 0.447 + 0.65 * std::sqrt(227.0 / 1640.0));
+  EXPECT_GE(highest, 0.0);
 }
 
 // Wall following (scenarios/virtual_wall.yaml, the shipped scenario): the pier on port at a 3 m

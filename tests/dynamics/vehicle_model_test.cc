@@ -165,15 +165,16 @@ TEST(VehicleModel, RestoringForcesOfTheShippedVehicle) {
   const VehicleParams p = garbi();
   const VehicleModel model(p);
   const double net_n = p.buoyancy_n - p.weight_n();
-  // Level: only the net buoyancy, upwards (-z); CB and CG on one vertical, so no moment.
-  EXPECT_LT((model.restoring(Vector6d::Zero()) - vec6(0, 0, net_n, 0, 0, 0)).norm(), 1e-12);
+  // Level and submerged (10 m): only the net buoyancy, upwards (-z); CB and CG on one vertical,
+  // so no moment.
+  EXPECT_LT((model.restoring(vec6(0, 0, 10, 0, 0, 0)) - vec6(0, 0, net_n, 0, 0, 0)).norm(), 1e-12);
   // Rolled 10 deg: the righting moment -W BG sin(phi) (about the origin, where the net buoyancy at
   // the CB adds nothing because the CB is the origin).
   const double w_bg = p.weight_n() * (p.cog_G_m.z() - p.cob_G_m.z());
-  const Vector6d g = model.restoring(vec6(0, 0, 0, 10 * kDeg, 0, 0));
+  const Vector6d g = model.restoring(vec6(0, 0, 10, 10 * kDeg, 0, 0));
   EXPECT_NEAR(-g(3), -w_bg * std::sin(10 * kDeg), 1e-12);
   // At rest and level the heave row of M is decoupled: w_dot = -net / (m + Z_wdot).
-  const Vector6d a = model.acceleration(Vector6d::Zero(), Vector6d::Zero(), ThrusterVector::Zero());
+  const Vector6d a = model.acceleration(vec6(0, 0, 10, 0, 0, 0), Vector6d::Zero(), ThrusterVector::Zero());
   EXPECT_NEAR(a(2), -net_n / (p.mass_kg + p.added_mass(2)), 1e-15);
 }
 
@@ -212,6 +213,7 @@ void expect_rights_itself(int axis) {
   ASSERT_LT(zeta, 1.0);
 
   Vector6d eta0 = Vector6d::Zero();
+  eta0(2) = 10.0;  // submerged: the water surface plays no part
   eta0(axis) = angle0;
   DynamicsState s = model.make_state(eta0);
   auto energy = [&](const DynamicsState& x) {
@@ -383,11 +385,55 @@ TEST(VehicleModel, PositiveBuoyancyRisesAtTheAnalyticSpeed) {
   const double zw = p.damping_linear(2), zww = p.damping_quadratic(2);
   const double w_terminal = (-zw + std::sqrt(zw * zw + 4.0 * zww * net)) / (2.0 * zww);
   // Time constant near the terminal speed (m + Z_wdot) / (Z_w + 2 Z_ww w) ~ 5 s; 150 s is 30 of them.
-  // The model has no free surface, so start deep enough not to reach z = 0.
+  // Start deep enough not to reach the surface.
   DynamicsState s = model.make_state(vec6(0, 0, 50, 0, 0, 0));
   run(model, s, ThrusterVector::Zero(), p.dt_s, 15000);
   EXPECT_NEAR(s.nu(2), -w_terminal, 1e-9);
   EXPECT_GT(s.eta(2), 0.0);
+}
+
+// The water surface: the buoyancy scales with the submerged fraction of the hull's height H, so
+// the buoyant vehicle rises and floats where B f = W, its centre at z* = H W / B - H / 2 (0.447 m
+// for GARBI: the top 3 mm out of the water), and settles there; pushed up with full vertical
+// thrust it stays in the water too (the propellers lose their thrust as they leave it).
+TEST(VehicleModel, ABuoyantVehicleFloatsAtItsWaterlineAndCannotLeaveTheWater) {
+  const VehicleParams p = garbi();
+  const VehicleModel model(p);
+  const double h = p.dimensions_m.z();
+  const double z_float = h * p.weight_n() / p.buoyancy_n - 0.5 * h;
+  EXPECT_NEAR(model.submerged_fraction(10.0), 1.0, 0.0);
+  EXPECT_NEAR(model.submerged_fraction(0.0), 0.5, 1e-15);
+  EXPECT_NEAR(model.submerged_fraction(-h), 0.0, 0.0);
+  DynamicsState s = model.make_state(vec6(0, 0, 5, 0, 0, 0));
+  double highest = 1e9;
+  for (int i = 0; i < 30000; ++i) {  // 300 s: the rise (5 m at 0.056 m/s) and the settling
+    ASSERT_EQ(model.step(s, ThrusterVector::Zero(), p.dt_s), StepStatus::kOk);
+    highest = std::min(highest, s.eta(2));
+  }
+  std::printf("floats at %.4f m (analytic %.4f m), highest %.4f m\n", s.eta(2), z_float, highest);
+  EXPECT_NEAR(s.eta(2), z_float, 1e-3);
+  EXPECT_NEAR(s.nu(2), 0.0, 1e-4);
+  // It arrives at the rise speed w into the waterline's spring k = B / H (1640 N/m) on the heave
+  // mass m + Z_wdot (227 kg), lightly damped: it overshoots by at most w / w_n = w sqrt(m / k),
+  // 2.1 cm, and stays in the water.
+  const double k = p.buoyancy_n / h, m = p.mass_kg + p.added_mass(2);
+  const double w_rise = 0.056;  // vehicle file: Z_w w + Z_ww w^2 = B - W
+  EXPECT_GT(highest, z_float - w_rise * std::sqrt(m / k) - 1e-3);
+  // Full up-thrust on the vertical thrusters: still in the water (more than half submerged).
+  ThrusterVector up = ThrusterVector::Zero();
+  for (int i = 0; i < model.thruster_count(); ++i) {
+    if (std::abs(p.thrusters[static_cast<std::size_t>(i)].direction_G.z()) > 0.5) {
+      up(i) = -std::copysign(p.thrusters[static_cast<std::size_t>(i)].max_omega_radps,
+                             p.thrusters[static_cast<std::size_t>(i)].direction_G.z());
+    }
+  }
+  for (int i = 0; i < 6000; ++i) {
+    ASSERT_EQ(model.step(s, up, p.dt_s), StepStatus::kOk);
+    highest = std::min(highest, s.eta(2));
+  }
+  std::printf("with full up-thrust: %.4f m (highest %.4f m)\n", s.eta(2), highest);
+  EXPECT_LT(s.eta(2), z_float);  // pushed up a little
+  EXPECT_GT(highest, 0.0);       // its centre never out of the water
 }
 
 TEST(VehicleModel, KineticEnergyIsConservedWithoutDampingAndRestoring) {

@@ -131,12 +131,20 @@ Matrix6d VehicleModel::damping(const Vector6d& nu_r) const {
       .asDiagonal();
 }
 
+double VehicleModel::submerged_fraction(double depth_m) const {
+  if (!params_.terms.surface) return 1.0;
+  const double h = params_.dimensions_m.z();
+  return std::clamp((depth_m + 0.5 * h) / h, 0.0, 1.0);
+}
+
 Vector6d VehicleModel::restoring(const Vector6d& eta) const {
-  // Weight W at r_g and buoyancy B at r_b, both vertical in {E} (Fossen 2011 eq. 4.6).
+  // Weight W at r_g and buoyancy B at r_b, both vertical in {E} (Fossen 2011 eq. 4.6); B scaled
+  // by the submerged fraction at the surface.
   const Eigen::Vector3d k = AttitudeTrig(eta.tail<3>()).down_G();
+  const double f = submerged_fraction(eta(2));
   Vector6d g;
-  g.head<3>() = -(params_.weight_n() - params_.buoyancy_n) * k;
-  g.tail<3>() = -weight_moment_arm_.cross(k);
+  g.head<3>() = -(params_.weight_n() - f * params_.buoyancy_n) * k;
+  g.tail<3>() = -(params_.weight_n() * params_.cog_G_m - f * params_.buoyancy_n * params_.cob_G_m).cross(k);
   return g;
 }
 
@@ -162,7 +170,8 @@ Vector12d VehicleModel::derivative(const Vector12d& x, const Vector6d& tau, bool
   if (has_current_) current_G = trig.to_G(params_.current_E_mps);
   const double ur = u - current_G.x(), vr = v - current_G.y(), wr = w - current_G.z();
 
-  double k[6] = {tau(0), tau(1), tau(2), tau(3), tau(4), tau(5)};  // eq. 2: K = B u - C nu - D nu - g
+  const double wet = submerged_fraction(x(2));  // 1 below the surface
+  double k[6] = {wet * tau(0), wet * tau(1), wet * tau(2), wet * tau(3), wet * tau(4), wet * tau(5)};  // K = B u - C nu - D nu - g
   if (params_.terms.coriolis) {
     double p_rb[6];  // M_RB nu
     for (int i = 0; i < 6; ++i) {
@@ -184,8 +193,10 @@ Vector12d VehicleModel::derivative(const Vector12d& x, const Vector6d& tau, bool
   }
   if (params_.terms.restoring) {  // g(eta): W at r_g, B at r_b, vertical in {E}
     const Eigen::Vector3d down = trig.down_G();
-    const double net = params_.weight_n() - params_.buoyancy_n;
-    const Eigen::Vector3d& a = weight_moment_arm_;
+    const double net = params_.weight_n() - wet * params_.buoyancy_n;
+    const Eigen::Vector3d a = wet == 1.0 ? weight_moment_arm_
+                                         : Eigen::Vector3d(params_.weight_n() * params_.cog_G_m -
+                                                           wet * params_.buoyancy_n * params_.cob_G_m);
     k[0] += net * down.x();
     k[1] += net * down.y();
     k[2] += net * down.z();

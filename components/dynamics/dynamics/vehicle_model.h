@@ -22,8 +22,11 @@
 // D(nu_r) is diagonal: linear, quadratic (|nu_r,i|) and lift (|u_r|: the hull's cross-flow lift,
 // which damps sway, heave, pitch and yaw in proportion to the surge speed and vanishes at rest).
 //
-// Not modelled: the free surface (at z < 0 the vehicle is still fully submerged; the caller or the
-// world decides what the surface does), thruster-hull interaction, cross-coupled damping.
+// The water surface at z = 0 (ModelTerms::surface): the submerged fraction of the hull's height,
+// f = clamp((z + H/2) / H, 0, 1), scales the buoyancy and the thrust; the vehicle floats where
+// B f = W (GARBI: its centre 0.447 m deep, the top at the surface). Waves, the centre of buoyancy's
+// shift and the added mass' change at the surface are not modelled.
+// Not modelled: contact with the terrain, thruster-hull interaction, cross-coupled damping.
 //
 // Propellers: the command is limited to +/-max_omega_radps (counted in saturated_steps) and the
 // propeller speed follows it at most max_slew_radps2; the resulting speed is held over the step.
@@ -113,6 +116,7 @@ class VehicleModel {
   Matrix6d coriolis_added_mass(const Vector6d& nu_r) const;                   // C_A(nu_r)
   Matrix6d damping(const Vector6d& nu_r) const;                               // D(nu_r)
   Vector6d restoring(const Vector6d& eta) const;                              // g(eta)
+  double submerged_fraction(double depth_m) const;  // of the hull, at its centre's depth (1 below)
   double kinetic_energy(const Vector6d& nu) const { return 0.5 * nu.dot(m_ * nu); }
 
  private:

@@ -76,6 +76,11 @@ struct ModelTerms {
   bool coriolis = true;   // C_RB(nu) + C_A(nu_r)
   bool damping = true;    // D(nu_r)
   bool restoring = true;  // g(eta)
+  // The water surface at z = 0: the hull's submerged fraction (of the envelope's height H, its
+  // centre at depth z: clamp((z + H/2) / H, 0, 1)) scales the buoyancy and the thrust (a
+  // propeller out of the water pushes nothing), so a buoyant vehicle floats with its top at the
+  // surface and cannot leave the water.
+  bool surface = true;
 };
 
 struct VehicleParams {
