@@ -17,7 +17,7 @@ endif()
 # The dynamics engine's component (the core library is components/dynamics).
 add_library(devre_dynamics STATIC dynamics/node/dynamics_component.cc)
 target_include_directories(devre_dynamics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dynamics/node)
-target_link_libraries(devre_dynamics PUBLIC devre_runtime devre_dynamics_core PRIVATE spdlog::spdlog devre_warnings)
+target_link_libraries(devre_dynamics PUBLIC devre_runtime devre_dynamics_core devre_world_core PRIVATE spdlog::spdlog devre_warnings)
 
 # Every component kind the devre executable can host.
 add_library(devre_components STATIC registry.cc)

@@ -339,6 +339,26 @@ TEST(Reactive, MonitorsAndTimersFireOnceAndTheirHandlersReact) {
   EXPECT_NEAR(first_status(b, "turn", false, timeout + 0.2), stale + 0.1, 1e-6);
 }
 
+// The vehicle meets the world (tests/data/scenarios/contact_pier.yaml): driven north into the
+// pier's south face (x = 39) at 1 m/s, the dynamics stop its bow there (its centre 0.65 m short of
+// the face, within one step's travel) and report the contact; it stays pressed against it.
+TEST(Reactive, AVehicleDrivenIntoThePierStopsAtItsFaceAndTheContactIsReported) {
+  const auto out = std::filesystem::current_path() / "out/contact_pier";
+  std::filesystem::remove_all(out);
+  const auto r = run_lockstep("tests/data/scenarios/contact_pier.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("dynamics: contact 1 with the wall at (38.3"), std::string::npos) << r.err;
+  const Table t = read_table(out / "track.csv");
+  double furthest = -1e9;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    if (t.has(i, "true_x_m")) furthest = std::max(furthest, t.num(i, "true_x_m"));
+  }
+  const double face = 39.0 - 0.65;  // the bow's corners at the face
+  std::printf("furthest north %.3f m (the face reached at %.2f m)\n", furthest, face);
+  EXPECT_LE(furthest, face + 1.0 * 0.01 + 1e-3);
+  EXPECT_GE(t.num(t.rows.size() - 1, "true_x_m"), face - 0.1);
+}
+
 // Over a real bus, in real time: the reactive component fed a navigation estimate, commanded
 // over control/behaviors; bad commands are rejected and counted and change nothing.
 class ReactiveNode : public test::ScenarioHostTest {

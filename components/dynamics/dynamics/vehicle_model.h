@@ -26,7 +26,8 @@
 // f = clamp((z + H/2) / H, 0, 1), scales the buoyancy and the thrust; the vehicle floats where
 // B f = W (GARBI: its centre 0.447 m deep, the top at the surface). Waves, the centre of buoyancy's
 // shift and the added mass' change at the surface are not modelled.
-// Not modelled: contact with the terrain, thruster-hull interaction, cross-coupled damping.
+// Not modelled here: contact with the terrain (the dynamics component's, from the world), thruster-hull
+// interaction, cross-coupled damping.
 //
 // Propellers: the command is limited to +/-max_omega_radps (counted in saturated_steps) and the
 // propeller speed follows it at most max_slew_radps2; the resulting speed is held over the step.

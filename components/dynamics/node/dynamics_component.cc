@@ -5,12 +5,17 @@
 #include <cmath>
 
 #include "devre/runtime/scenario.h"
+#include "world/world_file.h"
 
 namespace devre {
 
 void DynamicsComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
   s.allow_keys({"publish_rate_hz", "command_timeout_s", "initial_position_m", "initial_orientation_deg"});
+  terrain_.reset();
+  if (config.scenario != nullptr && config.scenario->world()) {
+    terrain_ = std::make_shared<world::HeightMap>(world::load_world(*config.scenario->world()).map);
+  }
   if (config.scenario == nullptr) throw std::logic_error("dynamics needs its scenario");
   params_ = dynamics::load_vehicle(config.scenario->require_vehicle(config.name));
   publish_rate_hz_ = s.number_or("publish_rate_hz", 50.0, {0.0, 1.0 / params_->dt_s, true});
@@ -32,6 +37,21 @@ void DynamicsComponent::activate(Context& ctx) {
   thrusters_in_ = ctx.bus().reader(topics::kSimThrusters, 64);
   state_out_ = ctx.bus().writer(topics::kSimState, ctx.identity());
   if (!ctx.lockstep()) clock_out_ = ctx.bus().writer(topics::kSimClock, ctx.identity());
+  contact_out_ = ctx.bus().writer(topics::kSimContact, ctx.identity());
+  hull_G_m_.clear();
+  const Eigen::Vector3d half = 0.5 * params_->dimensions_m;
+  for (int i = 0; i < 8; ++i) {
+    hull_G_m_.emplace_back(i & 1 ? half.x() : -half.x(), i & 2 ? half.y() : -half.y(), i & 4 ? half.z() : -half.z());
+  }
+  for (int a = 0; a < 3; ++a) {
+    for (const double side : {-1.0, 1.0}) {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      c(a) = side * half(a);
+      hull_G_m_.push_back(c);
+    }
+  }
+  in_contact_ = false;
+  contacts_ = 0;
   dt_ns_ = s_to_ns(params_->dt_s);
   start_ns_ = ctx.now_ns();
   sim_ns_ = 0;
@@ -81,6 +101,7 @@ void DynamicsComponent::step(Context& ctx) {
     todo = max_steps;
   }
   for (std::int64_t k = 0; k < todo; ++k) {
+    const dynamics::Vector6d before = state_.eta;
     const auto status = model_->step(state_, cmd, params_->dt_s);
     if (status != dynamics::StepStatus::kOk) {
       diverged_ = true;
@@ -92,8 +113,70 @@ void DynamicsComponent::step(Context& ctx) {
       return;
     }
     sim_ns_ += dt_ns_;
+    if (terrain_) {
+      const double speed = state_.nu.head<3>().norm();
+      const auto met = contact(before);
+      if (met && !in_contact_) {
+        ++contacts_;
+        sim::Contact c;
+        c.position_E_m().x(state_.eta(0));
+        c.position_E_m().y(state_.eta(1));
+        c.position_E_m().z(state_.eta(2));
+        c.surface(*met);
+        c.speed_mps(speed);
+        c.count(contacts_);
+        c.header().stamp_ns(start_ns_ + sim_ns_);
+        contact_out_.write(c);
+        spdlog::info("{}: contact {} with the {} at ({:.2f}, {:.2f}, {:.2f}) m, {:.2f} m/s", ctx.name(), contacts_, *met,
+                     state_.eta(0), state_.eta(1), state_.eta(2), speed);
+      }
+      in_contact_ = met.has_value();
+    }
   }
   publish(ctx);
+}
+
+bool DynamicsComponent::in_terrain(const dynamics::Vector6d& eta) const {
+  const double cr = std::cos(eta(3)), sr = std::sin(eta(3)), cp = std::cos(eta(4)), sp = std::sin(eta(4));
+  const double cy = std::cos(eta(5)), sy = std::sin(eta(5));
+  Eigen::Matrix3d r;  // {G} -> {E}, ZYX
+  r << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr, -sp,
+      cp * sr, cp * cr;
+  for (const auto& p_G : hull_G_m_) {
+    const Eigen::Vector3d p = eta.head<3>() + r * p_G;
+    const auto bottom = terrain_->depth_at(p.x(), p.y());
+    if (bottom && p.z() > *bottom) return true;  // below the bottom, or inside what reaches above it
+  }
+  return false;
+}
+
+std::optional<std::string> DynamicsComponent::contact(const dynamics::Vector6d& before) {
+  if (!in_terrain(state_.eta)) return std::nullopt;
+  dynamics::Vector6d eta = state_.eta, nu = state_.nu;
+  std::string surface;
+  dynamics::Vector6d back_xy = eta;
+  back_xy.head<2>() = before.head<2>();
+  dynamics::Vector6d back_z = eta;
+  back_z(2) = before(2);
+  if (!in_terrain(back_xy)) {  // a wall: undo the horizontal move, stop surge and sway
+    eta = back_xy;
+    nu(0) = nu(1) = 0.0;
+    surface = "wall";
+  } else if (!in_terrain(back_z)) {  // the bottom: undo the vertical move, stop heave
+    eta = back_z;
+    nu(2) = 0.0;
+    surface = "bottom";
+  } else {  // both (or a corner): undo the move
+    eta.head<3>() = before.head<3>();
+    nu.head<3>().setZero();
+    surface = "bottom";
+  }
+  const auto step = state_.step;
+  const auto tau = state_.tau;
+  state_ = model_->make_state(eta, nu);
+  state_.step = step;
+  state_.tau = tau;
+  return surface;
 }
 
 void DynamicsComponent::publish(Context& ctx) {
@@ -141,6 +224,8 @@ void DynamicsComponent::shutdown() {
   thrusters_in_.reset();
   state_out_.reset();
   clock_out_.reset();
+  contact_out_.reset();
+  if (contacts_ > 0) spdlog::info("dynamics: {} contacts with the terrain", contacts_);
 }
 
 }  // namespace devre

@@ -3,7 +3,8 @@
 //
 //   reads   sim/thrusters (propeller speeds applied by the actuators)
 //   writes  sim/state (truth: pose, velocity, acceleration); in real time also sim/clock (in
-//           lockstep the host's clock master publishes it)
+//           lockstep the host's clock master publishes it); sim/contact when the hull meets the
+//           world's terrain
 //   params  publish_rate_hz     loop and sim/state rate [Hz], default 50
 //           command_timeout_s   applied speeds older than this count as zero [s], default 0.5
 //           initial_position_m  [x, y, z] in {E}, default [0, 0, 0]
@@ -16,11 +17,20 @@
 // (skipped_ns). A model step that diverges (non-finite state) puts the component in FAULT for
 // good and it stops publishing. A command that is not finite or has the wrong number of
 // thrusters is rejected and counted.
+// With a world in the scenario the hull (the corners and face centres of its envelope box) meets
+// its terrain: a step that would take a hull point below the bottom or into the pier is undone
+// horizontally (a wall: surge and sway stopped) or vertically (the bottom: heave stopped), or
+// both, so the vehicle stops at the face; each contact that begins is logged, counted and written
+// on sim/contact.
 
+#include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "devre/runtime/component.h"
 #include "dynamics/vehicle_model.h"
+#include "world/height_map.h"
 
 namespace devre {
 
@@ -37,6 +47,9 @@ class DynamicsComponent final : public Component {
 
  private:
   void publish(Context& ctx);
+  // After a step from `before`: keeps the hull out of the terrain; returns the surface it met.
+  std::optional<std::string> contact(const dynamics::Vector6d& before);
+  bool in_terrain(const dynamics::Vector6d& eta) const;
 
   std::optional<dynamics::VehicleParams> params_;
   std::optional<dynamics::VehicleModel> model_;
@@ -54,6 +67,11 @@ class DynamicsComponent final : public Component {
   std::int64_t skipped_ns_ = 0;  // scenario time skipped in real time [ns]
   bool diverged_ = false;
 
+  std::shared_ptr<const world::HeightMap> terrain_;
+  std::vector<Eigen::Vector3d> hull_G_m_;  // hull points in {G}
+  bool in_contact_ = false;
+  std::uint64_t contacts_ = 0;
+  Writer<sim::Contact> contact_out_;
   Reader<sim::AppliedThrusters> thrusters_in_;
   Writer<sim::State> state_out_;
   Writer<system::Clock> clock_out_;

@@ -10,6 +10,8 @@ const Topic<sim::State, sim::StatePubSubType> kSimState{
 const Topic<sim::AppliedThrusters, sim::AppliedThrustersPubSubType> kSimThrusters{
     {"sim/thrusters", "devre::sim::AppliedThrusters", qos::kState,
      "propeller speeds applied by the virtual actuators"}};
+const Topic<sim::Contact, sim::ContactPubSubType> kSimContact{
+    {"sim/contact", "devre::sim::Contact", qos::kEvent, "the hull met the world's terrain and was stopped there"}};
 const Topic<system::Clock, system::ClockPubSubType> kSimClock{
     {"sim/clock", "devre::system::Clock", qos::kState, "scenario clock"}};
 const Topic<sensors::Heading, sensors::HeadingPubSubType> kCompass{
@@ -69,7 +71,8 @@ const std::vector<TopicInfo>& all() {
       kThrusterCommand.info, kNavState.info,     kNavCalibration.info, kSetpoint.info,
       kBehaviors.info,     kBehaviorStatus.info, kMissionPlan.info,    kMissionStatus.info,
       kMissionEvents.info, kMissionRequest.info, kLocalMap.info,       kTeleop.info,
-      kCalibrationCommand.info, kSources.info,   kHealth.info,         kLockstep.info};
+      kCalibrationCommand.info, kSources.info,   kHealth.info,         kLockstep.info,
+      kSimContact.info};
   return kAll;
 }
 

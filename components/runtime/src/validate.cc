@@ -94,6 +94,10 @@ Result invalid(const sim::State& s) {
                 vec("water_current_E_mps", s.water_current_E_mps())});
 }
 
+Result invalid(const sim::Contact& s) {
+  return first({vec("position_E_m", s.position_E_m()), finite({{"speed_mps", s.speed_mps()}})});
+}
+
 Result invalid(const sim::AppliedThrusters& s) {
   for (std::size_t i = 0; i < s.omega_radps().size(); ++i) {
     if (!std::isfinite(s.omega_radps()[i])) return Invalid{"omega_radps[" + std::to_string(i) + "]", "not finite"};

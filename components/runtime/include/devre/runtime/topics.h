@@ -58,6 +58,7 @@ namespace topics {
 // Simulator (MMVVE)
 extern const Topic<sim::State, sim::StatePubSubType>                          kSimState;
 extern const Topic<sim::AppliedThrusters, sim::AppliedThrustersPubSubType>    kSimThrusters;
+extern const Topic<sim::Contact, sim::ContactPubSubType>                      kSimContact;
 extern const Topic<system::Clock, system::ClockPubSubType>                    kSimClock;
 // Sensors, real or virtual
 extern const Topic<sensors::Heading, sensors::HeadingPubSubType>              kCompass;

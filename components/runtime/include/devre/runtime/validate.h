@@ -22,6 +22,7 @@ struct Invalid {
 
 std::optional<Invalid> invalid(const sim::State& s);
 std::optional<Invalid> invalid(const sim::AppliedThrusters& s);
+std::optional<Invalid> invalid(const sim::Contact& s);
 std::optional<Invalid> invalid(const system::Clock& s);
 std::optional<Invalid> invalid(const sensors::Heading& s);
 std::optional<Invalid> invalid(const sensors::WaterSpeed& s);
