@@ -20,8 +20,8 @@ void SourcesComponent::configure(const ComponentConfig& config) {
   for (const auto& item : s.child("schedule").items()) {
     item.allow_keys({"at_s", "set"});
     Change c;
-    c.at_ns = s_to_ns(item.number("at_s", Range::between(previous_s, 1e9)));
-    previous_s = item.number("at_s");
+    previous_s = item.number("at_s", Range::between(previous_s, 1e9));  // in order
+    c.at_ns = s_to_ns(previous_s);
     for (const auto& [device, mode] : item.child("set").entries()) {
       const bool known = std::any_of(current_.entries().begin(), current_.entries().end(),
                                      [&](const auto& e) { return e.device_id() == device; });

@@ -127,7 +127,6 @@ Replan replan(const Mission& mission, const std::string& current, const Point3& 
       }
     }
     chain.erase(std::remove_if(chain.begin(), chain.end(), [&](const Task& t) { return t.id == *failed; }), chain.end());
-    for (auto& t : chain) *std::find_if(m.tasks.begin(), m.tasks.end(), [&](const Task& x) { return x.id == t.id; }) = t;
     for (auto& t : chain) t = *m.find(t.id);  // with the transitions re-linked
     why.push_back("skipped " + *failed + " (failed)");
   }

@@ -6,8 +6,6 @@
 namespace devre::reactive_core {
 namespace {
 
-double wrap180(double deg) { return std::remainder(deg, 360.0); }
-
 // Parameters that must be > 0 (the others may be any finite number).
 bool must_be_positive(const std::string& param) {
   return param == "radius_m" || param == "speed_mps" || param == "tolerance_m" || param == "distance_m" ||

@@ -5,10 +5,11 @@
 namespace devre::reactive_core {
 namespace {
 
-double wrap180(double deg) { return std::remainder(deg, 360.0); }
 constexpr double kDeg = M_PI / 180.0;
 
 }  // namespace
+
+double wrap180(double deg) { return std::remainder(deg, 360.0); }
 
 Point2 hit_point(double x_m, double y_m, double heading_deg, double mount_x_m, double mount_y_m, double axis_x,
                  double axis_y, double range_m) {

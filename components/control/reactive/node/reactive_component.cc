@@ -67,7 +67,6 @@ void ReactiveComponent::configure(const ComponentConfig& config) {
     monitors.nav_stale_s = m->number_or("nav_stale_s", 1.0, Range::positive());
   }
   monitors_ = reactive_core::Monitors(monitors);
-  nav_stale_ns_ = s_to_ns(monitors.nav_stale_s);
   on_.clear();
   if (auto on = s.find("on")) {
     std::vector<std::string> events;
@@ -219,7 +218,7 @@ void ReactiveComponent::step(Context& ctx) {
   const double now_s = static_cast<double>(ctx.now_ns()) * 1e-9;
   pending_.clear();
   run_monitors(ctx);
-  const bool nav_fresh = nav_ && ctx.now_ns() - nav_seen_ns_ <= nav_stale_ns_;
+  const bool nav_fresh = nav_ && ctx.now_ns() - nav_seen_ns_ <= s_to_ns(monitors_.config().nav_stale_s);
   if (nav_fresh) {
     reactive_core::Perception in;
     in.t_s = now_s;

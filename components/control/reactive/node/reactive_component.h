@@ -94,7 +94,6 @@ class ReactiveComponent final : public Component {
   std::int64_t teleop_seen_ns_ = 0, teleop_timeout_ns_ = 300'000'000;
   // Monitors (reactive/monitors.h).
   reactive_core::Monitors monitors_;
-  std::int64_t nav_stale_ns_ = 1'000'000'000;
   std::optional<double> bottle_bar_;
 };
 
