@@ -13,6 +13,8 @@
 #include "mapper_component.h"
 #include "navigation_component.h"
 #include "state_sensor_component.h"
+#include "recorder_component.h"
+#include "replay_component.h"
 #include "setpoints_component.h"
 #include "sonar_component.h"
 #include "system/clock_component.h"
@@ -42,6 +44,10 @@ void register_builtin_components(ComponentRegistry& registry) {
                [] { return std::make_unique<ExecutionComponent>(); });
   registry.add("deliberative", Role::kControl, "re-plans the mission (free waypoints, added tasks, failures) -> mission/plan",
                [] { return std::make_unique<DeliberativeComponent>(); });
+  registry.add("recorder", Role::kControl, "records topics to an MCAP file (Foxglove, devre info/replay/diff)",
+               [] { return std::make_unique<RecorderComponent>(); });
+  registry.add("replay", Role::kControl, "publishes a recording again, marked replay (also a device's source: replay)",
+               [] { return std::make_unique<ReplayComponent>(); });
   registry.add("depth_log", Role::kControl, "records a depth experiment: CSV and figure at the end",
                [] { return std::make_unique<DepthLogComponent>(); });
   registry.add("track_log", Role::kControl, "records heading and track, navigated and true: CSV and figures at the end",

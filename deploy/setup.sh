@@ -19,7 +19,7 @@ JOBS=${JOBS:-$(nproc)}
 PACKAGES=(
   build-essential cmake pkg-config git bc
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
-  libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libpng-dev
+  libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libpng-dev libzstd-dev liblz4-dev zlib1g-dev
   libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev libfuzzylite-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )

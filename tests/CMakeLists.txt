@@ -38,7 +38,7 @@ endif()
 # The core/node split: every core library's link closure, for core_split_test (no Fast DDS, no
 # runtime in any of them).
 set(DEVRE_CORE_LIBRARIES devre_config devre_scenario devre_image devre_dynamics_core devre_sensors_core devre_actuators_core
-  devre_navigation_core devre_lowlevel_core devre_reactive_core devre_execution_core devre_experiment_core devre_world_core)
+  devre_navigation_core devre_lowlevel_core devre_reactive_core devre_execution_core devre_experiment_core devre_world_core devre_mcap)
 function(devre_link_closure target out)
   set(seen "")
   set(todo ${target})

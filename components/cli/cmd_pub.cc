@@ -139,7 +139,8 @@ Action add_pub(CLI::App& app) {
     auto next = std::chrono::steady_clock::now();
     std::uint64_t seq = 0;
     while ((count == 0 || seq < count) && std::chrono::steady_clock::now() < end) {
-      RawSample raw{encoded(++seq)};
+      RawSample raw;
+      raw.bytes = encoded(++seq);
       writer->write(&raw);
       next += period;
       const auto wait = next - std::chrono::steady_clock::now();

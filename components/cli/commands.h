@@ -23,6 +23,13 @@ Action add_echo(CLI::App& app);
 Action add_source(CLI::App& app);
 Action add_pub(CLI::App& app);
 Action add_world(CLI::App& app);
+Action add_record(CLI::App& app);
+Action add_replay(CLI::App& app);
+Action add_info(CLI::App& app);
+Action add_recover(CLI::App& app);
+Action add_export(CLI::App& app);
+Action add_plot(CLI::App& app);
+Action add_diff(CLI::App& app);
 
 // Options every bus-facing subcommand shares.
 struct BusOptions {

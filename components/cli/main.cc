@@ -54,6 +54,13 @@ int main(int argc, char** argv) {
   add("echo", "print the samples of a topic", devre::cli::add_echo);
   add("pub", "publish a sample given as JSON, once or at a rate", devre::cli::add_pub);
   add("source", "switch one sensor or actuator to real, virtual or off while running", devre::cli::add_source);
+  add("record", "record topics into an MCAP file (opens in Foxglove Studio and Lichtblick)", devre::cli::add_record);
+  add("replay", "publish a recording again, marked replay, in real time or in lockstep", devre::cli::add_replay);
+  add("info", "what a recording holds: topics, types, counts, rates, time span, and whether it is complete", devre::cli::add_info);
+  add("recover", "rewrite a recording left incomplete (a killed recorder) with its summary and index", devre::cli::add_recover);
+  add("export", "a topic of a recording as CSV or JSON lines, decoded with the file's own schema", devre::cli::add_export);
+  add("plot", "fields of a topic of a recording against time, as a PNG", devre::cli::add_plot);
+  add("diff", "compare two recordings topic by topic; exit 1 when they differ beyond tolerance", devre::cli::add_diff);
   add("world", "world files: `devre world render WORLD -o map.png` draws the map view", devre::cli::add_world);
   try {
     app.parse(argc, argv);

@@ -34,7 +34,8 @@ const auto kTyped = std::make_tuple(
     &topics::kNavState, &topics::kNavCalibration, &topics::kSetpoint, &topics::kBehaviors,
     &topics::kBehaviorStatus, &topics::kMissionPlan, &topics::kMissionStatus, &topics::kMissionEvents,
     &topics::kMissionRequest, &topics::kLocalMap, &topics::kTeleop, &topics::kCalibrationCommand,
-    &topics::kSources, &topics::kHealth, &topics::kLockstep, &topics::kSimContact);
+    &topics::kSources, &topics::kHealth, &topics::kLockstep, &topics::kSimContact,
+    &topics::kRecorderCommand);
 
 template <typename F>
 void for_each_typed(F&& f) {

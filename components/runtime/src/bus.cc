@@ -85,6 +85,14 @@ Participant::~Participant() {
 
 eprosima::fastdds::dds::Topic* Participant::topic(const TopicInfo& info,
                                                   eprosima::fastdds::dds::TypeSupport type) {
+  // One participant registers a type name once: as bytes (raw) or as the generated type, not
+  // both (the second would silently get the first's serializer).
+  const bool raw = dynamic_cast<RawPubSubType*>(type.get()) != nullptr;
+  const auto kind = type_raw_.find(std::string(info.type_name));
+  if (kind != type_raw_.end() && kind->second != raw) {
+    throw BusError("topic " + std::string(info.name) + ": type " + std::string(info.type_name) + " is already used " +
+                   (kind->second ? "raw" : "typed") + " by this participant");
+  }
   auto it = topics_.find(info.name);
   if (it != topics_.end()) return it->second;
   if (type.get_type_name() != info.type_name) {
@@ -96,6 +104,7 @@ eprosima::fastdds::dds::Topic* Participant::topic(const TopicInfo& info,
                                        eprosima::fastdds::dds::TOPIC_QOS_DEFAULT);
   if (t == nullptr) throw BusError("cannot create topic " + std::string(info.name));
   topics_.emplace(std::string(info.name), t);
+  type_raw_[std::string(info.type_name)] = raw;
   return t;
 }
 
@@ -113,6 +122,7 @@ eprosima::fastdds::dds::DataWriter* Participant::raw_writer(const TopicInfo& inf
 Reader<RawSample> Participant::raw_reader(const TopicInfo& info, std::size_t capacity, Wakeup* wakeup, bool best_effort) {
   auto* t = topic(info, eprosima::fastdds::dds::TypeSupport(new RawPubSubType(std::string(info.type_name))));
   auto inbox = std::make_unique<detail::Inbox<RawSample>>(std::string(info.name), capacity, counters_, wakeup);
+  if (lockstep_) inbox->set_tick_clock(clock_);
   auto* r = subscriber_->create_datareader(t, reader_qos(info, best_effort), inbox.get(),
                                            eprosima::fastdds::dds::StatusMask::all());
   if (r == nullptr) throw BusError("cannot create raw reader for " + std::string(info.name));

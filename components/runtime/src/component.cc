@@ -128,7 +128,10 @@ std::vector<std::pair<const ComponentConfig*, std::unique_ptr<Component>>> insta
     }
   }
   for (const ComponentConfig* c : chosen) {
-    auto component = registry.find(c->kind)->make();
+    // A device whose source is a recording is hosted by the replay component, whatever its kind.
+    const auto* entry = registry.find(c->source == SourceMode::kReplay ? std::string("replay") : c->kind);
+    if (entry == nullptr) c->section.fail("source", "no replay component is registered");
+    auto component = entry->make();
     try {
       component->configure(*c);
     } catch (const ConfigError&) {

@@ -9,6 +9,7 @@ const char* to_string(SourceMode mode) {
     case SourceMode::kOff: return "off";
     case SourceMode::kReal: return "real";
     case SourceMode::kVirtual: return "virtual";
+    case SourceMode::kReplay: return "replay";
   }
   return "?";
 }

@@ -21,8 +21,29 @@ bool RawPubSubType::serialize(void* data, eprosima::fastrtps::rtps::SerializedPa
 }
 
 bool RawPubSubType::deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) {
-  auto& bytes = static_cast<RawSample*>(data)->bytes;
-  bytes.assign(payload->data, payload->data + payload->length);
+  auto* sample = static_cast<RawSample*>(data);
+  sample->bytes.assign(payload->data, payload->data + payload->length);
+  sample->header_.parse(sample->bytes);
+  return true;
+}
+
+bool RawHeader::parse(const std::vector<std::uint8_t>& bytes) {
+  *this = RawHeader{};
+  // Encapsulation CDR_LE (00 01), then stamp (int64 at 0), seq (uint64 at 8), source (enum, 32
+  // bits at 16), source_id (uint32 length at 20 counting its terminating NUL, characters at 24).
+  constexpr std::size_t kBody = 4;
+  if (bytes.size() < kBody + 24 || bytes[0] != 0 || bytes[1] != 1) return false;
+  auto le = [&](std::size_t at, int n) {
+    std::uint64_t v = 0;
+    for (int i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(bytes[kBody + at + i]) << (8 * i);
+    return v;
+  };
+  const std::uint64_t len = le(20, 4);
+  if (len == 0 || kBody + 24 + len > bytes.size()) return false;
+  stamp_ns_ = static_cast<std::int64_t>(le(0, 8));
+  seq_ = le(8, 8);
+  source_ = static_cast<std::int32_t>(le(16, 4));
+  source_id_.assign(reinterpret_cast<const char*>(bytes.data() + kBody + 24), len - 1);
   return true;
 }
 

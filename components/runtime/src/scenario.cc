@@ -30,6 +30,7 @@ std::string strip_digits(const std::string& s) {
 SourceMode parse_source(const std::string& s) {
   if (s == "real") return SourceMode::kReal;
   if (s == "virtual") return SourceMode::kVirtual;
+  if (s == "replay") return SourceMode::kReplay;
   return SourceMode::kOff;
 }
 
@@ -145,7 +146,7 @@ void Scenario::load_instances(const ConfigNode& section, Role section_role,
     std::vector<std::string> reserved{"kind"};
     if (sourced) {
       reserved.push_back("source");
-      std::string source = node.choice_or("source", "", {"real", "virtual", "off"});
+      std::string source = node.choice_or("source", "", {"real", "virtual", "off", "replay"});
       if (source.empty()) {
         if (mode_ == "virtual") source = "virtual";
         else if (mode_ == "real") source = "real";

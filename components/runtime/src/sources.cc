@@ -8,6 +8,7 @@ SourceMode from_idl(system::SourceMode mode) {
   switch (mode) {
     case system::SOURCE_MODE_REAL: return SourceMode::kReal;
     case system::SOURCE_MODE_VIRTUAL: return SourceMode::kVirtual;
+    case system::SOURCE_MODE_REPLAY: return SourceMode::kReplay;
     case system::SOURCE_MODE_OFF: return SourceMode::kOff;
   }
   return SourceMode::kOff;
@@ -17,6 +18,7 @@ system::SourceMode to_idl(SourceMode mode) {
   switch (mode) {
     case SourceMode::kReal: return system::SOURCE_MODE_REAL;
     case SourceMode::kVirtual: return system::SOURCE_MODE_VIRTUAL;
+    case SourceMode::kReplay: return system::SOURCE_MODE_REPLAY;
     case SourceMode::kOff: return system::SOURCE_MODE_OFF;
   }
   return system::SOURCE_MODE_OFF;

@@ -62,6 +62,8 @@ const Topic<system::Health, system::HealthPubSubType> kHealth{
 const Topic<system::LockstepAck, system::LockstepAckPubSubType> kLockstep{
     {"system/lockstep", "devre::system::LockstepAck", qos::kEvent,
      "each site's answer to the lockstep clock (tick done, ready, fault)"}};
+const Topic<system::RecorderCommand, system::RecorderCommandPubSubType> kRecorderCommand{
+    {"system/recorder", "devre::system::RecorderCommand", qos::kLatched, "start or stop a recorder (the logging switch)"}};
 // clang-format on
 
 const std::vector<TopicInfo>& all() {
@@ -72,7 +74,7 @@ const std::vector<TopicInfo>& all() {
       kBehaviors.info,     kBehaviorStatus.info, kMissionPlan.info,    kMissionStatus.info,
       kMissionEvents.info, kMissionRequest.info, kLocalMap.info,       kTeleop.info,
       kCalibrationCommand.info, kSources.info,   kHealth.info,         kLockstep.info,
-      kSimContact.info};
+      kSimContact.info,    kRecorderCommand.info};
   return kAll;
 }
 

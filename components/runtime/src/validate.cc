@@ -237,7 +237,7 @@ Result invalid(const world::LocalMap& s) {
 
 Result invalid(const system::SourceSelection& s) {
   for (std::size_t i = 0; i < s.entries().size(); ++i) {
-    if (auto r = known("mode", s.entries()[i].mode(), system::SOURCE_MODE_VIRTUAL)) {
+    if (auto r = known("mode", s.entries()[i].mode(), system::SOURCE_MODE_REPLAY)) {
       r->field = "entries[" + std::to_string(i) + "]." + r->field;
       return r;
     }
@@ -247,6 +247,11 @@ Result invalid(const system::SourceSelection& s) {
 
 Result invalid(const system::Health& s) {
   return first({known("state", s.state(), system::STATE_FINISHED), finite({{"uptime_s", s.uptime_s()}})});
+}
+
+Result invalid(const system::RecorderCommand& s) {
+  (void)s;  // strings and a boolean: nothing that can be out of range
+  return std::nullopt;
 }
 
 Result invalid(const system::LockstepAck& s) { return known("phase", s.phase(), system::LOCKSTEP_FAULT); }

@@ -145,7 +145,8 @@ class Participant {
   // A writer of serialized samples (RawSample) of any declared topic; deleted with the
   // participant. Its samples must carry their own header (see introspect::encode).
   eprosima::fastdds::dds::DataWriter* raw_writer(const TopicInfo& topic);
-  // A reader of serialized samples of any declared topic (see raw.h).
+  // A reader of serialized samples of any declared topic (see raw.h), unvalidated; in lockstep
+  // it is tracked (marks, order) like a typed reader.
   // `best_effort`: match every writer whatever its reliability (monitoring tools).
   Reader<RawSample> raw_reader(const TopicInfo& topic, std::size_t capacity = 256, Wakeup* wakeup = nullptr,
                                bool best_effort = false);
@@ -158,7 +159,13 @@ class Participant {
   int domain_id() const { return domain_id_; }
   const std::string& name() const { return name_; }
 
-  // Finds or creates the DDS topic for `info`, registering `type` on first use.
+  // True if this participant uses `type_name` as its generated type (not raw).
+  bool typed(std::string_view type_name) const {
+    auto it = type_raw_.find(type_name);
+    return it != type_raw_.end() && !it->second;
+  }
+  // Finds or creates the DDS topic for `info`, registering `type` on first use. Throws BusError
+  // when its type is already registered the other way (raw / typed) by this participant.
   eprosima::fastdds::dds::Topic* topic(const TopicInfo& info, eprosima::fastdds::dds::TypeSupport type);
 
   // --- validation ---
@@ -213,6 +220,7 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Topic*, std::less<>> topics_;
+  std::map<std::string, bool, std::less<>> type_raw_;  // type name -> registered raw
   BusCounters counters_;
   RejectSink reject_sink_;
   std::int64_t stamp_tolerance_ns_ = 500'000'000;
@@ -313,11 +321,16 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
         queue_.pop_front();
         counters_.inbox_overflow.fetch_add(1, std::memory_order_relaxed);
       }
+      if constexpr (std::is_same_v<T, RawSample>) {
+        sample.source_timestamp_ns = info.source_timestamp.to_ns();
+        sample.received = std::chrono::steady_clock::now();
+        sample.received_tick_ns = tick_clock_ != nullptr ? tick_clock_->now_ns() : -1;
+      }
       if constexpr (HasHeader<T>::value) {
         auto& top = max_seq_[sample.header().source_id()];
         top = std::max<std::uint64_t>(top, sample.header().seq());
       }
-      queue_.push_back(sample);
+      queue_.push_back(std::move(sample));
       ++received_;
       any = true;
     }
@@ -412,6 +425,8 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
 
   const std::string& topic() const override { return topic_; }
   bool tracked() const override { return HasHeader<T>::value; }
+  // Raw samples note the lockstep clock's time at arrival (thread-safe clocks only).
+  void set_tick_clock(const Clock* clock) { tick_clock_ = clock; }
   std::uint64_t received() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return received_;
@@ -430,6 +445,7 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
   mutable std::mutex mutex_;
   std::condition_variable arrived_;
   std::deque<T> queue_;
+  const Clock* tick_clock_ = nullptr;
   std::map<std::string, std::uint64_t, std::less<>> max_seq_;  // per writer (source_id)
   std::uint64_t received_ = 0;
   std::atomic<std::size_t> matched_{0};
@@ -468,7 +484,8 @@ class Reader {
     std::vector<T> samples = inbox_->take_all(participant_->marks());
     if (samples.empty()) return samples;
     participant_->counters().samples_in.fetch_add(samples.size(), std::memory_order_relaxed);
-    if constexpr (detail::HasHeader<T>::value) {
+    // Raw samples are handed over as they came (the recorder keeps even what others reject).
+    if constexpr (detail::HasHeader<T>::value && !std::is_same_v<T, RawSample>) {
       const std::int64_t limit = participant_->clock().now_ns() + participant_->stamp_tolerance_ns();
       auto bad = [&](const T& sample) {
         const common::Header& h = sample.header();

@@ -24,7 +24,8 @@ enum class Role {
 const char* to_string(Role role);
 
 // The source selected for a sensor or actuator instance.
-enum class SourceMode { kOff, kReal, kVirtual };
+// kReplay: the device's samples come from a recording (scenario `source: replay` + `file:`).
+enum class SourceMode { kOff, kReal, kVirtual, kReplay };
 const char* to_string(SourceMode mode);
 
 // Which participant profile to use (idl/qos/profiles.xml).

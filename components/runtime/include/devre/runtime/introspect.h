@@ -87,6 +87,11 @@ class EncodeError : public std::runtime_error {
 };
 std::vector<std::uint8_t> encode(const Type& type, const nlohmann::ordered_json& value);
 
+// A self-contained IDL text for `type`: every struct and enum it uses, dependencies first, each
+// in its modules, every reference fully scoped, no preprocessor lines (MCAP's `omgidl` schema
+// encoding, the Foxglove WebSocket protocol's schemas). parse() reads it back to the same types.
+std::string to_idl(const Type& type);
+
 // A readable, YAML-like multi-line rendering of a decoded sample.
 std::string to_text(const nlohmann::ordered_json& value);
 

@@ -6,14 +6,42 @@
 
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace devre {
 
+// The common header of a serialized sample, read from its bytes (every DEVRE type starts with
+// common::Header): lockstep marks and the (stamp, source, sequence) order work on raw readers
+// too. Zero and empty when the bytes are too short or big endian.
+struct RawHeader {
+  std::int64_t stamp_ns_ = 0;
+  std::uint64_t seq_ = 0;
+  std::int32_t source_ = 0;
+  std::string source_id_;
+  std::int64_t stamp_ns() const { return stamp_ns_; }
+  std::uint64_t seq() const { return seq_; }
+  std::int32_t source() const { return source_; }
+  const std::string& source_id() const { return source_id_; }
+  // Parses the header of `bytes`; false (and the fields left zero) if it is not there.
+  bool parse(const std::vector<std::uint8_t>& bytes);
+};
+
+// Byte offset of header.source in a little-endian serialized sample (encapsulation included).
+inline constexpr std::size_t kRawSourceOffset = 4 + 8 + 8;
+
 struct RawSample {
   std::vector<std::uint8_t> bytes;  // serialized payload, 4-byte encapsulation header first
+  RawHeader header_;
+  // Filled by the reader: the writer's DDS source timestamp (Unix ns) and when it arrived here.
+  std::int64_t source_timestamp_ns = 0;
+  std::chrono::steady_clock::time_point received{};
+  // In lockstep, the scenario time at which it arrived: within one process, the tick it was
+  // written at (delivery happens inside write()). -1 otherwise.
+  std::int64_t received_tick_ns = -1;
+  const RawHeader& header() const { return header_; }
 };
 
 class RawPubSubType final : public eprosima::fastdds::dds::TopicDataType {

@@ -88,6 +88,7 @@ extern const Topic<nav::Calibration, nav::CalibrationPubSubType>              kC
 extern const Topic<system::SourceSelection, system::SourceSelectionPubSubType> kSources;
 extern const Topic<system::Health, system::HealthPubSubType>                  kHealth;
 extern const Topic<system::LockstepAck, system::LockstepAckPubSubType>        kLockstep;
+extern const Topic<system::RecorderCommand, system::RecorderCommandPubSubType> kRecorderCommand;
 // clang-format on
 
 // Every topic above, in declaration order.

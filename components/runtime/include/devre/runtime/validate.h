@@ -44,6 +44,7 @@ std::optional<Invalid> invalid(const world::LocalMap& s);
 std::optional<Invalid> invalid(const system::SourceSelection& s);
 std::optional<Invalid> invalid(const system::Health& s);
 std::optional<Invalid> invalid(const system::LockstepAck& s);
+std::optional<Invalid> invalid(const system::RecorderCommand& s);
 // Samples of no declared type (raw bytes) are not checked here.
 template <typename T>
 std::optional<Invalid> invalid(const T&) {

@@ -1,0 +1,181 @@
+#include "recording.h"
+
+#include <algorithm>
+
+#include "devre/runtime/introspect.h"
+
+namespace devre::recorder {
+namespace {
+
+// Reads a topic typed and hands its samples over serialized again (plain CDR, as on the wire).
+template <typename T, typename P>
+std::function<std::vector<RawSample>()> typed_tap(Participant& bus, const Topic<T, P>& topic) {
+  auto reader = std::make_shared<Reader<T>>(bus.reader(topic, 4096));
+  return [reader] {
+    std::vector<RawSample> out;
+    P type;
+    for (auto& s : reader->take()) {
+      eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&s)());
+      if (!type.serialize(&s, &payload)) continue;
+      RawSample raw;
+      raw.bytes.assign(payload.data, payload.data + payload.length);
+      raw.header_.parse(raw.bytes);
+      raw.received = std::chrono::steady_clock::now();
+      out.push_back(std::move(raw));
+    }
+    return out;
+  };
+}
+
+}  // namespace
+
+std::vector<const TopicInfo*> select_topics(const std::string& include, const std::string& exclude) {
+  auto compile = [](const std::string& text, const char* what) {
+    try {
+      return std::regex(text, std::regex::ECMAScript);
+    } catch (const std::regex_error& e) {
+      throw std::invalid_argument(std::string(what) + " '" + text + "' is not a regular expression: " + e.what());
+    }
+  };
+  const std::regex in = compile(include.empty() ? ".*" : include, "--topics");
+  const std::regex out = compile(exclude.empty() ? "$^" : exclude, "--exclude");
+  std::vector<const TopicInfo*> chosen;
+  for (const auto& t : topics::all()) {
+    const std::string name(t.name);
+    if (std::regex_match(name, in) && !std::regex_match(name, out)) chosen.push_back(&t);
+  }
+  return chosen;
+}
+
+std::map<std::string, std::string> channel_metadata(const TopicInfo& topic, Participant& bus) {
+  // The profile as written (a lockstep participant's endpoints are keep-all and reliable).
+  using namespace eprosima::fastdds::dds;
+  DataWriterQos qos;
+  bus.publisher()->get_datawriter_qos_from_profile(std::string(topic.profile), qos);
+  const bool reliable = qos.reliability().kind == RELIABLE_RELIABILITY_QOS;
+  std::string durability = "volatile";
+  if (qos.durability().kind == TRANSIENT_LOCAL_DURABILITY_QOS) durability = "transient_local";
+  else if (qos.durability().kind != VOLATILE_DURABILITY_QOS) durability = "transient";
+  const std::string history = qos.history().kind == KEEP_ALL_HISTORY_QOS
+                                  ? "keep_all"
+                                  : "keep_last " + std::to_string(qos.history().depth);
+  return {
+      {"dds_type", std::string(topic.type_name)},
+      {"qos_profile", std::string(topic.profile)},
+      {"qos", std::string(reliable ? "reliable" : "best_effort") + ", " + durability + ", " + history},
+      {"summary", std::string(topic.summary)},
+  };
+}
+
+Recording::Recording(Participant& bus, const std::vector<const TopicInfo*>& topics, Wakeup* wakeup) : bus_(bus) {
+  for (const TopicInfo* t : topics) {
+    // The topic's own profile: reliable topics are recorded reliably, best-effort ones match too.
+    if (!bus.typed(t->type_name)) {
+      taps_.push_back(Tap{t, bus.raw_reader(*t, 100000, wakeup), {}, -1});
+    } else if (t->name == topics::kHealth.info.name) {
+      taps_.push_back(Tap{t, {}, typed_tap(bus, topics::kHealth), -1});
+    } else if (t->name == topics::kRecorderCommand.info.name) {
+      taps_.push_back(Tap{t, {}, typed_tap(bus, topics::kRecorderCommand), -1});
+    } else {
+      throw BusError("the recorder cannot record " + std::string(t->name) + ": its participant already uses " +
+                     std::string(t->type_name) + " typed");
+    }
+  }
+}
+
+std::uint64_t Recording::inbox_overflow() const { return bus_.counters().inbox_overflow.load(); }
+
+void Recording::open(const RecordOptions& options) {
+  close();
+  options_ = options;
+  mcap::Writer::Options wo;
+  wo.compression = options.compression;
+  wo.chunk_bytes = options.chunk_bytes;
+  wo.library = "devre recorder";
+  writer_ = std::make_unique<mcap::Writer>(options.path, wo);
+  path_ = options.path;
+  schema_ids_.clear();
+  for (auto& tap : taps_) tap.channel = -1;
+  last_flush_ = std::chrono::steady_clock::now();
+  last_log_ns_ = 0;
+  messages_ = bytes_ = 0;
+  per_topic_.clear();
+}
+
+std::uint16_t Recording::channel_of(Tap& tap) {
+  if (tap.channel >= 0) return static_cast<std::uint16_t>(tap.channel);
+  const std::string type_name(tap.info->type_name);
+  auto it = schema_ids_.find(type_name);
+  if (it == schema_ids_.end()) {
+    const introspect::Type* type = introspect::TypeLibrary::embedded().find(type_name);
+    if (type == nullptr) throw std::logic_error("type " + type_name + " missing from the embedded IDL");
+    const std::string idl = introspect::to_idl(*type);
+    const std::uint16_t id = writer_->add_schema(type_name, "omgidl", std::vector<std::uint8_t>(idl.begin(), idl.end()));
+    it = schema_ids_.emplace(type_name, id).first;
+  }
+  tap.channel = writer_->add_channel(it->second, std::string(tap.info->name), "cdr", channel_metadata(*tap.info, bus_));
+  return static_cast<std::uint16_t>(tap.channel);
+}
+
+void Recording::poll() {
+  struct Item {
+    std::uint64_t log_ns;
+    std::size_t tap;
+    RawSample sample;
+  };
+  std::vector<Item> items;
+  const bool lockstep = bus_.clock().lockstep();
+  const auto steady_now = std::chrono::steady_clock::now();
+  const std::int64_t now_ns = bus_.clock().now_ns();
+  for (std::size_t i = 0; i < taps_.size(); ++i) {
+    auto taken = taps_[i].typed ? taps_[i].typed() : taps_[i].reader.take();
+    for (auto& s : taken) {
+      std::int64_t t = s.received_tick_ns >= 0 ? s.received_tick_ns : s.header().stamp_ns();
+      if (!lockstep) {
+        const auto age = std::chrono::duration_cast<std::chrono::nanoseconds>(steady_now - s.received).count();
+        t = now_ns - std::max<std::int64_t>(0, age);
+      }
+      items.push_back(Item{static_cast<std::uint64_t>(std::max<std::int64_t>(0, t)), i, std::move(s)});
+    }
+  }
+  if (writer_ == nullptr) {
+    dropped_ += items.size();
+    return;
+  }
+  // One order for the file: by log time, then topic (the registry's order), then arrival.
+  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
+    return a.log_ns != b.log_ns ? a.log_ns < b.log_ns : a.tap < b.tap;
+  });
+  for (auto& item : items) {
+    Tap& tap = taps_[item.tap];
+    const std::uint64_t log_ns = std::max(item.log_ns, last_log_ns_);
+    last_log_ns_ = log_ns;
+    mcap::Message m;
+    m.channel_id = channel_of(tap);
+    m.sequence = static_cast<std::uint32_t>(item.sample.header().seq());
+    m.log_time_ns = log_ns;
+    m.publish_time_ns = lockstep || item.sample.source_timestamp_ns <= 0
+                            ? static_cast<std::uint64_t>(std::max<std::int64_t>(0, item.sample.header().stamp_ns()))
+                            : static_cast<std::uint64_t>(item.sample.source_timestamp_ns);
+    m.data = item.sample.bytes.data();
+    m.size = item.sample.bytes.size();
+    writer_->write(m);
+    ++messages_;
+    bytes_ += m.size;
+    ++per_topic_[std::string(tap.info->name)];
+  }
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_flush_ >= std::chrono::duration<double>(options_.flush_s)) {
+    writer_->flush();
+    last_flush_ = now;
+  }
+}
+
+void Recording::close() {
+  if (writer_ == nullptr) return;
+  poll();
+  writer_->close();
+  writer_.reset();
+}
+
+}  // namespace devre::recorder
