@@ -24,6 +24,10 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 
+# Node.js and npm run the independent reader of the recorder's files (tests/mcap_js) and, later,
+# the console's tests. Debian's nodejs and npm unless a Node.js with its own npm is installed.
+NPM_DIRS=(tests/mcap_js)
+
 usage() {
   sed -n "2,10p" "$0" | sed "s/^# \{0,1\}//"
 }
@@ -46,6 +50,28 @@ install_packages() {
   fi
   apt-get update -q
   DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+install_node() {
+  if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+    echo "setup: installing Node.js and npm (Debian packages)"
+    if [ "$(id -u)" -ne 0 ]; then
+      echo "setup: installing packages needs root (run as root, or: sudo $0 $*)" >&2
+      exit 1
+    fi
+    apt-get update -q
+    local want=()
+    command -v node >/dev/null || want+=(nodejs)
+    command -v npm >/dev/null || want+=(npm)
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${want[@]}"
+  fi
+  for d in "${NPM_DIRS[@]}"; do
+    # npm ci installs exactly the lock file; skipped when node_modules is newer than the lock.
+    if [ ! "$d/node_modules/.package-lock.json" -nt "$d/package-lock.json" ]; then
+      echo "setup: npm ci in $d"
+      (cd "$d" && npm ci --no-audit --no-fund --loglevel=error)
+    fi
+  done
 }
 
 build() {
@@ -73,8 +99,8 @@ run_tests() {
 
 case "${1:-}" in
   main) install_packages; build; main_job ;;
-  test) install_packages; build; run_tests ;;
-  deps) install_packages ;;
+  test) install_packages; install_node; build; run_tests ;;
+  deps) install_packages; install_node ;;
   build) install_packages; build ;;
   -h|--help|help) usage ;;
   *) usage >&2; exit 2 ;;

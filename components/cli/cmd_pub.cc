@@ -129,6 +129,9 @@ Action add_pub(CLI::App& app) {
       if (matched.current_count > 0) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
+    // Our side has matched; the reader's side of the same match may come a moment later, and a
+    // volatile reader drops what arrives from a writer it has not matched yet.
+    if (matched.current_count > 0) std::this_thread::sleep_for(std::chrono::milliseconds(kReaderSideMatch));
     const bool repeat = o->rate_hz > 0.0;
     const std::size_t count = repeat ? o->count : std::max<std::size_t>(o->count, 1);  // 0 with --rate: unlimited
     const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(

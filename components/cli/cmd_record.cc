@@ -237,14 +237,18 @@ Action add_replay(CLI::App& app) {
     while (player.min_matched() == 0 && clock::now() < wait_end) {
       if (StopSignal::wait_for(std::chrono::milliseconds(20)) != 0) return 0;
     }
+    if (player.min_matched() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(kReaderSideMatch));
     std::cerr << "devre replay: " << data.messages.size() << " samples on " << data.per_topic.size() << " topics, "
               << std::fixed << std::setprecision(1) << data.duration_s() << " s at x" << o->rate << '\n';
     auto last_progress = clock::now();
     do {
       player.start(p.clock().now_ns(), o->rate);
       while (!player.done()) {
+        // Sleep to 0.3 ms before the next message, then spin: a sleep overshoots by ~0.1 ms.
         const std::int64_t wait_ns = std::min<std::int64_t>(player.next_due_ns() - p.clock().now_ns(), 100'000'000);
-        if (wait_ns > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(wait_ns));
+        if (wait_ns > 300'000) std::this_thread::sleep_for(std::chrono::nanoseconds(wait_ns - 300'000));
+        while (player.next_due_ns() > p.clock().now_ns() && player.next_due_ns() - p.clock().now_ns() <= 300'000) {
+        }
         if (StopSignal::wait_for(std::chrono::milliseconds(0)) != 0) {
           if (tty()) std::cerr << '\n';
           std::cerr << "devre replay: stopped after " << player.position() << " samples\n";

@@ -31,6 +31,10 @@ Action add_export(CLI::App& app);
 Action add_plot(CLI::App& app);
 Action add_diff(CLI::App& app);
 
+// After a writer has matched a reader, how long the reader's side of the same match may take
+// [ms]: a volatile reader drops samples from a writer it has not matched yet (pub, replay).
+inline constexpr int kReaderSideMatch = 200;
+
 // Options every bus-facing subcommand shares.
 struct BusOptions {
   int domain_id = -1;           // -1: from DEVRE_DOMAIN_ID, else the scenario, else 0

@@ -1,0 +1,388 @@
+// Recording and replay end to end, with real processes on the test's own domain: lockstep round
+// trips that are exact, a real-time round trip within 1 ms, a recorder killed with SIGKILL and
+// recovered, SIGINT losing nothing, the start/stop command, experiment 1 re-run on a replayed
+// depth sensor, an independent reader (the npm @mcap/core and omgidl packages) accepting the
+// files, and damaged files refused in one line by every command.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <thread>
+
+#include "devre/runtime/raw.h"
+#include "devre/runtime/topics.h"
+#include "eventually.h"
+#include "process.h"
+#include "recorder/mcap.h"
+
+namespace devre {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+const std::string kDevre = DEVRE_EXECUTABLE;
+const std::string kDepth(topics::kDepthPressure.info.name);
+const std::string kThrusters(topics::kThrusterCommand.info.name);
+const std::string kNavState(topics::kNavState.info.name);
+const std::string kRecorderCommand(topics::kRecorderCommand.info.name);
+// A reliable topic for the real-time tests: a best-effort reader drops what arrives before it
+// has matched the writer, whoever records it.
+const std::string kSetpoint(topics::kSetpoint.info.name);
+
+fs::path dir() {
+  static const fs::path d = [] {
+    fs::path p = fs::temp_directory_path() / ("devre-recorder-test-" + std::to_string(::getpid()));
+    fs::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+// Experiment 1 (the paper's depth steps), shortened, with a recorder; `sensors` replaces the
+// depth sensor's line (a replay), `recorder` is the recorder's section.
+fs::path experiment1(const std::string& name, const std::string& recorder, const std::string& depth = "{rate_hz: 10}",
+                     double duration_s = 30) {
+  const fs::path p = dir() / (name + ".yaml");
+  std::ofstream s(p);
+  s << "name: " << name << "\nseed: 2001\nmode: virtual\nduration_s: " << duration_s << "\n"
+    << "vehicle: " << DEVRE_SOURCE_DIR << "/scenarios/vehicles/garbi.yaml\n"
+    << "components:\n"
+    << "  dynamics: {publish_rate_hz: 50}\n"
+    << "  navigation: {rate_hz: 20}\n"
+    << "  lowlevel: {rate_hz: 20, depth: {kp: 200, ki: 1, kd: 0}}\n"
+    << "  setpoints:\n    heading_deg: 0\n    steps: [{at_s: 0, depth_m: 1}, {at_s: 10, depth_m: 3}, {at_s: 20, depth_m: 2}]\n"
+    << "  recorder: " << recorder << "\n"
+    << "sensors:\n  compass1: {}\n  compass2: {}\n  speed1: {}\n  speed2: {}\n  depth: " << depth << "\n  bottle: {}\n"
+    << "actuators:\n  thrusters: {}\n";
+  return p;
+}
+
+std::uint64_t count_messages(const fs::path& file, const std::string& topic = "") {
+  std::map<std::uint16_t, std::string> names;
+  std::uint64_t n = 0;
+  mcap::Reader::Callbacks cb;
+  cb.on_channel = [&](const mcap::Channel& c) { names[c.id] = c.topic; };
+  cb.on_message = [&](const mcap::Message& m) { n += topic.empty() || names[m.channel_id] == topic; };
+  mcap::Reader::scan(file.string(), cb);
+  return n;
+}
+
+bool one_line(const std::string& s) {
+  return !s.empty() && s.back() == '\n' && s.find('\n') == s.size() - 1;
+}
+
+// The lockstep recording of experiment 1 the other tests replay (made once).
+const fs::path& lockstep_recording() {
+  static const fs::path file = [] {
+    const fs::path out = dir() / "exp1.mcap";
+    const auto scenario = experiment1("record_exp1", "{output: '" + out.string() + "'}");
+    const auto r = test::run({kDevre, "run", scenario.string(), "--clock", "lockstep", "--domain", test::domain()}, 60s);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return out;
+  }();
+  return file;
+}
+
+TEST(Recorder, LockstepRecordingsOfTheSameScenarioAreIdentical) {
+  const fs::path& a = lockstep_recording();
+  const fs::path b = dir() / "exp1-again.mcap";
+  const auto scenario = experiment1("record_exp1_again", "{output: '" + b.string() + "'}");
+  const auto r = test::run({kDevre, "run", scenario.string(), "--clock", "lockstep", "--domain", test::domain()}, 60s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Health carries wall-clock figures (uptime, loop costs): everything else must match exactly.
+  const auto diff = test::run({kDevre, "diff", a.string(), b.string(), "--compare-source", "--topics",
+                               "(?!system/health).*"});
+  EXPECT_EQ(diff.exit_code, 0) << diff.out << diff.err;
+  EXPECT_NE(diff.out.find("identical"), std::string::npos) << diff.out;
+  EXPECT_GT(count_messages(a, kThrusters), 500u);  // 30 s at 20 Hz
+}
+
+TEST(Recorder, LockstepRecordReplayRecordIsExact) {
+  const fs::path& a = lockstep_recording();
+  const fs::path b = dir() / "exp1-replayed.mcap";
+  const auto r = test::run({kDevre, "replay", a.string(), "--clock", "lockstep", "--record", b.string(), "--domain",
+                            test::domain()}, 60s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Same payloads (but the replay mark) at exactly the same relative times (tolerance 0).
+  const auto diff = test::run({kDevre, "diff", a.string(), b.string(), "--topics", "(?!sim/clock|system/.*).*"});
+  EXPECT_EQ(diff.exit_code, 0) << diff.out << diff.err;
+  EXPECT_EQ(count_messages(b, kNavState), count_messages(a, kNavState));
+  // And the replay marked what it played: with the source compared, every topic differs.
+  const auto strict = test::run({kDevre, "diff", a.string(), b.string(), "--topics", kDepth, "--compare-source"});
+  EXPECT_EQ(strict.exit_code, 1) << strict.out;
+  EXPECT_NE(strict.out.find("\"SOURCE_VIRTUAL\" vs \"SOURCE_REPLAY\""), std::string::npos) << strict.out;
+}
+
+TEST(Recorder, ExperimentOneRunsOnAReplayedDepthSensor) {
+  const fs::path& a = lockstep_recording();
+  const fs::path c = dir() / "exp1-on-replay.mcap";
+  const auto scenario =
+      experiment1("replay_depth", "{output: '" + c.string() + "'}", "{source: replay, file: '" + a.string() + "'}");
+  const auto r = test::run({kDevre, "run", scenario.string(), "--clock", "lockstep", "--domain", test::domain()}, 60s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The depth samples came from the recording; navigation and the low level ran on them and
+  // commanded the thrusters exactly as in the recorded run.
+  const auto diff = test::run({kDevre, "diff", a.string(), c.string(), "--topics", kDepth + "|" + kNavState + "|" + kThrusters});
+  EXPECT_EQ(diff.exit_code, 0) << diff.out << diff.err;
+  const auto exported = test::run({kDevre, "export", c.string(), "--topic", kDepth, "--json"});
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  std::istringstream lines(exported.out);
+  std::string line;
+  std::size_t n = 0;
+  while (std::getline(lines, line)) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["message"]["header"]["source"], "SOURCE_REPLAY");
+    ++n;
+  }
+  EXPECT_EQ(n, count_messages(a, kDepth));
+  // A control change shows: a different depth gain gives different thruster commands.
+  const fs::path d = dir() / "exp1-changed.mcap";
+  auto changed = experiment1("replay_depth_changed", "{output: '" + d.string() + "'}",
+                             "{source: replay, file: '" + a.string() + "'}");
+  {
+    std::ifstream in(changed);
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    text = std::regex_replace(text, std::regex("kp: 200"), "kp: 150");
+    std::ofstream(changed) << text;
+  }
+  ASSERT_EQ(test::run({kDevre, "run", changed.string(), "--clock", "lockstep", "--domain", test::domain()}, 60s).exit_code, 0);
+  const auto differs = test::run({kDevre, "diff", a.string(), d.string(), "--topics", kThrusters});
+  EXPECT_EQ(differs.exit_code, 1) << differs.out;
+  EXPECT_NE(differs.out.find("DIFFERS  " + kThrusters), std::string::npos) << differs.out;
+}
+
+TEST(Recorder, AnIndependentReaderAcceptsEveryFileAndDecodesEveryMessage) {
+  const fs::path& a = lockstep_recording();
+  const std::string check = std::string(DEVRE_SOURCE_DIR) + "/tests/mcap_js/check.mjs";
+  ASSERT_TRUE(fs::exists(std::string(DEVRE_SOURCE_DIR) + "/tests/mcap_js/node_modules/@mcap/core"))
+      << "run `npm ci` in tests/mcap_js (deploy/setup.sh does)";
+  std::vector<fs::path> files{a};
+  for (const std::string c : {"lz4", "none"}) {
+    const fs::path f = dir() / ("exp1-" + c + ".mcap");
+    const auto scenario = experiment1("record_" + c, "{output: '" + f.string() + "', compression: " + c + ", chunk_kb: 64}",
+                                      "{rate_hz: 10}", 10);
+    ASSERT_EQ(test::run({kDevre, "run", scenario.string(), "--clock", "lockstep", "--domain", test::domain()}, 60s).exit_code, 0);
+    files.push_back(f);
+  }
+  for (const auto& f : files) {
+    const std::uint64_t n = count_messages(f);
+    const auto r = test::run({DEVRE_NODE, check, f.string(), "--expect-messages", std::to_string(n)}, 60s);
+    EXPECT_EQ(r.exit_code, 0) << f << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(j["ok"].get<bool>());
+    EXPECT_EQ(j["decoded"].get<std::uint64_t>(), n);
+    EXPECT_GE(j["schemas"].get<int>(), 10);
+  }
+  // And it refuses a damaged one.
+  auto bytes = [&] {
+    std::ifstream in(a, std::ios::binary);
+    return std::vector<char>((std::istreambuf_iterator<char>(in)), {});
+  }();
+  bytes[bytes.size() / 2] ^= 0x20;
+  const fs::path bad = dir() / "js-bad.mcap";
+  std::ofstream(bad, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  EXPECT_EQ(test::run({DEVRE_NODE, check, bad.string()}, 60s).exit_code, 1);
+}
+
+// Relative log times of one topic, from its file's first message [ns].
+std::vector<std::int64_t> relative_log_times(const fs::path& file) {
+  std::vector<std::int64_t> t;
+  mcap::Reader::Callbacks cb;
+  cb.on_message = [&](const mcap::Message& m) { t.push_back(static_cast<std::int64_t>(m.log_time_ns)); };
+  mcap::Reader::scan(file.string(), cb);
+  for (std::size_t i = t.size(); i-- > 0;) t[i] -= t[0];
+  return t;
+}
+
+TEST(Recorder, RealTimeRecordReplayRecordKeepsPayloadsAndTimingWithinAMillisecond) {
+  const fs::path a = dir() / "rt-a.mcap";
+  const fs::path b = dir() / "rt-b.mcap";
+  {
+    test::Process rec({kDevre, "record", "-o", a.string(), "--topics", kSetpoint, "--domain", test::domain()});
+    // pub waits for its reader (the recorder) before the first sample.
+    const auto pub = test::run({kDevre, "pub", kSetpoint, R"({"depth_m": 2.5, "depth_active": true})", "--rate", "200",
+                                "-n", "400", "--domain", test::domain()}, 30s);
+    ASSERT_EQ(pub.exit_code, 0) << pub.err;
+    std::this_thread::sleep_for(200ms);  // the last samples' way from the writer's history to the file
+    rec.signal(SIGINT);
+    ASSERT_TRUE(rec.wait(10s));
+    ASSERT_EQ(rec.exit_code(), 0) << rec.err();
+  }
+  ASSERT_EQ(count_messages(a, kSetpoint), 400u) << "SIGINT lost nothing";
+  {
+    test::Process rec({kDevre, "record", "-o", b.string(), "--topics", kSetpoint, "--domain", test::domain()});
+    const auto replay = test::run({kDevre, "replay", a.string(), "--wait", "10", "--domain", test::domain()}, 30s);
+    ASSERT_EQ(replay.exit_code, 0) << replay.err;
+    std::this_thread::sleep_for(200ms);
+    rec.signal(SIGINT);
+    ASSERT_TRUE(rec.wait(10s));
+  }
+  ASSERT_EQ(count_messages(b, kSetpoint), 400u);
+  // Identical payloads (the stamps moved with the replay's start) and every sample within 20 ms
+  // of its original relative time (a process preempted on a loaded machine: rare and short)...
+  const auto diff = test::run({kDevre, "diff", a.string(), b.string(), "--time-tolerance", "0.02"});
+  EXPECT_EQ(diff.exit_code, 0) << diff.out;
+  // ...and 99% of them within 1 ms of where they belong. Relative timing: the offset of the
+  // whole replay (its median) is not an error; one slow first sample must not shift the rest.
+  const auto ta = relative_log_times(a);
+  const auto tb = relative_log_times(b);
+  ASSERT_EQ(ta.size(), tb.size());
+  std::vector<double> offset;
+  for (std::size_t i = 0; i < ta.size(); ++i) offset.push_back(static_cast<double>(tb[i] - ta[i]));
+  std::vector<double> sorted = offset;
+  std::sort(sorted.begin(), sorted.end());
+  const double median_offset = sorted[sorted.size() / 2];
+  std::vector<double> err;
+  for (double o : offset) err.push_back(std::fabs(o - median_offset) * 1e-6);
+  std::sort(err.begin(), err.end());
+  const double p50 = err[err.size() / 2], p99 = err[err.size() * 99 / 100], max = err.back();
+  std::cout << "replay timing error [ms]: median " << p50 << ", p99 " << p99 << ", max " << max << '\n';
+  EXPECT_LE(p99, 1.0);
+}
+
+TEST(Recorder, AKilledRecorderLeavesWhatItFlushedAndRecoverMakesItWhole) {
+  const fs::path k = dir() / "killed.mcap";
+  test::Process rec({kDevre, "record", "-o", k.string(), "--topics", kSetpoint, "--domain", test::domain()});
+  test::Process pub({kDevre, "pub", kSetpoint, R"({"depth_m": 1.5})", "--rate", "200", "--duration", "6", "--domain",
+                     test::domain()});
+  // Once the file holds a second's worth, kill the recorder where it stands.
+  ASSERT_TRUE(test::eventually([&] { return fs::exists(k) && fs::file_size(k) > 4000; }, 10s));
+  std::this_thread::sleep_for(1500ms);
+  const auto killed_at = std::chrono::system_clock::now();
+  rec.signal(SIGKILL);
+  ASSERT_TRUE(rec.wait(5s));
+  pub.signal(SIGINT);
+  pub.wait(5s);
+  const auto info = test::run({kDevre, "info", k.string()});
+  EXPECT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("INCOMPLETE"), std::string::npos) << info.out;
+  const fs::path r = dir() / "killed.recovered.mcap";
+  const auto rc = test::run({kDevre, "recover", k.string()});
+  ASSERT_EQ(rc.exit_code, 0) << rc.err;
+  EXPECT_TRUE(fs::exists(r));
+  const auto info2 = test::run({kDevre, "info", r.string()});
+  EXPECT_NE(info2.out.find("complete (summary"), std::string::npos) << info2.out;
+  // Every message of the chunks closed before the kill, none missing in between: the sequence
+  // numbers run 1, 2, 3... and the last one was stamped less than 1.5 s before the kill (chunks
+  // are flushed every second).
+  std::vector<std::uint64_t> seqs;
+  std::int64_t last_stamp = 0;
+  mcap::Reader::Callbacks cb;
+  cb.on_message = [&](const mcap::Message& m) {
+    RawHeader h;
+    h.parse(std::vector<std::uint8_t>(m.data, m.data + m.size));
+    seqs.push_back(h.seq());
+    last_stamp = h.stamp_ns();
+  };
+  mcap::Reader::scan(r.string(), cb);
+  ASSERT_GT(seqs.size(), 100u);
+  for (std::size_t i = 0; i < seqs.size(); ++i) ASSERT_EQ(seqs[i], i + 1) << "message " << i;
+  const std::int64_t kill_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(killed_at.time_since_epoch()).count();
+  EXPECT_LT(static_cast<double>(kill_ns - last_stamp) * 1e-9, 1.5);
+  // The tolerant read of the original gives the same messages.
+  mcap::Reader::Options tolerant;
+  tolerant.strict = false;
+  EXPECT_EQ(mcap::Reader::scan(k.string(), {}, tolerant).messages, seqs.size());
+}
+
+TEST(Recorder, TheRecorderComponentStartsAndStopsOnCommand) {
+  const fs::path scenario = dir() / "recorder_cmd.yaml";
+  const fs::path out = dir() / "commanded.mcap";
+  std::ofstream(scenario) << "name: recorder_cmd\ncomponents:\n  recorder: {record: false, topics: '" << kDepth << "'}\n";
+  test::Process run({kDevre, "run", scenario.string(), "--domain", test::domain()});
+  const std::string start = R"({"record": true, "path": ")" + out.string() + R"("})";
+  ASSERT_EQ(test::run({kDevre, "pub", kRecorderCommand, start, "--domain", test::domain()}).exit_code, 0);
+  ASSERT_TRUE(test::eventually([&] { return fs::exists(out); }, 10s)) << run.err();
+  ASSERT_EQ(test::run({kDevre, "pub", kDepth, R"({"pressure_bar": 1.1})", "--rate", "100", "-n", "50", "--from", "depth",
+                       "--domain", test::domain()}, 30s).exit_code, 0);
+  std::this_thread::sleep_for(300ms);
+  ASSERT_EQ(test::run({kDevre, "pub", kRecorderCommand, R"({"record": false})", "--domain", test::domain()}).exit_code, 0);
+  mcap::FileInfo info;
+  ASSERT_TRUE(test::eventually([&] {
+    mcap::Reader::Options o;
+    o.strict = false;
+    info = mcap::Reader::scan(out.string(), {}, o);
+    return info.complete;
+  }, 10s)) << info.incomplete_why;
+  EXPECT_EQ(count_messages(out, kDepth), 50u);
+  run.signal(SIGINT);
+  EXPECT_TRUE(run.wait(10s));
+}
+
+TEST(Recorder, DamagedFilesGetOneLineErrorsFromEveryCommand) {
+  const fs::path& good = lockstep_recording();
+  std::ifstream in(good, std::ios::binary);
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
+  auto make = [&](const std::string& name, std::vector<char> b) {
+    const fs::path p = dir() / name;
+    std::ofstream(p, std::ios::binary).write(b.data(), static_cast<std::streamsize>(b.size()));
+    return p;
+  };
+  std::vector<fs::path> bad;
+  bad.push_back(make("truncated.mcap", std::vector<char>(bytes.begin(), bytes.begin() + static_cast<long>(bytes.size() / 2))));
+  auto flipped = bytes;
+  flipped[bytes.size() / 3] ^= 0x01;
+  bad.push_back(make("corrupt.mcap", flipped));
+  auto magic = bytes;
+  magic[0] = 'X';
+  bad.push_back(make("magic.mcap", magic));
+  auto absurd = bytes;
+  for (int i = 0; i < 8; ++i) absurd[9 + i] = static_cast<char>(0x7F);
+  bad.push_back(make("absurd.mcap", absurd));
+  bad.push_back(make("empty.mcap", {}));
+  {
+    // A schema that does not parse, on a real topic with a real payload.
+    const fs::path p = dir() / "bad-schema.mcap";
+    mcap::Writer w(p.string(), {});
+    const std::string idl = "module devre { struct Pressure { double x";
+    const auto s = w.add_schema("devre::sensors::Pressure", "omgidl", std::vector<std::uint8_t>(idl.begin(), idl.end()));
+    const auto c = w.add_channel(s, kDepth, "cdr", {});
+    std::vector<std::uint8_t> payload(40, 0);
+    payload[1] = 1;
+    mcap::Message m{c, 1, 5, 5, payload.data(), payload.size()};
+    w.write(m);
+    w.close();
+    bad.push_back(p);
+  }
+  const std::string png = (dir() / "bad.png").string();
+  for (const auto& f : bad) {
+    SCOPED_TRACE(f.filename().string());
+    const std::vector<std::vector<std::string>> commands{
+        {kDevre, "info", f.string()},
+        {kDevre, "export", f.string(), "--topic", kDepth},
+        {kDevre, "plot", f.string(), "--topic", kDepth, "--field", "pressure_bar", "-o", png},
+        {kDevre, "diff", good.string(), f.string()},
+        {kDevre, "recover", f.string(), "-o", (dir() / "bad-recovered.mcap").string()},
+        {kDevre, "replay", f.string(), "--wait", "0", "--domain", test::domain()},
+    };
+    for (const auto& cmd : commands) {
+      const auto r = test::run(cmd, 30s);
+      EXPECT_LT(r.exit_code, 128) << cmd[1] << " crashed: " << r.err;
+      if (r.exit_code != 0) {
+        EXPECT_TRUE(one_line(r.err)) << cmd[1] << ": '" << r.err << "'";
+      }
+      const bool readable_anyway = cmd[1] == "info" || cmd[1] == "recover" || cmd[1] == "replay";
+      if (f.filename() == "bad-schema.mcap") {
+        if (cmd[1] == "export" || cmd[1] == "plot" || cmd[1] == "diff") {
+          EXPECT_NE(r.exit_code, 0) << cmd[1];
+          EXPECT_NE(r.err.find("schema devre::sensors::Pressure"), std::string::npos) << r.err;
+        }
+      } else if (!readable_anyway) {
+        EXPECT_NE(r.exit_code, 0) << cmd[1] << " accepted a damaged file";
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace devre
