@@ -52,6 +52,25 @@ install_packages() {
   DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
 }
 
+# Large samples (a local map, a recording's 1 MiB messages) cross the local transport as 64 KB
+# UDP fragments; the kernel's default 208 KiB socket buffers drop them under load (bench_recorder:
+# 30% of 1 MiB samples at 100/s arrive). The QoS profiles ask for 4 MiB; the kernel grants up
+# to net.core.rmem_max / wmem_max.
+raise_socket_buffers() {
+  local want=4194304
+  for key in net.core.rmem_max net.core.wmem_max; do
+    local have
+    have=$(sysctl -n "$key" 2>/dev/null || echo 0)
+    if [ "$have" -lt "$want" ]; then
+      if [ "$(id -u)" -eq 0 ] && sysctl -q -w "$key=$want" 2>/dev/null; then
+        echo "setup: $key raised from $have to $want (socket buffers for large samples)"
+      else
+        echo "setup: warning: $key is $have; large samples may be dropped (as root: sysctl -w $key=$want)" >&2
+      fi
+    fi
+  done
+}
+
 install_node() {
   if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
     echo "setup: installing Node.js and npm (Debian packages)"
@@ -98,9 +117,9 @@ run_tests() {
 }
 
 case "${1:-}" in
-  main) install_packages; build; main_job ;;
-  test) install_packages; install_node; build; run_tests ;;
-  deps) install_packages; install_node ;;
+  main) install_packages; raise_socket_buffers; build; main_job ;;
+  test) install_packages; raise_socket_buffers; install_node; build; run_tests ;;
+  deps) install_packages; raise_socket_buffers; install_node ;;
   build) install_packages; build ;;
   -h|--help|help) usage ;;
   *) usage >&2; exit 2 ;;

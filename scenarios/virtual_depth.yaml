@@ -2,6 +2,7 @@
 # the depths z_d = 1, 3 and 4 m with a PI depth controller (P = 200, I = 1). The run leaves the
 # depth sensor's readings before filtering, with the set points, against time:
 #   out/virtual_depth/depth.png and out/virtual_depth/depth.csv
+# and records every topic in out/virtual_depth/experiment1.mcap (Foxglove Studio opens it).
 #
 #   devre run scenarios/virtual_depth.yaml
 name: virtual_depth
@@ -28,6 +29,8 @@ components:
       - {at_s: 120, depth_m: 1}
   depth_log:
     output_dir: out/virtual_depth
+  recorder:                            # every topic, as MCAP: devre info / plot / replay / diff
+    output: out/virtual_depth/experiment1.mcap
 
 sensors:
   compass1: {}

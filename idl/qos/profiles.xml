@@ -16,6 +16,11 @@
   Every reliable writer heartbeats every 0.1 s (lockstep: 20 ms), so that a sample sent while a
   new reader was still discovering its writer is repaired at once rather than after 3 s.
 
+  The local UDP transport asks for 4 MiB socket buffers: a large sample (a local map, a 1 MiB
+  recording message) crosses it as 64 KB fragments, and the kernel's default 208 KiB buffers
+  drop them under load. Linux grants at most net.core.rmem_max / wmem_max (deploy/setup.sh
+  raises them to 4 MiB).
+
   Participant profiles:
     devre.participant.local  everything on this machine: UDP on loopback only plus shared memory,
                              discovery by unicast to 127.0.0.1 (no multicast leaves the host)
@@ -33,6 +38,8 @@
         </interfaceWhiteList>
         <!-- initial peers probe this many participant indices per host -->
         <maxInitialPeersRange>64</maxInitialPeersRange>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>devre_shm</transport_id>

@@ -9,3 +9,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/bench_sonar.cmake)
 add_executable(bench_reactive bench_reactive.cc)
 target_link_libraries(bench_reactive PRIVATE devre_reactive_core benchmark::benchmark devre_warnings)
 target_compile_definitions(bench_reactive PRIVATE DEVRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# The recorder against a bare subscriber in the same run (docs/BENCHMARKS.md).
+add_executable(bench_recorder bench_recorder.cc)
+target_link_libraries(bench_recorder PRIVATE devre_runtime devre_mcap devre_warnings)
+target_compile_definitions(bench_recorder PRIVATE DEVRE_EXECUTABLE="$<TARGET_FILE:devre>")

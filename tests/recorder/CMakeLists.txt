@@ -1,5 +1,12 @@
 devre_add_test(mcap_test SOURCES mcap_test.cc LIBS devre_mcap)
 devre_add_test(recorder_test DOMAIN 27 TIMEOUT 300 SOURCES recorder_test.cc LIBS devre_mcap devre_runtime devre_test_support)
+# The real-time round trip measures timing to a millisecond: it runs alone (RUN_SERIAL), not
+# beside another test's load; the rest of the recorder's tests run in lockstep or measure no time.
+set_tests_properties(recorder_test PROPERTIES ENVIRONMENT "DEVRE_TEST_DOMAIN=27;GTEST_FILTER=-*RealTime*")
+add_test(NAME recorder_realtime_test COMMAND recorder_test)
+set_tests_properties(recorder_realtime_test PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE
+  ENVIRONMENT "DEVRE_TEST_DOMAIN=28;GTEST_FILTER=*RealTime*")
+set(DEVRE_TEST_DOMAINS ${DEVRE_TEST_DOMAINS} 28 CACHE INTERNAL "")
 # The independent reader of the recorder's files is Node.js with npm packages (tests/mcap_js).
 find_program(DEVRE_NODE_EXECUTABLE node REQUIRED)
 target_compile_definitions(recorder_test PRIVATE DEVRE_NODE="${DEVRE_NODE_EXECUTABLE}")

@@ -55,7 +55,8 @@ std::vector<Written> write_file(const fs::path& path, Compression c, std::size_t
   for (std::size_t i = 0; i < n; ++i) {
     Written m{i % 3 == 0 ? b : a, static_cast<std::uint32_t>(i + 1), 1000 + i * 10, 990 + i * 10, {}};
     m.data.resize(1 + rng() % 200);
-    for (auto& x : m.data) x = static_cast<std::uint8_t>(rng() % 7);  // compressible
+    // Runs of equal bytes, as in real samples (zeros, repeated values): both codecs compress them.
+    for (std::size_t j = 0; j < m.data.size(); ++j) m.data[j] = static_cast<std::uint8_t>((i + j / 16) % 7);
     Message msg{m.channel, m.seq, m.log, m.pub, m.data.data(), m.data.size()};
     w->write(msg);
     out.push_back(std::move(m));
