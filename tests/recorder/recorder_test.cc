@@ -160,6 +160,53 @@ TEST(Recorder, ExperimentOneRunsOnAReplayedDepthSensor) {
   EXPECT_NE(differs.out.find("DIFFERS  " + kThrusters), std::string::npos) << differs.out;
 }
 
+TEST(Recorder, ReplayPlaysAPartOnOtherTopicsAndRefusesAWrongRemap) {
+  const fs::path& a = lockstep_recording();
+  const std::string calibration(topics::kNavCalibration.info.name);
+  const std::string hmi_calibration(topics::kCalibrationCommand.info.name);
+  const fs::path part = dir() / "part.mcap";
+  const auto r = test::run({kDevre, "replay", a.string(), "--clock", "lockstep", "--topics", kDepth + "|" + calibration,
+                            "--remap", calibration + ":" + hmi_calibration, "--end", "12", "--record", part.string(),
+                            "--domain", test::domain()}, 60s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The first 12 s of depth samples (log times from 0: the sensor's 10 Hz ticks 0.1 ... 12.0 s)
+  // and the calibration, now on hmi/calibration.
+  std::uint64_t expected = 0;
+  std::map<std::uint16_t, std::string> names;
+  mcap::Reader::Callbacks cb;
+  cb.on_channel = [&](const mcap::Channel& c) { names[c.id] = c.topic; };
+  cb.on_message = [&](const mcap::Message& m) { expected += names[m.channel_id] == kDepth && m.log_time_ns <= 12'000'000'000ULL; };
+  mcap::Reader::scan(a.string(), cb);
+  EXPECT_EQ(count_messages(part, kDepth), expected);
+  EXPECT_GT(expected, 100u);
+  EXPECT_EQ(count_messages(part, hmi_calibration), 1u);
+  EXPECT_EQ(count_messages(part, calibration), 0u);
+  // A topic of another type is refused before anything is published.
+  const auto bad = test::run({kDevre, "replay", a.string(), "--topics", kDepth, "--remap", kDepth + ":" + kNavState,
+                              "--domain", test::domain()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_TRUE(one_line(bad.err)) << bad.err;
+  EXPECT_NE(bad.err.find("devre::nav::NavState"), std::string::npos) << bad.err;
+}
+
+TEST(Recorder, PlotDrawsAFieldAndNamesAMissingOne) {
+  const fs::path& a = lockstep_recording();
+  const fs::path png = dir() / "depth.png";
+  const auto r = test::run({kDevre, "plot", a.string(), "--topic", kNavState, "--field", "depth_m", "--invert", "-o", png.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(png, std::ios::binary);
+  std::vector<unsigned char> head(24);
+  in.read(reinterpret_cast<char*>(head.data()), 24);
+  ASSERT_EQ(head[1], 'P');
+  ASSERT_EQ(head[2], 'N');
+  const unsigned width = head[16] << 24 | head[17] << 16 | head[18] << 8 | head[19];
+  EXPECT_EQ(width, 1200u);
+  const auto missing = test::run({kDevre, "plot", a.string(), "--topic", kNavState, "--field", "no_such_field", "-o", png.string()});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_TRUE(one_line(missing.err)) << missing.err;
+  EXPECT_NE(missing.err.find("no_such_field"), std::string::npos);
+}
+
 TEST(Recorder, AnIndependentReaderAcceptsEveryFileAndDecodesEveryMessage) {
   const fs::path& a = lockstep_recording();
   const std::string check = std::string(DEVRE_SOURCE_DIR) + "/tests/mcap_js/check.mjs";
