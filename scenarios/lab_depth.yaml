@@ -30,6 +30,8 @@ components:
       - {at_s: 120, depth_m: 1}
   depth_log:
     output_dir: out/lab_depth
+  recorder:                            # the surface computer keeps the mission's data (MCAP)
+    output: out/lab_depth/lab_depth.mcap
 
 sensors:
   compass1: {}
@@ -52,4 +54,4 @@ deploy:
       components: [dynamics, thrusters, compass1, compass2, speed1, speed2, depth, bottle]
     console:
       host: console.local
-      components: [depth_log]
+      components: [depth_log, recorder]
