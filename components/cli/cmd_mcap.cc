@@ -30,6 +30,13 @@ class Decoders {
   void channel(const mcap::Channel& c) { channels_[c.id] = c; }
   const mcap::Channel& channel_of(std::uint16_t id) const { return channels_.at(id); }
   const std::map<std::uint16_t, mcap::Channel>& channels() const { return channels_; }
+  // The file's first message (any topic) starts the time axis of every command.
+  void see(const mcap::Message& m) {
+    if (!have_first_) first_ns_ = m.log_time_ns;
+    have_first_ = true;
+  }
+  std::uint64_t first_ns() const { return first_ns_; }
+  double seconds_since_first(std::uint64_t t_ns) const { return static_cast<double>(t_ns - first_ns_) * 1e-9; }
   std::string schema_name(std::uint16_t channel) const {
     const auto& c = channels_.at(channel);
     auto it = schemas_.find(c.schema_id);
@@ -84,13 +91,18 @@ class Decoders {
   std::map<std::uint16_t, mcap::Channel> channels_;
   std::map<std::uint16_t, std::unique_ptr<introspect::TypeLibrary>> libraries_;
   std::map<std::uint16_t, const introspect::Type*> types_;
+  std::uint64_t first_ns_ = 0;
+  bool have_first_ = false;
 };
 
 mcap::Reader::Callbacks callbacks(Decoders& d, std::function<void(const mcap::Message&)> on_message) {
   mcap::Reader::Callbacks cb;
   cb.on_schema = [&d](const mcap::Schema& s) { d.schema(s); };
   cb.on_channel = [&d](const mcap::Channel& c) { d.channel(c); };
-  cb.on_message = std::move(on_message);
+  cb.on_message = [&d, f = std::move(on_message)](const mcap::Message& m) {
+    d.see(m);
+    f(m);
+  };
   return cb;
 }
 
@@ -287,14 +299,8 @@ Action add_export(CLI::App& app) {
     std::map<std::string, std::size_t> column_index;
     std::vector<std::vector<std::pair<std::size_t, nlohmann::ordered_json>>> rows;
     bool seen_topic = false;
-    std::uint64_t first = 0;
-    bool have_first = false;
     try {
       mcap::Reader::scan(o->file, callbacks(d, [&](const mcap::Message& m) {
-        if (!have_first) {
-          first = m.log_time_ns;
-          have_first = true;
-        }
         if (d.channel_of(m.channel_id).topic != o->topic) return;
         seen_topic = true;
         nlohmann::ordered_json v = d.decode(m);
@@ -307,7 +313,7 @@ Action add_export(CLI::App& app) {
           return;
         }
         std::vector<std::pair<std::string, nlohmann::ordered_json>> flat;
-        flat.emplace_back("t_s", (m.log_time_ns - first) * 1e-9);
+        flat.emplace_back("t_s", d.seconds_since_first(m.log_time_ns));
         flatten(v, "", flat);
         std::vector<std::pair<std::size_t, nlohmann::ordered_json>> row;
         for (auto& [k, val] : flat) {
@@ -378,15 +384,10 @@ Action add_plot(CLI::App& app) {
     for (std::size_t i = 0; i < o->fields.size(); ++i) {
       series.push_back(plot::Series{o->fields[i], colors[i % 6], {}, false, false});
     }
-    std::uint64_t first = 0;
-    bool have_first = false, seen = false;
+    bool seen = false;
     std::vector<bool> found(o->fields.size(), false);
     try {
       mcap::Reader::scan(o->file, callbacks(d, [&](const mcap::Message& m) {
-        if (!have_first) {
-          first = m.log_time_ns;
-          have_first = true;
-        }
         if (d.channel_of(m.channel_id).topic != o->topic) return;
         nlohmann::ordered_json v = d.decode(m);
         if (!o->source_id.empty() && v["header"]["source_id"] != o->source_id) return;
@@ -396,7 +397,7 @@ Action add_plot(CLI::App& app) {
         for (std::size_t i = 0; i < o->fields.size(); ++i) {
           for (const auto& [k, val] : flat) {
             if (k == o->fields[i] && val.is_number()) {
-              series[i].points.emplace_back((m.log_time_ns - first) * 1e-9, val.get<double>());
+              series[i].points.emplace_back(d.seconds_since_first(m.log_time_ns), val.get<double>());
               found[i] = true;
             }
           }
@@ -470,21 +471,16 @@ Action add_diff(CLI::App& app) {
     using Topics = std::map<std::string, std::vector<Sample>>;
     auto load = [&](const std::string& path, Topics& out) {
       Decoders d(path);
-      bool have_first = false;
-      std::uint64_t first = 0;
       mcap::Reader::scan(path, callbacks(d, [&](const mcap::Message& m) {
-        if (!have_first) {
-          first = m.log_time_ns;
-          have_first = true;
-        }
         const std::string& topic = d.channel_of(m.channel_id).topic;
         if (!std::regex_match(topic, include)) return;
         Sample s;
-        s.rel_ns = static_cast<std::int64_t>(m.log_time_ns - first);
+        const std::int64_t first = static_cast<std::int64_t>(d.first_ns());
+        s.rel_ns = static_cast<std::int64_t>(m.log_time_ns) - first;
         nlohmann::ordered_json v = d.decode(m);
         flatten(v, "", s.fields);
         for (auto& [k, val] : s.fields) {
-          if (k == "header.stamp_ns" && val.is_number()) val = val.get<std::int64_t>() - static_cast<std::int64_t>(first);
+          if (k == "header.stamp_ns" && val.is_number()) val = val.get<std::int64_t>() - first;
           if (k == "header.source_id" && val.is_string()) s.source_id = val.get<std::string>();
         }
         out[topic].push_back(std::move(s));

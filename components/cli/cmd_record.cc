@@ -1,9 +1,12 @@
 // devre record and devre replay: the bus to a recording and back.
 
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -31,6 +34,17 @@ std::string default_record_path() {
   return buf;
 }
 
+// SCHED_FIFO at `priority` for this thread and every thread it creates from now on (the
+// middleware's receive threads among them): timing to a fraction of a millisecond on a loaded
+// machine. Needs root or CAP_SYS_NICE; without, a warning and the normal scheduler.
+void realtime_priority(int priority, const char* cmd) {
+  if (priority <= 0) return;
+  sched_param p{};
+  p.sched_priority = priority;
+  const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);
+  if (rc != 0) std::cerr << "devre " << cmd << ": warning: no real-time priority (" << std::strerror(rc) << ")\n";
+}
+
 void progress(const std::string& text) {
   if (tty()) std::cerr << "\r\033[K" << text << std::flush;
 }
@@ -42,6 +56,7 @@ Action add_record(CLI::App& app) {
     std::string out, topics = ".*", exclude = std::string(topics::kLockstep.info.name), compression = "zstd";
     double duration_s = 0.0;
     std::size_t chunk_kb = 1024;
+    int priority = 0;
     BusOptions bus;
   };
   auto o = std::make_shared<Options>();
@@ -52,8 +67,11 @@ Action add_record(CLI::App& app) {
   app.add_option("--compression", o->compression, "chunk compression: zstd, lz4 or none")
       ->check(CLI::IsMember({"zstd", "lz4", "none"}));
   app.add_option("--chunk-kb", o->chunk_kb, "chunk size before compression [KiB]")->check(CLI::Range(1, 1 << 20));
+  app.add_option("--priority", o->priority, "run at this SCHED_FIFO priority (1-99; needs root): arrival times to the "
+                 "tenth of a millisecond on a loaded machine")->check(CLI::Range(1, 99));
   o->bus.add_to(app);
   return [o] {
+    realtime_priority(o->priority, "record");
     std::vector<const TopicInfo*> chosen;
     try {
       chosen = recorder::select_topics(o->topics, o->exclude);
@@ -126,6 +144,7 @@ Action add_replay(CLI::App& app) {
     std::string file, clock = "realtime", record, topics = ".*";
     std::string exclude = recorder::default_replay_exclude();
     double rate = 1.0, start_s = 0.0, end_s = -1.0, wait_s = 2.0, rate_hz = 100.0;
+    int priority = 0;
     bool loop = false;
     std::vector<std::string> remap;
     BusOptions bus;
@@ -148,6 +167,8 @@ Action add_replay(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--record", o->record, "lockstep: record what is played into this file (round-trip checks)");
   app.add_option("--rate-hz", o->rate_hz, "lockstep: publishing steps per second of scenario time")->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--priority", o->priority, "real time: publish at this SCHED_FIFO priority (1-99; needs root)")
+      ->check(CLI::Range(1, 99));
   o->bus.add_to(app);
   return [o] {
     recorder::ReplayOptions ro;
@@ -230,6 +251,7 @@ Action add_replay(CLI::App& app) {
       std::cerr << "devre replay: nothing to play in " << o->file << " (topics '" << o->topics << "')\n";
       return 1;
     }
+    realtime_priority(o->priority, "replay");
     Participant p(o->bus.resolve_domain(nullptr), "devre-replay", o->bus.resolve_network(nullptr));
     recorder::Replayer player(p, data, /*tracked=*/false);
     using clock = std::chrono::steady_clock;
@@ -268,7 +290,7 @@ Action add_replay(CLI::App& app) {
       }
     } while (o->loop);
     // Reliable readers get everything before the participant goes.
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    player.wait_acknowledged(std::chrono::seconds(2));
     if (tty()) std::cerr << '\n';
     std::cerr << "devre replay: published " << player.published() << " of " << data.messages.size() << " samples\n";
     return player.published() == data.messages.size() ? 0 : 1;

@@ -99,8 +99,10 @@ TEST(Recorder, LockstepRecordingsOfTheSameScenarioAreIdentical) {
   const auto r = test::run({kDevre, "run", scenario.string(), "--clock", "lockstep", "--domain", test::domain()}, 60s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Health carries wall-clock figures (uptime, loop costs): everything else must match exactly.
+  // In lockstep sim/clock carries the lockstep protocol (MATCH, STOP), whose first samples meet
+  // a reader or not depending on discovery.
   const auto diff = test::run({kDevre, "diff", a.string(), b.string(), "--compare-source", "--topics",
-                               "(?!system/health).*"});
+                               "(?!system/health|sim/clock).*"});
   EXPECT_EQ(diff.exit_code, 0) << diff.out << diff.err;
   EXPECT_NE(diff.out.find("identical"), std::string::npos) << diff.out;
   EXPECT_GT(count_messages(a, kThrusters), 500u);  // 30 s at 20 Hz
@@ -257,28 +259,31 @@ TEST(Recorder, RealTimeRecordReplayRecordKeepsPayloadsAndTimingWithinAMillisecon
     test::Process rec({kDevre, "record", "-o", a.string(), "--topics", kSetpoint, "--domain", test::domain()});
     // pub waits for its reader (the recorder) before the first sample.
     const auto pub = test::run({kDevre, "pub", kSetpoint, R"({"depth_m": 2.5, "depth_active": true})", "--rate", "200",
-                                "-n", "400", "--domain", test::domain()}, 30s);
+                                "-n", "1000", "--domain", test::domain()}, 30s);
     ASSERT_EQ(pub.exit_code, 0) << pub.err;
-    std::this_thread::sleep_for(200ms);  // the last samples' way from the writer's history to the file
-    rec.signal(SIGINT);
+    rec.signal(SIGINT);  // pub has its acknowledgements: every sample is in the recorder's inbox
     ASSERT_TRUE(rec.wait(10s));
     ASSERT_EQ(rec.exit_code(), 0) << rec.err();
   }
-  ASSERT_EQ(count_messages(a, kSetpoint), 400u) << "SIGINT lost nothing";
+  ASSERT_EQ(count_messages(a, kSetpoint), 1000u) << "SIGINT lost nothing";
   {
-    test::Process rec({kDevre, "record", "-o", b.string(), "--topics", kSetpoint, "--domain", test::domain()});
-    const auto replay = test::run({kDevre, "replay", a.string(), "--wait", "10", "--domain", test::domain()}, 30s);
+    // Real-time priority where the machine grants it (root: CI): the timing below is to a tenth of
+    // a millisecond, and another process's burst must not decide it.
+    test::Process rec({kDevre, "record", "-o", b.string(), "--topics", kSetpoint, "--priority", "20", "--domain",
+                       test::domain()});
+    const auto replay = test::run({kDevre, "replay", a.string(), "--wait", "10", "--priority", "10", "--domain",
+                                   test::domain()}, 30s);
     ASSERT_EQ(replay.exit_code, 0) << replay.err;
-    std::this_thread::sleep_for(200ms);
     rec.signal(SIGINT);
     ASSERT_TRUE(rec.wait(10s));
   }
-  ASSERT_EQ(count_messages(b, kSetpoint), 400u);
+  ASSERT_EQ(count_messages(b, kSetpoint), 1000u);
   // Identical payloads (the stamps moved with the replay's start) and every sample within 20 ms
   // of its original relative time (a process preempted on a loaded machine: rare and short)...
   const auto diff = test::run({kDevre, "diff", a.string(), b.string(), "--time-tolerance", "0.02"});
   EXPECT_EQ(diff.exit_code, 0) << diff.out;
-  // ...and 99% of them within 1 ms of where they belong. Relative timing: the offset of the
+  // ...and 99% of them within 1 ms of where they belong (1000 samples: one stall of the machine,
+  // seen up to 40 ms on this shared one, moves fewer than 10 of them). Relative timing: the offset of the
   // whole replay (its median) is not an error; one slow first sample must not shift the rest.
   const auto ta = relative_log_times(a);
   const auto tb = relative_log_times(b);
@@ -345,14 +350,15 @@ TEST(Recorder, AKilledRecorderLeavesWhatItFlushedAndRecoverMakesItWhole) {
 TEST(Recorder, TheRecorderComponentStartsAndStopsOnCommand) {
   const fs::path scenario = dir() / "recorder_cmd.yaml";
   const fs::path out = dir() / "commanded.mcap";
-  std::ofstream(scenario) << "name: recorder_cmd\ncomponents:\n  recorder: {record: false, topics: '" << kDepth << "'}\n";
+  std::ofstream(scenario) << "name: recorder_cmd\ncomponents:\n  recorder: {record: false, topics: '" << kSetpoint << "'}\n";
   test::Process run({kDevre, "run", scenario.string(), "--domain", test::domain()});
   const std::string start = R"({"record": true, "path": ")" + out.string() + R"("})";
   ASSERT_EQ(test::run({kDevre, "pub", kRecorderCommand, start, "--domain", test::domain()}).exit_code, 0);
   ASSERT_TRUE(test::eventually([&] { return fs::exists(out); }, 10s)) << run.err();
-  ASSERT_EQ(test::run({kDevre, "pub", kDepth, R"({"pressure_bar": 1.1})", "--rate", "100", "-n", "50", "--from", "depth",
-                       "--domain", test::domain()}, 30s).exit_code, 0);
-  std::this_thread::sleep_for(300ms);
+  // pub returns once the recorder has acknowledged every sample (a reliable topic): the stop
+  // that follows finds them all in the recorder's inbox and writes them before closing.
+  ASSERT_EQ(test::run({kDevre, "pub", kSetpoint, R"({"depth_m": 1.1})", "--rate", "100", "-n", "50", "--domain",
+                       test::domain()}, 30s).exit_code, 0);
   ASSERT_EQ(test::run({kDevre, "pub", kRecorderCommand, R"({"record": false})", "--domain", test::domain()}).exit_code, 0);
   mcap::FileInfo info;
   ASSERT_TRUE(test::eventually([&] {
@@ -361,7 +367,7 @@ TEST(Recorder, TheRecorderComponentStartsAndStopsOnCommand) {
     info = mcap::Reader::scan(out.string(), {}, o);
     return info.complete;
   }, 10s)) << info.incomplete_why;
-  EXPECT_EQ(count_messages(out, kDepth), 50u);
+  EXPECT_EQ(count_messages(out, kSetpoint), 50u);
   run.signal(SIGINT);
   EXPECT_TRUE(run.wait(10s));
 }

@@ -42,6 +42,15 @@ std::uint32_t crc32(const std::uint8_t* data, std::size_t size, std::uint32_t cr
 
 namespace {
 
+// Map<uint16, uint64>: its byte length, then the pairs.
+void put_map(Bytes& b, const std::map<std::uint16_t, std::uint64_t>& m) {
+  b.u32(static_cast<std::uint32_t>(m.size() * 10));
+  for (const auto& [k, v] : m) {
+    b.u16(k);
+    b.u64(v);
+  }
+}
+
 void put_statistics(Bytes& b, const Statistics& s) {
   b.u64(s.message_count);
   b.u16(s.schema_count);
@@ -51,13 +60,7 @@ void put_statistics(Bytes& b, const Statistics& s) {
   b.u32(s.chunk_count);
   b.u64(s.message_start_time_ns);
   b.u64(s.message_end_time_ns);
-  Bytes map;
-  for (const auto& [id, n] : s.channel_message_counts) {
-    map.u16(id);
-    map.u64(n);
-  }
-  b.u32(static_cast<std::uint32_t>(map.out.size()));
-  b.raw(map.out.data(), map.out.size());
+  put_map(b, s.channel_message_counts);
 }
 
 void put_chunk_index(Bytes& b, const ChunkIndex& c) {
@@ -65,13 +68,7 @@ void put_chunk_index(Bytes& b, const ChunkIndex& c) {
   b.u64(c.message_end_time_ns);
   b.u64(c.chunk_start_offset);
   b.u64(c.chunk_length);
-  Bytes map;
-  for (const auto& [id, off] : c.message_index_offsets) {
-    map.u16(id);
-    map.u64(off);
-  }
-  b.u32(static_cast<std::uint32_t>(map.out.size()));
-  b.raw(map.out.data(), map.out.size());
+  put_map(b, c.message_index_offsets);
   b.u64(c.message_index_length);
   b.str(c.compression);
   b.u64(c.compressed_size);

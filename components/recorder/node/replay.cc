@@ -133,6 +133,18 @@ std::size_t Replayer::publish_due(std::int64_t now_ns) {
   return n;
 }
 
+bool Replayer::wait_acknowledged(std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  bool all = true;
+  for (auto& [key, out] : writers_) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now());
+    const auto ms = std::max<std::int64_t>(0, left.count());
+    const eprosima::fastrtps::Duration_t d(static_cast<std::int32_t>(ms / 1000), static_cast<std::uint32_t>((ms % 1000) * 1'000'000));
+    all = out.seq->dds.load()->wait_for_acknowledgments(d) == ReturnCode_t::RETCODE_OK && all;
+  }
+  return all;
+}
+
 std::size_t Replayer::min_matched() const {
   std::size_t least = std::numeric_limits<std::size_t>::max();
   for (const auto& [key, out] : writers_) {

@@ -10,6 +10,7 @@
 // in lockstep they are the writers' marks, so a reader sees a replayed sample at exactly the tick
 // its original was seen.
 
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -64,6 +65,8 @@ class Replayer {
   std::int64_t next_due_ns() const;
   std::size_t published() const { return published_; }
   std::size_t position() const { return next_; }
+  // Waits until every reliable reader has acknowledged what was published (or the timeout).
+  bool wait_acknowledged(std::chrono::milliseconds timeout);
   // Matched readers of the writer with the fewest (for waiting on discovery).
   std::size_t min_matched() const;
 
