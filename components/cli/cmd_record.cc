@@ -14,6 +14,11 @@
 #include <iostream>
 #include <thread>
 
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <mutex>
+#include <regex>
+#include <set>
+
 #include "commands.h"
 #include "devre/runtime/host.h"
 #include "recorder/mcap.h"
@@ -48,6 +53,28 @@ void realtime_priority(int priority, const char* cmd) {
 void progress(const std::string& text) {
   if (tty()) std::cerr << "\r\033[K" << text << std::flush;
 }
+
+// Topics outside the contract that writers announce: recorded too (when the filters take them).
+class ForeignTopics final : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER) return;
+    const std::string topic = info.info.topicName().to_string();
+    if (topics::find(topic) != nullptr) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (seen_.insert(topic).second) pending_.emplace_back(topic, info.info.typeName().to_string());
+  }
+  std::vector<std::pair<std::string, std::string>> take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return std::exchange(pending_, {});
+  }
+
+ private:
+  std::mutex mutex_;
+  std::set<std::string> seen_;
+  std::vector<std::pair<std::string, std::string>> pending_;
+};
 
 }  // namespace
 
@@ -87,7 +114,9 @@ Action add_record(CLI::App& app) {
     ro.path = o->out.empty() ? default_record_path() : o->out;
     ro.compression = *mcap::parse_compression(o->compression);
     ro.chunk_bytes = o->chunk_kb << 10;
-    Participant p(o->bus.resolve_domain(nullptr), "devre-record", o->bus.resolve_network(nullptr));
+    ForeignTopics foreign;
+    const std::regex include(o->topics), exclude(o->exclude.empty() ? "$^" : o->exclude);
+    Participant p(o->bus.resolve_domain(nullptr), "devre-record", o->bus.resolve_network(nullptr), nullptr, &foreign);
     Wakeup wakeup;
     recorder::Recording rec(p, chosen, &wakeup);
     try {
@@ -109,6 +138,12 @@ Action add_record(CLI::App& app) {
     while (clock::now() < end) {
       if (StopSignal::wait_for(std::chrono::milliseconds(0)) != 0) break;
       wakeup.wait_until(std::min(end, clock::now() + std::chrono::milliseconds(50)));
+      for (const auto& [topic, type] : foreign.take()) {
+        if (!std::regex_match(topic, include) || std::regex_match(topic, exclude)) continue;
+        std::cerr << (tty() ? "\r\033[K" : "") << "devre record: also recording " << topic << " (" << type
+                  << ", outside the topic contract: no schema)\n";
+        rec.add_foreign(topic, type, &wakeup);
+      }
       try {
         rec.poll();
       } catch (const std::exception& e) {

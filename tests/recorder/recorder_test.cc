@@ -17,6 +17,7 @@
 #include <regex>
 #include <thread>
 
+#include "devre/runtime/bus.h"
 #include "devre/runtime/raw.h"
 #include "devre/runtime/topics.h"
 #include "eventually.h"
@@ -345,6 +346,43 @@ TEST(Recorder, AKilledRecorderLeavesWhatItFlushedAndRecoverMakesItWhole) {
   mcap::Reader::Options tolerant;
   tolerant.strict = false;
   EXPECT_EQ(mcap::Reader::scan(k.string(), {}, tolerant).messages, seqs.size());
+}
+
+TEST(Recorder, ATopicOutsideTheContractIsRecordedWithoutASchema) {
+  const fs::path f = dir() / "foreign.mcap";
+  test::Process rec({kDevre, "record", "-o", f.string(), "--domain", test::domain()});
+  // Another program's topic: a raw writer on a name and type the contract does not know.
+  const TopicInfo custom{"lab/custom_probe", "lab::Probe", qos::kSensor, ""};
+  Participant p(std::stoi(test::domain()), "foreign-writer");
+  auto* w = p.raw_writer(custom);
+
+  ASSERT_TRUE(test::eventually([&] {
+    eprosima::fastdds::dds::PublicationMatchedStatus st;
+    w->get_publication_matched_status(st);
+    return st.current_count > 0;
+  }, 10s)) << rec.err();
+  std::this_thread::sleep_for(200ms);  // the reader's side of the match (as devre pub waits)
+  for (int i = 1; i <= 30; ++i) {
+    RawSample s;
+    s.bytes = {0, 1, 0, 0};
+    s.bytes.resize(40, static_cast<std::uint8_t>(i));
+    ASSERT_TRUE(w->write(&s)) << "sample " << i;
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_TRUE(test::eventually([&] { return rec.err().find("also recording lab/custom_probe") != std::string::npos; }));
+
+  std::this_thread::sleep_for(300ms);  // best effort: the last samples' way to the recorder
+  rec.signal(SIGINT);
+  ASSERT_TRUE(rec.wait(10s));
+  EXPECT_EQ(count_messages(f, "lab/custom_probe"), 30u) << rec.err();
+  const auto info = test::run({kDevre, "info", f.string(), "--json"});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto j = nlohmann::json::parse(info.out);
+  ASSERT_TRUE(j["topics"].contains("lab/custom_probe")) << info.out;
+  EXPECT_EQ(j["topics"]["lab/custom_probe"]["messages"], 30);
+  EXPECT_EQ(j["topics"]["lab/custom_probe"]["type"], "");  // no schema
+  const auto replay = test::run({kDevre, "replay", f.string(), "--wait", "0", "--domain", test::domain()});
+  EXPECT_NE(replay.err.find("skipping lab/custom_probe"), std::string::npos) << replay.err;
 }
 
 TEST(Recorder, TheRecorderComponentStartsAndStopsOnCommand) {

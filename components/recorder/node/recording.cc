@@ -83,6 +83,15 @@ Recording::Recording(Participant& bus, const std::vector<const TopicInfo*>& topi
   }
 }
 
+void Recording::add_foreign(const std::string& topic, const std::string& type_name, Wakeup* wakeup) {
+  for (const auto& t : taps_) {
+    if (t.info->name == topic) return;
+  }
+  Foreign& f = foreign_.emplace_back(Foreign{topic, type_name, {}});
+  f.info = TopicInfo{f.name, f.type, qos::kSensor, "discovered on the bus; not in the DEVRE topic contract"};
+  taps_.push_back(Tap{&f.info, bus_.raw_reader(f.info, 100000, wakeup, /*best_effort=*/true), {}, -1});
+}
+
 std::uint64_t Recording::inbox_overflow() const { return bus_.counters().inbox_overflow.load(); }
 
 void Recording::open(const RecordOptions& options) {
@@ -108,12 +117,17 @@ std::uint16_t Recording::channel_of(Tap& tap) {
   auto it = schema_ids_.find(type_name);
   if (it == schema_ids_.end()) {
     const introspect::Type* type = introspect::TypeLibrary::embedded().find(type_name);
-    if (type == nullptr) throw std::logic_error("type " + type_name + " missing from the embedded IDL");
-    const std::string idl = introspect::to_idl(*type);
-    const std::uint16_t id = writer_->add_schema(type_name, "omgidl", std::vector<std::uint8_t>(idl.begin(), idl.end()));
+    std::uint16_t id = 0;  // a type outside the contract: no schema
+    if (type != nullptr) {
+      const std::string idl = introspect::to_idl(*type);
+      id = writer_->add_schema(type_name, "omgidl", std::vector<std::uint8_t>(idl.begin(), idl.end()));
+    }
     it = schema_ids_.emplace(type_name, id).first;
   }
-  tap.channel = writer_->add_channel(it->second, std::string(tap.info->name), "cdr", channel_metadata(*tap.info, bus_));
+  auto metadata = it->second != 0 ? channel_metadata(*tap.info, bus_)
+                                  : std::map<std::string, std::string>{{"dds_type", type_name},
+                                                                       {"summary", std::string(tap.info->summary)}};
+  tap.channel = writer_->add_channel(it->second, std::string(tap.info->name), "cdr", metadata);
   return static_cast<std::uint16_t>(tap.channel);
 }
 

@@ -14,6 +14,7 @@
 // that much.
 
 #include <chrono>
+#include <deque>
 #include <functional>
 #include <cstdint>
 #include <map>
@@ -51,6 +52,11 @@ class Recording {
 
   // Opens (creates) the file. Throws mcap::McapError.
   void open(const RecordOptions& options);
+  // Adds a topic outside the contract that discovery found (`devre record`): read raw and best
+  // effort (any writer matches), written without a schema (Foxglove lists it, cannot decode it).
+  // Ignored if it is already recorded.
+  void add_foreign(const std::string& topic, const std::string& type_name, Wakeup* wakeup);
+
   // Takes what the readers hold and writes it; flushes a chunk once per flush_s. Without an open
   // file, what arrives is dropped (and counted).
   void poll();
@@ -79,6 +85,11 @@ class Recording {
 
   Participant& bus_;
   std::vector<Tap> taps_;
+  struct Foreign {
+    std::string name, type;
+    TopicInfo info;
+  };
+  std::deque<Foreign> foreign_;  // the TopicInfo of discovered topics points into these strings
   std::unique_ptr<mcap::Writer> writer_;
   std::map<std::string, std::uint16_t> schema_ids_;
   RecordOptions options_;

@@ -62,9 +62,11 @@ Participant::Participant(int domain_id, const std::string& name, Network network
   // the 14 participants of virtual_depth still start in about 0.2 s on 2 cores.
   static std::mutex creation;
   std::lock_guard<std::mutex> one_at_a_time(creation);
-  participant_ = factory->create_participant(
-      static_cast<eprosima::fastdds::dds::DomainId_t>(domain_id), qos, listener,
-      listener != nullptr ? eprosima::fastdds::dds::StatusMask::all() : eprosima::fastdds::dds::StatusMask::none());
+  // The listener is for discovery, which no status mask gates. A mask with data_on_readers would
+  // route every sample to the listener's (empty) on_data_on_readers instead of the readers'
+  // on_data_available (DDS: the subscriber-level status takes precedence): nothing would arrive.
+  participant_ = factory->create_participant(static_cast<eprosima::fastdds::dds::DomainId_t>(domain_id), qos, listener,
+                                             eprosima::fastdds::dds::StatusMask::none());
   if (participant_ == nullptr) {
     throw BusError("cannot create DDS participant '" + name + "' on domain " + std::to_string(domain_id));
   }
