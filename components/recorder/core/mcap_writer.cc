@@ -122,6 +122,7 @@ Writer::~Writer() {
     // A destructor must not throw; close() explicitly to see the error.
   }
   if (file_ != nullptr) std::fclose(file_);
+  if (zstd_ != nullptr) ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(zstd_));
 }
 
 void Writer::put(const std::uint8_t* data, std::size_t size) {
@@ -200,9 +201,12 @@ void Writer::close_chunk() {
   switch (options_.compression) {
     case Compression::kNone: break;
     case Compression::kZstd: {
+      // One context for the file's life: a fresh one per chunk is a megabyte mapped and unmapped
+      // every second, and the unmap stalls the recorder's other threads on the address space.
+      if (zstd_ == nullptr) zstd_ = ZSTD_createCCtx();
       compressed_.resize(ZSTD_compressBound(chunk_.size()));
-      const std::size_t n = ZSTD_compress(compressed_.data(), compressed_.size(), chunk_.data(), chunk_.size(),
-                                          options_.zstd_level);
+      const std::size_t n = ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_), compressed_.data(), compressed_.size(),
+                                              chunk_.data(), chunk_.size(), options_.zstd_level);
       if (ZSTD_isError(n) != 0U) throw McapError(path_ + ": zstd: " + ZSTD_getErrorName(n));
       records = compressed_.data();
       records_size = n;

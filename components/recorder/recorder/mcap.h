@@ -151,6 +151,7 @@ class Writer {
   std::uint64_t chunk_start_ns_ = 0;
   std::uint64_t chunk_end_ns_ = 0;
   std::vector<std::uint8_t> compressed_;
+  void* zstd_ = nullptr;  // ZSTD_CCtx, reused for every chunk
 };
 
 // What a sequential read found.
