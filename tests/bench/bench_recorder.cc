@@ -54,7 +54,19 @@ std::vector<std::uint8_t> payload(std::size_t size, std::uint64_t seq, std::int6
 int publish(const std::string& topic_name, std::size_t size, double rate_hz, double seconds, int domain) {
   const devre::TopicInfo* info = devre::topics::find(topic_name);
   Participant p(domain, "bench-publisher");
-  auto* w = p.raw_writer(*info);
+  // The topic's profile, published asynchronously: the middleware then packs the samples waiting
+  // for a reader into one datagram, which one synchronous writer cannot do (it tops out at about
+  // 40,000 samples/s to two readers here, below the load to be offered).
+  auto qos = p.writer_qos(*info);
+  qos.publish_mode().kind = eprosima::fastdds::dds::ASYNCHRONOUS_PUBLISH_MODE;
+  // Deep enough that a burst waits for the sending thread instead of overwriting itself.
+  qos.history().kind = eprosima::fastdds::dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 5000;
+  qos.resource_limits().max_samples = 5000;
+  qos.resource_limits().max_samples_per_instance = 5000;
+  auto* t = p.topic(*info, eprosima::fastdds::dds::TypeSupport(new devre::RawPubSubType(std::string(info->type_name), 2 << 20)));
+  auto* w = p.publisher()->create_datawriter(t, qos);
+  if (w == nullptr) return 1;
   eprosima::fastdds::dds::PublicationMatchedStatus st;
   const auto match_end = std::chrono::steady_clock::now() + 10s;
   do {
