@@ -94,8 +94,9 @@ Action add_record(CLI::App& app) {
   app.add_option("--compression", o->compression, "chunk compression: zstd, lz4 or none")
       ->check(CLI::IsMember({"zstd", "lz4", "none"}));
   app.add_option("--chunk-kb", o->chunk_kb, "chunk size before compression [KiB]")->check(CLI::Range(1, 1 << 20));
-  app.add_option("--priority", o->priority, "run at this SCHED_FIFO priority (1-99; needs root): arrival times to the "
-                 "tenth of a millisecond on a loaded machine")->check(CLI::Range(1, 99));
+  app.add_option("--priority", o->priority, "receive at this SCHED_FIFO priority (1-99; needs root): arrival times to "
+                 "the tenth of a millisecond on a loaded machine (chunks are still written at normal priority)")
+      ->check(CLI::Range(1, 99));
   o->bus.add_to(app);
   return [o] {
     realtime_priority(o->priority, "record");
@@ -119,6 +120,13 @@ Action add_record(CLI::App& app) {
     Participant p(o->bus.resolve_domain(nullptr), "devre-record", o->bus.resolve_network(nullptr), nullptr, &foreign);
     Wakeup wakeup;
     recorder::Recording rec(p, chosen, &wakeup);
+    // The middleware's threads (created with the participant) keep the real-time priority: they
+    // stamp arrivals. This thread compresses and writes chunks: at that priority it would take a
+    // core from anything below it (a replay on the same machine) for milliseconds at a time.
+    if (o->priority > 0) {
+      sched_param normal{};
+      pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+    }
     try {
       const auto dir = std::filesystem::path(ro.path).parent_path();
       if (!dir.empty()) std::filesystem::create_directories(dir);
