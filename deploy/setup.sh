@@ -107,7 +107,7 @@ main_job() {
   # and leaves out/virtual_dock/fig7c.png (Fig. 7c).
   "$BUILD_DIR/bin/devre" check scenarios/*.yaml
   "$BUILD_DIR/bin/devre" run scenarios/virtual_depth.yaml --clock lockstep
-  echo "setup: experiment 1: figure and data in $ROOT/out/virtual_depth/ (depth.png, depth.csv)"
+  echo "setup: experiment 1: figure and data in $ROOT/out/virtual_depth/ (depth.png, depth.csv, experiment1.mcap)"
   "$BUILD_DIR/bin/devre" run scenarios/virtual_dock.yaml --clock lockstep
   echo "setup: experiment 2: figure and data in $ROOT/out/virtual_dock/ (fig7c.png, local_map.png, track.csv, events.csv)"
 }
