@@ -236,9 +236,12 @@ Action add_replay(CLI::App& app) {
       recorder::ReplayData probe;
       try {
         probe = recorder::ReplayData::load(o->file, ro);
-      } catch (const std::exception& e) {
+      } catch (const std::invalid_argument& e) {  // the options
         std::cerr << "devre replay: " << e.what() << '\n';
-        return e.what() == std::string() ? 2 : 1;
+        return 2;
+      } catch (const std::exception& e) {  // the file
+        std::cerr << "devre replay: " << e.what() << '\n';
+        return 1;
       }
       const auto dir = std::filesystem::temp_directory_path() / ("devre-replay-" + std::to_string(::getpid()));
       std::filesystem::create_directories(dir);

@@ -28,7 +28,8 @@ void ReplayComponent::configure(const ComponentConfig& config) {
   } catch (const mcap::McapError& e) {
     s.fail("file", e.what());
   } catch (const std::invalid_argument& e) {
-    s.fail("topics", e.what());
+    const std::string why = e.what();
+    s.fail(why.rfind("--remap", 0) == 0 ? "remap" : "topics", why);
   }
   if (data_.messages.empty()) {
     s.fail("file", file + " holds no sample " + (device ? "of " + config.name + " " : std::string()) + "on topics matching '" +
