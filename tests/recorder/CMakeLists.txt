@@ -8,5 +8,10 @@ set_tests_properties(recorder_realtime_test PROPERTIES TIMEOUT 120 RUN_SERIAL TR
   ENVIRONMENT "DEVRE_TEST_DOMAIN=28;GTEST_FILTER=*RealTime*")
 set(DEVRE_TEST_DOMAINS ${DEVRE_TEST_DOMAINS} 28 CACHE INTERNAL "")
 # The independent reader of the recorder's files is Node.js with npm packages (tests/mcap_js).
-find_program(DEVRE_NODE_EXECUTABLE node REQUIRED)
+# Not REQUIRED: `deploy/setup.sh main` configures without Node.js; `setup.sh test` installs it,
+# and without it the reader's test fails naming what is missing.
+find_program(DEVRE_NODE_EXECUTABLE node)
+if(NOT DEVRE_NODE_EXECUTABLE)
+  set(DEVRE_NODE_EXECUTABLE node)
+endif()
 target_compile_definitions(recorder_test PRIVATE DEVRE_NODE="${DEVRE_NODE_EXECUTABLE}")

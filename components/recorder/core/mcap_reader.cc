@@ -392,7 +392,6 @@ class Scanner {
     seen.compressed_size = records.left();
     seen.uncompressed_size = usize;
     chunks_.push_back(seen);
-    pending_indexes_ = last_chunk_index_;
   }
 
   void message_index() {
@@ -424,7 +423,6 @@ class Scanner {
     std::uint8_t op = 0;
     bool first = true;
     while (true) {
-      const std::uint64_t before = offset_;
       const std::uint32_t crc_before = crc_;
       if (!next(op)) throw Damaged(offset_, "the file ends before its Data End record");
       if (first && op != kHeader) throw Damaged(record_offset_, "the first record is " + opname(op) + ", not a Header");
@@ -464,21 +462,18 @@ class Scanner {
           throw Damaged(record_offset_, opname(op) + " record in the data section");
         default: break;  // private or future records
       }
-      (void)before;
       info_.readable_bytes = offset_;
     }
   }
 
   void summary_section() {
     const std::uint64_t summary_start = offset_;
-    crc_ = 0;
     std::uint8_t op = 0;
     std::uint64_t first_offset_record = 0;
     std::optional<Statistics> stats;
     while (true) {
       const std::uint64_t at = offset_;
       if (offset_ + 8 == info_.file_size) throw Damaged(offset_, "no Footer before the trailing magic");
-      // The footer's CRC covers the summary up to its own crc field: read it by hand.
       if (!next(op)) throw Damaged(offset_, "the file ends without a Footer");
       if (op == kFooter) {
         std::uint64_t s_start = 0, s_off = 0;
@@ -489,7 +484,7 @@ class Scanner {
           stored = c.u32("footer summary_crc");
           return 0;
         }, op);
-        // crc_ now includes the stored CRC's 4 bytes: recompute over the summary + 9 + 16 bytes.
+        // The footer's CRC covers the summary up to its own crc field: read those bytes back.
         const std::uint32_t computed = summary_crc(summary_start, at);
         if (opt_.verify_crc && stored != 0 && stored != computed) {
           char buf[96];
@@ -612,7 +607,6 @@ class Scanner {
   std::map<std::uint16_t, Channel> channels_;
   std::map<std::uint16_t, std::uint64_t> counts_;
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> last_chunk_index_;
-  std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> pending_indexes_;
   std::vector<ChunkIndex> chunks_;
 };
 
