@@ -34,7 +34,7 @@ components:
       depth: {kind: keep_depth, depth_m: 0, enabled: false}
       wall: {kind: follow_wall, side: port, standoff_m: 4, enabled: false}
       avoid: {kind: avoid_obstacle, distance_m: 2.0, dominant: true, enabled: false}
-      up: {kind: surface, dominant: true, enabled: false}
+      up: {kind: surface, floating_depth_m: 0.45, dominant: true, enabled: false}   # GARBI floats 0.45 m deep
   execution:
     rate_hz: 10
   mapper:

@@ -20,24 +20,10 @@
 #include "devre/image/png.h"
 #include "devre/runtime/topics.h"
 #include "process.h"
+#include "run_files.h"
 
 namespace devre {
 namespace {
-
-std::vector<std::vector<double>> read_numbers(const std::filesystem::path& file, std::size_t columns) {
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream s(line);
-    std::string f;
-    while (row.size() < columns && std::getline(s, f, ',')) row.push_back(f.empty() ? NAN : std::stod(f));
-    if (row.size() == columns) rows.push_back(row);
-  }
-  return rows;
-}
 
 // Distance from (x, y) to the pier's outline (x 39..44, y 12..31 in worlds/dock.yaml), from
 // outside or inside.
@@ -56,20 +42,12 @@ TEST(Experiment2, TheDockMissionPassesItsWaypointsKeepsOffThePierAndMapsIt) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
 
   // The tasks, each done once, in the mission's order, and nothing failed.
-  std::ifstream events(out / "events.csv");
-  std::string line;
-  std::getline(events, line);
-  std::vector<std::string> done;
-  while (std::getline(events, line)) {
-    const auto c1 = line.find(','), c2 = line.find(',', c1 + 1), c3 = line.find(',', c2 + 1);
-    const int kind = std::stoi(line.substr(c1 + 1, c2 - c1 - 1));
-    EXPECT_NE(kind, mission::EVENT_TASK_FAILED) << line;
-    if (kind == mission::EVENT_TASK_DONE) done.push_back(line.substr(c2 + 1, c3 - c2 - 1));
-  }
-  EXPECT_EQ(done, (std::vector<std::string>{"approach", "dive", "along_pier", "up"}));
+  EXPECT_TRUE(test::tasks_with_event(out / "events.csv", mission::EVENT_TASK_FAILED).empty());
+  EXPECT_EQ(test::tasks_with_event(out / "events.csv", mission::EVENT_TASK_DONE),
+            (std::vector<std::string>{"approach", "dive", "along_pier", "up"}));
 
   // The true track: each waypoint within 1.5 m, in order.
-  const auto track = read_numbers(out / "track.csv", 10);  // t, nav x y depth ..., true x y depth
+  const auto track = test::read_numbers(out / "track.csv", 10);  // t, nav x y depth ..., true x y depth
   ASSERT_GT(track.size(), 1000u);
   const std::array<std::array<double, 3>, 4> waypoints{{{35, 10, 0}, {35, 10, 3}, {35, 33, 3}, {35, 33, 0}}};
   std::size_t next = 0, i = 0;
@@ -95,7 +73,7 @@ TEST(Experiment2, TheDockMissionPassesItsWaypointsKeepsOffThePierAndMapsIt) {
   // wall the sonar swept, the south one the leg's port transducer faces (the others it sees only
   // edge-on, at the corners, which returns no echo), where the map knows a cell within 0.5 m,
   // with an occupied cell within 0.5 m.
-  const auto cells = read_numbers(out / "local_map.csv", 3);
+  const auto cells = test::read_numbers(out / "local_map.csv", 3);
   ASSERT_FALSE(cells.empty());
   std::vector<std::array<double, 2>> occupied, known;
   for (const auto& c : cells) {

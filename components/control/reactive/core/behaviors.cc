@@ -32,7 +32,7 @@ const std::map<std::string, KindSpec>& behavior_kinds() {
   static const std::map<std::string, KindSpec> kinds{
       {"keep_heading", {{{"heading_deg", std::nullopt}}, {"heading_error_deg"}}},
       {"keep_depth", {{{"depth_m", std::nullopt}, {"tolerance_m", 0.3}}, {"depth_error_m"}}},
-      {"surface", {{{"tolerance_m", 0.2}}, {}}},
+      {"surface", {{{"tolerance_m", 0.2}, {"floating_depth_m", 0.0}}, {}}},
       {"go_to_point",
        {{{"x_m", std::nullopt}, {"y_m", std::nullopt}, {"depth_m", kNoDefault}, {"speed_mps", 1.0}, {"radius_m", 1.0}},
         {"bearing_error_deg", "distance_m", "speed_goal_mps", "depth_error_m"}}},
@@ -155,7 +155,7 @@ Proposal Behavior::propose(const Perception& in) {
     rin["depth_error_m"] = prm.at("depth_m") - nav.depth_m;
     if (std::abs(prm.at("depth_m") - nav.depth_m) <= prm.at("tolerance_m")) reached_ = true;
   } else if (config_.kind == "surface") {
-    if (nav.depth_m <= prm.at("tolerance_m")) reached_ = true;
+    if (nav.depth_m <= prm.at("floating_depth_m") + prm.at("tolerance_m")) reached_ = true;
   } else if (config_.kind == "go_to_point") {
     const double dx = prm.at("x_m") - nav.x_m, dy = prm.at("y_m") - nav.y_m;
     const double distance = std::hypot(dx, dy);

@@ -244,7 +244,7 @@ void ReactiveComponent::step(Context& ctx) {
       if (b.just_reached()) {
         if (b.config().kind == "surface") {
           raise(ctx, mission::EVENT_DEPTH_REACHED,
-                fmt::format("{}: at the surface (within {:.2f} m)", b.config().name, prm.at("tolerance_m")));
+                fmt::format("{}: at the surface (within {:.2f} m of floating)", b.config().name, prm.at("tolerance_m")));
         } else if (b.config().kind == "go_to_point") {
           raise(ctx, mission::EVENT_POSITION_REACHED,
                 fmt::format("{}: within {:.2f} m of ({:.2f}, {:.2f})", b.config().name, prm.at("radius_m"), prm.at("x_m"),

@@ -17,9 +17,11 @@
 //                                                   it is "reached": it then proposes nothing
 //                                                   (no surge, no turn: the vehicle coasts to
 //                                                   rest; the low level has no position loop)
-//   surface       tolerance_m [0.2]                 feeds only the common inputs; "reached" at
-//                                                   depth <= tolerance_m (a safety behaviour:
-//                                                   give it dominant: true)
+//   surface       tolerance_m [0.2],                feeds only the common inputs; "reached" at
+//                 floating_depth_m [0]              depth <= floating_depth_m + tolerance_m
+//                                                   (floating_depth_m: what navigation reads
+//                                                   when the vehicle floats; GARBI 0.45 m); a
+//                                                   safety behaviour: give it dominant: true
 //   avoid_obstacle distance_m [3.0]                 feeds clearance_{forward,port,starboard}_m
 //                                                   (each sonar range minus distance_m) and
 //                                                   side_balance_m (starboard minus port range);
