@@ -44,6 +44,7 @@ devre_embed_files(devre_embedded
   FILES ${DEVRE_IDL_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/idl/qos/profiles.xml)
 
 add_subdirectory(components)
+add_subdirectory(bridge)
 
 if(DEVRE_BUILD_TESTS)
   enable_testing()

@@ -32,13 +32,15 @@ components:
   recorder:                            # every topic, as MCAP: devre info / plot / replay / diff
     output: out/virtual_depth/experiment1.mcap
 
+# The driver: sections are the physical devices, used where a source is real (real_depth.yaml,
+# hybrid_dock.yaml): here the ports `devre emulate` opens; on the vehicle /dev/ttyUSB0 and so on.
 sensors:
-  compass1: {}
-  compass2: {}
-  speed1: {}
-  speed2: {}
-  depth: {rate_hz: 10}
-  bottle: {}
+  compass1: {driver: {port: out/emulator/compass1, sentence: HDG}}
+  compass2: {driver: {port: out/emulator/compass2, sentence: HDT}}
+  speed1: {driver: {port: out/emulator/speed1}}
+  speed2: {driver: {port: out/emulator/speed2}}
+  depth: {rate_hz: 10, driver: {port: out/emulator/depth}}
+  bottle: {driver: {port: out/emulator/bottle}}
 
 actuators:
-  thrusters: {}
+  thrusters: {driver: {port: out/emulator/thrusters}}

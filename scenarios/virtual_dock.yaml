@@ -46,15 +46,17 @@ components:
     output_dir: out/virtual_dock
     map_png: fig7c.png
 
+# The driver: sections are the physical devices, used where a source is real (hybrid_dock.yaml):
+# here the ports `devre emulate` opens; on the vehicle /dev/ttyUSB0 and so on.
 sensors:
-  compass1: {}
-  compass2: {}
-  speed1: {}
-  speed2: {}
-  depth: {}
-  bottle: {}
+  compass1: {driver: {port: out/emulator/compass1, sentence: HDG}}
+  compass2: {driver: {port: out/emulator/compass2, sentence: HDT}}
+  speed1: {driver: {port: out/emulator/speed1}}
+  speed2: {driver: {port: out/emulator/speed2}}
+  depth: {driver: {port: out/emulator/depth}}
+  bottle: {driver: {port: out/emulator/bottle}}
   sonar:
     rate_hz: 10
 
 actuators:
-  thrusters: {}
+  thrusters: {driver: {port: out/emulator/thrusters}}

@@ -82,6 +82,18 @@ int run_instances(Scenario& scenario, const std::vector<std::string>& names, dou
   }
   const std::string mode = clock_flags.clock.empty() ? scenario.clock_mode() : clock_flags.clock;
   const bool lockstep = mode == "lockstep";
+  // Hardware runs on the wall clock: a real device cannot wait for ticks.
+  for (const auto& [config, component] : instances) {
+    if (!lockstep || config->source != SourceMode::kReal) continue;
+    const std::string why = "source real (a hardware driver) runs on the wall clock, not in lockstep: run with --clock realtime";
+    try {
+      if (config->section.has("source")) config->section.fail("source", why);
+      scenario.root().fail("mode", why + " (or give " + config->name + " another source)");
+    } catch (const ConfigError& e) {
+      std::cerr << e.what() << '\n';
+      return 2;
+    }
+  }
   if (lockstep) {
     ClockOptions& c = options.clock;
     c.mode = ClockOptions::Mode::kLockstep;

@@ -53,6 +53,8 @@ int main(int argc, char** argv) {
   add("topics", "list the topics seen on the bus with their types, writers and readers", devre::cli::add_topics);
   add("echo", "print the samples of a topic", devre::cli::add_echo);
   add("pub", "publish a sample given as JSON, once or at a rate", devre::cli::add_pub);
+  add("emulate", "emulate the vehicle's sensors and thrusters behind their serial protocols (real mode on a desk)",
+      devre::cli::add_emulate);
   add("source", "switch one sensor or actuator to real, virtual or off while running", devre::cli::add_source);
   add("record", "record topics into an MCAP file (opens in Foxglove Studio and Lichtblick)", devre::cli::add_record);
   add("replay", "publish a recording again, marked replay, in real time or in lockstep", devre::cli::add_replay);

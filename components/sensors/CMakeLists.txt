@@ -6,5 +6,5 @@ target_link_libraries(devre_sensors_core PUBLIC devre_config PRIVATE devre_warni
 
 add_library(devre_sensors STATIC node/state_sensor_component.cc)
 target_include_directories(devre_sensors PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
-target_link_libraries(devre_sensors PUBLIC devre_runtime devre_sensors_core devre_dynamics_core
+target_link_libraries(devre_sensors PUBLIC devre_runtime devre_sensors_core devre_dynamics_core devre_hardware
   PRIVATE spdlog::spdlog devre_warnings)

@@ -37,10 +37,19 @@ TEST(CoreSplit, NoCoreLibraryLinksDdsOrTheRuntime) {
   EXPECT_GE(libraries, 8);
 }
 
+// Every file under components/ and bridge/.
+std::vector<std::filesystem::directory_entry> sources() {
+  std::vector<std::filesystem::directory_entry> out;
+  for (const char* root : {"components", "bridge"}) {
+    for (const auto& e : std::filesystem::recursive_directory_iterator(kSource / root)) out.push_back(e);
+  }
+  return out;
+}
+
 TEST(CoreSplit, NoCoreSourceIncludesDdsOrTheRuntime) {
   const std::regex bad(R"(#include\s*[<"](fastdds/|fastrtps/|devre/runtime/(bus|component|host|topics|scenario|raw|sources)\.h))");
   int files = 0;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(kSource / "components")) {
+  for (const auto& entry : sources()) {
     if (!entry.is_regular_file()) continue;
     const auto p = entry.path();
     const auto rel = std::filesystem::relative(p, kSource / "components").string();

@@ -15,7 +15,7 @@ void ThrustersComponent::configure(const ComponentConfig& config) {
   s.allow_keys({"rate_hz", "command_timeout_s", "driver"});
   rate_hz_ = s.number_or("rate_hz", 50.0, {0.0, 1000.0, true});
   timeout_ns_ = s_to_ns(s.number_or("command_timeout_s", 0.25, Range::positive()));
-  check_driver(config);
+  driver_config_ = driver_section(config, hardware::DeviceKind::kThrusters);
   if (config.scenario == nullptr) throw std::logic_error("thrusters needs its scenario");
   const auto vehicle = dynamics::load_vehicle(config.scenario->require_vehicle(config.name));
   limits_.clear();
@@ -32,11 +32,26 @@ void ThrustersComponent::activate(Context& ctx) {
   sources_ = ctx.bus().reader(topics::kSources, 16, &ctx.wakeup());
   out_ = ctx.bus().writer(topics::kSimThrusters, {common::SOURCE_VIRTUAL, ctx.name()});
   last_ns_ = ctx.now_ns();
+  if (driver_config_ && !ctx.lockstep()) driver_ = std::make_unique<ThrusterDriver>(ctx.name(), *driver_config_);
+  if (source_->mode() == SourceMode::kReal) {
+    require_real_time(ctx, ctx.name() + " (source real)");
+    driver_->ensure_started();
+  }
 }
 
 void ThrustersComponent::step(Context& ctx) {
   for (const auto& sel : sources_.take()) {
-    if (source_->apply(sel)) spdlog::info("{}: source now {}", ctx.name(), to_string(source_->mode()));
+    const SourceMode before = source_->mode();
+    if (!source_->apply(sel)) continue;
+    if (source_->mode() == SourceMode::kReal && !driver_) {
+      ctx.reject(std::string(topics::kSources.info.name), "entries." + ctx.name(),
+                 ctx.lockstep() ? "real refused: real hardware does not run in lockstep"
+                                : "real refused: the scenario gives the thrusters no driver: section");
+      source_->revert(before);
+      continue;
+    }
+    spdlog::info("{}: source now {}", ctx.name(), to_string(source_->mode()));
+    if (source_->mode() == SourceMode::kReal) driver_->ensure_started();
   }
   const std::int64_t now = ctx.now_ns();
   const double dt = ns_to_s(now - last_ns_);
@@ -78,6 +93,18 @@ void ThrustersComponent::step(Context& ctx) {
   }
   ctx.health().set_fault(stopped && target_seen_ns_ != 0, "set points stopped: propellers commanded to zero");
   propellers_->advance(dt);
+  if (source_->mode() == SourceMode::kReal) {
+    driver_->send(propellers_->targets());  // the board slews its propellers itself
+    driver_->report(ctx, true);
+    const auto status = driver_->status();
+    const bool held = status && status->watchdog_stopped;
+    if (held != watchdog_reported_) {
+      if (held) spdlog::warn("{}: the thruster board's watchdog holds the propellers at zero", ctx.name());
+      watchdog_reported_ = held;
+    }
+    return;
+  }
+  if (driver_ && driver_->started()) driver_->report(ctx, false);
   if (source_->mode() != SourceMode::kVirtual) return;
   sim::AppliedThrusters out;
   out.omega_radps(propellers_->applied());
@@ -86,6 +113,12 @@ void ThrustersComponent::step(Context& ctx) {
 }
 
 void ThrustersComponent::shutdown() {
+  if (driver_) {
+    // The board's watchdog would stop the propellers anyway; say it at once.
+    driver_->send(std::vector<double>(limits_.size(), 0.0));
+    driver_->stop();
+  }
+  driver_.reset();
   in_.reset();
   sources_.reset();
   out_.reset();

@@ -10,13 +10,19 @@
 // Each propeller follows its set point within max_omega_radps and at most max_slew_radps2
 // (vehicle file); `limited` (sim/thrusters) says where the applied speed is not the set point:
 // clipped to the top speed, or still slewing towards it. When set points stop arriving,
-// the targets go to zero and health says why. Publishes only while its source is `virtual`.
+// the targets go to zero and health says why. While its source is `virtual` it publishes the
+// applied speeds on sim/thrusters; while `real`, its driver (`driver:` {port, baud, timeout_s,
+// watchdog_s}; bridge/hardware) sends the limited set points (zero when stopped) to the thruster
+// board as command frames at every step, and the board's status frames (applied speeds, its own
+// watchdog) come back into health.
 
+#include <memory>
 #include <optional>
 
 #include "actuators/propellers.h"
 #include "devre/runtime/component.h"
 #include "devre/runtime/sources.h"
+#include "device_driver.h"
 
 namespace devre {
 
@@ -39,6 +45,9 @@ class ThrustersComponent final : public Component {
   std::int64_t last_ns_ = 0;
   bool stopped_ = true;
   std::optional<SourceFollower> source_;
+  std::optional<hardware::DriverConfig> driver_config_;
+  std::unique_ptr<ThrusterDriver> driver_;
+  bool watchdog_reported_ = false;
 
   Reader<actuators::ThrusterCommand> in_;
   Reader<system::SourceSelection> sources_;

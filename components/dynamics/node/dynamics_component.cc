@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "devre/runtime/scenario.h"
@@ -30,6 +32,25 @@ void DynamicsComponent::configure(const ComponentConfig& config) {
     eta0_.tail<3>() << o[0] * M_PI / 180.0, o[1] * M_PI / 180.0, o[2] * M_PI / 180.0;
   }
   model_.emplace(*params_);  // validates once more; load_vehicle has named any bad key
+  actuators_.clear();
+  for (const auto& i : config.scenario->instances()) {
+    if (i.role == Role::kActuator) actuators_.emplace_back(i.name, i.source);
+  }
+}
+
+bool DynamicsComponent::simulating(Context& ctx) {
+  for (const auto& sel : sources_in_.take()) {
+    for (auto& a : actuators_) a.apply(sel);
+  }
+  const bool sim = actuators_.empty() || std::any_of(actuators_.begin(), actuators_.end(), [](const SourceFollower& a) {
+                     return a.mode() == SourceMode::kVirtual;
+                   });
+  if (sim == idle_) {
+    if (sim) spdlog::info("{}: a virtual actuator drives the vehicle: simulating", ctx.name());
+    else spdlog::info("{}: every actuator is real: the simulated vehicle idles (no sim/state)", ctx.name());
+    idle_ = !sim;
+  }
+  return sim;
 }
 
 void DynamicsComponent::activate(Context& ctx) {
@@ -38,6 +59,8 @@ void DynamicsComponent::activate(Context& ctx) {
   state_out_ = ctx.bus().writer(topics::kSimState, ctx.identity());
   if (!ctx.lockstep()) clock_out_ = ctx.bus().writer(topics::kSimClock, ctx.identity());
   contact_out_ = ctx.bus().writer(topics::kSimContact, ctx.identity());
+  sources_in_ = ctx.bus().reader(topics::kSources, 16, &ctx.wakeup());
+  idle_ = false;
   hull_G_m_.clear();
   const Eigen::Vector3d half = 0.5 * params_->dimensions_m;
   for (int i = 0; i < 8; ++i) {
@@ -88,8 +111,14 @@ void DynamicsComponent::step(Context& ctx) {
 
   if (diverged_) return;  // FAULT for good: no more states
 
-  // Integrate up to the scenario clock's now.
   const std::int64_t target_ns = now - start_ns_;
+  if (!simulating(ctx)) {
+    // The vehicle is real: time goes on, the simulated one stays where it is.
+    if (target_ns > sim_ns_) sim_ns_ += (target_ns - sim_ns_) / dt_ns_ * dt_ns_;
+    publish_clock(ctx, start_ns_ + sim_ns_);
+    return;
+  }
+  // Integrate up to the scenario clock's now.
   std::int64_t todo = target_ns > sim_ns_ ? (target_ns - sim_ns_) / dt_ns_ : 0;
   const std::int64_t max_steps = static_cast<std::int64_t>(kMaxCatchUpS / params_->dt_s);
   if (!ctx.lockstep() && todo > max_steps) {
@@ -209,6 +238,10 @@ void DynamicsComponent::publish(Context& ctx) {
   s.water_current_E_mps().z(c(2));
   s.step(state_.step);
   state_out_.write_stamped(s, stamp);
+  publish_clock(ctx, stamp);
+}
+
+void DynamicsComponent::publish_clock(Context& ctx, std::int64_t stamp) {
   if (!clock_out_) return;
   system::Clock clk;
   clk.scenario_time_ns(stamp - ctx.clock().epoch_ns());
@@ -222,6 +255,7 @@ void DynamicsComponent::publish(Context& ctx) {
 
 void DynamicsComponent::shutdown() {
   thrusters_in_.reset();
+  sources_in_.reset();
   state_out_.reset();
   clock_out_.reset();
   contact_out_.reset();

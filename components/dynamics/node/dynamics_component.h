@@ -17,6 +17,10 @@
 // (skipped_ns). A model step that diverges (non-finite state) puts the component in FAULT for
 // good and it stops publishing. A command that is not finite or has the wrong number of
 // thrusters is rejected and counted.
+// The simulated vehicle moves only while the thrusters that drive it are virtual (system/sources):
+// when every actuator of the scenario is real (real and hybrid mode: the vehicle, or the
+// emulator, is in the water), it idles, writing no sim/state (a real vehicle's truth, e.g. the
+// emulator's, may be on sim/state then) and only the clock in real time.
 // With a world in the scenario the hull (the corners and face centres of its envelope box) meets
 // its terrain: a step that would take a hull point below the bottom or into the pier is undone
 // horizontally (a wall: surge and sway stopped) or vertically (the bottom: heave stopped), or
@@ -29,6 +33,7 @@
 #include <vector>
 
 #include "devre/runtime/component.h"
+#include "devre/runtime/sources.h"
 #include "dynamics/vehicle_model.h"
 #include "world/height_map.h"
 
@@ -47,6 +52,9 @@ class DynamicsComponent final : public Component {
 
  private:
   void publish(Context& ctx);
+  void publish_clock(Context& ctx, std::int64_t stamp);
+  // True while any actuator of the scenario is virtual (or there are none).
+  bool simulating(Context& ctx);
   // After a step from `before`: keeps the hull out of the terrain; returns the surface it met.
   std::optional<std::string> contact(const dynamics::Vector6d& before);
   bool in_terrain(const dynamics::Vector6d& eta) const;
@@ -75,6 +83,9 @@ class DynamicsComponent final : public Component {
   Reader<sim::AppliedThrusters> thrusters_in_;
   Writer<sim::State> state_out_;
   Writer<system::Clock> clock_out_;
+  Reader<system::SourceSelection> sources_in_;
+  std::vector<SourceFollower> actuators_;  // the scenario's actuators, as selected
+  bool idle_ = false;
 };
 
 }  // namespace devre

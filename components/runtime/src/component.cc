@@ -32,6 +32,18 @@ std::uint64_t HealthBook::reject(const std::string& topic, const std::string& re
   return ++rejects_[{topic, reason}];
 }
 
+void HealthBook::set_link(const system::DeviceLink& link) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  links_[link.port()] = link;
+}
+
+std::vector<system::DeviceLink> HealthBook::links() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<system::DeviceLink> out;
+  for (const auto& [port, link] : links_) out.push_back(link);
+  return out;
+}
+
 std::uint64_t HealthBook::error(const std::string& what) {
   const auto n = errors_.fetch_add(1) + 1;
   std::lock_guard<std::mutex> lock(mutex_);

@@ -196,6 +196,7 @@ void publish_health(Writer<system::Health>* writer, const ComponentConfig& confi
     h.rejects().push_back(std::move(c));
   }
   h.skipped_s(ns_to_s(book.skipped_ns()));
+  h.links(book.links());
   writer->write(h);
 }
 
@@ -287,10 +288,13 @@ void ComponentHost::run(Slot& slot) {
     const auto period = wall(1.0 / slot.component->rate_hz());
     auto next = steady::now();
     bool periodic = true;
+    bool fault_seen = book.fault();
     while (!stop_.load()) {
       step_once();
       auto now = steady::now();
-      if (now >= next_heartbeat) {
+      // A fault that begins or ends (a device lost, data back) is a state change: said at once.
+      if (now >= next_heartbeat || book.fault() != fault_seen) {
+        fault_seen = book.fault();
         publish_health(hw, config, bus, book, system::STATE_ACTIVE, overruns, uptime());
         next_heartbeat = now + heartbeat;
       }

@@ -50,7 +50,9 @@ void check_driver(const ComponentConfig& config) {
   if (config.source == SourceMode::kReal && !s.has("driver")) {
     s.fail("source", "source real needs a driver for the physical " + config.kind + " (add driver: {...})");
   }
-  if (s.has("driver")) s.fail("driver", "no hardware driver is built for " + config.kind + " yet (allowed: none)");
+  if (s.has("driver")) {
+    s.fail("driver", "DEVRE has no hardware driver for a " + config.kind + " (drivers: compass, speed, depth, bottle, thrusters)");
+  }
 }
 
 system::SourceSelection selection_of(const Scenario& scenario) {

@@ -44,6 +44,17 @@ sensors_core::Hydrostatics scenario_water(const ComponentConfig& config) {
 
 namespace {
 
+hardware::DeviceKind device_kind(StateSensorComponent::Kind kind) {
+  using K = StateSensorComponent::Kind;
+  switch (kind) {
+    case K::kCompass: return hardware::DeviceKind::kCompass;
+    case K::kSpeed: return hardware::DeviceKind::kSpeed;
+    case K::kDepth: return hardware::DeviceKind::kDepth;
+    case K::kBottle: return hardware::DeviceKind::kBottle;
+  }
+  return hardware::DeviceKind::kCompass;
+}
+
 }  // namespace
 
 void StateSensorComponent::configure(const ComponentConfig& config) {
@@ -85,7 +96,7 @@ void StateSensorComponent::configure(const ComponentConfig& config) {
     bottle_volume_m3_ = value("bottle_volume_m3", bottle, "bottle", "volume_m3");
     initial_bottle_bar_ = value("initial_pressure_bar", bottle, "bottle", "initial_pressure_bar");
   }
-  check_driver(config);
+  driver_config_ = driver_section(config, device_kind(kind_));
   seed_ = config.scenario != nullptr ? config.scenario->seed_for(config.name) : 1;
   source_.emplace(config.name, config.source);
 }
@@ -95,22 +106,49 @@ void StateSensorComponent::activate(Context& ctx) {
   if (kind_ == Kind::kBottle) bottle_.emplace(hull_volume_m3_, bottle_volume_m3_, initial_bottle_bar_);
   state_ = ctx.bus().reader(topics::kSimState, 512);
   sources_ = ctx.bus().reader(topics::kSources, 16, &ctx.wakeup());
-  const WriterIdentity id{common::SOURCE_VIRTUAL, ctx.name()};
-  switch (kind_) {
-    case Kind::kCompass: compass_out_ = ctx.bus().writer(topics::kCompass, id); break;
-    case Kind::kSpeed: speed_out_ = ctx.bus().writer(topics::kWaterSpeed, id); break;
-    case Kind::kDepth: depth_out_ = ctx.bus().writer(topics::kDepthPressure, id); break;
-    case Kind::kBottle: bottle_out_ = ctx.bus().writer(topics::kBottlePressure, id); break;
+  virtual_out_.open(ctx, kind_, common::SOURCE_VIRTUAL);
+  if (driver_config_ && !ctx.lockstep()) {
+    real_out_.open(ctx, kind_, common::SOURCE_REAL);  // the physical sensor: the same topic, marked real
+    driver_ = std::make_unique<SensorDriver>(ctx.name(), device_kind(kind_), *driver_config_, rate_hz_, ctx.clock(),
+                                             ctx.wakeup());
+  }
+  if (source_->mode() == SourceMode::kReal) {
+    require_real_time(ctx, ctx.name() + " (source real)");
+    driver_->ensure_started();
   }
   period_ns_ = s_to_ns(1.0 / rate_hz_);
   activated_ns_ = ctx.now_ns();
   next_publish_ns_ = activated_ns_;
 }
 
-void StateSensorComponent::step(Context& ctx) {
+void StateSensorComponent::follow_sources(Context& ctx) {
   for (const auto& sel : sources_.take()) {
-    if (source_->apply(sel)) spdlog::info("{}: source now {}", ctx.name(), to_string(source_->mode()));
+    const SourceMode before = source_->mode();
+    if (!source_->apply(sel)) continue;
+    if (source_->mode() == SourceMode::kReal && !driver_) {
+      const std::string why = ctx.lockstep() ? "real hardware does not run in lockstep"
+                                             : "no driver: the scenario gives this sensor no driver: section";
+      ctx.reject(std::string(topics::kSources.info.name), "entries." + ctx.name(), "real refused: " + why);
+      source_->revert(before);
+      continue;
+    }
+    spdlog::info("{}: source now {}", ctx.name(), to_string(source_->mode()));
+    if (source_->mode() == SourceMode::kReal) driver_->ensure_started();
   }
+}
+
+void StateSensorComponent::publish_real(Context& ctx) {
+  if (!driver_) return;
+  const bool real = source_->mode() == SourceMode::kReal;
+  for (const auto& m : driver_->take()) {
+    if (real) real_out_.write(m.value, m.stamp_ns);  // the device goes on talking; only the source in force is published
+  }
+  if (driver_->started()) driver_->report(ctx, real);
+}
+
+void StateSensorComponent::step(Context& ctx) {
+  follow_sources(ctx);
+  publish_real(ctx);
   const auto states = state_.take();
   for (const auto& st : states) {
     const auto& p = st.position_E_m();
@@ -144,46 +182,80 @@ void StateSensorComponent::step(Context& ctx) {
 void StateSensorComponent::publish(Context& ctx, const sim::State& st) {
   (void)ctx;
   const std::int64_t stamp = st.header().stamp_ns();  // measured at the simulated instant
+  double value = 0.0;
   switch (kind_) {
-    case Kind::kCompass: {
-      sensors::Heading m;
-      m.heading_deg(sensors_core::compass_heading_deg(st.orientation().yaw_rad(), error_->sample()));
-      compass_out_.write_stamped(m, stamp);
+    case Kind::kCompass:
+      value = sensors_core::compass_heading_deg(st.orientation().yaw_rad(), error_->sample());
       break;
-    }
     case Kind::kSpeed: {
       const auto& o = st.orientation();
       const auto& c = st.water_current_E_mps();
       const double rel = sensors_core::relative_surge_mps(
           {st.linear_velocity_G_mps().x(), o.roll_rad(), o.pitch_rad(), o.yaw_rad(), c.x(), c.y(), c.z()});
       const double err = error_->sample();  // drawn always, so the stream does not depend on speed
+      value = sensors_core::water_speed_reading_mps(rel, dead_zone_mps_, err);
+      break;
+    }
+    case Kind::kDepth: value = sensors_core::pressure_bar(hydro_, st.position_E_m().z() + error_->sample()); break;
+    case Kind::kBottle: value = bottle_->bottle_bar() + error_->sample(); break;
+  }
+  virtual_out_.write(value, stamp);
+}
+
+void StateSensorComponent::Output::open(Context& ctx, Kind kind, common::Source source) {
+  kind_ = kind;
+  const WriterIdentity id{source, ctx.name()};
+  switch (kind) {
+    case Kind::kCompass: compass_ = ctx.bus().writer(topics::kCompass, id); break;
+    case Kind::kSpeed: speed_ = ctx.bus().writer(topics::kWaterSpeed, id); break;
+    case Kind::kDepth: depth_ = ctx.bus().writer(topics::kDepthPressure, id); break;
+    case Kind::kBottle: bottle_ = ctx.bus().writer(topics::kBottlePressure, id); break;
+  }
+}
+
+void StateSensorComponent::Output::write(double value, std::int64_t stamp_ns) {
+  switch (kind_) {
+    case Kind::kCompass: {
+      sensors::Heading m;
+      m.heading_deg(value);
+      compass_.write_stamped(m, stamp_ns);
+      break;
+    }
+    case Kind::kSpeed: {
       sensors::WaterSpeed m;
-      m.speed_mps(sensors_core::water_speed_reading_mps(rel, dead_zone_mps_, err));
-      speed_out_.write_stamped(m, stamp);
+      m.speed_mps(value);
+      speed_.write_stamped(m, stamp_ns);
       break;
     }
     case Kind::kDepth: {
       sensors::Pressure m;
-      m.pressure_bar(sensors_core::pressure_bar(hydro_, st.position_E_m().z() + error_->sample()));
-      depth_out_.write_stamped(m, stamp);
+      m.pressure_bar(value);
+      depth_.write_stamped(m, stamp_ns);
       break;
     }
     case Kind::kBottle: {
       sensors::BottlePressure m;
-      m.pressure_bar(bottle_->bottle_bar() + error_->sample());
-      bottle_out_.write_stamped(m, stamp);
+      m.pressure_bar(value);
+      bottle_.write_stamped(m, stamp_ns);
       break;
     }
   }
 }
 
+void StateSensorComponent::Output::reset() {
+  compass_.reset();
+  speed_.reset();
+  depth_.reset();
+  bottle_.reset();
+}
+
 void StateSensorComponent::shutdown() {
+  if (driver_) driver_->stop();
+  driver_.reset();
+  real_out_.reset();
   state_.reset();
   sources_.reset();
-  compass_out_.reset();
-  speed_out_.reset();
-  depth_out_.reset();
-  bottle_out_.reset();
+  virtual_out_.reset();
 }
 
 }  // namespace devre

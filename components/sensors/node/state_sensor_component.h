@@ -17,15 +17,22 @@
 //                              the vehicle file's water, the one source of hydrostatics)
 //           hull_volume_m3, bottle_volume_m3, initial_pressure_bar (bottle; default: the
 //                              vehicle file's hull and bottle sections)
-//           driver             the real sensor's driver, required for source: real
+//           driver             the physical sensor's driver (bridge/hardware/hardware/driver.h:
+//                              port, baud, sentence, transducer, timeout_s), required for
+//                              source: real
 // Each sensor draws its errors from its own stream, seeded from the scenario seed and its name.
-// It publishes only while its source in force is `virtual`; samples say SOURCE_VIRTUAL and the
-// sensor's name.
+// The component is both the virtual sensor and, with a driver, the physical one: while its
+// source in force is `virtual` it publishes the model (SOURCE_VIRTUAL); while `real`, what the
+// driver decodes from the device, stamped at arrival (SOURCE_REAL); both under the sensor's name,
+// so that `devre source compass1 virtual` swaps one for the other without a restart. The driver's
+// port is opened when the sensor is first real and kept open after (a swap back has no gap).
 
+#include <memory>
 #include <optional>
 
 #include "devre/runtime/component.h"
 #include "devre/runtime/sources.h"
+#include "device_driver.h"
 #include "sensors/sensor_models.h"
 
 namespace devre {
@@ -51,6 +58,8 @@ class StateSensorComponent final : public Component {
 
  private:
   void publish(Context& ctx, const sim::State& state);
+  void publish_real(Context& ctx);
+  void follow_sources(Context& ctx);
 
   Kind kind_;
   double rate_hz_ = 10.0;
@@ -66,10 +75,26 @@ class StateSensorComponent final : public Component {
   std::optional<SourceFollower> source_;
   Reader<sim::State> state_;
   Reader<system::SourceSelection> sources_;
-  Writer<sensors::Heading> compass_out_;
-  Writer<sensors::WaterSpeed> speed_out_;
-  Writer<sensors::Pressure> depth_out_;
-  Writer<sensors::BottlePressure> bottle_out_;
+  // The sensor's topic, written under one identity (virtual or real): the measured value in the
+  // topic's unit (deg, m/s, bar).
+  class Output {
+   public:
+    void open(Context& ctx, Kind kind, common::Source source);
+    void write(double value, std::int64_t stamp_ns);
+    void reset();
+
+   private:
+    Kind kind_ = Kind::kCompass;
+    Writer<sensors::Heading> compass_;
+    Writer<sensors::WaterSpeed> speed_;
+    Writer<sensors::Pressure> depth_;
+    Writer<sensors::BottlePressure> bottle_;
+  };
+  Output virtual_out_;
+  // The physical sensor: its driver and its writer (SOURCE_REAL).
+  std::optional<hardware::DriverConfig> driver_config_;
+  std::unique_ptr<SensorDriver> driver_;
+  Output real_out_;
   std::int64_t next_publish_ns_ = 0;
   std::int64_t period_ns_ = 0;
   std::int64_t activated_ns_ = 0;

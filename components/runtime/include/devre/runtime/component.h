@@ -67,6 +67,9 @@ class HealthBook {
   // Scenario time skipped because the component fell behind the wall clock.
   void add_skipped_ns(std::int64_t ns) { skipped_ns_.fetch_add(ns); }
   std::int64_t skipped_ns() const { return skipped_ns_.load(); }
+  // A hardware driver's line to a device (keyed by port), reported in every heartbeat.
+  void set_link(const system::DeviceLink& link);
+  std::vector<system::DeviceLink> links() const;
 
  private:
   std::atomic<std::uint64_t> rejected_{0};
@@ -78,6 +81,7 @@ class HealthBook {
   std::string last_error_;
   std::string last_reject_;
   std::map<std::pair<std::string, std::string>, std::uint64_t> rejects_;
+  std::map<std::string, system::DeviceLink> links_;
 };
 
 // The component's view of the running system.

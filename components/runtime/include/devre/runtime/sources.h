@@ -28,6 +28,9 @@ class SourceFollower {
   // Returns true if the mode changed.
   bool apply(const system::SourceSelection& selection);
   SourceMode mode() const { return mode_; }
+  // Puts the mode back (a device that cannot follow a selection it was given), keeping what was
+  // applied so that an older selection is still refused.
+  void revert(SourceMode mode) { mode_ = mode; }
   const std::string& device_id() const { return device_id_; }
 
  private:
@@ -36,8 +39,9 @@ class SourceFollower {
   std::int64_t newest_stamp_ns_ = std::numeric_limits<std::int64_t>::min();
 };
 
-// Validates the `driver` key of a sensor or actuator section: `source: real` needs one, and no
-// hardware driver is built yet, so a driver is an error too. Throws ConfigError.
+// For a device kind that has no hardware driver (the sonar): `source: real` and a `driver` key
+// are errors. Devices with drivers read theirs with bridge/hardware's driver_section(). Throws
+// ConfigError.
 void check_driver(const ComponentConfig& config);
 
 // The selection of a whole scenario, as the `sources` service publishes it.

@@ -1,0 +1,4 @@
+devre_add_test(nmea_test SOURCES nmea_test.cc LIBS devre_hardware_core devre_test_support)
+devre_add_test(real_mode_test DOMAIN 29 TIMEOUT 400 SOURCES real_mode_test.cc
+  LIBS devre_components devre_hardware devre_test_support)
+devre_add_test(hybrid_test DOMAIN 30 TIMEOUT 300 SOURCES hybrid_test.cc LIBS devre_components devre_image devre_test_support)
