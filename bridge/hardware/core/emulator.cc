@@ -201,7 +201,20 @@ void Emulator::serve_thrusters() {
     status.watchdog_stopped = false;
     if (thruster_port_->write(make_thruster_status(status))) ++stats_.sentences_out;
     else ++stats_.sentences_dropped;
+    last_status_s_ = time_s_;
   }
+}
+
+void Emulator::send_board_status() {
+  // Without commands the board still says how it is, ten times a second (W: watchdog holds).
+  if (!thruster_port_ || time_s_ - last_status_s_ < 0.1) return;
+  ThrusterFrame status;
+  status.seq = 0;
+  status.omega_radps = applied_radps();
+  status.watchdog_stopped = stats_.watchdog_stopped;
+  if (thruster_port_->write(make_thruster_status(status))) ++stats_.sentences_out;
+  else ++stats_.sentences_dropped;
+  last_status_s_ = time_s_;
 }
 
 void Emulator::sample(Sensor& s) {
@@ -252,6 +265,7 @@ void Emulator::advance(double dt_s) {
     for (std::size_t i = 0; i < target_radps_.size(); ++i) omega(static_cast<int>(i)) = target_radps_[i];
     (void)model_.step(state_, omega, h);  // a diverged step leaves the state as it was
     time_s_ += h;
+    send_board_status();
     bottle_.update(sensors_core::pressure_bar(options_.water, state_.eta(2)));
     for (auto& s : sensors_) {
       if (time_s_ + 1e-9 < s->next_s) continue;

@@ -2,7 +2,8 @@
 // The vehicle emulator: a stand-in for GARBI's electronics in the lake, so that real mode runs end
 // to end on a desk. It runs the dynamic model (the dynamics core) behind the drivers' own
 // protocols, one pseudo-terminal (or UDP port) per device: NMEA sentences from each sensor at its
-// rate with its own noise (Table 1 by default), thruster command frames in and status frames out,
+// rate with its own noise (Table 1 by default), thruster command frames in and status frames out
+// (one per good command, and ten a second without commands, saying whether the watchdog holds),
 // and the thrusters' own watchdog (no good frame within watchdog_s: propellers to zero). No DDS:
 // `devre emulate` hosts it and may publish its truth.
 //
@@ -88,6 +89,7 @@ class Emulator {
   struct Sensor;
   void sample(Sensor& s);
   void serve_thrusters();
+  void send_board_status();
   Port* port_of(const std::string& device);
 
   EmulatorOptions options_;
@@ -100,6 +102,7 @@ class Emulator {
   LineFramer thruster_framer_;
   double time_s_ = 0.0;
   double last_frame_s_ = -1e9;
+  double last_status_s_ = -1e9;
   double pending_s_ = 0.0;
   Stats stats_;
 };

@@ -133,6 +133,7 @@ void StateSensorComponent::follow_sources(Context& ctx) {
       continue;
     }
     spdlog::info("{}: source now {}", ctx.name(), to_string(source_->mode()));
+    awaiting_real_ = source_->mode() == SourceMode::kReal && before == SourceMode::kVirtual;
     if (source_->mode() == SourceMode::kReal) driver_->ensure_started();
   }
 }
@@ -141,7 +142,13 @@ void StateSensorComponent::publish_real(Context& ctx) {
   if (!driver_) return;
   const bool real = source_->mode() == SourceMode::kReal;
   for (const auto& m : driver_->take()) {
-    if (real) real_out_.write(m.value, m.stamp_ns);  // the device goes on talking; only the source in force is published
+    if (!real) continue;  // the device goes on talking; only the source in force is published
+    real_out_.write(m.value, m.stamp_ns);
+    awaiting_real_ = false;
+    if (stale_reported_) {  // the virtual twin's complaint (no sim/state) is no longer the point
+      ctx.health().set_fault(false);
+      stale_reported_ = false;
+    }
   }
   if (driver_->started()) driver_->report(ctx, real);
 }
@@ -161,7 +168,10 @@ void StateSensorComponent::step(Context& ctx) {
     if (bottle_) bottle_->update(sensors_core::pressure_bar(hydro_, p.z()));
   }
   const std::int64_t now = ctx.now_ns();
-  if (source_->mode() != SourceMode::kVirtual || now < next_publish_ns_) return;
+  // Make before break: after a switch to real the virtual twin goes on until the device's first
+  // sample, so that the swap leaves no gap longer than one period.
+  const bool bridging = source_->mode() == SourceMode::kReal && awaiting_real_;
+  if ((source_->mode() != SourceMode::kVirtual && !bridging) || now < next_publish_ns_) return;
   const auto& latest = state_.latest();
   if (!latest) {
     if (!stale_reported_ && now - activated_ns_ > 2'000'000'000) {

@@ -25,7 +25,8 @@
 // source in force is `virtual` it publishes the model (SOURCE_VIRTUAL); while `real`, what the
 // driver decodes from the device, stamped at arrival (SOURCE_REAL); both under the sensor's name,
 // so that `devre source compass1 virtual` swaps one for the other without a restart. The driver's
-// port is opened when the sensor is first real and kept open after (a swap back has no gap).
+// port is opened when the sensor is first real and kept open after; on a swap to real the
+// virtual twin goes on until the device's first sample (no gap longer than one period).
 
 #include <memory>
 #include <optional>
@@ -95,6 +96,7 @@ class StateSensorComponent final : public Component {
   std::optional<hardware::DriverConfig> driver_config_;
   std::unique_ptr<SensorDriver> driver_;
   Output real_out_;
+  bool awaiting_real_ = false;  // switched from virtual to real, no device sample yet
   std::int64_t next_publish_ns_ = 0;
   std::int64_t period_ns_ = 0;
   std::int64_t activated_ns_ = 0;
