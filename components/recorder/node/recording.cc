@@ -71,7 +71,7 @@ Recording::Recording(Participant& bus, const std::vector<const TopicInfo*>& topi
   for (const TopicInfo* t : topics) {
     // The topic's own profile: reliable topics are recorded reliably, best-effort ones match too.
     if (!bus.typed(t->type_name)) {
-      taps_.push_back(Tap{t, bus.raw_reader(*t, 100000, wakeup), {}, -1});
+      taps_.push_back(Tap{t, bus.raw_reader(*t, kInboxSamples, wakeup), {}, -1});
     } else if (t->name == topics::kHealth.info.name) {
       taps_.push_back(Tap{t, {}, typed_tap(bus, topics::kHealth), -1});
     } else if (t->name == topics::kRecorderCommand.info.name) {
@@ -89,7 +89,7 @@ void Recording::add_foreign(const std::string& topic, const std::string& type_na
   }
   Foreign& f = foreign_.emplace_back(Foreign{topic, type_name, {}});
   f.info = TopicInfo{f.name, f.type, qos::kSensor, "discovered on the bus; not in the DEVRE topic contract"};
-  taps_.push_back(Tap{&f.info, bus_.raw_reader(f.info, 100000, wakeup, /*best_effort=*/true), {}, -1});
+  taps_.push_back(Tap{&f.info, bus_.raw_reader(f.info, kInboxSamples, wakeup, /*best_effort=*/true), {}, -1});
 }
 
 std::uint64_t Recording::inbox_overflow() const { return bus_.counters().inbox_overflow.load(); }

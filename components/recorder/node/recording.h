@@ -35,7 +35,6 @@ struct RecordOptions {
   mcap::Compression compression = mcap::Compression::kZstd;
   std::size_t chunk_bytes = 1 << 20;
   double flush_s = 1.0;
-  std::size_t inbox = 100000;  // samples buffered per topic between two polls
 };
 
 // The registry's topics whose names match `include` and not `exclude`. Throws
@@ -47,6 +46,10 @@ std::map<std::string, std::string> channel_metadata(const TopicInfo& topic, Part
 
 class Recording {
  public:
+  // Samples each topic's reader holds between two polls (a 1 s chunk of the busiest topic many
+  // times over); beyond it the oldest are dropped and counted (inbox_overflow).
+  static constexpr std::size_t kInboxSamples = 100000;
+
   // Creates the readers at once (so that discovery runs while nothing is written yet).
   Recording(Participant& bus, const std::vector<const TopicInfo*>& topics, Wakeup* wakeup);
 
