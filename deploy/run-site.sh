@@ -3,12 +3,14 @@
 # computer:   deploy/run-site.sh scenarios/lab_depth.yaml onboard
 #
 # Every machine of the lab runs this with its own site name; the scenario's deploy.sites section
-# says which components each site hosts. The participants use the lab network profile (default
-# transports, multicast discovery); set ROS_DISCOVERY_SERVER=IP:PORT to use a discovery server
-# (`fastdds discovery -i 0 -l IP -p PORT` from fastdds-tools) where multicast is not available.
-# Environment: DEVRE (the devre executable, default build/bin/devre), DEVRE_DOMAIN_ID.
+# says which components each site hosts. The participants use the lab network profile (UDP and,
+# within the machine, shared memory; multicast discovery). Where multicast does not pass, set
+# ROS_DISCOVERY_SERVER=IP:PORT[;IP:PORT] (servers: deploy/run-discovery.sh). docs/LAB.md.
+# Environment: DEVRE (the devre executable, default build/bin/devre), DEVRE_DOMAIN_ID,
+# DEVRE_INTERFACE (the address(es) of the lab network's interface, on a machine with several),
+# ROS_DISCOVERY_SERVER.
 set -euo pipefail
-usage() { sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; }
 case "${1:-}" in -h|--help) usage; exit 0 ;; esac
 if [ $# -ne 2 ]; then usage >&2; exit 2; fi
 cd "$(dirname "$0")/.."

@@ -26,7 +26,7 @@ function(devre_add_test name)
   endif()
 endfunction()
 
-foreach(dir runtime image sensors dynamics control world recorder hardware fuzz)
+foreach(dir runtime image sensors dynamics control world recorder hardware fuzz lab)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

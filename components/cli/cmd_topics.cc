@@ -30,7 +30,11 @@ class DiscoveryTable final : public eprosima::fastdds::dds::DomainParticipantLis
     std::lock_guard<std::mutex> lock(mutex_);
     using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
     if (info.status == S::DISCOVERED_PARTICIPANT || info.status == S::CHANGED_QOS_PARTICIPANT) {
-      names_[info.info.m_guid.guidPrefix] = info.info.m_participantName.to_string();
+      std::string name = info.info.m_participantName.to_string();
+      for (auto it = info.info.m_properties.begin(); it != info.info.m_properties.end(); ++it) {
+        if (it->first() == "devre.host") name += "@" + it->second();  // where it runs
+      }
+      names_[info.info.m_guid.guidPrefix] = name;
     }
   }
   void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
@@ -115,7 +119,8 @@ Action add_topics(CLI::App& app) {
       ->check(CLI::Range(0.1, 600.0));
   o->bus.add_to(app);
   app.footer("Joins the domain as a silent participant, listens to discovery, and prints each topic\n"
-             "with its type and the participants (components) that write and read it.");
+             "with its type and the participants (components) that write and read it, each as\n"
+             "name@host (the machine it runs on).");
   return [o] {
     DiscoveryTable table;
     {

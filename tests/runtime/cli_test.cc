@@ -2,6 +2,7 @@
 // smoke scenario's live traffic.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <signal.h>
 
 #include <nlohmann/json.hpp>
@@ -104,7 +105,10 @@ TEST(Cli, EchoAndTopicsShowTheSmokeTraffic) {
     if (line.rfind(std::string(topics::kSimClock.info.name) + " ", 0) == 0) {
       clock_row = true;
       EXPECT_NE(line.find(std::string(topics::kSimClock.info.type_name)), std::string::npos) << line;
-      EXPECT_NE(line.find("1 (clock) | 1 (monitor)"), std::string::npos) << line;
+      char host[256] = {};
+      ::gethostname(host, sizeof host - 1);
+      const std::string h(host);
+      EXPECT_NE(line.find("1 (clock@" + h + ") | 1 (monitor@" + h + ")"), std::string::npos) << "name@host: " << line;
     }
     if (line.rfind(std::string(topics::kHealth.info.name) + " ", 0) == 0) health_row = true;
   }

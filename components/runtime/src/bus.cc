@@ -2,7 +2,12 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <unistd.h>
 
+#include <cstdlib>
+#include <memory>
 #include <mutex>
 
 #include "devre/runtime/embedded.h"
@@ -56,6 +61,26 @@ Participant::Participant(int domain_id, const std::string& name, Network network
     throw BusError("participant profile " + profile + " missing from the QoS profiles");
   }
   qos.name(name);
+  // Which host this participant is on, for `devre topics` (discovery carries it to every peer).
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) == 0) qos.properties().properties().emplace_back("devre.host", host, true);
+  if (network == Network::kLab) {
+    // DEVRE_INTERFACE=ADDR[,ADDR]: the lab network's interfaces (a machine on several networks);
+    // shared memory stays for the participants of this machine.
+    if (const char* env = std::getenv("DEVRE_INTERFACE"); env != nullptr && *env != '\0') {
+      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+      std::string list = env;
+      for (std::size_t start = 0; start <= list.size();) {
+        const std::size_t end = std::min(list.find(',', start), list.size());
+        if (end > start) udp->interfaceWhiteList.push_back(list.substr(start, end - start));
+        start = end + 1;
+      }
+      udp->sendBufferSize = udp->receiveBufferSize = 4 * 1024 * 1024;
+      qos.transport().user_transports.push_back(udp);
+      qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+      qos.transport().use_builtin_transports = false;
+    }
+  }
   // One participant at a time per process: a lockstep run's components start their
   // participants from 14 threads at once, and about one start in 700 crashed inside Fast DDS 2.9
   // (like concurrent deletion, see ComponentHost's teardown). Creation is CPU-bound: serialised,
