@@ -8,7 +8,7 @@
 # ROS_DISCOVERY_SERVER=IP:PORT[;IP:PORT] (servers: deploy/run-discovery.sh). docs/LAB.md.
 # Environment: DEVRE (the devre executable, default build/bin/devre), DEVRE_DOMAIN_ID,
 # DEVRE_INTERFACE (the address(es) of the lab network's interface, on a machine with several),
-# ROS_DISCOVERY_SERVER.
+# ROS_DISCOVERY_SERVER, DEVRE_PEERS (initial peers: every machine's address, comma-separated).
 set -euo pipefail
 usage() { sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; }
 case "${1:-}" in -h|--help) usage; exit 0 ;; esac

@@ -4,12 +4,14 @@
 // (multicast discovery). The test builds the network and removes it; nothing leaves the machine.
 // It needs root (network namespaces); it says so and skips where it cannot build them.
 // - Experiment 1 in lockstep across the three hosts gives the one-process run's depth.csv,
-//   byte for byte.
+//   byte for byte, each depth held; and so it does with multicast blocked at the switch, through
+//   the primary discovery server alone, the backup alone, and initial peers (DEVRE_PEERS).
 // - In real time: the console's link cut for 10 s at the bridge; the vehicle holds its depth
 //   meanwhile (the onboard control never depends on the surface), the console's data resumes
 //   within 5 s of the link's return, and the console's monitor reports the silence in its health.
 // - The onboard site killed with SIGKILL: the thrusters stop within the safety deadline (250 ms);
 //   restarted, its control is back on actuators/thrusters within 3 s.
+// - Both again without multicast, through a discovery server in the simulator's host.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -22,6 +24,7 @@
 #include <regex>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "devre/runtime/topics.h"
 #include "process.h"
@@ -186,23 +189,32 @@ TEST(ThreeHosts, LockstepExperimentOneGivesTheOneProcessResult) {
   EXPECT_EQ(lockstep_here(), over) << "three hosts and one process, byte for byte";
 }
 
-// Without multicast (the switch passes none), through discovery servers: the primary in the
-// simulator's host and a backup in the console's. The primary is stopped before the sites start,
-// so the run discovers itself through the backup alone; experiment 1 in lockstep gives the
-// one-process result.
-TEST(ThreeHosts, WithoutMulticastThroughTheBackupDiscoveryServer) {
+// Without multicast (the switch passes none), through discovery servers, the primary in the
+// simulator's host and a backup in the console's: experiment 1 in lockstep gives the one-process
+// result with only the primary up, and again with only the backup up.
+TEST(ThreeHosts, WithoutMulticastThroughADiscoveryServerAndItsBackup) {
   Lab lab;
   if (const auto why = lab.up(/*multicast=*/false); !why.empty()) GTEST_SKIP() << "three-host lab: " << why;
   if (test::run({"/usr/bin/fastdds", "discovery", "-h"}).exit_code != 0) GTEST_SKIP() << "fastdds-tools missing";
-  auto primary = lab.discovery_server("simulator", 0, "10.213.0.2");
-  auto backup = lab.discovery_server("console", 1, "10.213.0.3");
-  std::this_thread::sleep_for(1s);
-  ASSERT_TRUE(primary->running()) << primary->err();
-  ASSERT_TRUE(backup->running()) << backup->err();
-  primary->signal(SIGTERM);
-  ASSERT_TRUE(primary->wait(5s));
-  const std::string over = lockstep_over(lab, {"ROS_DISCOVERY_SERVER=10.213.0.2:11811;10.213.0.3:11811"});
-  backup->signal(SIGTERM);
+  const std::vector<std::string> env{"ROS_DISCOVERY_SERVER=10.213.0.2:11811;10.213.0.3:11811"};
+  const std::string here = lockstep_here();
+  ASSERT_GT(here.size(), 20000u);
+  for (const auto& [site, id, address] : {std::tuple{"simulator", 0, "10.213.0.2"}, std::tuple{"console", 1, "10.213.0.3"}}) {
+    SCOPED_TRACE(std::string("only the server in the ") + site + "'s host");
+    auto server = lab.discovery_server(site, id, address);
+    std::this_thread::sleep_for(1s);
+    ASSERT_TRUE(server->running()) << server->err();
+    EXPECT_EQ(lockstep_over(lab, env), here);
+    server->signal(SIGTERM);
+    ASSERT_TRUE(server->wait(5s));
+  }
+}
+
+// Without multicast and without a server: initial peers (DEVRE_PEERS), every host listed.
+TEST(ThreeHosts, WithoutMulticastThroughInitialPeers) {
+  Lab lab;
+  if (const auto why = lab.up(/*multicast=*/false); !why.empty()) GTEST_SKIP() << "three-host lab: " << why;
+  const std::string over = lockstep_over(lab, {"DEVRE_PEERS=10.213.0.1,10.213.0.2,10.213.0.3"});
   ASSERT_GT(over.size(), 20000u);
   EXPECT_EQ(lockstep_here(), over);
 }
@@ -228,23 +240,30 @@ double number(const std::string& json, const std::string& key) {
   return std::stod(m[1]);
 }
 
-TEST(ThreeHosts, ACutSurfaceLinkAndAKilledOnboardComputer) {
-  Lab lab;
-  if (const auto why = lab.up(); !why.empty()) GTEST_SKIP() << "three-host lab: " << why;
+// The real-time run with the cut link and the killed onboard site; `env` for every site, each
+// on its lab interface only when `interface`.
+void cut_and_kill(Lab& lab, const std::vector<std::string>& env, bool interface) {
   const std::filesystem::path out = "out/lab_netns";
   std::filesystem::remove_all(out);
   std::map<std::string, std::unique_ptr<test::Process>> sites;
   // Each site's participants on its lab interface only (DEVRE_INTERFACE), as on a machine with
   // several networks.
-  auto start = [&](const std::string& s) { return lab.site(s, kNetnsScenario, "", {"DEVRE_INTERFACE=" + Lab::address(s)}); };
+  auto start = [&](const std::string& s) {
+    auto e = env;
+    if (interface) e.push_back("DEVRE_INTERFACE=" + Lab::address(s));
+    return lab.site(s, kNetnsScenario, "", e);
+  };
   for (const char* s : {"simulator", "onboard", "console"}) sites[s] = start(s);
   std::this_thread::sleep_for(20s);  // discovery, and the dive to 1 m (the vehicle settles in about 15 s)
 
-  // From the console's host, `devre topics` says where each writer and reader runs.
+  // From the console's host, `devre topics` says where each writer and reader runs. (Not through a
+  // discovery server: Fast DDS 2.9's servers tell a client only of the endpoints that match its
+  // own, and the tool has none.)
+  if (interface) {
   // (In the console site's own namespaces: its network, and the /dev/shm its participants share.)
   const auto topics = test::run({"/usr/bin/nsenter", "-t", std::to_string(sites["console"]->pid()), "-m", "-n", "-u",
                                  DEVRE_EXECUTABLE, "topics", "--wait", "3", "--network", "lab", "--domain", test::domain()},
-                                20s);
+                                20s, env);
   EXPECT_EQ(topics.exit_code, 0) << topics.err;
   std::string nav_row;
   std::stringstream rows(topics.out);
@@ -254,6 +273,7 @@ TEST(ThreeHosts, ACutSurfaceLinkAndAKilledOnboardComputer) {
   EXPECT_NE(nav_row.find("navigation@onboard"), std::string::npos) << topics.out;
   EXPECT_NE(nav_row.find("depth_log@console"), std::string::npos) << nav_row;
   EXPECT_NE(nav_row.find("vehicle_log@simulator"), std::string::npos) << nav_row;
+  }
 
   const std::int64_t cut = epoch_ns();
   lab.link("console", false);
@@ -334,6 +354,24 @@ TEST(ThreeHosts, ACutSurfaceLinkAndAKilledOnboardComputer) {
   ASSERT_GT(back_at, 0) << "control never came back";
   EXPECT_LT(back_at - restarted, 3'000'000'000) << "control resumes within 3 s of the restart";
   std::printf("onboard restarted: set points again after %.2f s\n", (back_at - restarted) / 1e9);
+}
+
+TEST(ThreeHosts, ACutSurfaceLinkAndAKilledOnboardComputer) {
+  Lab lab;
+  if (const auto why = lab.up(); !why.empty()) GTEST_SKIP() << "three-host lab: " << why;
+  cut_and_kill(lab, {}, /*interface=*/true);
+}
+
+// The same without multicast, through a discovery server in the simulator's host.
+TEST(ThreeHosts, ACutSurfaceLinkAndAKilledOnboardComputerThroughADiscoveryServer) {
+  Lab lab;
+  if (const auto why = lab.up(/*multicast=*/false); !why.empty()) GTEST_SKIP() << "three-host lab: " << why;
+  if (test::run({"/usr/bin/fastdds", "discovery", "-h"}).exit_code != 0) GTEST_SKIP() << "fastdds-tools missing";
+  auto server = lab.discovery_server("simulator", 0, "10.213.0.2");
+  std::this_thread::sleep_for(1s);
+  ASSERT_TRUE(server->running()) << server->err();
+  cut_and_kill(lab, {"ROS_DISCOVERY_SERVER=10.213.0.2:11811"}, /*interface=*/false);
+  server->signal(SIGTERM);
 }
 
 }  // namespace

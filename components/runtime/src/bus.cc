@@ -4,6 +4,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -44,6 +45,61 @@ bool Wakeup::wait_until(std::chrono::steady_clock::time_point deadline) {
   return notified;
 }
 
+namespace {
+
+// "a,b,,c" -> {"a", "b", "c"}
+std::vector<std::string> split_list(const char* text) {
+  std::vector<std::string> out;
+  const std::string list = text;
+  for (std::size_t start = 0; start <= list.size();) {
+    const std::size_t end = std::min(list.find(',', start), list.size());
+    if (end > start) out.push_back(list.substr(start, end - start));
+    start = end + 1;
+  }
+  return out;
+}
+
+// The lab profile's choices from the environment (docs/LAB.md):
+//   DEVRE_INTERFACE=ADDR[,ADDR]  UDP on these addresses only (a machine on several networks)
+//   DEVRE_PEERS=ADDR[,ADDR]      initial peers: discovery sent to these machines by unicast,
+//                                for networks without multicast and without a discovery server
+// Either replaces the builtin transports by a UDP transport so configured plus shared memory
+// (the participants of this machine).
+void configure_lab_network(eprosima::fastdds::dds::DomainParticipantQos& qos) {
+  const char* interfaces = std::getenv("DEVRE_INTERFACE");
+  const char* peers = std::getenv("DEVRE_PEERS");
+  const bool any_interface = interfaces != nullptr && *interfaces != '\0';
+  const bool any_peer = peers != nullptr && *peers != '\0';
+  if (!any_interface && !any_peer) return;
+  if (const char* servers = std::getenv("ROS_DISCOVERY_SERVER"); servers != nullptr && *servers != '\0') {
+    // Seen on the three-host test: with our own transports the clients of a discovery server
+    // never meet. Refuse the mix rather than run a lab that cannot discover itself.
+    throw BusError("ROS_DISCOVERY_SERVER does not combine with DEVRE_INTERFACE or DEVRE_PEERS: unset those "
+                   "(with a discovery server every interface is used)");
+  }
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  if (any_interface) udp->interfaceWhiteList = split_list(interfaces);
+  // An initial peer without a port is every participant id 0..maxInitialPeersRange-1 of that
+  // machine (Fast DDS' default, 4, reaches too few of a site's participants).
+  udp->maxInitialPeersRange = 32;
+  udp->sendBufferSize = udp->receiveBufferSize = 4 * 1024 * 1024;
+  qos.transport().user_transports.push_back(udp);
+  qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+  qos.transport().use_builtin_transports = false;
+  if (!any_peer) return;
+  for (const auto& address : split_list(peers)) {
+    eprosima::fastrtps::rtps::Locator_t peer;
+    peer.kind = LOCATOR_KIND_UDPv4;
+    if (!eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, address)) {
+      throw BusError("DEVRE_PEERS: '" + address + "' is not an IPv4 address");
+    }
+    peer.port = 0;  // every participant id of that machine
+    qos.wire_protocol().builtin.initialPeersList.push_back(peer);
+  }
+}
+
+}  // namespace
+
 Participant::Participant(int domain_id, const std::string& name, Network network, const Clock* clock,
                          eprosima::fastdds::dds::DomainParticipantListener* listener)
     : domain_id_(domain_id), name_(name) {
@@ -64,23 +120,7 @@ Participant::Participant(int domain_id, const std::string& name, Network network
   // Which host this participant is on, for `devre topics` (discovery carries it to every peer).
   char host[256] = {};
   if (::gethostname(host, sizeof host - 1) == 0) qos.properties().properties().emplace_back("devre.host", host, true);
-  if (network == Network::kLab) {
-    // DEVRE_INTERFACE=ADDR[,ADDR]: the lab network's interfaces (a machine on several networks);
-    // shared memory stays for the participants of this machine.
-    if (const char* env = std::getenv("DEVRE_INTERFACE"); env != nullptr && *env != '\0') {
-      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-      std::string list = env;
-      for (std::size_t start = 0; start <= list.size();) {
-        const std::size_t end = std::min(list.find(',', start), list.size());
-        if (end > start) udp->interfaceWhiteList.push_back(list.substr(start, end - start));
-        start = end + 1;
-      }
-      udp->sendBufferSize = udp->receiveBufferSize = 4 * 1024 * 1024;
-      qos.transport().user_transports.push_back(udp);
-      qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
-      qos.transport().use_builtin_transports = false;
-    }
-  }
+  if (network == Network::kLab) configure_lab_network(qos);
   // One participant at a time per process: a lockstep run's components start their
   // participants from 14 threads at once, and about one start in 700 crashed inside Fast DDS 2.9
   // (like concurrent deletion, see ComponentHost's teardown). Creation is CPU-bound: serialised,
