@@ -6,6 +6,7 @@
 // - Experiment 1 in lockstep across the three hosts gives the one-process run's depth.csv,
 //   byte for byte, each depth held; and so it does with multicast blocked at the switch, through
 //   the primary discovery server alone, the backup alone, and initial peers (DEVRE_PEERS).
+// - In real time, scenarios/lab_depth.yaml: each of the four depths reached and held.
 // - In real time: the console's link cut for 10 s at the bridge; the vehicle holds its depth
 //   meanwhile (the onboard control never depends on the surface), the console's data resumes
 //   within 5 s of the link's return, and the console's monitor reports the silence in its health.
@@ -372,6 +373,39 @@ TEST(ThreeHosts, ACutSurfaceLinkAndAKilledOnboardComputerThroughADiscoveryServer
   ASSERT_TRUE(server->running()) << server->err();
   cut_and_kill(lab, {"ROS_DISCOVERY_SERVER=10.213.0.2:11811"}, /*interface=*/false);
   server->signal(SIGTERM);
+}
+
+// Experiment 1 in real time over the three hosts (scenarios/lab_depth.yaml as a lab runs it):
+// each depth (1, 3, 4, 1 m, 40 s each) reached and held, within 0.2 m from 30 s into it to 1.5 s
+// before the next (the sites' clocks start up to a second apart).
+TEST(ThreeHosts, RealTimeExperimentOneHoldsEachDepth) {
+  Lab lab;
+  if (const auto why = lab.up(); !why.empty()) GTEST_SKIP() << "three-host lab: " << why;
+  const std::string scenario = std::string(DEVRE_SOURCE_DIR) + "/scenarios/lab_depth.yaml";
+  const std::filesystem::path out = "out/lab_depth";
+  std::filesystem::remove_all(out);
+  std::vector<std::unique_ptr<test::Process>> sites;
+  for (const char* s : {"simulator", "onboard", "console"}) sites.push_back(lab.site(s, scenario, "--duration 163"));
+  for (auto& p : sites) {
+    ASSERT_TRUE(p->wait(200s));
+    EXPECT_EQ(p->exit_code(), 0) << p->err();
+  }
+  std::stringstream rows(slurp(out / "depth.csv"));
+  std::string line;
+  std::getline(rows, line);
+  int held = 0;
+  double worst = 0;
+  while (std::getline(rows, line)) {
+    double t = 0, sensor = 0, setpoint = 0, nav = 0;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &t, &sensor, &setpoint, &nav) != 4 || t >= 160.0) continue;
+    const double into = std::fmod(t, 40.0);
+    if (into < 30.0 || into >= 38.5) continue;  // the sites start up to a second apart
+    worst = std::max(worst, std::abs(nav - setpoint));
+    ++held;
+  }
+  EXPECT_GT(held, 4 * 80) << "10 Hz rows over 8.5 s of each of the four depths";
+  EXPECT_LT(worst, 0.2) << "each depth held from 30 s into its 40";
+  std::printf("real time over three hosts: worst depth error %.3f m from 30 s into each depth\n", worst);
 }
 
 }  // namespace
