@@ -22,6 +22,7 @@ PACKAGES=(
   libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libpng-dev libzstd-dev liblz4-dev zlib1g-dev
   libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev libfuzzylite-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  iproute2 util-linux                 # the three-host test: ip netns, unshare, nsenter
   clang libclang-rt-14-dev            # the parsers' libFuzzer targets (tests/fuzz)
 )
 
