@@ -11,6 +11,7 @@
 #include "track_log_component.h"
 #include "lowlevel_component.h"
 #include "mapper_component.h"
+#include "console_component.h"
 #include "navigation_component.h"
 #include "state_sensor_component.h"
 #include "recorder_component.h"
@@ -65,6 +66,8 @@ void register_builtin_components(ComponentRegistry& registry) {
                [] { return std::make_unique<SonarComponent>(); });
   registry.add("mapper", Role::kControl, "local occupancy map from sonar and navigation -> map/local, PNG",
                [] { return std::make_unique<MapperComponent>(); });
+  registry.add("console", Role::kControl, "the operator console: every topic over WebSocket (Foxglove protocol) and the page",
+               [] { return std::make_unique<ConsoleComponent>(); });
   registry.add(kSourcesKind, Role::kControl, "keeps the real / virtual / off selection on system/sources",
                [] { return std::make_unique<SourcesComponent>(); });
 }

@@ -22,13 +22,17 @@ PACKAGES=(
   libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libpng-dev libzstd-dev liblz4-dev zlib1g-dev
   libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev libfuzzylite-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libboost-dev                        # Beast and Asio: the web bridge (bridge/web)
+  chromium                            # the console's browser tests (Playwright drives it headless)
   iproute2 util-linux                 # the three-host test: ip netns, unshare, nsenter
   clang libclang-rt-14-dev            # the parsers' libFuzzer targets (tests/fuzz)
 )
 
-# Node.js and npm run the independent reader of the recorder's files (tests/mcap_js) and, later,
-# the console's tests. Debian's nodejs and npm unless a Node.js with its own npm is installed.
-NPM_DIRS=(tests/mcap_js)
+# Node.js and npm: the console's page and its bundler (bridge/web/console), the independent
+# reader of the recorder's files (tests/mcap_js), the bridge's and the console's tests
+# (tests/web: the Foxglove WebSocket client, Playwright). Debian's nodejs and npm unless a Node.js
+# with its own npm is installed.
+NPM_DIRS=(bridge/web/console tests/mcap_js tests/web)
 
 usage() {
   sed -n "2,10p" "$0" | sed "s/^# \{0,1\}//"
@@ -119,7 +123,7 @@ run_tests() {
 }
 
 case "${1:-}" in
-  main) install_packages; raise_socket_buffers; build; main_job ;;
+  main) install_packages; raise_socket_buffers; install_node; build; main_job ;;
   test) install_packages; raise_socket_buffers; install_node; build; run_tests ;;
   deps) install_packages; raise_socket_buffers; install_node ;;
   build) install_packages; build ;;

@@ -26,7 +26,7 @@ function(devre_add_test name)
   endif()
 endfunction()
 
-foreach(dir runtime image sensors dynamics control world recorder hardware fuzz lab)
+foreach(dir runtime image sensors dynamics control world recorder hardware fuzz lab web)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
@@ -39,7 +39,7 @@ endif()
 # runtime in any of them).
 set(DEVRE_CORE_LIBRARIES devre_config devre_scenario devre_image devre_dynamics_core devre_sensors_core devre_actuators_core
   devre_navigation_core devre_lowlevel_core devre_reactive_core devre_execution_core devre_experiment_core devre_world_core devre_mcap
-  devre_hardware_core devre_emulator)
+  devre_hardware_core devre_emulator devre_web_core)
 function(devre_link_closure target out)
   set(seen "")
   set(todo ${target})

@@ -56,6 +56,8 @@ int main(int argc, char** argv) {
   add("emulate", "emulate the vehicle's sensors and thrusters behind their serial protocols (real mode on a desk)",
       devre::cli::add_emulate);
   add("source", "switch one sensor or actuator to real, virtual or off while running", devre::cli::add_source);
+  add("console", "the operator console in a browser (and Foxglove Studio) over WebSocket, outside a scenario",
+      devre::cli::add_console);
   add("record", "record topics into an MCAP file (opens in Foxglove Studio and Lichtblick)", devre::cli::add_record);
   add("replay", "publish a recording again, marked replay, in real time or in lockstep", devre::cli::add_replay);
   add("info", "what a recording holds: topics, types, counts, rates, time span, and whether it is complete", devre::cli::add_info);

@@ -14,3 +14,9 @@ target_compile_definitions(bench_reactive PRIVATE DEVRE_SOURCE_DIR="${CMAKE_SOUR
 add_executable(bench_recorder bench_recorder.cc)
 target_link_libraries(bench_recorder PRIVATE devre_runtime devre_mcap devre_warnings)
 target_compile_definitions(bench_recorder PRIVATE DEVRE_EXECUTABLE="$<TARGET_FILE:devre>")
+
+# The web bridge (devre console) against a bare DDS subscriber in the same run (docs/BENCHMARKS.md).
+add_executable(bench_web_bridge bench_web_bridge.cc)
+target_link_libraries(bench_web_bridge PRIVATE devre_runtime Boost::boost nlohmann_json::nlohmann_json devre_warnings)
+target_compile_definitions(bench_web_bridge PRIVATE DEVRE_EXECUTABLE="$<TARGET_FILE:devre>")
+set_source_files_properties(bench_web_bridge.cc PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)

@@ -13,6 +13,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -26,6 +28,8 @@ namespace {
 
 using eprosima::fastdds::dds::DomainParticipantFactory;
 const std::filesystem::path kSource = DEVRE_SOURCE_DIR;
+// The page's one module of topic names (the console's tests import it too).
+const char* const kConsoleContract = "bridge/web/console/src/contract.js";
 
 // Every typed topic, for tests that need the generated types.
 const auto kTyped = std::make_tuple(
@@ -107,10 +111,12 @@ TEST(Contract, ProfilesFileLoadsAndHoldsEveryDeclaredProfile) {
   factory->delete_participant(participant);
 }
 
-// No topic name is written as a string literal outside the one file that declares them.
+// No topic name is written as a string literal outside the one file that declares them (and,
+// for the console's JavaScript and its tests, the one module that names them for the page).
 TEST(Contract, NoTopicLiteralOutsideTopicsCc) {
   const std::set<std::string> code{".h", ".hpp", ".cc", ".cpp", ".cxx", ".js", ".mjs", ".ts", ".py", ".sh", ".html"};
   const auto declaring = (kSource / "components/runtime/src/topics.cc").lexically_normal();
+  const auto declaring_js = (kSource / kConsoleContract).lexically_normal();
   std::vector<std::string> offenders;
   std::size_t scanned = 0;
   for (const char* dir : {"components", "bridge", "tests", "deploy"}) {
@@ -118,7 +124,8 @@ TEST(Contract, NoTopicLiteralOutsideTopicsCc) {
     for (const auto& e : std::filesystem::recursive_directory_iterator(kSource / dir)) {
       if (!e.is_regular_file() || code.count(e.path().extension().string()) == 0) continue;
       if (e.path().string().find("node_modules") != std::string::npos) continue;
-      if (e.path().lexically_normal() == declaring) continue;
+      if (e.path().lexically_normal() == declaring || e.path().lexically_normal() == declaring_js) continue;
+      if (e.path().string().find("/dist/") != std::string::npos) continue;  // a built bundle
       std::ifstream in(e.path());
       std::stringstream text;
       text << in.rdbuf();
@@ -136,6 +143,27 @@ TEST(Contract, NoTopicLiteralOutsideTopicsCc) {
   // This file names one topic in a lookup, on purpose, to prove the check can fail.
   ASSERT_EQ(offenders.size(), 1u) << ::testing::PrintToString(offenders);
   EXPECT_NE(offenders[0].find("contract_test.cc"), std::string::npos);
+}
+
+// The console's names of topics are the registry's: each one the page's contract module writes
+// is a declared topic, written once.
+TEST(Contract, TheConsolesTopicNamesAreTheRegistrys) {
+  std::ifstream in(kSource / kConsoleContract);
+  ASSERT_TRUE(in) << kConsoleContract;
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string all = text.str();
+  const auto begin = all.find("export const TOPICS = {");
+  ASSERT_NE(begin, std::string::npos) << kConsoleContract << " has no `export const TOPICS = {`";
+  const std::string s = all.substr(begin, all.find("};", begin) - begin);
+  const std::regex literal("\"([a-z_]+/[a-z_]+)\"");
+  std::map<std::string, int> named;
+  for (auto it = std::sregex_iterator(s.begin(), s.end(), literal); it != std::sregex_iterator(); ++it) ++named[(*it)[1]];
+  EXPECT_GE(named.size(), 20u);
+  for (const auto& [name, count] : named) {
+    EXPECT_NE(topics::find(name), nullptr) << kConsoleContract << " names '" << name << "', which is not a topic";
+    EXPECT_EQ(count, 1) << kConsoleContract << " writes '" << name << "' " << count << " times";
+  }
 }
 
 // Serializes with the generated code, decodes with the IDL-driven decoder.

@@ -5,29 +5,6 @@
 #include "devre/runtime/introspect.h"
 
 namespace devre::recorder {
-namespace {
-
-// Reads a topic typed and hands its samples over serialized again (plain CDR, as on the wire).
-template <typename T, typename P>
-std::function<std::vector<RawSample>()> typed_tap(Participant& bus, const Topic<T, P>& topic) {
-  auto reader = std::make_shared<Reader<T>>(bus.reader(topic, 4096));
-  return [reader] {
-    std::vector<RawSample> out;
-    P type;
-    for (auto& s : reader->take()) {
-      eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&s)());
-      if (!type.serialize(&s, &payload)) continue;
-      RawSample raw;
-      raw.bytes.assign(payload.data, payload.data + payload.length);
-      raw.header_.parse(raw.bytes);
-      raw.received = std::chrono::steady_clock::now();
-      out.push_back(std::move(raw));
-    }
-    return out;
-  };
-}
-
-}  // namespace
 
 std::vector<const TopicInfo*> select_topics(const std::string& include, const std::string& exclude) {
   auto compile = [](const std::string& text, const char* what) {
@@ -73,9 +50,9 @@ Recording::Recording(Participant& bus, const std::vector<const TopicInfo*>& topi
     if (!bus.typed(t->type_name)) {
       taps_.push_back(Tap{t, bus.raw_reader(*t, kInboxSamples, wakeup), {}, -1});
     } else if (t->name == topics::kHealth.info.name) {
-      taps_.push_back(Tap{t, {}, typed_tap(bus, topics::kHealth), -1});
+      taps_.push_back(Tap{t, {}, typed_as_raw(bus, topics::kHealth), -1});
     } else if (t->name == topics::kRecorderCommand.info.name) {
-      taps_.push_back(Tap{t, {}, typed_tap(bus, topics::kRecorderCommand), -1});
+      taps_.push_back(Tap{t, {}, typed_as_raw(bus, topics::kRecorderCommand), -1});
     } else {
       throw BusError("the recorder cannot record " + std::string(t->name) + ": its participant already uses " +
                      std::string(t->type_name) + " typed");

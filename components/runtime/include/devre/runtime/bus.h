@@ -574,4 +574,28 @@ Reader<T> Participant::reader(const Topic<T, P>& topic_decl, std::size_t capacit
   return Reader<T>(*this, std::move(inbox));
 }
 
+// Reads a topic that this participant uses typed and hands its samples over serialized again
+// (plain CDR, as on the wire), for the tools that take every topic as bytes (the recorder, the
+// web bridge) on a participant that already has the type typed (its host's heartbeats, its own
+// commands): one participant registers a type one way only.
+template <typename T, typename P>
+std::function<std::vector<RawSample>()> typed_as_raw(Participant& bus, const Topic<T, P>& topic,
+                                                     std::size_t capacity = 4096, Wakeup* wakeup = nullptr) {
+  auto reader = std::make_shared<Reader<T>>(bus.reader(topic, capacity, wakeup));
+  return [reader] {
+    std::vector<RawSample> out;
+    P type;
+    for (auto& s : reader->take()) {
+      eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&s)());
+      if (!type.serialize(&s, &payload)) continue;
+      RawSample raw;
+      raw.bytes.assign(payload.data, payload.data + payload.length);
+      raw.header_.parse(raw.bytes);
+      raw.received = std::chrono::steady_clock::now();
+      out.push_back(std::move(raw));
+    }
+    return out;
+  };
+}
+
 }  // namespace devre

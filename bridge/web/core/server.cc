@@ -1,0 +1,472 @@
+#include "web/server.h"
+
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+
+#include <cctype>
+#include <chrono>
+#include <deque>
+#include <fstream>
+#include <sstream>
+
+#include "web/protocol.h"
+
+namespace devre::web {
+
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+
+namespace {
+
+constexpr std::size_t kHttpLimit = 64 * 1024;
+constexpr std::size_t kReadPiece = 64 * 1024;  // a WebSocket message is read this much at a time
+
+class WsSession;
+
+}  // namespace
+
+struct Server::Impl {
+  Impl(ServerOptions o, ServerHandler& h) : options(std::move(o)), handler(h) {}
+  ServerOptions options;
+  ServerHandler& handler;
+  net::io_context ioc{1};
+  tcp::acceptor acceptor{ioc};
+  mutable std::mutex mutex;
+  std::map<ConnectionId, std::weak_ptr<WsSession>> sessions;
+  std::atomic<ConnectionId> next_id{1};
+  std::atomic<bool> stopping{false};
+  std::atomic<std::uint64_t> dropped{0}, http_requests{0};
+
+  std::shared_ptr<WsSession> find(ConnectionId id) const {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = sessions.find(id);
+    return it == sessions.end() ? nullptr : it->second.lock();
+  }
+  void accept();
+};
+
+namespace {
+
+class WsSession : public std::enable_shared_from_this<WsSession> {
+ public:
+  WsSession(tcp::socket socket, Server::Impl& impl, ConnectionId id)
+      : ws_(std::move(socket)), impl_(impl), id_(id) {}
+
+  void run(http::request<http::string_body> request) {
+    target_ = std::string(request.target());
+    beast::error_code ec;
+    const auto endpoint = beast::get_lowest_layer(ws_).socket().remote_endpoint(ec);
+    remote_ = ec ? "?" : endpoint.address().to_string();
+    // Many small frames: Nagle's algorithm would hold them for the peer's delayed ACK (tens of ms).
+    beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true), ec);
+    ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+    ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
+      res.set(http::field::sec_websocket_protocol, kSubprotocol);
+      res.set(http::field::server, "devre-bridge");
+    }));
+    ws_.read_message_max(0);  // no limit in Beast: on_read() bounds messages
+    ws_.async_accept(request, beast::bind_front_handler(&WsSession::on_accept, shared_from_this()));
+  }
+
+  bool enqueue(std::string text, Server::Frame frame, bool droppable) {
+    const std::size_t size = frame ? frame->size() : text.size();
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (closed_ || close_requested_) return false;
+    if (droppable && queued_bytes_ + size > impl_.options.max_queue_bytes) return false;
+    const bool is_text = frame == nullptr;
+    queue_.push_back(Out{std::move(text), std::move(frame), is_text});
+    queued_bytes_ += size;
+    kick_locked();
+    return true;
+  }
+
+  void request_close(const std::string& reason, websocket::close_code code = websocket::close_code::policy_error) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (closed_ || close_requested_) return;
+    close_requested_ = true;
+    close_code_ = code;
+    close_reason_ = reason.substr(0, 120);  // a close frame's reason fits in 123 bytes
+    kick_locked();
+  }
+
+  void abort() {
+    net::post(ws_.get_executor(), [self = shared_from_this()] {
+      beast::error_code ec;
+      beast::get_lowest_layer(self->ws_).socket().close(ec);
+    });
+  }
+
+ private:
+  struct Out {
+    std::string text;
+    Server::Frame frame;
+    bool is_text = false;
+  };
+
+  void kick_locked() {
+    if (writing_) return;
+    writing_ = true;
+    net::post(ws_.get_executor(), beast::bind_front_handler(&WsSession::write_next, shared_from_this()));
+  }
+
+  void on_accept(beast::error_code ec) {
+    if (ec) return;  // the handshake failed; nothing was opened
+    {
+      std::lock_guard<std::mutex> lock(impl_.mutex);
+      impl_.sessions[id_] = weak_from_this();
+    }
+    opened_ = true;
+    impl_.handler.on_open(id_, target_, remote_);
+    read();
+  }
+
+  // Messages are read in pieces and bounded here, not by Beast's read_message_max: Beast fails
+  // the connection with a teardown that resets it while the peer is still sending, so the peer
+  // never sees the close frame. Here an oversized message is read to its end and discarded, and
+  // the connection is closed with 1009 after a proper closing handshake.
+  void read() {
+    ws_.async_read_some(buffer_, kReadPiece, beast::bind_front_handler(&WsSession::on_read, shared_from_this()));
+  }
+
+  void on_read(beast::error_code ec, std::size_t) {
+    if (ec) {
+      if (too_big_) finish(ServerHandler::Close::kTooBig, "a message larger than " + std::to_string(impl_.options.max_frame_bytes) + " bytes");
+      else if (ec == websocket::error::closed) finish(ServerHandler::Close::kNormal, "");
+      else finish(ServerHandler::Close::kError, ec.message());
+      return;
+    }
+    if (oversized_ || buffer_.size() > impl_.options.max_frame_bytes) {
+      oversized_ = true;
+      buffer_.consume(buffer_.size());
+    }
+    if (!ws_.is_message_done()) {
+      read();
+      return;
+    }
+    if (oversized_) {
+      oversized_ = false;
+      too_big_ = true;
+      request_close("message larger than " + std::to_string(impl_.options.max_frame_bytes) + " bytes",
+                    websocket::close_code::too_big);
+      read();  // until the peer's close frame ends it
+      return;
+    }
+    if (ws_.got_text()) {
+      impl_.handler.on_text(id_, beast::buffers_to_string(buffer_.data()));
+    } else {
+      const auto data = buffer_.data();
+      std::vector<std::uint8_t> bytes(net::buffer_size(data));
+      net::buffer_copy(net::buffer(bytes), data);
+      impl_.handler.on_binary(id_, std::move(bytes));
+    }
+    buffer_.consume(buffer_.size());
+    read();
+  }
+
+  void write_next() {
+    net::const_buffer buffer;
+    bool text = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (closed_) return;
+      if (queue_.empty()) {
+        writing_ = false;
+        if (close_requested_ && !close_sent_) {
+          close_sent_ = true;
+          writing_ = true;
+          ws_.async_close(websocket::close_reason(close_code_, close_reason_), [self = shared_from_this()](beast::error_code) {
+            if (self->too_big_) self->finish(ServerHandler::Close::kTooBig, self->close_reason_);
+            else self->finish(ServerHandler::Close::kNormal, "");
+          });
+        }
+        return;
+      }
+      const Out& front = queue_.front();
+      text = front.is_text;
+      buffer = text ? net::buffer(front.text) : net::buffer(*front.frame);
+    }
+    ws_.text(text);
+    ws_.async_write(buffer, beast::bind_front_handler(&WsSession::on_write, shared_from_this()));
+  }
+
+  void on_write(beast::error_code ec, std::size_t) {
+    if (ec) {
+      finish(ServerHandler::Close::kError, ec.message());
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const Out& front = queue_.front();
+      queued_bytes_ -= front.frame ? front.frame->size() : front.text.size();
+      queue_.pop_front();
+    }
+    write_next();
+  }
+
+  void finish(ServerHandler::Close how, const std::string& why) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (closed_) return;
+      closed_ = true;
+      queue_.clear();
+      queued_bytes_ = 0;
+    }
+    {
+      std::lock_guard<std::mutex> lock(impl_.mutex);
+      impl_.sessions.erase(id_);
+    }
+    beast::error_code ec;
+    beast::get_lowest_layer(ws_).socket().close(ec);
+    if (opened_) impl_.handler.on_close(id_, how, why);
+  }
+
+  websocket::stream<beast::tcp_stream> ws_;
+  Server::Impl& impl_;
+  ConnectionId id_;
+  std::string target_, remote_;
+  beast::flat_buffer buffer_;
+  std::mutex mutex_;
+  std::deque<Out> queue_;
+  std::size_t queued_bytes_ = 0;
+  bool writing_ = false, closed_ = false, close_requested_ = false, close_sent_ = false, opened_ = false;
+  std::string close_reason_;
+  websocket::close_code close_code_ = websocket::close_code::policy_error;
+  bool oversized_ = false;  // the message being read is over the limit (its rest is discarded)
+  bool too_big_ = false;    // the connection is closing for that
+};
+
+class HttpSession : public std::enable_shared_from_this<HttpSession> {
+ public:
+  HttpSession(tcp::socket socket, Server::Impl& impl) : stream_(std::move(socket)), impl_(impl) {}
+
+  void read() {
+    parser_.emplace();
+    parser_->header_limit(kHttpLimit);
+    parser_->body_limit(kHttpLimit);
+    stream_.expires_after(std::chrono::seconds(30));
+    http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+  }
+
+ private:
+  void on_read(beast::error_code ec, std::size_t) {
+    if (ec) {
+      beast::error_code ignored;
+      stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
+      return;
+    }
+    auto request = parser_->release();
+    impl_.http_requests.fetch_add(1, std::memory_order_relaxed);
+    if (websocket::is_upgrade(request)) {
+      const std::string offered(request[http::field::sec_websocket_protocol]);
+      if (offered.find(kSubprotocol) == std::string::npos) {
+        reply(request, 400, "text/plain", std::string("a WebSocket here speaks the subprotocol ") + kSubprotocol + "\n");
+        return;
+      }
+      stream_.expires_never();
+      const ConnectionId id = impl_.next_id.fetch_add(1);
+      std::make_shared<WsSession>(stream_.release_socket(), impl_, id)->run(std::move(request));
+      return;
+    }
+    if (request.method() != http::verb::get && request.method() != http::verb::head) {
+      reply(request, 405, "text/plain", "only GET\n");
+      return;
+    }
+    const std::string target(request.target());
+    if (target.rfind("/api/", 0) == 0) {
+      std::optional<HttpResponse> r;
+      try {
+        r = impl_.handler.on_api(target);
+      } catch (const std::exception& e) {
+        r = HttpResponse{500, "text/plain", std::string(e.what()) + "\n"};
+      }
+      if (!r) reply(request, 404, "text/plain", "no such API path: " + target + "\n");
+      else reply(request, r->status, r->content_type, std::move(r->body));
+      return;
+    }
+    serve_file(request, target);
+  }
+
+  void serve_file(const http::request<http::string_body>& request, const std::string& target) {
+    std::string path = target.substr(0, target.find_first_of("?#"));
+    if (path.empty() || path.back() == '/') path += "index.html";
+    if (impl_.options.www.empty() || path.find("..") != std::string::npos || path.find('\\') != std::string::npos) {
+      reply(request, 404, "text/plain", "not found: " + path + "\n");
+      return;
+    }
+    const std::filesystem::path file = impl_.options.www / path.substr(1);
+    std::error_code fec;
+    if (!std::filesystem::is_regular_file(file, fec)) {
+      const bool page = path == "/index.html";
+      reply(request, 404, "text/plain",
+            page ? "the console's page is not built in " + impl_.options.www.string() +
+                       " (deploy/setup.sh deps installs its npm packages, the build bundles it)\n"
+                 : "not found: " + path + "\n");
+      return;
+    }
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream body;
+    body << in.rdbuf();
+    reply(request, 200, content_type_for(file), body.str());
+  }
+
+  void reply(const http::request<http::string_body>& request, int status, const std::string& type, std::string body) {
+    auto res = std::make_shared<http::response<http::string_body>>(static_cast<http::status>(status), request.version());
+    res->set(http::field::server, "devre-bridge");
+    res->set(http::field::content_type, type);
+    res->set(http::field::cache_control, "no-store");
+    res->keep_alive(request.keep_alive());
+    if (request.method() == http::verb::head) {
+      res->content_length(body.size());
+    } else {
+      res->body() = std::move(body);
+      res->prepare_payload();
+    }
+    http::async_write(stream_, *res, [self = shared_from_this(), res](beast::error_code ec, std::size_t) {
+      if (ec || !res->keep_alive()) {
+        beast::error_code ignored;
+        self->stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+        return;
+      }
+      self->read();
+    });
+  }
+
+  beast::tcp_stream stream_;
+  Server::Impl& impl_;
+  beast::flat_buffer buffer_;
+  std::optional<http::request_parser<http::string_body>> parser_;
+};
+
+}  // namespace
+
+void Server::Impl::accept() {
+  acceptor.async_accept([this](beast::error_code ec, tcp::socket socket) {
+    if (stopping.load()) return;
+    if (!ec) std::make_shared<HttpSession>(std::move(socket), *this)->read();
+    accept();
+  });
+}
+
+Server::Server(ServerOptions options, ServerHandler& handler) : options_(std::move(options)) {
+  impl_ = std::make_unique<Impl>(options_, handler);
+  const std::string where = options_.address + ":" + std::to_string(options_.port);
+  try {
+    const std::string host = options_.address == "localhost" ? "127.0.0.1" : options_.address;
+    const tcp::endpoint endpoint(net::ip::make_address(host), options_.port);
+    impl_->acceptor.open(endpoint.protocol());
+    impl_->acceptor.set_option(net::socket_base::reuse_address(true));
+    impl_->acceptor.bind(endpoint);
+    impl_->acceptor.listen(net::socket_base::max_listen_connections);
+    port_ = impl_->acceptor.local_endpoint().port();
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot listen on " + where + ": " + e.what());
+  }
+  impl_->accept();
+  io_thread_ = std::thread([this] { impl_->ioc.run(); });
+}
+
+Server::~Server() {
+  impl_->stopping = true;
+  net::post(impl_->ioc, [this] {
+    beast::error_code ec;
+    impl_->acceptor.close(ec);
+  });
+  std::vector<std::shared_ptr<WsSession>> open;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    for (auto& [id, weak] : impl_->sessions) {
+      if (auto s = weak.lock()) open.push_back(s);
+    }
+  }
+  for (auto& s : open) s->request_close("server shutting down", websocket::close_code::going_away);
+  open.clear();
+  // Close frames out, within a second; then whatever is left is cut.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  while (connections() > 0 && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  impl_->ioc.stop();
+  if (io_thread_.joinable()) io_thread_.join();
+}
+
+std::uint64_t Server::dropped_frames() const { return impl_->dropped.load(); }
+std::uint64_t Server::http_requests() const { return impl_->http_requests.load(); }
+
+bool Server::send_text(ConnectionId id, std::string text) {
+  auto s = impl_->find(id);
+  return s && s->enqueue(std::move(text), nullptr, false);
+}
+
+bool Server::send_binary(ConnectionId id, Frame frame, bool droppable) {
+  auto s = impl_->find(id);
+  if (!s) return false;
+  if (s->enqueue({}, std::move(frame), droppable)) return true;
+  impl_->dropped.fetch_add(1, std::memory_order_relaxed);
+  return false;
+}
+
+void Server::close(ConnectionId id, const std::string& reason) {
+  if (auto s = impl_->find(id)) s->request_close(reason);
+}
+
+std::size_t Server::connections() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->sessions.size();
+}
+
+std::string content_type_for(const std::filesystem::path& file) {
+  const std::string ext = file.extension().string();
+  if (ext == ".html") return "text/html; charset=utf-8";
+  if (ext == ".js" || ext == ".mjs") return "text/javascript; charset=utf-8";
+  if (ext == ".css") return "text/css; charset=utf-8";
+  if (ext == ".json" || ext == ".map") return "application/json";
+  if (ext == ".png") return "image/png";
+  if (ext == ".svg") return "image/svg+xml";
+  if (ext == ".wasm") return "application/wasm";
+  return "application/octet-stream";
+}
+
+bool is_loopback(const std::string& address) {
+  if (address == "localhost") return true;
+  boost::system::error_code ec;
+  const auto a = net::ip::make_address(address, ec);
+  return !ec && a.is_loopback();
+}
+
+std::optional<std::string> query_value(const std::string& target, const std::string& key) {
+  const auto q = target.find('?');
+  if (q == std::string::npos) return std::nullopt;
+  std::string query = target.substr(q + 1);
+  query = query.substr(0, query.find('#'));
+  std::size_t pos = 0;
+  while (pos <= query.size()) {
+    const auto amp = std::min(query.find('&', pos), query.size());
+    const std::string pair = query.substr(pos, amp - pos);
+    const auto eq = pair.find('=');
+    if (pair.substr(0, eq) == key) {
+      const std::string raw = eq == std::string::npos ? "" : pair.substr(eq + 1);
+      std::string out;
+      for (std::size_t i = 0; i < raw.size(); ++i) {
+        if (raw[i] == '%' && i + 2 < raw.size() && std::isxdigit(static_cast<unsigned char>(raw[i + 1])) && std::isxdigit(static_cast<unsigned char>(raw[i + 2]))) {
+          out += static_cast<char>(std::stoi(raw.substr(i + 1, 2), nullptr, 16));
+          i += 2;
+        } else if (raw[i] == '+') {
+          out += ' ';
+        } else {
+          out += raw[i];
+        }
+      }
+      return out;
+    }
+    pos = amp + 1;
+  }
+  return std::nullopt;
+}
+
+}  // namespace devre::web
