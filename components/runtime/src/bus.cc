@@ -303,10 +303,10 @@ void Participant::forget_reader(detail::InboxBase* inbox) {
   }
 }
 
-void Participant::relax(const std::set<std::string, std::less<>>& relaxed) {
+void Participant::relax(const std::set<std::string, std::less<>>& relaxed, Endpoints which) {
   std::lock_guard<std::mutex> lock(registry_mutex_);
   for (auto& w : writers_) {
-    if (!w->tracked || !relaxed.count(w->topic)) continue;
+    if (which != Endpoints::kWriters || !w->tracked || !relaxed.count(w->topic)) continue;
     const TopicInfo& info = writer_info_.at(w->topic);
     auto qos = writer_qos(info);
     qos.reliability().kind = eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS;
@@ -315,7 +315,7 @@ void Participant::relax(const std::set<std::string, std::less<>>& relaxed) {
     publisher_->delete_datawriter(w->dds.exchange(fresh));
   }
   for (auto* inbox : inboxes_) {
-    if (!inbox->tracked() || !relaxed.count(inbox->topic())) continue;
+    if (which != Endpoints::kReaders || !inbox->tracked() || !relaxed.count(inbox->topic())) continue;
     const TrackedReader& tr = reader_info_.at(inbox);
     auto qos = reader_qos(tr.info);
     qos.reliability().kind = eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS;

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
@@ -434,6 +435,16 @@ void ComponentHost::run_lockstep() {
 
 void ComponentHost::relax_local_topics(const Totals& totals) {
   if (in_process_) return;  // already best effort
+  // Through a discovery server (Fast DDS 2.9) endpoints made after the first discovery are not
+  // always relayed: three_host_test's discovery-server case saw the simulator site's recreated
+  // reader of sim/thrusters never match its writer beside it (in 1 of 3 runs after the lockstep
+  // case, either order of recreation), and the run stopped at start-up. Such a lab keeps its
+  // site-local topics reliable: slower, and every endpoint discovered once.
+  if (const char* servers = std::getenv("ROS_DISCOVERY_SERVER");
+      options_.network == Network::kLab && servers != nullptr && *servers != '\0') {
+    spdlog::info("lockstep: through a discovery server: this site's own topics stay reliable");
+    return;
+  }
   Totals local;
   for (const auto& slot : slots_) add_counts(local, slot->bus->endpoint_counts());
   std::set<std::string, std::less<>> relaxed;
@@ -447,7 +458,9 @@ void ComponentHost::relax_local_topics(const Totals& totals) {
   std::string list;
   for (const auto& t : relaxed) list += (list.empty() ? "" : ", ") + t;
   spdlog::info("lockstep: topics of this site only, best effort: {}", list);
-  for (const auto& slot : slots_) slot->bus->relax(relaxed);
+  // Every reader before any writer (Participant::relax says why).
+  for (const auto& slot : slots_) slot->bus->relax(relaxed, Participant::Endpoints::kReaders);
+  for (const auto& slot : slots_) slot->bus->relax(relaxed, Participant::Endpoints::kWriters);
 }
 
 std::string ComponentHost::step_due(std::int64_t t) {

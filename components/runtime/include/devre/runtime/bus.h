@@ -199,7 +199,12 @@ class Participant {
   // Lockstep over several processes: recreates the endpoints of `topics` (volatile topics whose
   // every lockstep writer and reader is in this process) best effort, which within a process is
   // lossless and far cheaper than the reliable protocol. Only before the first tick.
-  void relax(const std::set<std::string, std::less<>>& topics);
+  // A host relaxes the readers of every participant first, then the writers: a best-effort
+  // reader matches the reliable writer still there as well as the best-effort one to come, so
+  // every endpoint stays compatible with its peers throughout (writers first would leave a
+  // best-effort writer facing reliable readers, unmatched, until they change too).
+  enum class Endpoints { kReaders, kWriters };
+  void relax(const std::set<std::string, std::less<>>& topics, Endpoints which);
 
   std::shared_ptr<WriterSeq> track_writer(const TopicInfo& topic, const std::string& source_id, bool tracked,
                                           eprosima::fastdds::dds::DataWriter* writer);
