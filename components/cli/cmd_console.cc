@@ -74,7 +74,8 @@ Action add_console(CLI::App& app) {
     ComponentHost host(std::move(instances), options);
     host.start();
     if (host.failed()) {
-      std::cerr << "devre console: " << host.reason() << '\n';
+      const std::string why = host.reason();
+      std::cerr << "devre console: " << (why.empty() ? "the bridge did not start (the error above says why)" : why) << '\n';
       host.request_stop();
       host.join();
       return 1;
