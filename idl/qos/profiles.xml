@@ -36,8 +36,12 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
-        <!-- initial peers probe this many participant indices per host -->
-        <maxInitialPeersRange>64</maxInitialPeersRange>
+        <!-- initial peers probe this many participant indices per host: room for the largest
+             scenario (16 components), a console and the tools beside it on one domain. Each
+             participant re-announces itself to all of them whenever it discovers another, so
+             a run pays participants^2 x this range datagrams (64 cost virtual_depth's start
+             about 25 ms more) -->
+        <maxInitialPeersRange>32</maxInitialPeersRange>
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>

@@ -587,12 +587,14 @@ template <typename T, typename P>
 std::function<std::vector<RawSample>()> typed_as_raw(Participant& bus, const Topic<T, P>& topic,
                                                      std::size_t capacity = 4096, Wakeup* wakeup = nullptr) {
   auto reader = std::make_shared<Reader<T>>(bus.reader(topic, capacity, wakeup));
-  return [reader] {
+  // Made once: a generated type support computes the type's bound in its constructor, which for
+  // system::Health (a sequence of device links) cost more than the serialisation of a poll.
+  auto type = std::make_shared<P>();
+  return [reader, type] {
     std::vector<RawSample> out;
-    P type;
     for (auto& s : reader->take()) {
-      eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&s)());
-      if (!type.serialize(&s, &payload)) continue;
+      eprosima::fastrtps::rtps::SerializedPayload_t payload(type->getSerializedSizeProvider(&s)());
+      if (!type->serialize(&s, &payload)) continue;
       RawSample raw;
       raw.bytes.assign(payload.data, payload.data + payload.length);
       raw.header_.parse(raw.bytes);
