@@ -1,6 +1,7 @@
 # Vehicle dynamics core (paper section 3.2.1, eq. 1-5): parameters from the vehicle file, the 6-DOF
 # model and its RK4 step. No DDS here; the dynamics node is a thin shell around this library.
 add_library(devre_dynamics_core STATIC
+  core/disturbance.cc
   core/kinematics.cc
   core/vehicle_model.cc
   core/vehicle_params.cc)

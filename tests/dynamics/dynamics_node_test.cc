@@ -119,6 +119,27 @@ TEST_F(DivergingNodes, ADivergingModelIsAFaultAndStopsPublishing) {
   }
 }
 
+// The sea (components.dynamics.disturbance) moves a vehicle that nothing drives: its yaw moment of
+// 20 N m sd turns GARBI at tens of deg/s (at rest N = N_r r + N_rr r |r|: 0.86 rad/s for 20 N m),
+// where still water leaves it still (SurgeCommandMovesTheVehicleNorth: no turn).
+class SeaNodes : public test::ScenarioHostTest {
+ protected:
+  SeaNodes() : ScenarioHostTest("tests/data/scenarios/sea_idle.yaml", 0.2) {}
+};
+
+TEST_F(SeaNodes, TheSeaTurnsAnIdleVehicle) {
+  Participant p(kDomain, "test-observer");
+  auto state = p.reader(topics::kSimState, 256);
+  double max_rate = 0;
+  ASSERT_TRUE(test::eventually([&] {
+    for (const auto& s : state.take()) {
+      EXPECT_TRUE(std::isfinite(s.angular_velocity_G_radps().z()));
+      max_rate = std::max(max_rate, std::abs(s.angular_velocity_G_radps().z()));
+    }
+    return max_rate > 1.0 * M_PI / 180.0;
+  })) << "largest yaw rate " << max_rate * 180.0 / M_PI << " deg/s";
+}
+
 TEST(VehicleCli, PubDrivesTheVehicleAndEchoShowsIt) {
   test::Process run({DEVRE_EXECUTABLE, "run", kScenario.string(), "--domain", test::domain()});
   const auto pub = test::run({DEVRE_EXECUTABLE, "pub", std::string(topics::kThrusterCommand.info.name),

@@ -223,10 +223,10 @@ Vector12d VehicleModel::derivative(const Vector12d& x, const Vector6d& tau, bool
   return dx;
 }
 
-StepStatus VehicleModel::step(DynamicsState& state, const ThrusterVector& omega_cmd_radps,
-                              double dt_s) const noexcept {
+StepStatus VehicleModel::step(DynamicsState& state, const ThrusterVector& omega_cmd_radps, double dt_s,
+                              const Vector6d& tau_env_G) const noexcept {
   if (!(std::isfinite(dt_s) && dt_s > 0.0)) return StepStatus::kInvalidTimeStep;
-  if (!valid_command(omega_cmd_radps)) return StepStatus::kNonFiniteCommand;
+  if (!valid_command(omega_cmd_radps) || !tau_env_G.allFinite()) return StepStatus::kNonFiniteCommand;
 
   // Propellers: command limited to +/-max_omega, speed slewing towards it, held over the step.
   ThrusterVector omega = ThrusterVector::Zero();
@@ -238,7 +238,8 @@ StepStatus VehicleModel::step(DynamicsState& state, const ThrusterVector& omega_
     const double max_change = max_slew_radps2_(i) * dt_s;
     omega(i) = state.omega_radps(i) + std::clamp(cmd - state.omega_radps(i), -max_change, max_change);
   }
-  const Vector6d tau_G = tau(omega);
+  const Vector6d thrust_G = tau(omega);
+  const Vector6d tau_G = thrust_G + tau_env_G;
 
   // eq. 3 and 5: classic RK4 on x = [eta; nu].
   Vector12d x;
@@ -267,7 +268,7 @@ StepStatus VehicleModel::step(DynamicsState& state, const ThrusterVector& omega_
   state.nu = x.tail<6>();
   state.eta_dot = x_dot.head<6>();
   state.nu_dot = x_dot.tail<6>();
-  state.tau = tau_G;
+  state.tau = thrust_G;
   state.omega_radps = omega;
   state.rates.x = x;
   state.rates.x_dot = x_dot;

@@ -72,7 +72,7 @@ struct DynamicsState {
 
 enum class StepStatus {
   kOk,
-  kNonFiniteCommand,  // NaN or infinite omega in the first n entries: not integrated
+  kNonFiniteCommand,  // NaN or infinite omega in the first n entries, or environmental force: not integrated
   kInvalidTimeStep,   // dt_s not finite and > 0: not integrated
   kNonFiniteResult,   // the integration produced NaN/inf (diverged): not committed
 };
@@ -107,9 +107,11 @@ class VehicleModel {
   Vector6d acceleration_from_tau(const Vector6d& eta, const Vector6d& nu, const Vector6d& tau) const;
 
   // Advances `state` by dt_s (eq. 3-5, RK4): four evaluations of eq. 2 and 4, the first one reused
-  // from the previous step. On any status other than kOk the state is unchanged.
-  [[nodiscard]] StepStatus step(DynamicsState& state, const ThrusterVector& omega_cmd_radps,
-                                double dt_s) const noexcept;
+  // from the previous step. tau_env_G is an environmental generalised force in {G} (N, N m; the
+  // sea's, see disturbance.h) added to the thrust and held over the step; state.tau stays the
+  // thrust alone. On any status other than kOk the state is unchanged.
+  [[nodiscard]] StepStatus step(DynamicsState& state, const ThrusterVector& omega_cmd_radps, double dt_s,
+                                const Vector6d& tau_env_G = Vector6d::Zero()) const noexcept;
 
   // The terms of eq. 1, exposed for tests and diagnostics.
   Vector6d relative_velocity(const Vector6d& eta, const Vector6d& nu) const;  // nu_r

@@ -13,7 +13,8 @@ namespace devre {
 
 void DynamicsComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
-  s.allow_keys({"publish_rate_hz", "command_timeout_s", "initial_position_m", "initial_orientation_deg"});
+  s.allow_keys(
+      {"publish_rate_hz", "command_timeout_s", "initial_position_m", "initial_orientation_deg", "disturbance"});
   terrain_.reset();
   if (config.scenario != nullptr && config.scenario->world()) {
     terrain_ = std::make_shared<world::HeightMap>(world::load_world(*config.scenario->world()).map);
@@ -31,6 +32,22 @@ void DynamicsComponent::configure(const ComponentConfig& config) {
     if (std::abs(o[1]) >= 89.0) s.child("initial_orientation_deg").fail("", "pitch must be within (-89, 89) deg");
     eta0_.tail<3>() << o[0] * M_PI / 180.0, o[1] * M_PI / 180.0, o[2] * M_PI / 180.0;
   }
+  disturbance_params_.reset();
+  if (const auto d = s.find("disturbance")) {
+    d->allow_keys({"force_sd_n", "moment_sd_nm", "time_constant_s"});
+    dynamics::DisturbanceParams p;
+    if (d->has("force_sd_n")) {
+      const auto f = d->numbers("force_sd_n", 3, Range::between(0.0, 1000.0));
+      p.sigma.head<3>() << f[0], f[1], f[2];
+    }
+    if (d->has("moment_sd_nm")) {
+      const auto m = d->numbers("moment_sd_nm", 3, Range::between(0.0, 1000.0));
+      p.sigma.tail<3>() << m[0], m[1], m[2];
+    }
+    p.time_constant_s = d->number_or("time_constant_s", p.time_constant_s, {0.0, 3600.0, true});
+    if (p.any()) disturbance_params_ = p;
+  }
+  seed_ = config.scenario->seed_for(config.name);
   model_.emplace(*params_);  // validates once more; load_vehicle has named any bad key
   actuators_.clear();
   for (const auto& i : config.scenario->instances()) {
@@ -55,6 +72,8 @@ bool DynamicsComponent::simulating(Context& ctx) {
 
 void DynamicsComponent::activate(Context& ctx) {
   state_ = model_->make_state(eta0_);
+  disturbance_.reset();
+  if (disturbance_params_) disturbance_.emplace(*disturbance_params_, seed_);
   thrusters_in_ = ctx.bus().reader(topics::kSimThrusters, 64);
   state_out_ = ctx.bus().writer(topics::kSimState, ctx.identity());
   if (!ctx.lockstep()) clock_out_ = ctx.bus().writer(topics::kSimClock, ctx.identity());
@@ -131,7 +150,8 @@ void DynamicsComponent::step(Context& ctx) {
   }
   for (std::int64_t k = 0; k < todo; ++k) {
     const dynamics::Vector6d before = state_.eta;
-    const auto status = model_->step(state_, cmd, params_->dt_s);
+    const auto status = disturbance_ ? model_->step(state_, cmd, params_->dt_s, disturbance_->advance(params_->dt_s))
+                                     : model_->step(state_, cmd, params_->dt_s);
     if (status != dynamics::StepStatus::kOk) {
       diverged_ = true;
       const std::string why = "the model diverged at t = " + std::to_string(ns_to_s(sim_ns_)) + " s (step " +

@@ -9,6 +9,9 @@
 //           command_timeout_s   applied speeds older than this count as zero [s], default 0.5
 //           initial_position_m  [x, y, z] in {E}, default [0, 0, 0]
 //           initial_orientation_deg [roll, pitch, yaw], default [0, 0, 0]
+//           disturbance         the sea's slowly varying force on the hull (dynamics/disturbance.h),
+//                               default none: {force_sd_n: [X, Y, Z] N, moment_sd_nm: [K, M, N] N m,
+//                               time_constant_s: T (default 10)}, in {G}, from the instance's seed
 // Each loop integrates the model in steps of the vehicle file's dt_s up to the scenario clock's
 // now, holding the latest command, then publishes the state stamped with the simulated instant.
 // In real time a loop that falls behind by more than kMaxCatchUpS (0.25 s) integrates only that much
@@ -34,6 +37,7 @@
 
 #include "devre/runtime/component.h"
 #include "devre/runtime/sources.h"
+#include "dynamics/disturbance.h"
 #include "dynamics/vehicle_model.h"
 #include "world/height_map.h"
 
@@ -61,6 +65,9 @@ class DynamicsComponent final : public Component {
 
   std::optional<dynamics::VehicleParams> params_;
   std::optional<dynamics::VehicleModel> model_;
+  std::optional<dynamics::DisturbanceParams> disturbance_params_;
+  std::optional<dynamics::Disturbance> disturbance_;
+  std::uint64_t seed_ = 1;
   dynamics::DynamicsState state_;
   dynamics::Vector6d eta0_ = dynamics::Vector6d::Zero();
   double publish_rate_hz_ = 50.0;
