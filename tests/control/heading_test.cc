@@ -18,6 +18,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <filesystem>
@@ -32,7 +33,7 @@ namespace devre {
 namespace {
 
 struct Sample {
-  double t, nav, truth, setpoint;
+  double t, nav, truth, setpoint, nav_rate, true_rate;  // deg, deg/s
 };
 
 double wrap180(double d) { return std::remainder(d, 360.0); }
@@ -55,7 +56,8 @@ std::vector<Sample> read_track(const std::filesystem::path& path) {
     return std::size_t{0};
   };
   const std::size_t t = col("t_s"), nav = col("nav_heading_deg"), truth = col("true_heading_deg"),
-                    sp = col("setpoint_heading_deg");
+                    sp = col("setpoint_heading_deg"), nav_rate = col("nav_yaw_rate_degps"),
+                    true_rate = col("true_yaw_rate_degps");
   std::vector<Sample> out;
   while (std::getline(in, line)) {
     std::vector<std::string> f;
@@ -63,8 +65,9 @@ std::vector<Sample> read_track(const std::filesystem::path& path) {
     std::string x;
     while (std::getline(s, x, ',')) f.push_back(x);
     f.resize(names.size());
-    if (f[truth].empty() || f[sp].empty()) continue;
-    out.push_back({std::stod(f[t]), std::stod(f[nav]), std::stod(f[truth]), std::stod(f[sp])});
+    if (f[truth].empty() || f[sp].empty() || f[true_rate].empty()) continue;
+    out.push_back({std::stod(f[t]), std::stod(f[nav]), std::stod(f[truth]), std::stod(f[sp]), std::stod(f[nav_rate]),
+                   std::stod(f[true_rate])});
   }
   // Unwrap the truth so that it can be interpolated across 0/360.
   for (std::size_t i = 1; i < out.size(); ++i) out[i].truth = out[i - 1].truth + wrap180(out[i].truth - out[i - 1].truth);
@@ -165,6 +168,34 @@ double best_lag(const std::vector<Sample>& track, double from, double to, double
   return lag_best;
 }
 
+// The lag, in samples of the track (0.05 s) over +/- 1 s, at which the navigation yaw rate
+// correlates best with the true yaw rate over [from, to), and that correlation.
+double best_rate_lag(const std::vector<Sample>& track, double from, double to, double* best_corr) {
+  const auto w = between(track, from, to);
+  const std::ptrdiff_t first = std::find_if(track.begin(), track.end(), [&](const Sample& x) { return x.t >= from; }) -
+                               track.begin();
+  double lag_best = 0;
+  *best_corr = -2;
+  for (int k = -20; k <= 20; ++k) {
+    std::vector<double> a, b;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      const std::ptrdiff_t j = first + static_cast<std::ptrdiff_t>(i) - k;  // the truth k samples earlier
+      if (j < 0 || j >= static_cast<std::ptrdiff_t>(track.size())) continue;
+      a.push_back(w[i].nav_rate);
+      b.push_back(track[static_cast<std::size_t>(j)].true_rate);
+    }
+    const auto sa = test::stats(a), sb = test::stats(b);
+    double c = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) c += (a[i] - sa.mean) * (b[i] - sb.mean);
+    c /= static_cast<double>(a.size() - 1) * sa.sigma * sb.sigma;
+    if (c > *best_corr) {
+      *best_corr = c;
+      lag_best = 0.05 * k;
+    }
+  }
+  return lag_best;
+}
+
 TEST_F(HeadingTest, TheEstimateDoesNotLagTheVehicle) {
   // Where the heading moves (the first seconds of the 90 deg step at speed, and the turn from
   // north at the start), the best-aligning lag is the estimator's.
@@ -186,6 +217,14 @@ TEST_F(HeadingTest, TheEstimateDoesNotLagTheVehicle) {
   std::printf("straight leg: best lag %.2f s (sd %.2f deg); at the same stamp sd %.2f deg\n", leg_lag, leg_sd,
               sd(same_stamp));
   EXPECT_LE(sd(same_stamp) - leg_sd, 0.15);
+  // What the loop does to the vehicle on the leg, the estimate has at once: the navigation yaw
+  // rate follows the true one with no lag (the commanded moments through the model), though the
+  // heading's slow error is what the loop answers a second later.
+  double corr = 0;
+  const double rate_lag = best_rate_lag(*track_, 20.0, 60.0, &corr);
+  std::printf("straight leg: yaw rate best aligned at %.2f s, correlation %.3f\n", rate_lag, corr);
+  EXPECT_LE(std::abs(rate_lag), 0.05);
+  EXPECT_GE(corr, 0.9);
 }
 
 TEST_F(HeadingTest, OnTheStraightLegTheEstimateIsCloseAndTheVehicleHoldsItsHeading) {
