@@ -30,72 +30,28 @@
 #include "devre/runtime/bus.h"
 #include "devre/runtime/shm.h"
 #include "recorder/mcap.h"
+#include "scheduled_writer.h"
 
 namespace {
 
 using namespace std::chrono_literals;
 using devre::Participant;
 
-// A sample of `size` bytes whose common header parses (stamp, seq, source, source_id).
-std::vector<std::uint8_t> payload(std::size_t size, std::uint64_t seq, std::int64_t stamp_ns) {
-  std::vector<std::uint8_t> b(std::max<std::size_t>(size, 40), 0);
-  b[1] = 1;  // CDR little endian
-  auto put = [&](std::size_t at, std::uint64_t v, int n) {
-    for (int i = 0; i < n; ++i) b[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
-  };
-  put(4, static_cast<std::uint64_t>(stamp_ns), 8);
-  put(12, seq, 8);
-  put(20, 1, 4);           // SOURCE_VIRTUAL
-  put(24, 6, 4);           // "bench" + NUL
-  std::memcpy(b.data() + 28, "bench", 6);
-  return b;
-}
+using devre::bench::payload;
 
 int publish(const std::string& topic_name, std::size_t size, double rate_hz, double seconds, int domain) {
   const devre::TopicInfo* info = devre::topics::find(topic_name);
   Participant p(domain, "bench-publisher");
-  // The topic's profile, published asynchronously: the middleware then packs the samples waiting
-  // for a reader into one datagram, which one synchronous writer cannot do (it tops out at about
-  // 40,000 samples/s to two readers here, below the load to be offered).
-  auto qos = p.writer_qos(*info);
-  qos.publish_mode().kind = eprosima::fastdds::dds::ASYNCHRONOUS_PUBLISH_MODE;
-  // Deep enough that a burst waits for the sending thread instead of overwriting itself.
-  qos.history().kind = eprosima::fastdds::dds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = 5000;
-  qos.resource_limits().max_samples = 5000;
-  qos.resource_limits().max_samples_per_instance = 5000;
   auto* t = p.topic(*info, eprosima::fastdds::dds::TypeSupport(new devre::RawPubSubType(std::string(info->type_name), 2 << 20)));
-  auto* w = p.publisher()->create_datawriter(t, qos);
+  auto* w = devre::bench::scheduled_writer(p, t, *info);
   if (w == nullptr) return 1;
-  eprosima::fastdds::dds::PublicationMatchedStatus st;
-  const auto match_end = std::chrono::steady_clock::now() + 10s;
-  do {
-    w->get_publication_matched_status(st);
-    std::this_thread::sleep_for(20ms);
-  } while (st.current_count < 2 && std::chrono::steady_clock::now() < match_end);
-  std::this_thread::sleep_for(500ms);  // the readers' side of the match
+  devre::bench::wait_matched(w, 2, 10s);  // the bare subscriber and the recorder
   devre::RawSample s;
   s.bytes = payload(size, 0, 0);
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto total = static_cast<std::uint64_t>(rate_hz * seconds);
-  std::uint64_t sent = 0;
-  while (sent < total) {
-    // Bursts every millisecond (or per sample at low rates), on schedule.
-    const auto due = static_cast<std::uint64_t>(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() * rate_hz) + 1;
-    while (sent < std::min(due, total)) {
-      ++sent;
-      auto put = [&](std::size_t at, std::uint64_t v) {
-        for (int i = 0; i < 8; ++i) s.bytes[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
-      };
-      put(4, static_cast<std::uint64_t>(p.clock().now_ns()));
-      put(12, sent);
-      w->write(&s);
-    }
-    std::this_thread::sleep_for(std::chrono::microseconds(rate_hz > 2000 ? 1000 : 200));
-  }
-  const double window_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Bursts every millisecond (or every 0.2 ms at low rates).
+  const auto o = devre::bench::offer(w, s, p.clock(), rate_hz, seconds, std::chrono::microseconds(rate_hz > 2000 ? 1000 : 200));
   w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
-  std::printf("%llu %.6f\n", static_cast<unsigned long long>(sent), window_s);
+  std::printf("%llu %.6f\n", static_cast<unsigned long long>(o.sent), o.seconds);
   return 0;
 }
 

@@ -34,6 +34,7 @@
 
 #include "devre/runtime/bus.h"
 #include "devre/runtime/raw.h"
+#include "scheduled_writer.h"
 
 namespace {
 
@@ -138,13 +139,7 @@ Result run(const std::string& devre, int domain, double rate, double seconds) {
   Bare bare(p.clock(), bare_lat);
   auto* t = p.topic(*info, eprosima::fastdds::dds::TypeSupport(new devre::RawPubSubType(std::string(info->type_name))));
   auto* reader = p.subscriber()->create_datareader(t, p.reader_qos(*info), &bare);
-  auto qos = p.writer_qos(*info);
-  qos.publish_mode().kind = eprosima::fastdds::dds::ASYNCHRONOUS_PUBLISH_MODE;
-  qos.history().kind = eprosima::fastdds::dds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = 5000;
-  qos.resource_limits().max_samples = 5000;
-  qos.resource_limits().max_samples_per_instance = 5000;
-  auto* w = p.publisher()->create_datawriter(t, qos);
+  auto* w = devre::bench::scheduled_writer(p, t, *info);
 
   // The WebSocket client: subscribe to sensors/sonar's channel, measure every message.
   net::io_context ioc;
@@ -185,41 +180,18 @@ Result run(const std::string& devre, int domain, double rate, double seconds) {
   });
 
   // Matched both ways (the bare reader and the bridge), then the bridge's side of the match.
-  eprosima::fastdds::dds::PublicationMatchedStatus st;
-  const auto match_end = std::chrono::steady_clock::now() + 15s;
-  do {
-    w->get_publication_matched_status(st);
-    std::this_thread::sleep_for(20ms);
-  } while (st.current_count < 2 && std::chrono::steady_clock::now() < match_end);
-  std::this_thread::sleep_for(500ms);
+  devre::bench::wait_matched(w, 2, 15s);
 
   devre::RawSample s;
-  s.bytes.assign(100, 0);
-  s.bytes[1] = 1;
-  s.bytes[20] = 1;
-  s.bytes[24] = 6;
-  std::memcpy(s.bytes.data() + 28, "bench", 6);
+  s.bytes = devre::bench::payload(100, 0, 0);
   measuring = true;
   bare.active = true;
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto total = static_cast<std::uint64_t>(rate * seconds);
-  std::uint64_t sent = 0;
-  while (sent < total) {
-    const auto due = static_cast<std::uint64_t>(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() * rate) + 1;
-    while (sent < std::min(due, total)) {
-      ++sent;
-      const auto now = static_cast<std::uint64_t>(p.clock().now_ns());
-      for (int i = 0; i < 8; ++i) s.bytes[4 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(now >> (8 * i));
-      for (int i = 0; i < 8; ++i) s.bytes[12 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(sent >> (8 * i));
-      w->write(&s);
-    }
-    std::this_thread::sleep_for(std::chrono::microseconds(500));
-  }
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto o = devre::bench::offer(w, s, p.clock(), rate, seconds, std::chrono::microseconds(500));
+  r.seconds = o.seconds;
   std::this_thread::sleep_for(1s);  // the last ones in flight
   measuring = false;
   bare.active = false;
-  r.published = sent;
+  r.published = o.sent;
   r.bare = bare_lat.count.load();
   r.bridge = ws_lat.count.load();
   r.bare_p50 = bare_lat.percentile(0.5);

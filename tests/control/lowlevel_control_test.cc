@@ -170,7 +170,9 @@ void heading_step(double surge_mps, double overshoot_bound_deg, double settle_bo
   // the slow integral takes the last tenths of a degree out).
   for (std::size_t i = 0; i < tail.size(); ++i) {
     EXPECT_NEAR(tail[i], 90.0, 0.5);
-    if (i > 0) EXPECT_LE(std::abs(tail[i] - 90.0), std::abs(tail[i - 1] - 90.0) + 1e-9) << "at sample " << i;
+    if (i > 0) {
+      EXPECT_LE(std::abs(tail[i] - 90.0), std::abs(tail[i - 1] - 90.0) + 1e-9) << "at sample " << i;
+    }
   }
 }
 
