@@ -5,7 +5,9 @@
 # whole command(s) and of the tick loop alone (first tick to stop, as the master reports it), with
 # their factors over real time; the baseline measured in the same run is the same command for
 # 0.02 s of scenario time (process start, participants, discovery, matching and shutdown: what a
-# run pays whatever its length). Not a test: docs/BENCHMARKS.md records its figures.
+# run pays whatever its length). A third line is lab_depth without its surface site's recorder,
+# what recording every topic across processes costs. Not a test: docs/BENCHMARKS.md records its
+# figures.
 #
 #   tests/bench/bench_lockstep.sh [BUILD_DIR] [REPS]      (defaults: build, 5)
 set -euo pipefail
@@ -36,11 +38,12 @@ one_process() {  # $1 = duration [s of scenario time]
   echo "$(echo "$t1 - $t0" | bc -l) $(tick_loop "$OUT/run.log")"
 }
 
-three_sites() {  # $1 = duration [s of scenario time]
+three_sites() {  # $1 = duration [s of scenario time], $2 = scenario (default lab_depth)
   local t0 t1 pids=()
+  local scenario=${2:-$ROOT/scenarios/lab_depth.yaml}
   t0=$(now)
   for site in console onboard simulator; do
-    "$DEVRE" node --scenario "$ROOT/scenarios/lab_depth.yaml" --site "$site" --clock lockstep --duration "$1" \
+    "$DEVRE" node --scenario "$scenario" --site "$site" --clock lockstep --duration "$1" \
       --domain "$DOMAIN" >"$OUT/$site.log" 2>&1 &
     pids+=($!)
   done
@@ -63,3 +66,10 @@ echo "bench_lockstep: median of $REPS runs each, $(nproc) cores, load $(cut -d' 
 report "virtual_depth, 1 process" one_process
 grep -E "us/step" "$OUT/run.log" | sed 's/^.*info/  /' | head -4
 report "lab_depth, 3 processes" three_sites
+# What the surface site's recorder costs: the same three sites without it (every topic it reads
+# is another remote reader of every writer).
+sed -e '/^  recorder:/,/^    output:/d' -e 's/components: \[depth_log, recorder\]/components: [depth_log]/' \
+  -e "s#vehicles/garbi.yaml#$ROOT/scenarios/vehicles/garbi.yaml#" "$ROOT/scenarios/lab_depth.yaml" >"$OUT/lab_depth_unrecorded.yaml"
+grep -q recorder "$OUT/lab_depth_unrecorded.yaml" && { echo "bench_lockstep: could not take the recorder out of lab_depth" >&2; exit 1; }
+unrecorded() { three_sites "$1" "$OUT/lab_depth_unrecorded.yaml"; }
+report "lab_depth without recorder" unrecorded

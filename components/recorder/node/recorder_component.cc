@@ -10,7 +10,7 @@ void RecorderComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
   s.allow_keys({"output", "topics", "exclude", "compression", "chunk_kb", "record", "rate_hz"});
   name_ = config.name;
-  rate_hz_ = s.number_or("rate_hz", 50.0, Range::between(1.0, 1000.0));
+  rate_hz_ = s.number_or("rate_hz", 10.0, Range::between(1.0, 1000.0));
   const std::string scenario = config.scenario != nullptr ? config.scenario->name() : "recording";
   options_.path = s.string_or("output", "out/" + scenario + "/" + config.name + ".mcap");
   options_.topics = s.string_or("topics", ".*");

@@ -12,7 +12,9 @@
 //           compression   zstd (default), lz4 or none
 //           chunk_kb      chunk size before compression [KiB], default 1024
 //           record        start at once (default true) or wait for a command
-//           rate_hz       how often the inboxes are drained [Hz], default 50
+//           rate_hz       how often the inboxes are drained [Hz], default 10 (log times come
+//                         from each sample's arrival, not from this; a lockstep run waits for
+//                         every site due at a tick, so a recorder due less often costs less)
 
 #include <filesystem>
 #include <memory>
@@ -37,7 +39,7 @@ class RecorderComponent final : public Component {
   void stop(Context& ctx);
 
   std::string name_;
-  double rate_hz_ = 50.0;
+  double rate_hz_ = 10.0;
   recorder::RecordOptions options_;
   bool record_at_start_ = true;
   bool started_once_ = false;

@@ -235,7 +235,10 @@ eprosima::fastdds::dds::DataWriterQos Participant::writer_qos(const TopicInfo& i
     // A sample written while the reader is still discovering this writer (the writer has matched
     // the reader, not yet the other way) is dropped by the reader and sent again only after the
     // writer's next heartbeat, 3 s by default: at start-up a lockstep site would wait that long.
-    q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 20'000'000);
+    // 100 ms: lab_depth over three processes ran in 3.7 s (median of 4) against 4.6 s at 20 ms
+    // (heartbeats and their acknowledgements to every remote reader, the surface site's recorder
+    // reads every topic) and 4.2 s at 500 ms.
+    q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
   }
   return q;
 }

@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <deque>
 #include <limits>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <set>
@@ -447,20 +448,34 @@ void ComponentHost::relax_local_topics(const Totals& totals) {
   }
   Totals local;
   for (const auto& slot : slots_) add_counts(local, slot->bus->endpoint_counts());
-  std::set<std::string, std::less<>> relaxed;
+  // A reader whose topic is written in this process only is served inside write() (best effort,
+  // lossless); a writer whose readers are all here too needs the reliable protocol for nobody. So
+  // a topic written here and read elsewhere as well (a recorder on the surface site records
+  // everything) keeps a reliable writer for its remote readers and best-effort readers here.
+  std::set<std::string, std::less<>> readers, writers;
   for (const auto& [topic, counts] : local) {
     const auto it = totals.find(topic);
     const TopicInfo* info = topics::find(topic);
     if (it == totals.end() || info == nullptr || info->profile == qos::kLatched) continue;
-    if (it->second == counts) relaxed.insert(topic);
+    const auto [local_writers, local_readers] = counts;
+    if (local_writers > 0 && it->second.first == local_writers && local_readers > 0) readers.insert(topic);
+    if (it->second == counts) writers.insert(topic);
   }
-  if (relaxed.empty()) return;
-  std::string list;
-  for (const auto& t : relaxed) list += (list.empty() ? "" : ", ") + t;
-  spdlog::info("lockstep: topics of this site only, best effort: {}", list);
+  auto list = [](const std::set<std::string, std::less<>>& topics) {
+    std::string out;
+    for (const auto& t : topics) out += (out.empty() ? "" : ", ") + t;
+    return out;
+  };
+  if (!writers.empty()) spdlog::info("lockstep: topics of this site only, best effort: {}", list(writers));
+  std::set<std::string, std::less<>> read_only;
+  std::set_difference(readers.begin(), readers.end(), writers.begin(), writers.end(),
+                      std::inserter(read_only, read_only.end()));
+  if (!read_only.empty()) {
+    spdlog::info("lockstep: written on this site and read elsewhere too, best-effort readers here: {}", list(read_only));
+  }
   // Every reader before any writer (Participant::relax says why).
-  for (const auto& slot : slots_) slot->bus->relax(relaxed, Participant::Endpoints::kReaders);
-  for (const auto& slot : slots_) slot->bus->relax(relaxed, Participant::Endpoints::kWriters);
+  for (const auto& slot : slots_) slot->bus->relax(readers, Participant::Endpoints::kReaders);
+  for (const auto& slot : slots_) slot->bus->relax(writers, Participant::Endpoints::kWriters);
 }
 
 std::string ComponentHost::step_due(std::int64_t t) {
