@@ -13,7 +13,7 @@
     safety   reliable, volatile, keep last 1, deadline 250 ms, manual-by-topic liveliness 0.5 s
              (every write asserts it): actuator set points and teleoperation; silence means
              stop, and the actuator acts on the missed deadline or lost liveliness itself
-  Every reliable writer heartbeats every 0.1 s (lockstep: 20 ms), so that a sample sent while a
+  Every reliable writer heartbeats every 0.1 s (in lockstep too), so that a sample sent while a
   new reader was still discovering its writer is repaired at once rather than after 3 s.
 
   The local UDP transport asks for 4 MiB socket buffers: a large sample (a local map, a 1 MiB
@@ -22,8 +22,9 @@
   raises them to 4 MiB).
 
   Participant profiles:
-    devre.participant.local  everything on this machine: UDP on loopback only plus shared memory,
-                             discovery by unicast to 127.0.0.1 (no multicast leaves the host)
+    devre.participant.local  everything on this machine: user data through shared memory,
+                             discovery by unicast to 127.0.0.1 (UDP on loopback only: nothing
+                             leaves the host)
     devre.participant.lab    a lab of several machines: default transports, multicast discovery
                              (or a discovery server given by ROS_DISCOVERY_SERVER)
 -->
@@ -48,6 +49,8 @@
       <transport_descriptor>
         <transport_id>devre_shm</transport_id>
         <type>SHM</type>
+        <!-- as deep as the UDP buffers: a burst of large samples waits in the segment -->
+        <segment_size>4194304</segment_size>
       </transport_descriptor>
     </transport_descriptors>
 
@@ -65,9 +68,10 @@
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </metatrafficUnicastLocatorList>
         </builtin>
-        <defaultUnicastLocatorList>
-          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-        </defaultUnicastLocatorList>
+        <!-- No defaultUnicastLocatorList: each transport offers its own, so that user data goes
+             through shared memory between the processes of this machine (a list of UDP
+             locators here would leave the shared-memory transport with nothing to carry) and
+             UDP on loopback stays for what cannot (another participant without it). -->
         <userTransports>
           <transport_id>devre_shm</transport_id>
           <transport_id>devre_udp_loopback</transport_id>
