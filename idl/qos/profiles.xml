@@ -49,8 +49,11 @@
       <transport_descriptor>
         <transport_id>devre_shm</transport_id>
         <type>SHM</type>
-        <!-- as deep as the UDP buffers: a burst of large samples waits in the segment -->
-        <segment_size>4194304</segment_size>
+        <!-- 1 MiB: the default 512 KiB lost most 1 MiB samples at 100/s (bench_recorder: 76 of
+             500 reached a bare subscriber), 1 MiB and 4 MiB none; each participant zeroes its
+             segment at start, 14 of 4 MiB cost virtual_depth 0.25 s more than of 512 KiB, of
+             1 MiB 0.08 s -->
+        <segment_size>1048576</segment_size>
       </transport_descriptor>
     </transport_descriptors>
 
