@@ -32,7 +32,6 @@ class Disturbance {
   Disturbance(const DisturbanceParams& params, std::uint64_t seed);
   // Advances the process by dt_s (> 0) and returns the force for the step that follows.
   const Eigen::Matrix<double, 6, 1>& advance(double dt_s);
-  const Eigen::Matrix<double, 6, 1>& force() const { return b_; }
 
  private:
   DisturbanceParams params_;

@@ -196,9 +196,10 @@ class Participant {
   // Waits until every reader has received every sample the marks name; false at deadline.
   bool wait_marks(const Marks& marks, std::chrono::steady_clock::time_point deadline, std::string* missing);
 
-  // Lockstep over several processes: recreates the endpoints of `topics` (volatile topics whose
-  // every lockstep writer and reader is in this process) best effort, which within a process is
-  // lossless and far cheaper than the reliable protocol. Only before the first tick.
+  // Lockstep over several processes: recreates the `which` endpoints of `topics` best effort,
+  // which within a process is lossless and far cheaper than the reliable protocol: the readers of
+  // volatile topics whose every lockstep writer is in this process, the writers of those whose
+  // every reader is here too (ComponentHost::relax_local_topics). Only before the first tick.
   // A host relaxes the readers of every participant first, then the writers: a best-effort
   // reader matches the reliable writer still there as well as the best-effort one to come, so
   // every endpoint stays compatible with its peers throughout (writers first would leave a
