@@ -19,6 +19,14 @@ namespace {
 using namespace std::chrono_literals;
 const std::string kSmoke = std::string(DEVRE_SOURCE_DIR) + "/scenarios/smoke.yaml";
 
+// `devre echo --json` output: one sample per line.
+std::vector<nlohmann::json> json_lines(const std::string& text) {
+  std::istringstream lines(text);
+  std::vector<nlohmann::json> out;
+  for (std::string line; std::getline(lines, line);) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
 TEST(Cli, SigtermStopsEveryComponentWithinTwoSeconds) {
   test::Process run({DEVRE_EXECUTABLE, "run", kSmoke, "--domain", test::domain()});
   // Every component active ("running ..." is logged after the last one started).
@@ -79,10 +87,7 @@ TEST(Cli, EchoAndTopicsShowTheSmokeTraffic) {
                                "--json", "--timeout", "8", "--domain", test::domain()},
                               15s);
   ASSERT_EQ(echo.exit_code, 0) << echo.err;
-  std::istringstream lines(echo.out);
-  std::string line;
-  std::vector<nlohmann::json> samples;
-  while (std::getline(lines, line)) samples.push_back(nlohmann::json::parse(line));
+  const auto samples = json_lines(echo.out);
   ASSERT_EQ(samples.size(), 3u) << echo.out;
   for (std::size_t i = 1; i < samples.size(); ++i) {
     EXPECT_EQ(samples[i]["header"]["seq"].get<std::uint64_t>(), samples[i - 1]["header"]["seq"].get<std::uint64_t>() + 1);
@@ -101,7 +106,7 @@ TEST(Cli, EchoAndTopicsShowTheSmokeTraffic) {
   ASSERT_EQ(list.exit_code, 0) << list.err;
   std::istringstream table(list.out);
   bool clock_row = false, health_row = false;
-  while (std::getline(table, line)) {
+  for (std::string line; std::getline(table, line);) {
     if (line.rfind(std::string(topics::kSimClock.info.name) + " ", 0) == 0) {
       clock_row = true;
       EXPECT_NE(line.find(std::string(topics::kSimClock.info.type_name)), std::string::npos) << line;
@@ -117,6 +122,29 @@ TEST(Cli, EchoAndTopicsShowTheSmokeTraffic) {
   run.signal(SIGTERM);
   EXPECT_TRUE(run.wait(3s));
   EXPECT_EQ(run.exit_code(), 0);
+}
+
+// A lockstep run in one process has no shared memory (its participants' data stays inside the
+// process); a tool in another process still reaches its components, over UDP on loopback.
+TEST(Cli, ToolsReachALockstepRunInOneProcess) {
+  test::Process run({DEVRE_EXECUTABLE, "run", kSmoke, "--clock", "lockstep", "--speed", "1", "--duration", "60",
+                     "--domain", test::domain()});
+  const auto health = test::run({DEVRE_EXECUTABLE, "echo", std::string(topics::kHealth.info.name), "--count", "1",
+                                 "--from", "monitor", "--timeout", "10", "--domain", test::domain()},
+                                20s);
+  ASSERT_EQ(health.exit_code, 0) << health.err << run.err();
+  EXPECT_NE(health.out.find("kind: \"monitor\""), std::string::npos) << health.out;
+  const auto clock = test::run({DEVRE_EXECUTABLE, "echo", std::string(topics::kSimClock.info.name), "--count", "2",
+                                "--json", "--from", "clock", "--timeout", "10", "--domain", test::domain()},
+                               20s);
+  ASSERT_EQ(clock.exit_code, 0) << clock.err;
+  const auto samples = json_lines(clock.out);
+  ASSERT_EQ(samples.size(), 2u) << clock.out;
+  EXPECT_TRUE(samples[0]["lockstep"].get<bool>());
+  EXPECT_GT(samples[1]["scenario_time_ns"].get<std::int64_t>(), samples[0]["scenario_time_ns"].get<std::int64_t>());
+  run.signal(SIGTERM);
+  EXPECT_TRUE(run.wait(3s));
+  EXPECT_EQ(run.exit_code(), 0) << run.err();
 }
 
 TEST(Cli, EchoRejectsAnUnknownTopic) {

@@ -125,7 +125,13 @@ void ComponentHost::start() {
     slot->cv.wait(lock, [&] { return slot->activated; });
   }
   if (failed_.load()) return;
-  if (lockstep_clock_ != nullptr) scheduler_ = std::thread([this] { run_lockstep(); });
+  if (lockstep_clock_ != nullptr) {
+    {
+      std::lock_guard<std::mutex> lock(watchdog_mutex_);
+      scheduler_started_ = true;
+    }
+    scheduler_ = std::thread([this] { run_lockstep(); });
+  }
 }
 
 void ComponentHost::request_stop() {
@@ -337,6 +343,14 @@ void ComponentHost::run(Slot& slot) {
       publish_health(hw, config, bus, book, system::STATE_ACTIVE, overruns, uptime());
       lock.lock();
       next_heartbeat = steady::now() + heartbeat;
+    }
+    lock.unlock();
+    // A signal sets stop_ in the middle of a tick: the scheduler may still step this component
+    // or read its writers' marks. Deactivate and delete the participant only once it has left
+    // (a SIGTERM to a paced lockstep run crashed here), or given up on a step that hangs.
+    std::unique_lock<std::mutex> scheduler(watchdog_mutex_);
+    while (scheduler_started_ && !scheduler_done_ && !hung_.load()) {
+      watchdog_cv_.wait_for(scheduler, std::chrono::milliseconds(50));
     }
   }
 

@@ -121,6 +121,7 @@ class ComponentHost {
   std::atomic<bool> hung_{false};
   std::mutex watchdog_mutex_;
   std::condition_variable watchdog_cv_;
+  bool scheduler_started_ = false;  // under watchdog_mutex_, like scheduler_done_
   bool scheduler_done_ = false;
   std::mutex barrier_mutex_;
   std::condition_variable barrier_cv_;
