@@ -5,7 +5,11 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <filesystem>
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <thread>
 
 #include "devre/runtime/host.h"
@@ -53,6 +57,38 @@ TEST(Bus, TwoParticipantsExchangeStampedSamples) {
   EXPECT_EQ(reader.latest()->depth_m(), 10.0);
   EXPECT_EQ(a.counters().samples_out.load(), 10u);
   EXPECT_EQ(b.counters().samples_in.load(), 10u);
+}
+
+// The participant profiles as a host picks them: shared memory beside UDP on loopback for a
+// machine's processes, UDP alone for a run whose every participant is in this process.
+TEST(Bus, ProcessProfileHasNoSharedMemory) {
+  auto transports = [](Participant& p) {
+    std::vector<std::string> kinds;
+    for (const auto& t : p.dds()->get_qos().transport().user_transports) {
+      if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) kinds.push_back("shm");
+      else if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) kinds.push_back("udp");
+      else kinds.push_back("other");
+    }
+    std::sort(kinds.begin(), kinds.end());
+    return kinds;
+  };
+  Participant local(kDomain, "local", Network::kLocal);
+  Participant process(kDomain, "process", Network::kProcess);
+  EXPECT_EQ(transports(local), (std::vector<std::string>{"shm", "udp"}));
+  EXPECT_EQ(transports(process), (std::vector<std::string>{"udp"}));
+  EXPECT_FALSE(process.dds()->get_qos().transport().use_builtin_transports);
+  // and the two still talk (inside this process).
+  auto writer = process.writer(topics::kSetpoint, {common::SOURCE_VIRTUAL, "p"});
+  auto reader = local.reader(topics::kSetpoint);
+  ASSERT_TRUE(eventually([&] { return writer.matched() == 1 && reader.matched() == 1; }));
+  control::Setpoint sp;
+  sp.depth_m(2.5);
+  ASSERT_TRUE(writer.write(sp));
+  ASSERT_TRUE(eventually([&] {
+    reader.take();
+    return reader.latest().has_value();
+  }));
+  EXPECT_DOUBLE_EQ(reader.latest()->depth_m(), 2.5);
 }
 
 TEST(Bus, RawReaderDecodesWhatATypedWriterSent) {

@@ -109,12 +109,13 @@ Participant::Participant(int domain_id, const std::string& name, Network network
     clock = own_clock_.get();
   }
   clock_ = clock;
-  const std::string profile =
-      network == Network::kLocal ? "devre.participant.local" : "devre.participant.lab";
+  const char* profile = network == Network::kLab       ? "devre.participant.lab"
+                        : network == Network::kProcess ? "devre.participant.process"
+                                                       : "devre.participant.local";
   auto* factory = DomainParticipantFactory::get_instance();
   eprosima::fastdds::dds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
-    throw BusError("participant profile " + profile + " missing from the QoS profiles");
+    throw BusError(std::string("participant profile ") + profile + " missing from the QoS profiles");
   }
   qos.name(name);
   // Which host this participant is on, for `devre topics` (discovery carries it to every peer).

@@ -220,7 +220,7 @@ void ComponentHost::run(Slot& slot) {
   };
   const bool lockstep = lockstep_clock_ != nullptr;
   try {
-    slot.bus = std::make_unique<Participant>(options_.domain_id, config.name, options_.network, clock_.get());
+    slot.bus = std::make_unique<Participant>(options_.domain_id, config.name, participant_network(), clock_.get());
     if (lockstep) {
       slot.bus->enable_lockstep(in_process_);
       slot.bus->set_marks(&marks_);
@@ -417,7 +417,7 @@ void ComponentHost::run_lockstep() {
   Writer<system::LockstepAck> ack_out;
   try {
     const ClockOptions& co = options_.clock;
-    proto = std::make_unique<Participant>(options_.domain_id, "lockstep@" + co.site, options_.network, clock_.get());
+    proto = std::make_unique<Participant>(options_.domain_id, "lockstep@" + co.site, participant_network(), clock_.get());
     proto->enable_lockstep();
     proto->set_stamp_tolerance_ns(kNever / 4);
     if (co.master) {

@@ -30,11 +30,15 @@ const char* to_string(SourceMode mode);
 
 // Which participant profile to use (idl/qos/profiles.xml).
 enum class Network {
-  kLocal,  // this machine only: loopback UDP + shared memory
-  kLab,    // several machines: default transports, multicast or a discovery server
+  kLocal,    // this machine only: loopback UDP + shared memory
+  kLab,      // several machines: default transports, multicast or a discovery server
+  kProcess,  // every participant of the run in this one process (a lockstep `devre run`): their
+             // data goes from writer to reader inside the process, so no shared memory; loopback
+             // UDP for discovery and for tools in other processes. Chosen by the host, never by a
+             // scenario.
 };
 
-// Parses "local" / "lab"; throws std::invalid_argument otherwise.
+// Parses "local" / "lab" (a scenario's `network:`); throws std::invalid_argument otherwise.
 Network parse_network(const std::string& name);
 
 // Everything a component gets to configure itself.

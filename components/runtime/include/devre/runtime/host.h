@@ -101,6 +101,13 @@ class ComponentHost {
   void finish(bool failed, const std::string& why);
   // Every component thread arrives here after deactivating (or failing); waits for the others.
   void arrive_deactivated();
+  // The run's network, or Network::kProcess for a lockstep run on a local network whose every
+  // participant is in this process (shared memory would carry nothing there, and its segments
+  // cost each participant's start).
+  Network participant_network() const {
+    return lockstep_clock_ != nullptr && in_process_ && options_.network == Network::kLocal ? Network::kProcess
+                                                                                            : options_.network;
+  }
 
   HostOptions options_;
   std::unique_ptr<Clock> clock_;
