@@ -47,6 +47,19 @@ bool Wakeup::wait_until(std::chrono::steady_clock::time_point deadline) {
 
 namespace {
 
+// Deletes a data writer with an empty history. Fast DDS 2.9 releases a reliable writer's samples
+// (RTPSWriter::deinit, from ~StatefulWriter) before it stops the writer's periodic heartbeat,
+// which a reader proxy's nack-suppression event can restart meanwhile; a heartbeat in that window
+// walks the released samples' sequence numbers looking for holes and never ends (seen: a
+// lab_depth site spinning for minutes in add_gaps_for_holes_in_history_ while it deleted a
+// writer). Cleared first, under the writer's lock, there is nothing to release; the samples were
+// already sent, and nothing can repair them once the writer is gone.
+void delete_writer(eprosima::fastdds::dds::Publisher* publisher, eprosima::fastdds::dds::DataWriter* writer) {
+  std::size_t removed = 0;
+  writer->clear_history(&removed);
+  publisher->delete_datawriter(writer);
+}
+
 // "a,b,,c" -> {"a", "b", "c"}
 std::vector<std::string> split_list(const char* text) {
   std::vector<std::string> out;
@@ -147,6 +160,9 @@ Participant::Participant(int domain_id, const std::string& name, Network network
 
 Participant::~Participant() {
   if (participant_ == nullptr) return;
+  std::vector<eprosima::fastdds::dds::DataWriter*> writers;
+  publisher_->get_datawriters(writers);
+  for (auto* w : writers) delete_writer(publisher_, w);
   participant_->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
@@ -292,7 +308,7 @@ void Participant::forget_writer(const std::shared_ptr<WriterSeq>& writer) {
     std::lock_guard<std::mutex> lock(registry_mutex_);
     writers_.erase(std::remove(writers_.begin(), writers_.end(), writer), writers_.end());
   }
-  if (auto* w = writer->dds.exchange(nullptr)) publisher_->delete_datawriter(w);
+  if (auto* w = writer->dds.exchange(nullptr)) delete_writer(publisher_, w);
 }
 
 void Participant::forget_reader(detail::InboxBase* inbox) {
@@ -316,7 +332,7 @@ void Participant::relax(const std::set<std::string, std::less<>>& relaxed, Endpo
     qos.reliability().kind = eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS;
     auto* fresh = publisher_->create_datawriter(topics_.at(std::string(info.name)), qos);
     if (fresh == nullptr) throw BusError("cannot recreate the writer of " + w->topic + " best effort");
-    publisher_->delete_datawriter(w->dds.exchange(fresh));
+    delete_writer(publisher_, w->dds.exchange(fresh));
   }
   for (auto* inbox : inboxes_) {
     if (which != Endpoints::kReaders || !inbox->tracked() || !relaxed.count(inbox->topic())) continue;
