@@ -256,6 +256,14 @@ eprosima::fastdds::dds::DataWriterQos Participant::writer_qos(const TopicInfo& i
     // (heartbeats and their acknowledgements to every remote reader, the surface site's recorder
     // reads every topic) and 4.2 s at 500 ms.
     q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
+    // Fast DDS marks a sample sent to a remote reliable reader "underway" and, after the nack
+    // suppression time, "unacknowledged" by a timed event; at the default of 0 that event fires
+    // at once, so every write to a remote reader woke the participant's event thread (a quarter of
+    // the simulator site's time in lab_depth). 50 ms, half the heartbeat period: one wake per
+    // 50 ms per reader, and a sample lost in transit is still repaired at the next heartbeat.
+    // lab_depth over three processes: 3.0-3.3 s against 4.1-4.2 s (interleaved runs; 20 and 100 ms
+    // within the noise of 50).
+    q.reliable_writer_qos().times.nackSupressionDuration = eprosima::fastrtps::Duration_t(0, 50'000'000);
   }
   return q;
 }
