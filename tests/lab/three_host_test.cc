@@ -276,8 +276,12 @@ void cut_and_kill(Lab& lab, const std::vector<std::string>& env, bool interface)
   EXPECT_NE(nav_row.find("vehicle_log@simulator"), std::string::npos) << nav_row;
   }
 
-  const std::int64_t cut = epoch_ns();
+  // The link is down once `ip` has returned, which on a loaded machine can take a while: what
+  // crossed before that is no crossing of a cut link.
+  const std::int64_t cutting = epoch_ns();
   lab.link("console", false);
+  const std::int64_t cut = epoch_ns();
+  std::printf("the link went down %.3f s after the command\n", (cut - cutting) / 1e9);
   std::this_thread::sleep_for(10s);
   const std::int64_t restored = epoch_ns();
   lab.link("console", true);
@@ -302,7 +306,7 @@ void cut_and_kill(Lab& lab, const std::vector<std::string>& env, bool interface)
   int during = 0;
   double worst = 0;
   for (const auto& [stamp, json] : nav_sim) {
-    if (stamp < cut || stamp > restored) continue;
+    if (stamp < cutting || stamp > restored) continue;
     ++during;
     worst = std::max(worst, std::abs(number(json, "depth_m") - 1.0));
   }
