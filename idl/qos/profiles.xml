@@ -25,12 +25,12 @@
     devre.participant.local  everything on this machine: user data through shared memory,
                              discovery by unicast to 127.0.0.1 (UDP on loopback only: nothing
                              leaves the host)
-    devre.participant.process  a lockstep `devre run`, every participant of the run in one
-                             process (the host chooses it, a scenario cannot): as local without
-                             shared memory, since their data goes from writer to reader inside
-                             the process; tools in other processes reach them over UDP on
-                             loopback (14 participants without segments to zero start 0.17 s
-                             sooner: virtual_depth 0.77 s against 0.89 s)
+                             A lockstep `devre run`, every participant of the run in one
+                             process, takes this profile without its shared-memory transport
+                             (Network::kProcess, components/runtime/src/bus.cc): their data goes
+                             from writer to reader inside the process; tools in other processes
+                             reach them over UDP on loopback (15 participants without segments
+                             to zero start 0.17 s sooner: virtual_depth 0.77 s against 0.89 s)
     devre.participant.lab    a lab of several machines: default transports, multicast discovery
                              (or a discovery server given by ROS_DISCOVERY_SERVER)
 -->
@@ -83,27 +83,6 @@
              UDP on loopback stays for what cannot (another participant without it). -->
         <userTransports>
           <transport_id>devre_shm</transport_id>
-          <transport_id>devre_udp_loopback</transport_id>
-        </userTransports>
-        <useBuiltinTransports>false</useBuiltinTransports>
-      </rtps>
-    </participant>
-
-    <participant profile_name="devre.participant.process">
-      <rtps>
-        <builtin>
-          <discovery_config>
-            <leaseDuration><sec>10</sec></leaseDuration>
-            <leaseAnnouncement><sec>2</sec></leaseAnnouncement>
-          </discovery_config>
-          <initialPeersList>
-            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-          </initialPeersList>
-          <metatrafficUnicastLocatorList>
-            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-          </metatrafficUnicastLocatorList>
-        </builtin>
-        <userTransports>
           <transport_id>devre_udp_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>

@@ -2,14 +2,13 @@
 // (introspected) reading, latched topics, the component host, and recovery from a crash that
 // leaves shared-memory files behind.
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 
 #include <algorithm>
 #include <filesystem>
-
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <thread>
 
 #include "devre/runtime/host.h"
@@ -59,7 +58,7 @@ TEST(Bus, TwoParticipantsExchangeStampedSamples) {
   EXPECT_EQ(b.counters().samples_in.load(), 10u);
 }
 
-// The participant profiles as a host picks them: shared memory beside UDP on loopback for a
+// The participant networks as a host picks them: shared memory beside UDP on loopback for a
 // machine's processes, UDP alone for a run whose every participant is in this process.
 TEST(Bus, ProcessProfileHasNoSharedMemory) {
   auto transports = [](Participant& p) {

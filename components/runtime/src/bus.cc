@@ -7,6 +7,7 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <memory>
 #include <mutex>
@@ -122,13 +123,22 @@ Participant::Participant(int domain_id, const std::string& name, Network network
     clock = own_clock_.get();
   }
   clock_ = clock;
-  const char* profile = network == Network::kLab       ? "devre.participant.lab"
-                        : network == Network::kProcess ? "devre.participant.process"
-                                                       : "devre.participant.local";
+  const char* profile = network == Network::kLab ? "devre.participant.lab" : "devre.participant.local";
   auto* factory = DomainParticipantFactory::get_instance();
   eprosima::fastdds::dds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
     throw BusError(std::string("participant profile ") + profile + " missing from the QoS profiles");
+  }
+  if (network == Network::kProcess) {
+    // The local profile without shared memory: within one process Fast DDS delivers from writer
+    // to reader directly, and each participant would zero a segment nobody uses.
+    auto& transports = qos.transport().user_transports;
+    transports.erase(std::remove_if(transports.begin(), transports.end(),
+                                    [](const auto& t) {
+                                      return std::dynamic_pointer_cast<
+                                                 eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) != nullptr;
+                                    }),
+                     transports.end());
   }
   qos.name(name);
   // Which host this participant is on, for `devre topics` (discovery carries it to every peer).
