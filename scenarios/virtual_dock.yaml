@@ -57,6 +57,10 @@ sensors:
   bottle: {driver: {port: out/emulator/bottle}}
   sonar:
     rate_hz: 10
+    # The paper's multipath glitches on: one reading in 20 lengthened by N(1, 1) m (the sonar's
+    # documented figures, world/sonar_noise.h); the mapper and the reactive layer hold them back
+    # (echo_gate, sensors/echo_gate.h).
+    noise: {glitch_probability: 0.05, glitch_mean_m: 1.0, glitch_sigma_m: 1.0}
 
 actuators:
   thrusters: {driver: {port: out/emulator/thrusters}}

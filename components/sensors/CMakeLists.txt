@@ -1,6 +1,6 @@
 # Virtual state sensors (paper Table 1): compass, water speed, depth (pressure), air bottle.
 # core/: the sensor models and Table 1 (no DDS); node/: the sensor components.
-add_library(devre_sensors_core STATIC core/sensor_models.cc)
+add_library(devre_sensors_core STATIC core/sensor_models.cc core/echo_gate.cc)
 target_include_directories(devre_sensors_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(devre_sensors_core PUBLIC devre_config PRIVATE devre_warnings)
 

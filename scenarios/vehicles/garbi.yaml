@@ -92,8 +92,16 @@ dynamics:
   # equations),  (Y_v + Y_uv U)(N_r + N_ur U) > (m - X_udot)(Y_vdot - X_udot) U^2 = 15,686 U^2.
   # Both sides grow as U^2, so the margin is the same at every speed, 652.1 * 91.8 / 15,686 = 3.8,
   # plus the linear terms: 4.5 at 3 knots, 4.7 at 1.2 m/s, 15 at 0.1 m/s.
-  # Turning (full differential thrust, 2 * 0.30 m * 81 N = 48.6 N m, balancing
-  # (N_r + N_ur |u|) r + N_rr r^2): 76 deg/s hovering, 23 deg/s at 1.2 m/s, 18.4 deg/s at 3 knots.
+  # Turning (full differential thrust, 2 * 0.30 m * 81 N = 48.6 N m) with the speed U held: the
+  # coupled sway-yaw steady state, the sideslip v of the turn from the sway balance
+  #   (Y_v + Y_uv U) v + Y_vv v |v| = -(m - X_udot) U r
+  # and its Munk moment (X_udot - Y_vdot) U v helping the turn in the yaw balance
+  #   (N_r + N_ur U) r + N_rr r^2 = 48.6 + (Y_vdot - X_udot)(-v) U  (Y_vdot - X_udot = -82.3 kg):
+  # 76.4 deg/s hovering; 27.5 deg/s at 1.2 m/s (v = -0.110 m/s, sideslip 5.3 deg); 22.8 deg/s at
+  # 3 knots (v = -0.096 m/s, 3.6 deg). The yaw balance alone would give 22.9 and 18.4 deg/s: the
+  # sideslip's Munk moment takes about a fifth off the yaw damping. Left out: the turn's heel (roll
+  # couples through the CG's offset and C_RB), which adds 0.02 deg/s in the full model
+  # (dynamics_test: VehicleModel.TurningRatesAtSpeedAreTheCoupledSwayYawFigures).
   damping_linear: [20.48, 174.3, 66.1, 24.6, 34.2, 0.718]
   damping_quadratic: [54.77, 359.8, 279.8, 11.2, 23.6, 26.8]
   damping_lift: [0, 652.1, 394.5, 0, 55.6, 91.8]
@@ -108,7 +116,7 @@ dynamics:
 # max 180 rad/s (1719 rpm) gives k omega_max^2 = 81 N per thruster; 0 to full speed in 0.3 s
 # (600 rad/s^2). Positive omega pushes the vehicle along `direction`.
 # Horizontal pair aft, 0.30 m either side of the centre line, at the height of the centre of
-# buoyancy: together surge, in opposition yaw (+/-0.30 m * 81 N each: 76 deg/s hovering, 18 deg/s at 3 knots).
+# buoyancy: together surge, in opposition yaw (+/-0.30 m * 81 N each: 76 deg/s hovering, 22.8 deg/s at 3 knots).
 # The vertical pair is fore/aft (heave and pitch) rather than port/starboard (heave and roll): the
 # 0.9 m lever along the 1.3 m length gives more authority, and pitch is the axis forward motion
 # disturbs (surge thrust 0.10 m above the CG, the Munk moment of the hull), while roll of this

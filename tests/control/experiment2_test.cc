@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -40,6 +41,29 @@ TEST(Experiment2, TheDockMissionPassesItsWaypointsKeepsOffThePierAndMapsIt) {
                             test::domain(), "--clock", "lockstep"},
                            std::chrono::seconds(120));
   ASSERT_EQ(r.exit_code, 0) << r.err;
+
+  // The sonar's multipath glitches are on (scenario: one reading in 20) and both readers of the
+  // sonar held them back: what follows holds with them.
+  // The number in the log just before `text` ("sonar: 4400 echoes, 212 with a multipath glitch").
+  const auto number_before = [&](const std::string& text) -> long long {
+    const auto end = r.err.find(text);
+    if (end == std::string::npos || end == 0) return -1;
+    auto start = end;
+    while (start > 0 && std::isdigit(static_cast<unsigned char>(r.err[start - 1]))) --start;
+    return start == end ? -1 : std::stoll(r.err.substr(start, end - start));
+  };
+  const long long glitches = number_before(" with a multipath glitch");
+  const auto number_after = [&](const std::string& text) -> long long {
+    const auto at = r.err.find(text);
+    return at == std::string::npos ? -1 : std::stoll(r.err.substr(at + text.size()));
+  };
+  const long long mapper_held = number_after("mapper: held back ");
+  const long long reactive_held = number_after("reactive: held back ");
+  std::printf("sonar glitches %lld; held back by the mapper %lld, by the reactive layer %lld\n", glitches,
+              mapper_held, reactive_held);
+  EXPECT_GT(glitches, 100);  // ~110 s x 10 Hz x 4 transducers x 0.05 echoes
+  EXPECT_GT(mapper_held, glitches / 4);
+  EXPECT_GT(reactive_held, 0);
 
   // The tasks, each done once, in the mission's order, and nothing failed.
   EXPECT_TRUE(test::tasks_with_event(out / "events.csv", mission::EVENT_TASK_FAILED).empty());

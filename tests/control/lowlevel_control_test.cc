@@ -143,9 +143,9 @@ TEST(DepthControl, StepResponseWithinTheDerivedBounds) {
 // takes 0.5 rad = 30 deg (drag only shortens it): no overshoot beyond 5 deg. Then the critically
 // damped linear response brings 30 deg within 2 deg when (1 + wn t) e^(-wn t) < 1/15, wn t = 4.3,
 // 1.8 s: with the spin-up, settled within 5 s.
-// At 1.2 m/s: saturated at 23 deg/s until kp e drops to 48.6 N m (e = 16 deg), 3.2 s; then the
-// slow pole wn (zeta - sqrt(zeta^2 - 1)) = 0.74 rad/s brings 16 deg within 2 deg in
-// ln(8) / 0.74 = 2.8 s: settled within 8 s; overdamped, so no overshoot beyond 2 deg.
+// At 1.2 m/s: saturated at up to 27.5 deg/s (garbi.yaml) until kp e drops to 48.6 N m (e = 16 deg),
+// 2.7 s; then the slow pole wn (zeta - sqrt(zeta^2 - 1)) = 0.74 rad/s brings 16 deg within 2 deg
+// in ln(8) / 0.74 = 2.8 s: settled within 8 s; overdamped, so no overshoot beyond 2 deg.
 void heading_step(double surge_mps, double overshoot_bound_deg, double settle_bound_s) {
   Loop loop;
   loop.state = loop.model.make_state((dynamics::Vector6d() << 0, 0, 3.0, 0, 0, 0).finished());

@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "dynamics/disturbance.h"
 #include "dynamics/kinematics.h"
 #include "dynamics/vehicle_params.h"
 
@@ -369,13 +370,73 @@ TEST(VehicleModel, LiftDampingGrowsWithSurgeSpeedAndVanishesAtRest) {
   // Backing up, the same lift opposes the cross flow.
   moving(0) = -1.2;
   EXPECT_DOUBLE_EQ(model.damping(moving)(5, 5), d1(5, 5));
-  // At speed the yaw rate of full differential thrust is lower than hovering (garbi.yaml: 76 and
-  // 23 deg/s at 0 and 1.2 m/s).
+  // At speed the yaw balance alone (no sideslip) gives a lower rate of full differential thrust
+  // than hovering: 76.4 and 22.9 deg/s at 0 and 1.2 m/s (the sideslip's Munk moment raises the
+  // latter again: TurningRatesAtSpeedAreTheCoupledSwayYawFigures).
   const double n_max = 2 * 0.30 * p.thrusters[0].gain_n_per_radps2 * 180 * 180;
   const double hover = balance(p.damping_quadratic(5), p.damping_linear(5), n_max);
   const double cruise = balance(p.damping_quadratic(5), p.damping_linear(5) + p.damping_lift(5) * 1.2, n_max);
   EXPECT_NEAR(hover / kDeg, 76.4, 0.5);
   EXPECT_NEAR(cruise / kDeg, 22.9, 0.5);
+}
+
+// Full differential thrust with the surge speed held by an added surge force: the full model
+// against the coupled sway-yaw steady state that garbi.yaml derives its turning rates from,
+//   sway  (Y_v + Y_uv U) v + Y_vv v|v| = -(m - X_udot) U r
+//   yaw   (N_r + N_ur U) r + N_rr r^2  = N_thrust - (X_udot - Y_vdot) U v
+// solved here by fixed-point iteration, and both against the file's figures (76.4, 27.5 and
+// 22.8 deg/s). The full model adds the turn's heel, which the two equations leave out.
+double coupled_turn_rate(const VehicleParams& p, double u, double n_thrust) {
+  const double m = p.mass_kg, a_u = p.added_mass(0), a_v = p.added_mass(1);
+  const double d_v = p.damping_linear(1) + p.damping_lift(1) * u, d_vv = p.damping_quadratic(1);
+  const double d_r = p.damping_linear(5) + p.damping_lift(5) * u, d_rr = p.damping_quadratic(5);
+  double r = 0.5;
+  for (int i = 0; i < 200; ++i) {
+    const double sway_force = (m + a_u) * u * r;  // the v < 0 that balances it: d_v |v| + d_vv v^2
+    const double v = -(-d_v + std::sqrt(d_v * d_v + 4 * d_vv * sway_force)) / (2 * d_vv);
+    const double munk = -(a_v - a_u) * u * v;  // > 0: helps the turn
+    r = (-d_r + std::sqrt(d_r * d_r + 4 * d_rr * (n_thrust + munk))) / (2 * d_rr);
+  }
+  return r;
+}
+
+double full_model_turn_rate(const VehicleModel& model, double u_set) {
+  const VehicleParams& p = model.params();
+  DynamicsState s = model.make_state(vec6(0, 0, 50, 0, 0, 0), vec6(u_set, 0, 0, 0, 0, 0));
+  const ThrusterVector turn = command({180, -180, 0, 0});  // port ahead, starboard astern
+  double integral = 0.0;
+  for (int i = 0; i < 4000; ++i) {  // 40 s: the sway and yaw time constants are ~0.3 s
+    // The surge speed held by a PI on an added surge force (drag fed forward), as a cruise would.
+    const double e = u_set - s.nu(0);
+    integral += e * p.dt_s;
+    const double drag = (p.damping_linear(0) + p.damping_quadratic(0) * std::abs(s.nu(0))) * s.nu(0);
+    Vector6d push = Vector6d::Zero();
+    push(0) = drag + 2000.0 * e + 5000.0 * integral;
+    EXPECT_EQ(model.step(s, turn, p.dt_s, push), StepStatus::kOk);
+  }
+  EXPECT_NEAR(s.nu(0), u_set, 1e-4);
+  EXPECT_NEAR(s.nu_dot(5), 0.0, 1e-6);  // steady
+  return s.nu(5);
+}
+
+TEST(VehicleModel, TurningRatesAtSpeedAreTheCoupledSwayYawFigures) {
+  const VehicleParams p = garbi();
+  const VehicleModel model(p);
+  const double n_thrust = 2 * 0.30 * p.thrusters[0].gain_n_per_radps2 * 180 * 180;  // 48.6 N m
+  ASSERT_NEAR(n_thrust, 48.6, 1e-9);
+  struct Case {
+    double u_mps, file_deg_s;
+  };
+  for (const Case c : {Case{0.0, 76.4}, Case{1.2, 27.5}, Case{1.543, 22.8}}) {
+    const double coupled = coupled_turn_rate(p, c.u_mps, n_thrust) / kDeg;
+    const double full = full_model_turn_rate(model, c.u_mps) / kDeg;
+    std::printf("U %.3f m/s: coupled sway-yaw %.2f deg/s, full model %.2f deg/s, file %.1f\n", c.u_mps, coupled,
+                full, c.file_deg_s);
+    EXPECT_NEAR(coupled, c.file_deg_s, 0.05) << "garbi.yaml's figure at " << c.u_mps << " m/s";
+    // The turn's heel, which the two equations leave out, adds 0.02 deg/s.
+    EXPECT_NEAR(full, coupled, 0.05) << "at " << c.u_mps << " m/s";
+    EXPECT_NEAR(full, c.file_deg_s, 0.1) << "at " << c.u_mps << " m/s";
+  }
 }
 
 TEST(VehicleModel, PositiveBuoyancyRisesAtTheAnalyticSpeed) {
@@ -551,6 +612,66 @@ TEST(VehicleModel, ReusedFirstStageEqualsAFreshEvaluation) {
   }
   EXPECT_EQ(std::memcmp(e.nu.data(), f.nu.data(), sizeof(double) * 6), 0);
   EXPECT_EQ(std::memcmp(e.eta.data(), f.eta.data(), sizeof(double) * 6), 0);
+}
+
+// At the surface the submerged fraction f < 1 scales thrust and the sea's force (derivative()),
+// so the reused first stage's correction for a new tau must be scaled by f as well. Before that
+// factor, a floating vehicle with a changing thrust parted from the fresh evaluation by ~1e-4 m
+// within seconds (the integrator fell to first order whenever tau changed).
+TEST(VehicleModel, ReusedFirstStageEqualsAFreshEvaluationAtTheSurface) {
+  const VehicleParams p = garbi();
+  const VehicleModel model(p);
+  const double h = p.dimensions_m.z();
+  const double z_float = h * p.weight_n() / p.buoyancy_n - 0.5 * h;
+  const DynamicsState start = model.make_state(vec6(0, 0, z_float, 0, 0, 0));
+  ASSERT_LT(model.submerged_fraction(z_float), 1.0);  // floating: its top at the surface
+
+  // Thrust ramping: the vertical pair pushing up (lifting the hull further out, to f ~ 0.89 at
+  // full up-thrust) and the horizontal pair speeding up and turning, so that thrust changes at
+  // every step while the vehicle stays at the surface (f < 1 throughout).
+  DynamicsState reused = start, fresh = start;
+  double f_max = 0.0, f_min = 1.0;
+  for (int i = 0; i < 1000; ++i) {
+    const double t = 0.01 * i;
+    const double up = -180.0 * std::min(1.0, t / 3.0);  // + pushes down (garbi.yaml)
+    const ThrusterVector cmd = command({20.0 * t, 15.0 * t, up, up});
+    fresh.rates.model_id = 0;  // forget the cached rates: k1 evaluated afresh
+    ASSERT_EQ(model.step(reused, cmd, 0.01), StepStatus::kOk);
+    ASSERT_EQ(model.step(fresh, cmd, 0.01), StepStatus::kOk);
+    f_max = std::max(f_max, model.submerged_fraction(reused.eta(2)));
+    f_min = std::min(f_min, model.submerged_fraction(reused.eta(2)));
+  }
+  std::printf("thrust ramping at the surface: f in [%.3f, %.3f]\n", f_min, f_max);
+  EXPECT_LT(f_max, 1.0) << "the vehicle left the surface: the case is not tested";
+  EXPECT_LT(f_min, 0.92);        // well out of the water
+  EXPECT_GT(reused.nu(0), 0.5);  // and under way
+  EXPECT_LT((reused.nu - fresh.nu).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((reused.eta - fresh.eta).cwiseAbs().maxCoeff(), 1e-12);
+
+  // The sea's force changing at every step (a Disturbance), the vertical pair holding the hull
+  // up at full thrust (constant, so only the sea's part of tau changes).
+  Disturbance sea_a(DisturbanceParams{vec6(30, 30, 20, 5, 5, 5), 2.0}, 7);
+  Disturbance sea_b(DisturbanceParams{vec6(30, 30, 20, 5, 5, 5), 2.0}, 7);
+  const ThrusterVector hold_up = command({0, 0, -180, -180});
+  reused = start;
+  fresh = start;
+  reused.omega_radps = fresh.omega_radps = hold_up;  // no slew: the thrust is constant
+  f_max = 0.0;
+  f_min = 1.0;
+  for (int i = 0; i < 1000; ++i) {
+    const Vector6d force_a = sea_a.advance(0.01), force_b = sea_b.advance(0.01);
+    fresh.rates.model_id = 0;
+    ASSERT_EQ(model.step(reused, hold_up, 0.01, force_a), StepStatus::kOk);
+    ASSERT_EQ(model.step(fresh, hold_up, 0.01, force_b), StepStatus::kOk);
+    f_max = std::max(f_max, model.submerged_fraction(reused.eta(2)));
+    f_min = std::min(f_min, model.submerged_fraction(reused.eta(2)));
+  }
+  std::printf("the sea at the surface: f in [%.3f, %.3f]\n", f_min, f_max);
+  EXPECT_LT(f_max, 1.0);
+  EXPECT_LT(f_min, 0.92);
+  EXPECT_GT(reused.eta.head<2>().norm(), 1e-3);  // the sea did move it
+  EXPECT_LT((reused.nu - fresh.nu).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((reused.eta - fresh.eta).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 TEST(VehicleModel, EditingTheStateInvalidatesTheCachedRates) {

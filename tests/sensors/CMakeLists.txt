@@ -1,2 +1,3 @@
 devre_add_test(sensor_models_test SOURCES sensor_models_test.cc LIBS devre_sensors_core devre_test_support)
 devre_add_test(sensors_node_test DOMAIN 14 SOURCES sensors_node_test.cc LIBS devre_components devre_test_support)
+devre_add_test(echo_gate_test SOURCES echo_gate_test.cc LIBS devre_sensors_core devre_world_core)

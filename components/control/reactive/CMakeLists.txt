@@ -6,4 +6,4 @@ target_link_libraries(devre_reactive_core PUBLIC devre_config PRIVATE PkgConfig:
 
 add_library(devre_reactive STATIC node/reactive_component.cc)
 target_include_directories(devre_reactive PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
-target_link_libraries(devre_reactive PUBLIC devre_runtime devre_reactive_core PRIVATE spdlog::spdlog devre_warnings)
+target_link_libraries(devre_reactive PUBLIC devre_runtime devre_reactive_core devre_sensors_core PRIVATE spdlog::spdlog devre_warnings)

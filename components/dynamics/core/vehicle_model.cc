@@ -247,9 +247,13 @@ StepStatus VehicleModel::step(DynamicsState& state, const ThrusterVector& omega_
   bool guarded = false;
   Vector12d k1;
   if (state.rates.model_id == id_ && same_bits(state.rates.x, x)) {
-    // First same as last: the previous step evaluated eq. 2 and 4 here; eq. 2 is affine in tau.
+    // First same as last: the previous step evaluated eq. 2 and 4 here; eq. 2 is affine in tau,
+    // which derivative() scales by the submerged fraction (thrust and the sea's force act on the
+    // wetted hull), so the correction for a new tau is scaled by it too.
     k1 = state.rates.x_dot;
-    if (tau_G != state.rates.tau) k1.tail<6>() += m_inv_.lazyProduct(tau_G - state.rates.tau);
+    if (tau_G != state.rates.tau) {
+      k1.tail<6>() += submerged_fraction(x(2)) * m_inv_.lazyProduct(tau_G - state.rates.tau);
+    }
     guarded = state.rates.guarded;
   } else {
     k1 = derivative(x, tau_G, &guarded);

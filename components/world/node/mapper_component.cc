@@ -25,7 +25,7 @@ bool finite3(const common::Vector3& v) {
 void MapperComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
   s.allow_keys({"rate_hz", "publish_rate_hz", "resolution_m", "size_m", "centre_m", "log_odds",
-                "max_vertical", "min_depth_m", "max_pose_age_s", "output_dir", "png_period_s", "title"});
+                "max_vertical", "min_depth_m", "max_pose_age_s", "output_dir", "png_period_s", "title", "echo_gate"});
   rate_hz_ = s.number_or("rate_hz", 10.0, {0.0, 1000.0, true});
   publish_rate_hz_ = s.number_or("publish_rate_hz", 1.0, {0.0, 100.0, true});
   resolution_m_ = s.number_or("resolution_m", 0.25, {0.01, 10.0});
@@ -53,6 +53,8 @@ void MapperComponent::configure(const ComponentConfig& config) {
     log_odds_.no_echo_is_free = l->boolean_or("no_echo_is_free", true);
     log_odds_.free_confidence = l->number_or("free_confidence", log_odds_.free_confidence, {0.0, 1.0, true});
   }
+  echo_gate_ = sensors::EchoGateParams{};
+  if (auto g = s.find("echo_gate")) echo_gate_ = sensors::EchoGateParams::from_config(*g);
   max_vertical_ = s.number_or("max_vertical", 0.7, Range::between(0.0, 1.0));
   min_depth_m_ = s.number_or("min_depth_m", 0.5, Range::between(-100.0, 1000.0));
   max_pose_age_ns_ = s_to_ns(s.number_or("max_pose_age_s", 0.5, Range::positive()));
@@ -67,6 +69,7 @@ void MapperComponent::activate(Context& ctx) {
   nav_in_ = ctx.bus().reader(topics::kNavState, 256);
   map_out_ = ctx.bus().writer(topics::kLocalMap, ctx.identity());
   grid_.reset();
+  gates_.clear();
   if (centre_m_) grid_ = world::OccupancyGrid::centred(*centre_m_, size_m_, resolution_m_, log_odds_);
   poses_.clear();
   track_.clear();
@@ -123,6 +126,15 @@ void MapperComponent::step(Context& ctx) {
     if (!(std::isfinite(r.max_range_m()) && r.max_range_m() > 0.0) || (echo && !std::isfinite(r.range_m()))) {
       ctx.reject(sonar_topic, "range_m/max_range_m", "not finite or max_range_m <= 0");
       continue;
+    }
+    // A multipath glitch (an echo far beyond the transducer's recent ones) would clear the wall's
+    // cells and mark water behind it: held back and counted.
+    if (echo) {
+      auto gate = gates_.try_emplace(r.transducer(), echo_gate_).first;
+      if (!gate->second.accept(static_cast<double>(r.header().stamp_ns()) * 1e-9, r.range_m())) {
+        ctx.reject(sonar_topic, "range_m", "suspected multipath glitch (echo_gate)");
+        continue;
+      }
     }
     if (!grid_) continue;
     const NavPose* pose = pose_at(r.header().stamp_ns());
@@ -202,6 +214,12 @@ void MapperComponent::write_csv() const {
 }
 
 void MapperComponent::shutdown() {
+  std::uint64_t held = 0, passed = 0;
+  for (const auto& [transducer, gate] : gates_) {
+    held += gate.held_back();
+    passed += gate.passed();
+  }
+  if (held > 0) spdlog::info("mapper: held back {} echoes as multipath glitches, {} passed", held, passed);
   try {
     if (const auto png = write_png()) {
       write_csv();

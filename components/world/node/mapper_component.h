@@ -25,16 +25,21 @@
 //           output_dir       default out/<scenario name>, relative to the working directory
 //           png_period_s     [s], default 10; 0: only at shutdown
 //           title            of the picture
+//           echo_gate        {jump_m, window, confirm, max_gap_s}: an echo more than jump_m beyond
+//                            the median of the transducer's last `window` echoes is held back as a
+//                            multipath glitch (sensors/echo_gate.h), defaults 0.5, 5, 3, 1
 // Each reading is placed at the navigation sample nearest to its stamp (heading only: roll and
-// pitch are taken as 0). A reading that is not finite or has an impossible cone is rejected and
-// counted.
+// pitch are taken as 0). A reading that is not finite or has an impossible cone, or that the echo
+// gate takes for a glitch, is rejected and counted.
 
 #include <deque>
 #include <filesystem>
+#include <map>
 #include <optional>
 
 #include "devre/runtime/component.h"
 #include "occupancy_grid.h"
+#include "sensors/echo_gate.h"
 
 namespace devre {
 
@@ -78,6 +83,8 @@ class MapperComponent final : public Component {
   std::deque<NavPose> poses_;
   std::vector<Eigen::Vector2d> track_;
   std::uint64_t unplaced_ = 0;
+  sensors::EchoGateParams echo_gate_;                // echo_gate: {...}
+  std::map<std::uint32_t, sensors::EchoGate> gates_;  // per transducer, cleared at activation
   Reader<sensors::SonarRange> sonar_in_;
   Reader<nav::NavState> nav_in_;
   Writer<world::LocalMap> map_out_;

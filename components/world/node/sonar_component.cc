@@ -215,6 +215,12 @@ void SonarComponent::publish(const PoseSample& ps) {
 }
 
 void SonarComponent::shutdown() {
+  std::uint64_t readings = 0, glitches = 0;
+  for (const auto& n : noise_) {
+    readings += n.readings();
+    glitches += n.glitches();
+  }
+  if (glitches > 0) spdlog::info("sonar: {} echoes, {} with a multipath glitch", readings, glitches);
   truth_in_.reset();
   nav_in_.reset();
   sources_.reset();

@@ -6,7 +6,11 @@
 //   variance and a positive mean: g ~ N(glitch_mean_m, glitch_sigma_m^2), added
 //     - every glitch_period-th reading (glitch_period > 0), or
 //     - to each reading with probability glitch_probability (glitch_period == 0).
-// The paper gives no figures for the glitches; by default they are off.
+// The paper gives no figures for the glitches; by default they are off. The figures DEVRE's
+// scenarios use when they turn them on (experiment 2, scenarios/virtual_dock.yaml): one reading in
+// 20 (glitch_probability 0.05, the order of the stray echoes a narrow-beam sounder gets along a
+// harbour wall) lengthened by N(1, 1) m (the defaults below). Readers hold them back with
+// sensors/echo_gate.h.
 //
 // Deterministic: std::mt19937_64 seeded with the given 64-bit seed, one stream per SonarNoise, and
 // the same number of draws for every reading, so a run replays exactly. The result is clamped at

@@ -50,13 +50,14 @@ void ReactiveComponent::configure(const ComponentConfig& config) {
   }
   if (behaviors_.empty()) s.fail("behaviors", "needs at least one behaviour");
   if (auto sonar = s.find("sonar")) {
-    sonar->allow_keys({"forward", "port", "starboard", "down", "stale_s"});
+    sonar->allow_keys({"forward", "port", "starboard", "down", "stale_s", "echo_gate"});
     for (int i = 0; i < 4; ++i) {
       const double index = sonar->number_or(kRoles[i], i, Range::between(0, 65535));
       if (index != std::floor(index)) sonar->fail(kRoles[i], "must be a whole transducer index");
       sonar_index_[i] = static_cast<int>(index);
     }
     sonar_stale_ns_ = s_to_ns(sonar->number_or("stale_s", 1.0, Range::positive()));
+    if (auto gate = sonar->find("echo_gate")) echo_gate_ = sensors::EchoGateParams::from_config(*gate);
   }
   teleop_timeout_ns_ = s_to_ns(s.number_or("teleop_timeout_s", 0.3, Range::positive()));
   reactive_core::MonitorConfig monitors;
@@ -93,6 +94,7 @@ void ReactiveComponent::activate(Context& ctx) {
   nav_in_ = ctx.bus().reader(topics::kNavState, 32);
   commands_in_ = ctx.bus().reader(topics::kBehaviors, 16);
   sonar_in_ = ctx.bus().reader(topics::kSonar, 64);
+  for (auto& g : gates_) g = sensors::EchoGate(echo_gate_);
   teleop_in_ = ctx.bus().reader(topics::kTeleop, 16);
   bottle_in_ = ctx.bus().reader(topics::kBottlePressure, 8);
   setpoint_out_ = ctx.bus().writer(topics::kSetpoint, ctx.identity());
@@ -167,6 +169,13 @@ void ReactiveComponent::read_sonar(Context& ctx) {
   for (const auto& r : sonar_in_.take()) {
     for (int i = 0; i < 4; ++i) {
       if (r.transducer() != sonar_index_[i]) continue;
+      // A multipath glitch (an echo far beyond the transducer's recent ones) is held back and
+      // counted: the behaviours keep the previous reading.
+      if (r.status() == sensors::RANGE_ECHO &&
+          !gates_[i].accept(static_cast<double>(r.header().stamp_ns()) * 1e-9, r.range_m())) {
+        ctx.reject(std::string(topics::kSonar.info.name), "range_m", "suspected multipath glitch (echo_gate)");
+        continue;
+      }
       reactive_core::Echo& e = echoes_[i];
       e.fresh_reading = true;
       e.status = r.status() == sensors::RANGE_ECHO     ? reactive_core::Echo::kEcho
@@ -281,6 +290,12 @@ void ReactiveComponent::step(Context& ctx) {
 }
 
 void ReactiveComponent::shutdown() {
+  std::uint64_t held = 0, passed = 0;
+  for (const auto& gate : gates_) {
+    held += gate.held_back();
+    passed += gate.passed();
+  }
+  if (held > 0) spdlog::info("reactive: held back {} sonar echoes as multipath glitches, {} passed", held, passed);
   nav_in_.reset();
   commands_in_.reset();
   setpoint_out_.reset();

@@ -14,7 +14,10 @@
 //                             rules default <kind>.fll
 //           sonar             {forward, port, starboard, down}: the transducer index of each
 //                             (SonarRange.transducer), default 0, 1, 2, 3 (the vehicle file's
-//                             order); stale_s: a reading older than this is none, default 1
+//                             order); stale_s: a reading older than this is none, default 1;
+//                             echo_gate {jump_m, window, confirm, max_gap_s}: an echo far beyond
+//                             the transducer's recent ones is held back as a multipath glitch and
+//                             the behaviours keep the previous reading (sensors/echo_gate.h)
 //           teleop_timeout_s  joystick samples older than this: deadman released, default 0.3
 //           monitors          obstacle_m     a forward sonar echo closer than this raises
 //                                            EVENT_OBSTACLE (again once it is 1 m further);
@@ -46,6 +49,7 @@
 #include "devre/runtime/component.h"
 #include "reactive/behaviors.h"
 #include "reactive/monitors.h"
+#include "sensors/echo_gate.h"
 
 namespace devre {
 
@@ -87,6 +91,8 @@ class ReactiveComponent final : public Component {
   // Sonar: transducer index per role, the latest reading of each and when it arrived.
   int sonar_index_[4] = {0, 1, 2, 3};  // forward, port, starboard, down
   reactive_core::Echo echoes_[4];
+  sensors::EchoGateParams echo_gate_;  // sonar: {echo_gate: {...}}
+  sensors::EchoGate gates_[4];         // one per role, reset at activation
   std::int64_t echo_seen_ns_[4] = {0, 0, 0, 0};
   std::int64_t sonar_stale_ns_ = 1'000'000'000;
   // Teleop.
