@@ -18,9 +18,9 @@
 #include "replay_component.h"
 #include "setpoints_component.h"
 #include "sonar_component.h"
-#include "system/clock_component.h"
-#include "system/monitor_component.h"
-#include "system/sources_component.h"
+#include "clock_component.h"
+#include "monitor_component.h"
+#include "sources_component.h"
 
 namespace devre {
 

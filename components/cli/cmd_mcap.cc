@@ -17,106 +17,12 @@
 #include "devre/image/png.h"
 #include "devre/runtime/introspect.h"
 #include "experiment/plot.h"
+#include "recorder/decoded.h"
+#include "recorder/diff.h"
 #include "recorder/mcap.h"
 
 namespace devre::cli {
 namespace {
-
-// The schemas and channels of a file, with a decoder per channel.
-class Decoders {
- public:
-  explicit Decoders(std::string path) : path_(std::move(path)) {}
-  void schema(const mcap::Schema& s) { schemas_[s.id] = s; }
-  void channel(const mcap::Channel& c) { channels_[c.id] = c; }
-  const mcap::Channel& channel_of(std::uint16_t id) const { return channels_.at(id); }
-  const std::map<std::uint16_t, mcap::Channel>& channels() const { return channels_; }
-  // The file's first message (any topic) starts the time axis of every command.
-  void see(const mcap::Message& m) {
-    if (!have_first_) first_ns_ = m.log_time_ns;
-    have_first_ = true;
-  }
-  std::uint64_t first_ns() const { return first_ns_; }
-  double seconds_since_first(std::uint64_t t_ns) const { return static_cast<double>(t_ns - first_ns_) * 1e-9; }
-  std::string schema_name(std::uint16_t channel) const {
-    const auto& c = channels_.at(channel);
-    auto it = schemas_.find(c.schema_id);
-    return it == schemas_.end() ? "" : it->second.name;
-  }
-  // The channel's type, parsed from its schema on first use. Throws std::runtime_error (one line).
-  const introspect::Type& type(std::uint16_t channel) {
-    auto hit = types_.find(channel);
-    if (hit != types_.end()) return *hit->second;
-    const mcap::Channel& c = channels_.at(channel);
-    auto s = schemas_.find(c.schema_id);
-    if (s == schemas_.end()) throw std::runtime_error(path_ + ": channel " + c.topic + " has no schema");
-    if (s->second.encoding != "omgidl") {
-      throw std::runtime_error(path_ + ": channel " + c.topic + ": schema encoding '" + s->second.encoding +
-                               "' (only omgidl is decoded)");
-    }
-    if (c.message_encoding != "cdr") {
-      throw std::runtime_error(path_ + ": channel " + c.topic + ": message encoding '" + c.message_encoding +
-                               "' (only cdr is decoded)");
-    }
-    auto& lib = libraries_[c.schema_id];
-    if (!lib) {
-      lib = std::make_unique<introspect::TypeLibrary>();
-      try {
-        lib->parse(std::string_view(reinterpret_cast<const char*>(s->second.data.data()), s->second.data.size()),
-                   "schema " + s->second.name);
-      } catch (const introspect::IdlError& e) {
-        lib.reset();
-        throw std::runtime_error(path_ + ": " + e.what());
-      }
-    }
-    const introspect::Type* t = lib->find(s->second.name);
-    if (t == nullptr || t->kind != introspect::Kind::kStruct) {
-      throw std::runtime_error(path_ + ": schema " + s->second.name + " does not define a struct of that name");
-    }
-    types_[channel] = t;
-    return *t;
-  }
-  nlohmann::ordered_json decode(const mcap::Message& m) {
-    const introspect::Type& t = type(m.channel_id);
-    try {
-      return introspect::decode(t, m.data, m.size);
-    } catch (const introspect::DecodeError& e) {
-      throw std::runtime_error(path_ + ": " + channel_of(m.channel_id).topic + " message at log time " +
-                               std::to_string(m.log_time_ns) + ": " + e.what());
-    }
-  }
-
- private:
-  std::string path_;
-  std::map<std::uint16_t, mcap::Schema> schemas_;
-  std::map<std::uint16_t, mcap::Channel> channels_;
-  std::map<std::uint16_t, std::unique_ptr<introspect::TypeLibrary>> libraries_;
-  std::map<std::uint16_t, const introspect::Type*> types_;
-  std::uint64_t first_ns_ = 0;
-  bool have_first_ = false;
-};
-
-mcap::Reader::Callbacks callbacks(Decoders& d, std::function<void(const mcap::Message&)> on_message) {
-  mcap::Reader::Callbacks cb;
-  cb.on_schema = [&d](const mcap::Schema& s) { d.schema(s); };
-  cb.on_channel = [&d](const mcap::Channel& c) { d.channel(c); };
-  cb.on_message = [&d, f = std::move(on_message)](const mcap::Message& m) {
-    d.see(m);
-    f(m);
-  };
-  return cb;
-}
-
-// Flattens a decoded sample into dotted paths: header.stamp_ns, position_m.x, rpm[0].
-void flatten(const nlohmann::ordered_json& v, const std::string& prefix,
-             std::vector<std::pair<std::string, nlohmann::ordered_json>>& out) {
-  if (v.is_object()) {
-    for (auto it = v.begin(); it != v.end(); ++it) flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
-  } else if (v.is_array()) {
-    for (std::size_t i = 0; i < v.size(); ++i) flatten(v[i], prefix + "[" + std::to_string(i) + "]", out);
-  } else {
-    out.emplace_back(prefix, v);
-  }
-}
 
 std::string human_bytes(double b) {
   const char* units[] = {"B", "kB", "MB", "GB", "TB"};
@@ -166,13 +72,13 @@ Action add_info(CLI::App& app) {
     struct Stat {
       std::uint64_t count = 0, bytes = 0, first = 0, last = 0;
     };
-    Decoders d(o->file);
+    mcap::Decoders d(o->file);
     std::map<std::uint16_t, Stat> stats;
     mcap::Reader::Options ro;
     ro.strict = false;
     mcap::FileInfo info;
     try {
-      info = mcap::Reader::scan(o->file, callbacks(d, [&](const mcap::Message& m) {
+      info = mcap::Reader::scan(o->file, mcap::callbacks(d, [&](const mcap::Message& m) {
         Stat& s = stats[m.channel_id];
         if (s.count == 0) s.first = m.log_time_ns;
         ++s.count;
@@ -294,13 +200,13 @@ Action add_export(CLI::App& app) {
   auto* csv = app.add_flag("--csv", o->csv, "CSV: one row per message, one column per field (the default)");
   app.add_flag("--json", o->json, "one JSON object per message")->excludes(csv);
   return [o] {
-    Decoders d(o->file);
+    mcap::Decoders d(o->file);
     std::vector<std::string> columns;
     std::map<std::string, std::size_t> column_index;
     std::vector<std::vector<std::pair<std::size_t, nlohmann::ordered_json>>> rows;
     bool seen_topic = false;
     try {
-      mcap::Reader::scan(o->file, callbacks(d, [&](const mcap::Message& m) {
+      mcap::Reader::scan(o->file, mcap::callbacks(d, [&](const mcap::Message& m) {
         if (d.channel_of(m.channel_id).topic != o->topic) return;
         seen_topic = true;
         nlohmann::ordered_json v = d.decode(m);
@@ -314,7 +220,7 @@ Action add_export(CLI::App& app) {
         }
         std::vector<std::pair<std::string, nlohmann::ordered_json>> flat;
         flat.emplace_back("t_s", d.seconds_since_first(m.log_time_ns));
-        flatten(v, "", flat);
+        mcap::flatten(v, "", flat);
         std::vector<std::pair<std::size_t, nlohmann::ordered_json>> row;
         for (auto& [k, val] : flat) {
           auto it = column_index.find(k);
@@ -378,7 +284,7 @@ Action add_plot(CLI::App& app) {
   app.add_option("--from", o->source_id, "only samples whose header.source_id is this");
   app.add_flag("--invert", o->invert, "values grow downward (depths)");
   return [o] {
-    Decoders d(o->file);
+    mcap::Decoders d(o->file);
     std::vector<plot::Series> series;
     const cv::Scalar colors[] = {{200, 120, 30}, {30, 30, 220}, {40, 160, 40}, {160, 40, 160}, {20, 140, 200}, {90, 90, 90}};
     for (std::size_t i = 0; i < o->fields.size(); ++i) {
@@ -387,13 +293,13 @@ Action add_plot(CLI::App& app) {
     bool seen = false;
     std::vector<bool> found(o->fields.size(), false);
     try {
-      mcap::Reader::scan(o->file, callbacks(d, [&](const mcap::Message& m) {
+      mcap::Reader::scan(o->file, mcap::callbacks(d, [&](const mcap::Message& m) {
         if (d.channel_of(m.channel_id).topic != o->topic) return;
         nlohmann::ordered_json v = d.decode(m);
         if (!o->source_id.empty() && v["header"]["source_id"] != o->source_id) return;
         seen = true;
         std::vector<std::pair<std::string, nlohmann::ordered_json>> flat;
-        flatten(v, "", flat);
+        mcap::flatten(v, "", flat);
         for (std::size_t i = 0; i < o->fields.size(); ++i) {
           for (const auto& [k, val] : flat) {
             if (k == o->fields[i] && val.is_number()) {
@@ -454,130 +360,41 @@ Action add_diff(CLI::App& app) {
   app.add_flag("--compare-source", o->compare_source, "compare header.source too (a replay marks its samples as replayed)");
   app.add_option("--max-lines", o->max_lines, "differences shown per topic");
   return [o] {
-    std::regex include;
+    mcap::DiffOptions d;
+    d.topics = o->topics;
+    d.tolerance = o->tolerance;
+    d.time_tolerance_s = o->time_tolerance_s;
+    d.ignore = std::set<std::string>(o->ignore.begin(), o->ignore.end());
+    d.compare_source = o->compare_source;
+    d.max_lines = o->max_lines;
+    mcap::DiffResult result;
     try {
-      include = std::regex(o->topics, std::regex::ECMAScript);
+      result = mcap::diff_recordings(o->a, o->b, d);
     } catch (const std::regex_error& e) {
       std::cerr << "devre diff: --topics '" << o->topics << "' is not a regular expression: " << e.what() << '\n';
       return 2;
-    }
-    std::set<std::string> ignore(o->ignore.begin(), o->ignore.end());
-    if (!o->compare_source) ignore.insert("header.source");
-    struct Sample {
-      std::int64_t rel_ns;
-      std::string source_id;
-      std::vector<std::pair<std::string, nlohmann::ordered_json>> fields;
-    };
-    using Topics = std::map<std::string, std::vector<Sample>>;
-    auto load = [&](const std::string& path, Topics& out) {
-      Decoders d(path);
-      mcap::Reader::scan(path, callbacks(d, [&](const mcap::Message& m) {
-        const std::string& topic = d.channel_of(m.channel_id).topic;
-        if (!std::regex_match(topic, include)) return;
-        Sample s;
-        const std::int64_t first = static_cast<std::int64_t>(d.first_ns());
-        s.rel_ns = static_cast<std::int64_t>(m.log_time_ns) - first;
-        nlohmann::ordered_json v = d.decode(m);
-        flatten(v, "", s.fields);
-        for (auto& [k, val] : s.fields) {
-          if (k == "header.stamp_ns" && val.is_number()) val = val.get<std::int64_t>() - first;
-          if (k == "header.source_id" && val.is_string()) s.source_id = val.get<std::string>();
-        }
-        out[topic].push_back(std::move(s));
-      }));
-      for (auto& [t, v] : out) {
-        std::stable_sort(v.begin(), v.end(), [](const Sample& x, const Sample& y) {
-          return x.rel_ns != y.rel_ns ? x.rel_ns < y.rel_ns : x.source_id < y.source_id;
-        });
-      }
-    };
-    Topics a, b;
-    try {
-      load(o->a, a);
-      load(o->b, b);
     } catch (const std::exception& e) {
       return file_error("diff", e);
     }
-    std::set<std::string> names;
-    for (const auto& [t, v] : a) names.insert(t);
-    for (const auto& [t, v] : b) names.insert(t);
-    const std::int64_t time_tol = static_cast<std::int64_t>(std::llround(o->time_tolerance_s * 1e9));
-    std::size_t differing_topics = 0;
     std::cout << "comparing " << o->a << " (A) with " << o->b << " (B); tolerance " << o->tolerance << ", time tolerance "
               << o->time_tolerance_s << " s\n";
-    for (const auto& topic : names) {
-      const auto& va = a[topic];
-      const auto& vb = b[topic];
-      std::vector<std::string> lines;
-      std::size_t differing = 0;
-      double max_abs = 0.0;
-      std::string max_field;
-      const std::size_t n = std::min(va.size(), vb.size());
-      for (std::size_t i = 0; i < n; ++i) {
-        const Sample& x = va[i];
-        const Sample& y = vb[i];
-        std::vector<std::string> why;
-        if (std::llabs(x.rel_ns - y.rel_ns) > time_tol) {
-          why.push_back("log time " + std::to_string(x.rel_ns * 1e-9) + " vs " + std::to_string(y.rel_ns * 1e-9) + " s");
-        }
-        std::map<std::string, const nlohmann::ordered_json*> yf;
-        for (const auto& [k, v] : y.fields) yf[k] = &v;
-        std::set<std::string> seen;
-        for (const auto& [k, v] : x.fields) {
-          seen.insert(k);
-          if (ignore.count(k)) continue;
-          auto it = yf.find(k);
-          if (it == yf.end()) {
-            why.push_back(k + " missing in B");
-            continue;
-          }
-          const nlohmann::ordered_json& w = *it->second;
-          if (v.is_number() && w.is_number()) {
-            const double d = std::fabs(v.get<double>() - w.get<double>());
-            const double tol = k == "header.stamp_ns" ? static_cast<double>(time_tol) : o->tolerance;
-            if (!(d <= tol)) {
-              if (d > max_abs || std::isnan(d)) {
-                max_abs = d;
-                max_field = k;
-              }
-              std::ostringstream s;
-              s << std::setprecision(10) << k << " " << v.get<double>() << " vs " << w.get<double>();
-              why.push_back(s.str());
-            }
-          } else if (v != w) {
-            why.push_back(k + " " + v.dump() + " vs " + w.dump());
-          }
-        }
-        for (const auto& [k, v] : y.fields) {
-          if (!seen.count(k) && !ignore.count(k)) why.push_back(k + " missing in A");
-        }
-        if (!why.empty()) {
-          ++differing;
-          if (lines.size() < o->max_lines) {
-            std::ostringstream s;
-            s << "    #" << i << " at " << std::fixed << std::setprecision(3) << x.rel_ns * 1e-9 << " s: " << why[0];
-            if (why.size() > 1) s << " (+" << why.size() - 1 << " more fields)";
-            lines.push_back(s.str());
-          }
-        }
-      }
-      const bool counts_differ = va.size() != vb.size();
-      if (differing == 0 && !counts_differ) {
-        std::cout << "  same     " << topic << ": " << va.size() << " messages\n";
+    for (const auto& t : result.topics) {
+      if (t.same()) {
+        std::cout << "  same     " << t.topic << ": " << t.count_a << " messages\n";
         continue;
       }
-      ++differing_topics;
-      std::cout << "  DIFFERS  " << topic << ": " << va.size() << " messages in A, " << vb.size() << " in B";
-      if (differing > 0) std::cout << "; " << differing << " of the " << n << " paired differ";
-      if (!max_field.empty()) std::cout << " (largest: " << max_field << " by " << max_abs << ")";
+      std::cout << "  DIFFERS  " << t.topic << ": " << t.count_a << " messages in A, " << t.count_b << " in B";
+      if (t.differing > 0) std::cout << "; " << t.differing << " of the " << t.paired << " paired differ";
+      if (!t.max_field.empty()) std::cout << " (largest: " << t.max_field << " by " << t.max_abs << ")";
       std::cout << '\n';
-      for (const auto& l : lines) std::cout << l << '\n';
+      for (const auto& l : t.lines) std::cout << "    " << l << '\n';
     }
+    const std::size_t differing_topics = result.differing_topics();
     if (differing_topics == 0) {
-      std::cout << "identical: " << names.size() << " topics within tolerance\n";
+      std::cout << "identical: " << result.topics.size() << " topics within tolerance\n";
       return 0;
     }
-    std::cout << differing_topics << " of " << names.size() << " topics differ\n";
+    std::cout << differing_topics << " of " << result.topics.size() << " topics differ\n";
     return 1;
   };
 }

@@ -9,13 +9,19 @@ add_library(devre_scenario STATIC src/scenario.cc src/component_config.cc)
 target_include_directories(devre_scenario PUBLIC include)
 target_link_libraries(devre_scenario PUBLIC devre_config yaml-cpp PRIVATE devre_warnings)
 
+# Introspection of the topic contract (the IDL parser, the CDR codec, the IDL emitter) over the
+# embedded IDL texts: no DDS either, so that the recorder's reader and the tools decode without it.
+add_library(devre_introspect STATIC src/idl_parser.cc src/cdr_codec.cc src/idl_emitter.cc src/embedded.cc)
+target_include_directories(devre_introspect PUBLIC include)
+target_link_libraries(devre_introspect PUBLIC nlohmann_json::nlohmann_json PRIVATE devre_embedded devre_warnings)
+
 add_library(devre_runtime STATIC
   src/bus.cc
   src/clock.cc
   src/component.cc
-  src/embedded.cc
   src/host.cc
-  src/introspect.cc
+  src/host_follower.cc
+  src/host_lockstep.cc
   src/raw.cc
   src/shm.cc
   src/sources.cc
@@ -23,5 +29,5 @@ add_library(devre_runtime STATIC
   src/validate.cc)
 target_include_directories(devre_runtime PUBLIC include)
 target_link_libraries(devre_runtime
-  PUBLIC devre_config devre_scenario devre_idl yaml-cpp nlohmann_json::nlohmann_json fastrtps fastcdr Threads::Threads
+  PUBLIC devre_config devre_scenario devre_introspect devre_idl yaml-cpp nlohmann_json::nlohmann_json fastrtps fastcdr Threads::Threads
   PRIVATE devre_embedded spdlog::spdlog devre_warnings)

@@ -1,5 +1,9 @@
-# System services: the scenario clock and the heartbeat monitor.
-add_library(devre_system STATIC clock_component.cc monitor_component.cc heartbeat_table.cc
-  sources_component.cc)
-target_include_directories(devre_system PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(devre_system PUBLIC devre_runtime PRIVATE spdlog::spdlog devre_warnings)
+# System services. core/: the monitor's heartbeat table (no DDS); node/: the scenario clock, the
+# heartbeat monitor and the keeper of system/sources.
+add_library(devre_system_core STATIC core/heartbeat_table.cc)
+target_include_directories(devre_system_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(devre_system_core PRIVATE devre_warnings)
+
+add_library(devre_system STATIC node/clock_component.cc node/monitor_component.cc node/sources_component.cc)
+target_include_directories(devre_system PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
+target_link_libraries(devre_system PUBLIC devre_runtime devre_system_core PRIVATE spdlog::spdlog devre_warnings)

@@ -10,6 +10,9 @@
 # servo-pressurisation moves from the bottle into the hull, ~1 kg at 100 m, is neglected).
 name: garbi
 description: GARBI underwater robot (paper section 3.1), 4 thrusters, passively stable in roll and pitch
+# Maximum operating depth: "an ROV for exploration in waters up to a depth of 200 meters" (paper).
+# A mission or a set-point schedule deeper than this fails `devre check` at its line.
+max_depth_m: 200
 dynamics:
   dimensions_m: [1.3, 0.7, 0.9]          # L, W, H (paper)
   mass_kg: 150                           # paper

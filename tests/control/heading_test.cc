@@ -26,6 +26,7 @@
 #include <sstream>
 #include <vector>
 
+#include "devre/units.h"
 #include "process.h"
 #include "stats.h"
 
@@ -36,7 +37,6 @@ struct Sample {
   double t, nav, truth, setpoint, nav_rate, true_rate;  // deg, deg/s
 };
 
-double wrap180(double d) { return std::remainder(d, 360.0); }
 
 std::vector<Sample> read_track(const std::filesystem::path& path) {
   std::ifstream in(path);
@@ -70,7 +70,7 @@ std::vector<Sample> read_track(const std::filesystem::path& path) {
                    std::stod(f[true_rate])});
   }
   // Unwrap the truth so that it can be interpolated across 0/360.
-  for (std::size_t i = 1; i < out.size(); ++i) out[i].truth = out[i - 1].truth + wrap180(out[i].truth - out[i - 1].truth);
+  for (std::size_t i = 1; i < out.size(); ++i) out[i].truth = out[i - 1].truth + wrap_180_deg(out[i].truth - out[i - 1].truth);
   return out;
 }
 
@@ -141,7 +141,7 @@ void expect_steady(const std::vector<Sample>& w, const char* what) {
   SCOPED_TRACE(what);
   ASSERT_GT(w.size(), 300u);
   std::vector<double> err;
-  for (const auto& x : w) err.push_back(wrap180(x.truth - x.setpoint));
+  for (const auto& x : w) err.push_back(wrap_180_deg(x.truth - x.setpoint));
   double f_peak = 0;
   const double amp = peak_amplitude(err, 0.05, 0.1, &f_peak);
   const double s = sd(err);
@@ -158,7 +158,7 @@ double best_lag(const std::vector<Sample>& track, double from, double to, double
   for (int k = -100; k <= 100; ++k) {
     const double lag = 0.01 * k;
     std::vector<double> e;
-    for (const auto& x : w) e.push_back(wrap180(x.nav - truth_at(track, x.t - lag)));
+    for (const auto& x : w) e.push_back(wrap_180_deg(x.nav - truth_at(track, x.t - lag)));
     const double s = sd(e);
     if (s < *best_sd) {
       *best_sd = s;
@@ -213,7 +213,7 @@ TEST_F(HeadingTest, TheEstimateDoesNotLagTheVehicle) {
   double leg_sd = 0;
   const double leg_lag = best_lag(*track_, 20.0, 60.0, &leg_sd);
   std::vector<double> same_stamp;
-  for (const auto& x : between(*track_, 20.0, 60.0)) same_stamp.push_back(wrap180(x.nav - x.truth));
+  for (const auto& x : between(*track_, 20.0, 60.0)) same_stamp.push_back(wrap_180_deg(x.nav - x.truth));
   std::printf("straight leg: best lag %.2f s (sd %.2f deg); at the same stamp sd %.2f deg\n", leg_lag, leg_sd,
               sd(same_stamp));
   EXPECT_LE(sd(same_stamp) - leg_sd, 0.15);
@@ -231,7 +231,7 @@ TEST_F(HeadingTest, OnTheStraightLegTheEstimateIsCloseAndTheVehicleHoldsItsHeadi
   const auto leg = between(*track_, 20.0, 60.0);
   ASSERT_GT(leg.size(), 700u) << "20 Hz for 40 s";
   std::vector<double> same_stamp;
-  for (const auto& x : leg) same_stamp.push_back(wrap180(x.nav - x.truth));
+  for (const auto& x : leg) same_stamp.push_back(wrap_180_deg(x.nav - x.truth));
   EXPECT_LE(sd(same_stamp), 1.5);
   expect_steady(leg, "straight leg");
 }
@@ -241,7 +241,7 @@ TEST_F(HeadingTest, ANinetyDegreeStepSettlesWithoutOvershootOrLimitCycle) {
   ASSERT_GT(step.size(), 700u);
   double overshoot = 0, settle = 0;
   for (const auto& x : step) {
-    const double e = wrap180(x.truth - 135.0);
+    const double e = wrap_180_deg(x.truth - 135.0);
     overshoot = std::max(overshoot, e);  // past 135 deg, the way it turned
     if (std::abs(e) > 2.0) settle = x.t - 60.0;
   }

@@ -7,6 +7,7 @@
 
 #include <Eigen/LU>
 
+#include "devre/units.h"
 #include "navigation/filters.h"
 
 namespace devre::nav_core {
@@ -23,7 +24,7 @@ TEST(Heading, FusedVarianceIsBelowEitherCompass) {
     const std::int64_t t = k * 100 * kMs;  // both compasses at 10 Hz, constant heading 90
     f.update(t, 90.0 + c1(rng), 2.7133);
     f.update(t + 50 * kMs, 90.0 + c2(rng), 4.14);
-    if (k > 100) errors.push_back(wrap_180(f.at(t + 50 * kMs).heading_deg - 90.0));
+    if (k > 100) errors.push_back(wrap_180_deg(f.at(t + 50 * kMs).heading_deg - 90.0));
   }
   // The filter's own variance, and the spread of its actual error, are below compass 1's (the
   // better one): fusion must beat the best single sensor.
@@ -39,7 +40,7 @@ TEST(Heading, ReadingsAt359And1FuseNearZero) {
   f.update(0, 359.0, 3.0);
   f.update(10 * kMs, 1.0, 3.0);
   const double h = f.at(10 * kMs).heading_deg;
-  EXPECT_LT(std::abs(wrap_180(h)), 1.5) << h;
+  EXPECT_LT(std::abs(wrap_180_deg(h)), 1.5) << h;
   EXPECT_GE(h, 0.0);
   EXPECT_LT(h, 360.0);
 }
@@ -48,11 +49,11 @@ TEST(Heading, TracksARateThroughNorth) {
   HeadingFilter f(4.0);
   for (int k = 0; k <= 400; ++k) {  // 10 deg/s from 300 deg for 40 s: crosses 360 three times over
     const double t = k * 0.1;
-    f.update(static_cast<std::int64_t>(k) * 100 * kMs, wrap_360(300.0 + 10.0 * t), 1.0);
+    f.update(static_cast<std::int64_t>(k) * 100 * kMs, wrap_360_deg(300.0 + 10.0 * t), 1.0);
   }
   const auto e = f.at(400 * 100 * kMs);
   EXPECT_NEAR(e.yaw_rate_degps, 10.0, 0.5);
-  EXPECT_LT(std::abs(wrap_180(e.heading_deg - wrap_360(300.0 + 400.0))), 2.0);
+  EXPECT_LT(std::abs(wrap_180_deg(e.heading_deg - wrap_360_deg(300.0 + 400.0))), 2.0);
 }
 
 // A yaw model with one propeller giving a yaw moment (k omega |omega|), linear damping only and
@@ -76,7 +77,7 @@ TEST(ModelHeading, PredictsTheAnalyticYawResponseToACommand) {
     const double r = n / d * (1 - std::exp(-t / tc));
     const double psi = n / d * (t - tc * (1 - std::exp(-t / tc)));
     EXPECT_NEAR(e.yaw_rate_degps, r * 180 / M_PI, 0.01) << "t = " << t;  // trapezoid, 10 ms steps
-    EXPECT_NEAR(e.heading_deg, wrap_360(10.0 + psi * 180 / M_PI), 0.02) << "t = " << t;
+    EXPECT_NEAR(e.heading_deg, wrap_360_deg(10.0 + psi * 180 / M_PI), 0.02) << "t = " << t;
   }
 }
 
@@ -113,14 +114,14 @@ TEST(ModelHeading, FollowsCommandedTurnsWithoutTheLagOfAConstantRateFilter) {
     const std::int64_t stamp = static_cast<std::int64_t>(k) * kMs;
     if (k % 50 == 0) aided.command(stamp, {omega});  // the controller's 20 Hz commands
     if (k % 100 == 0) {
-      const double h = wrap_360(psi * 180 / M_PI);
-      aided.update(stamp, wrap_360(h + c1(rng)), 2.7133);
-      plain.update(stamp, wrap_360(h + c1(rng)), 2.7133);
-      aided.update(stamp, wrap_360(h + c2(rng)), 4.14);
-      plain.update(stamp, wrap_360(h + c2(rng)), 4.14);
+      const double h = wrap_360_deg(psi * 180 / M_PI);
+      aided.update(stamp, wrap_360_deg(h + c1(rng)), 2.7133);
+      plain.update(stamp, wrap_360_deg(h + c1(rng)), 2.7133);
+      aided.update(stamp, wrap_360_deg(h + c2(rng)), 4.14);
+      plain.update(stamp, wrap_360_deg(h + c2(rng)), 4.14);
       if (t > 10.0) {
-        se_aided += std::pow(wrap_180(aided.at(stamp).heading_deg - h), 2);
-        se_plain += std::pow(wrap_180(plain.at(stamp).heading_deg - h), 2);
+        se_aided += std::pow(wrap_180_deg(aided.at(stamp).heading_deg - h), 2);
+        se_plain += std::pow(wrap_180_deg(plain.at(stamp).heading_deg - h), 2);
         ++n;
       }
     }
@@ -167,10 +168,10 @@ TEST(Depth, FilterSmoothsTheSensorNoiseAndIsConsistent) {
 }
 
 TEST(Wrap, Angles) {
-  EXPECT_DOUBLE_EQ(wrap_360(-1.0), 359.0);
-  EXPECT_DOUBLE_EQ(wrap_360(720.0), 0.0);
-  EXPECT_DOUBLE_EQ(wrap_180(359.0), -1.0);
-  EXPECT_DOUBLE_EQ(wrap_180(181.0), -179.0);
+  EXPECT_DOUBLE_EQ(wrap_360_deg(-1.0), 359.0);
+  EXPECT_DOUBLE_EQ(wrap_360_deg(720.0), 0.0);
+  EXPECT_DOUBLE_EQ(wrap_180_deg(359.0), -1.0);
+  EXPECT_DOUBLE_EQ(wrap_180_deg(181.0), -179.0);
 }
 
 }  // namespace

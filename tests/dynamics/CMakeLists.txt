@@ -6,4 +6,3 @@ devre_add_test(dynamics_test
 
 # The dynamics engine and the virtual thrusters as DDS participants, and from the command line.
 devre_add_test(dynamics_node_test DOMAIN 19 SOURCES dynamics_node_test.cc LIBS devre_components devre_test_support)
-devre_add_test(propellers_test SOURCES propellers_test.cc LIBS devre_actuators_core)

@@ -1,3 +1,3 @@
-# The three-host lab (network namespaces; needs root, skips without).
+# The three-host lab (network namespaces; needs root: without, it exits 77 and ctest says skipped).
 devre_add_test(three_host_test DOMAIN 31 TIMEOUT 700 SOURCES three_host_test.cc LIBS devre_runtime devre_test_support)
-set_tests_properties(three_host_test PROPERTIES RUN_SERIAL TRUE)
+set_tests_properties(three_host_test PROPERTIES RUN_SERIAL TRUE SKIP_RETURN_CODE 77)

@@ -2,7 +2,8 @@
 // with its own address (10.213.0.0/24), its own loopback and its own /dev/shm, joined by veth
 // pairs to a bridge in a fourth namespace; every site a `devre node` on the lab network profile
 // (multicast discovery). The test builds the network and removes it; nothing leaves the machine.
-// It needs root (network namespaces); it says so and skips where it cannot build them.
+// It needs root (network namespaces); where it cannot build them it says so and ctest reports it
+// skipped (exit 77).
 // - Experiment 1 in lockstep across the three hosts gives the one-process run's depth.csv,
 //   byte for byte, each depth held; and so it does with multicast blocked at the switch, through
 //   the primary discovery server alone, the backup alone, and initial peers (DEVRE_PEERS).
@@ -20,6 +21,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -167,6 +170,21 @@ std::string lockstep_here() {
   EXPECT_EQ(one.exit_code, 0) << one.err;
   return slurp(out / "depth.csv");
 }
+
+// Where the lab cannot be built at all (not root, no network namespaces), the whole test exits
+// with 77 before any case runs, which ctest reports as skipped (SKIP_RETURN_CODE), not passed.
+class LabAvailable : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    Lab probe;
+    if (const auto why = probe.up(); !why.empty()) {
+      std::printf("three-host lab: %s: skipped\n", why.c_str());
+      std::fflush(stdout);
+      std::_Exit(77);
+    }
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kLabAvailable = ::testing::AddGlobalTestEnvironment(new LabAvailable);
 
 TEST(ThreeHosts, LockstepExperimentOneGivesTheOneProcessResult) {
   Lab lab;

@@ -17,7 +17,7 @@
 #include "eventually.h"
 #include "process.h"
 #include "registry.h"
-#include "system/monitor_component.h"
+#include "monitor_component.h"
 
 namespace devre {
 namespace {

@@ -34,7 +34,7 @@ TEST(CoreSplit, NoCoreLibraryLinksDdsOrTheRuntime) {
       EXPECT_NE(d, "devre_idl") << lib;
     }
   }
-  EXPECT_GE(libraries, 8);
+  EXPECT_GE(libraries, 18);  // every component folder with logic of its own has one (tests/CMakeLists.txt)
 }
 
 // Every file under components/ and bridge/.
@@ -47,7 +47,7 @@ std::vector<std::filesystem::directory_entry> sources() {
 }
 
 TEST(CoreSplit, NoCoreSourceIncludesDdsOrTheRuntime) {
-  const std::regex bad(R"(#include\s*[<"](fastdds/|fastrtps/|devre/runtime/(bus|component|host|topics|scenario|raw|sources)\.h))");
+  const std::regex bad(R"(#include\s*[<"](fastdds/|fastrtps/|devre/runtime/(bus|participant|reader|writer|component|host|topics|scenario|raw|sources)\.h))");
   int files = 0;
   for (const auto& entry : sources()) {
     if (!entry.is_regular_file()) continue;
@@ -69,6 +69,33 @@ TEST(CoreSplit, NoCoreSourceIncludesDdsOrTheRuntime) {
     }
   }
   EXPECT_GT(files, 20);
+}
+
+// The other way round: every source under a node/ folder is a node, i.e. it reaches DDS or the
+// component runtime itself or through its own header. A node/ source that does neither is a core
+// in the wrong place, which the checks above would never see (the mapper's occupancy grid was).
+TEST(CoreSplit, EveryNodeSourceIsANode) {
+  const std::regex node(R"(#include\s*[<"](fastdds/|fastrtps/|devre/runtime/(bus|participant|reader|writer|component|host|topics|scenario|raw|sources)\.h))");
+  const auto reaches = [&](const std::filesystem::path& p) {
+    std::ifstream in(p);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (std::regex_search(line, node)) return true;
+    }
+    return false;
+  };
+  int files = 0;
+  for (const auto& entry : sources()) {
+    const auto p = entry.path();
+    if (!entry.is_regular_file() || p.parent_path().filename() != "node") continue;
+    if (p.extension() != ".h" && p.extension() != ".cc") continue;
+    ++files;
+    auto own_header = p;
+    own_header.replace_extension(".h");
+    EXPECT_TRUE(reaches(p) || (p.extension() == ".cc" && std::filesystem::exists(own_header) && reaches(own_header)))
+        << std::filesystem::relative(p, kSource).string() << " has no DDS or runtime in it: it belongs in core/";
+  }
+  EXPECT_GT(files, 40);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "devre/units.h"
 #include "sensors/sensor_models.h"
 #include "stats.h"
 
@@ -39,7 +40,7 @@ TEST(Compass, HeadingWrapsAroundNorth) {
   EXPECT_NEAR(compass_heading_deg(2 * M_PI - 0.01, 1.0), std::fmod(360.0 - 0.01 * 180 / M_PI + 1.0, 360.0), 1e-9);
   EXPECT_NEAR(compass_heading_deg(-M_PI / 2, 0.0), 270.0, 1e-12);
   for (double d : {-720.5, -360.0, -1e-15, 0.0, 359.999999, 360.0, 725.0}) {
-    const double w = wrap_deg(d);
+    const double w = wrap_360_deg(d);
     EXPECT_GE(w, 0.0) << d;
     EXPECT_LT(w, 360.0) << d;
   }

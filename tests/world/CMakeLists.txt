@@ -18,6 +18,6 @@ set_tests_properties(world_test PROPERTIES TIMEOUT 120)
 
 # The world service's components. The mapper's core without DDS; the sonar and mapper as DDS
 # participants (domain 17); the devre world command and a virtual_dock run (domain 18).
-devre_add_test(occupancy_grid_test SOURCES occupancy_grid_test.cc LIBS devre_world_nodes)
+devre_add_test(occupancy_grid_test SOURCES occupancy_grid_test.cc LIBS devre_world_core)
 devre_add_test(world_nodes_test DOMAIN 17 SOURCES sonar_node_test.cc LIBS devre_components devre_test_support)
 devre_add_test(world_cli_test DOMAIN 18 SOURCES world_cli_test.cc LIBS devre_world_core devre_test_support)

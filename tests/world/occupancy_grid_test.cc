@@ -2,7 +2,7 @@
 // cone model, as the sonar publishes them) marks the wall's cells occupied, the water in front free
 // and what lies behind unknown; the grid's layout is the map/local one.
 
-#include "occupancy_grid.h"
+#include "world/occupancy_grid.h"
 
 #include <gtest/gtest.h>
 

@@ -12,10 +12,11 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "devre/units.h"
+
 namespace devre::hardware {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 constexpr double kMpsToKnots = 3600.0 / 1852.0;
 
 std::uint64_t mix(std::uint64_t seed, const std::string& name) {
@@ -233,7 +234,7 @@ void Emulator::sample(Sensor& s) {
       const double rel = sensors_core::relative_surge_mps(
           {state_.nu(0), eta(3), eta(4), eta(5), c.x(), c.y(), c.z()});
       const double v = sensors_core::water_speed_reading_mps(rel, s.cfg.dead_zone_mps, e);
-      const double h = sensors_core::wrap_deg(eta(5) * kRadToDeg);
+      const double h = wrap_360_deg(rad_to_deg(eta(5)));
       std::snprintf(body, sizeof body, "VWVHW,%.1f,T,,M,%.3f,N,%.3f,K", h, v * kMpsToKnots, v * 3.6);
       break;
     }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "devre/runtime/scenario.h"
+#include "devre/units.h"
 #include "dynamics/vehicle_params.h"
 #include "sensors/table1.h"
 
@@ -21,7 +22,7 @@ hardware::EmulatorOptions emulator_options(const Scenario& scenario) {
     }
     if (i.kind == "dynamics" && i.section.has("initial_orientation_deg")) {
       const auto a = i.section.numbers("initial_orientation_deg", 3);
-      o.initial_eta.tail<3>() << a[0] * M_PI / 180.0, a[1] * M_PI / 180.0, a[2] * M_PI / 180.0;
+      o.initial_eta.tail<3>() << deg_to_rad(a[0]), deg_to_rad(a[1]), deg_to_rad(a[2]);
     }
     if (!i.section.has("driver")) continue;
     if (i.role == Role::kActuator) {

@@ -1,10 +1,9 @@
-# The low-level controller. core/: PID and thrust allocation (no DDS); node/: the lowlevel
-# component.
-add_library(devre_lowlevel_core STATIC core/controller.cc)
+# The low-level controller. core/: PID, thrust allocation, the arbiter and the whole control law
+# with its parameters (no DDS); node/: the lowlevel component.
+add_library(devre_lowlevel_core STATIC core/controller.cc core/low_level.cc)
 target_include_directories(devre_lowlevel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(devre_lowlevel_core PUBLIC Eigen3::Eigen PRIVATE devre_warnings)
+target_link_libraries(devre_lowlevel_core PUBLIC Eigen3::Eigen devre_config devre_dynamics_core PRIVATE devre_warnings)
 
 add_library(devre_lowlevel STATIC node/lowlevel_component.cc)
 target_include_directories(devre_lowlevel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
-target_link_libraries(devre_lowlevel PUBLIC devre_runtime devre_lowlevel_core devre_dynamics_core
-  PRIVATE spdlog::spdlog devre_warnings)
+target_link_libraries(devre_lowlevel PUBLIC devre_runtime devre_lowlevel_core PRIVATE spdlog::spdlog devre_warnings)

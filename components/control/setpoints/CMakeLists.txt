@@ -1,4 +1,9 @@
-# A timed list of depth set points (stands in for the execution layer): node only.
+# A timed list of depth set points (stands in for the execution layer). core/: the schedule and
+# its parameters (no DDS); node/: the setpoints component.
+add_library(devre_setpoints_core STATIC core/schedule.cc)
+target_include_directories(devre_setpoints_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(devre_setpoints_core PUBLIC devre_config PRIVATE devre_warnings)
+
 add_library(devre_setpoints STATIC node/setpoints_component.cc)
 target_include_directories(devre_setpoints PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
-target_link_libraries(devre_setpoints PUBLIC devre_runtime PRIVATE devre_warnings)
+target_link_libraries(devre_setpoints PUBLIC devre_runtime devre_setpoints_core PRIVATE devre_dynamics_core devre_warnings)

@@ -2,15 +2,10 @@
 
 #include <cmath>
 
+#include "devre/units.h"
+
 namespace devre::dynamics {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-// Wraps to [-pi, pi).
-double wrap_angle(double a) {
-  return a - 2.0 * kPi * std::floor((a + kPi) / (2.0 * kPi));
-}
 
 }  // namespace
 
@@ -36,7 +31,7 @@ Vector6d pose_rate(const Vector6d& eta, const Vector6d& nu, bool* guarded) {
 
 Vector6d normalize_pose(const Vector6d& eta) {
   Vector6d out = eta;
-  double phi = eta(3), theta = wrap_angle(eta(4)), psi = eta(5);
+  double phi = eta(3), theta = wrap_pi_rad(eta(4)), psi = eta(5);
   if (theta > 0.5 * kPi) {
     theta = kPi - theta;
     phi += kPi;
@@ -46,9 +41,9 @@ Vector6d normalize_pose(const Vector6d& eta) {
     phi += kPi;
     psi += kPi;
   }
-  out(3) = wrap_angle(phi);
+  out(3) = wrap_pi_rad(phi);
   out(4) = theta;
-  out(5) = wrap_angle(psi);
+  out(5) = wrap_pi_rad(psi);
   return out;
 }
 

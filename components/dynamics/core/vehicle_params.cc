@@ -136,7 +136,8 @@ Matrix6d added_mass_matrix(const VehicleParams& params) {
 }
 
 VehicleParams load_vehicle(const ConfigNode& vehicle) {
-  vehicle.allow_keys({"name", "description", "dynamics", "thrusters", "sensors", "sonar", "hull", "bottle"});
+  vehicle.allow_keys(
+      {"name", "description", "max_depth_m", "dynamics", "thrusters", "sensors", "sonar", "hull", "bottle"});
   const ConfigNode dyn = vehicle.child("dynamics");
   dyn.allow_keys({"dimensions_m", "mass_kg", "inertia_kgm2", "cog_m", "cob_m", "displaced_volume_m3",
                   "water_density_kgm3", "gravity_mps2", "added_mass", "damping_linear", "damping_quadratic",
@@ -177,6 +178,7 @@ VehicleParams load_vehicle(const ConfigNode& vehicle) {
   const Eigen::LLT<Matrix6d> llt(rigid_body_mass_matrix(p) + added_mass_matrix(p));
   if (llt.info() != Eigen::Success) dyn.fail("added_mass", "mass matrix M_RB + M_A is not positive definite");
 
+  p.max_depth_m = vehicle.number_or("max_depth_m", kDeepestOceanM, Range{0.0, kDeepestOceanM, true});
   read_thrusters(vehicle, half, p);
   return p;
 }

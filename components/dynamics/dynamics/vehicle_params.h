@@ -83,6 +83,8 @@ struct ModelTerms {
   bool surface = true;
 };
 
+inline constexpr double kDeepestOceanM = 11000.0;  // the Challenger Deep, rounded up [m]
+
 struct VehicleParams {
   Eigen::Vector3d dimensions_m = Eigen::Vector3d::Ones();  // envelope L, W, H
   double mass_kg = 0.0;
@@ -98,6 +100,10 @@ struct VehicleParams {
   Vector6d damping_lift = Vector6d::Zero();       // per |u_r|: kg/m (sway, heave), kg m (rotations); [0] = 0
   Eigen::Vector3d current_E_mps = Eigen::Vector3d::Zero();
   double dt_s = 0.01;
+  // The vehicle's maximum operating depth (the file's top-level max_depth_m; GARBI: 200 m, the
+  // paper): missions and set points deeper than it are refused when the scenario is checked.
+  // Without the key: the deepest ocean.
+  double max_depth_m = kDeepestOceanM;
   std::vector<ThrusterParams> thrusters;  // enabled thrusters, command order
   ModelTerms terms;
 

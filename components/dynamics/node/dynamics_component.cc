@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "devre/runtime/scenario.h"
+#include "devre/units.h"
 #include "world/world_file.h"
 
 namespace devre {
@@ -30,7 +31,7 @@ void DynamicsComponent::configure(const ComponentConfig& config) {
   if (s.has("initial_orientation_deg")) {
     const auto o = s.numbers("initial_orientation_deg", 3, Range::between(-180, 360));
     if (std::abs(o[1]) >= 89.0) s.child("initial_orientation_deg").fail("", "pitch must be within (-89, 89) deg");
-    eta0_.tail<3>() << o[0] * M_PI / 180.0, o[1] * M_PI / 180.0, o[2] * M_PI / 180.0;
+    eta0_.tail<3>() << deg_to_rad(o[0]), deg_to_rad(o[1]), deg_to_rad(o[2]);
   }
   disturbance_params_.reset();
   if (const auto d = s.find("disturbance")) {

@@ -8,7 +8,7 @@
 #include "devre/image/png.h"
 #include "devre/runtime/scenario.h"
 #include "experiment/plot.h"
-#include "state_sensor_component.h"
+#include "sensors/sensor_models.h"
 
 namespace devre {
 
@@ -19,7 +19,8 @@ void DepthLogComponent::configure(const ComponentConfig& config) {
   const std::string scenario = config.scenario != nullptr ? config.scenario->name() : "experiment";
   output_dir_ = s.string_or("output_dir", "out/" + scenario);
   title_ = s.string_or("title", scenario + ": depth sensor readings before filtering");
-  const auto water = scenario_water(config);
+  const auto water =
+      sensors_core::hydrostatics_of(config.scenario != nullptr ? config.scenario->vehicle() : std::nullopt);
   density_kgm3_ = s.number_or("water_density_kgm3", water.water_density_kgm3, Range::between(900, 1100));
   gravity_mps2_ = s.number_or("gravity_mps2", water.gravity_mps2, Range::between(9.7, 9.9));
   zero_bar_ = water.atmospheric_pressure_bar;
@@ -43,7 +44,7 @@ void DepthLogComponent::step(Context& ctx) {
       ctx.reject(std::string(topics::kDepthPressure.info.name), "pressure_bar", "not finite");
       continue;
     }
-    const double depth = (d.pressure_bar() - zero_bar_) * 1e5 / (density_kgm3_ * gravity_mps2_);
+    const double depth = sensors_core::depth_from_pressure_m({0.0, density_kgm3_, gravity_mps2_}, d.pressure_bar(), zero_bar_);
     rows_.push_back({ns_to_s(d.header().stamp_ns() - start_ns_), depth, setpoint_m_.value_or(NAN), nav_m_.value_or(NAN)});
   }
 }

@@ -36,7 +36,7 @@ class DepthLogComponent final : public Component {
   double rate_hz_ = 20.0;
   std::filesystem::path output_dir_;
   std::string title_;
-  double density_kgm3_ = 0.0, gravity_mps2_ = 0.0;  // the scenario's water (scenario_water)
+  double density_kgm3_ = 0.0, gravity_mps2_ = 0.0;  // the scenario's water (sensors_core::hydrostatics_of)
   double zero_bar_ = 0.0;
   std::optional<double> setpoint_m_, nav_m_;
   std::int64_t start_ns_ = 0;

@@ -9,33 +9,31 @@
 
 #include "devre/image/png.h"
 #include "devre/runtime/scenario.h"
+#include "devre/units.h"
 #include "execution/mission.h"
 #include "experiment/plot.h"
+#include "scenario_mission.h"
 #include "world/render.h"
 #include "world/world_file.h"
 
 namespace devre {
 namespace {
 
-constexpr double kDeg = 180.0 / M_PI;
 constexpr std::size_t kTruthKept = 64;
 
 // Heading in [0, 360) from yaw in radians.
-double heading_of(double yaw_rad) {
-  const double h = std::fmod(yaw_rad * kDeg, 360.0);
-  return h < 0.0 ? h + 360.0 : h;
-}
+double heading_of(double yaw_rad) { return wrap_360_deg(rad_to_deg(yaw_rad)); }
 
 // Interpolates between two truth samples; headings the short way round.
 TrackLogComponent::Truth lerp(const TrackLogComponent::Truth& a, const TrackLogComponent::Truth& b, std::int64_t t) {
   const double f = b.stamp_ns == a.stamp_ns ? 0.0 : static_cast<double>(t - a.stamp_ns) / static_cast<double>(b.stamp_ns - a.stamp_ns);
   auto mix = [f](double x, double y) { return x + f * (y - x); };
-  const double dh = std::remainder(b.heading_deg - a.heading_deg, 360.0);
+  const double dh = wrap_180_deg(b.heading_deg - a.heading_deg);
   return {t,
           mix(a.x_m, b.x_m),
           mix(a.y_m, b.y_m),
           mix(a.depth_m, b.depth_m),
-          heading_of((a.heading_deg + f * dh) / kDeg),
+          wrap_360_deg(a.heading_deg + f * dh),
           mix(a.yaw_rate_degps, b.yaw_rate_degps),
           mix(a.speed_mps, b.speed_mps)};
 }
@@ -56,7 +54,7 @@ void TrackLogComponent::configure(const ComponentConfig& config) {
   }
   if (config.scenario != nullptr && config.scenario->mission()) {
     // The mission's waypoints in 3D, in order: a dive or a surfacing happens where the vehicle is.
-    const auto m = execution_core::read_mission(*config.scenario->mission());
+    const auto m = load_scenario_mission(*config.scenario, config.name);
     double x = 0, y = 0;
     bool known = false;
     int n = 0;
@@ -113,7 +111,7 @@ void TrackLogComponent::step(Context&) {
   for (const auto& t : truth_in_.take()) {
     const auto& v = t.linear_velocity_G_mps();
     truth_.push_back({t.header().stamp_ns(), t.position_E_m().x(), t.position_E_m().y(), t.position_E_m().z(),
-                      heading_of(t.orientation().yaw_rad()), t.angular_velocity_G_radps().z() * kDeg, v.x()});
+                      heading_of(t.orientation().yaw_rad()), rad_to_deg(t.angular_velocity_G_radps().z()), v.x()});
     if (truth_.size() > kTruthKept) truth_.pop_front();
     any_truth_ = true;
   }

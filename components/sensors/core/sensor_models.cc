@@ -3,17 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "devre/units.h"
+#include "dynamics/vehicle_params.h"
+
 namespace devre::sensors_core {
 
-double wrap_deg(double deg) {
-  double w = std::fmod(deg, 360.0);
-  if (w < 0.0) w += 360.0;
-  if (w >= 360.0) w -= 360.0;  // fmod of a tiny negative number can round up to 360
-  return w;
-}
-
 double compass_heading_deg(double yaw_rad, double error_deg) {
-  return wrap_deg(yaw_rad * 180.0 / M_PI + error_deg);
+  return wrap_360_deg(rad_to_deg(yaw_rad) + error_deg);
 }
 
 double relative_surge_mps(const WaterSpeedInput& in) {
@@ -28,6 +24,16 @@ double relative_surge_mps(const WaterSpeedInput& in) {
 double water_speed_reading_mps(double true_relative_mps, double dead_zone_mps, double error_mps) {
   if (std::abs(true_relative_mps) < dead_zone_mps) return 0.0;
   return true_relative_mps + error_mps;
+}
+
+Hydrostatics hydrostatics_of(const std::optional<ConfigNode>& vehicle_file) {
+  Hydrostatics h;
+  if (vehicle_file) {
+    const auto vehicle = dynamics::load_vehicle(*vehicle_file);
+    h.water_density_kgm3 = vehicle.water_density_kgm3;
+    h.gravity_mps2 = vehicle.gravity_mps2;
+  }
+  return h;
 }
 
 double pressure_bar(const Hydrostatics& h, double depth_m) {

@@ -32,16 +32,6 @@ Defaults defaults_for(StateSensorComponent::Kind kind, const std::string& name) 
 
 }  // namespace
 
-sensors_core::Hydrostatics scenario_water(const ComponentConfig& config) {
-  sensors_core::Hydrostatics h;
-  if (config.scenario != nullptr && config.scenario->vehicle()) {
-    const auto vehicle = dynamics::load_vehicle(*config.scenario->vehicle());
-    h.water_density_kgm3 = vehicle.water_density_kgm3;
-    h.gravity_mps2 = vehicle.gravity_mps2;
-  }
-  return h;
-}
-
 namespace {
 
 hardware::DeviceKind device_kind(StateSensorComponent::Kind kind) {
@@ -74,7 +64,7 @@ void StateSensorComponent::configure(const ComponentConfig& config) {
   error_mean_ = s.number_or(mean_key, d.mean);
   error_sigma_ = s.number_or(sigma_key, d.sigma, Range::at_least(0.0));
   dead_zone_mps_ = s.number_or("dead_zone_mps", 0.05, Range::at_least(0.0));
-  const sensors_core::Hydrostatics water = scenario_water(config);
+  const sensors_core::Hydrostatics water = sensors_core::hydrostatics_of(config.scenario != nullptr ? config.scenario->vehicle() : std::nullopt);
   hydro_.atmospheric_pressure_bar =
       s.number_or("atmospheric_pressure_bar", water.atmospheric_pressure_bar, {0.0, 10.0, true});
   hydro_.water_density_kgm3 = s.number_or("water_density_kgm3", water.water_density_kgm3, Range::between(900.0, 1100.0));

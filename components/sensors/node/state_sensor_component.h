@@ -38,11 +38,6 @@
 
 namespace devre {
 
-// The water of the run: density and gravity from the scenario's vehicle file (dynamics
-// section), so that the virtual sensors, navigation and the logs convert pressure with the
-// numbers the simulator uses; the defaults of sensors_core::Hydrostatics without one.
-sensors_core::Hydrostatics scenario_water(const ComponentConfig& config);
-
 class StateSensorComponent final : public Component {
  public:
   enum class Kind { kCompass, kSpeed, kDepth, kBottle };

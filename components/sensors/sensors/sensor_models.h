@@ -5,7 +5,10 @@
 // Frames: {E} north-east-down, z = depth [m]; {G} body x forward. Angles as in sim::State.
 
 #include <cstdint>
+#include <optional>
 #include <random>
+
+#include "devre/runtime/config.h"
 
 namespace devre::sensors_core {
 
@@ -21,9 +24,6 @@ class ErrorSource {
   std::normal_distribution<double> dist_;
   std::mt19937_64 rng_;
 };
-
-// Wraps an angle to [0, 360) degrees.
-double wrap_deg(double deg);
 
 // Compass: heading = yaw of the vehicle plus the compass error, wrapped to [0, 360).
 double compass_heading_deg(double yaw_rad, double error_deg);
@@ -46,6 +46,9 @@ struct Hydrostatics {
   double water_density_kgm3 = 1025.0;  // as the vehicle model's default
   double gravity_mps2 = 9.81;
 };
+// The water of a run: the vehicle file's (dynamics: water_density_kgm3, gravity_mps2), or the
+// defaults above without one. The one place a component learns its water from.
+Hydrostatics hydrostatics_of(const std::optional<ConfigNode>& vehicle_file);
 double pressure_bar(const Hydrostatics& h, double depth_m);
 double depth_from_pressure_m(const Hydrostatics& h, double pressure_bar, double zero_depth_pressure_bar);
 

@@ -6,10 +6,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "devre/units.h"
+
 namespace devre::world {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kMaxApertureDeg = 170.0;  // beyond that max_range / cos(alpha) explodes
 
 Eigen::Vector3d vector3(const ConfigNode& node, std::string_view key, const Eigen::Vector3d& fallback) {
@@ -91,7 +92,7 @@ SonarBeam::SonarBeam(const Transducer& transducer, const ConeSampling& sampling)
   e1.normalize();
   const Eigen::Vector3d e2 = axis_G_.cross(e1);
 
-  const double half_aperture_rad = 0.5 * transducer_.aperture_deg * kPi / 180.0;
+  const double half_aperture_rad = 0.5 * deg_to_rad(transducer_.aperture_deg);
   directions_G_.push_back(axis_G_);
   axial_cos_.push_back(1.0);
   for (int ring = 1; ring <= sampling.rings; ++ring) {

@@ -8,11 +8,11 @@
 
 #include "devre/image/png.h"
 #include "devre/runtime/scenario.h"
+#include "devre/units.h"
 
 namespace devre {
 namespace {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 constexpr std::int64_t kPoseHistoryNs = 5'000'000'000;
 constexpr double kTrackSpacingM = 0.2;
 
@@ -99,7 +99,7 @@ void MapperComponent::step(Context& ctx) {
       ctx.reject(std::string(topics::kNavState.info.name), "x_m/y_m/depth_m/heading_deg", "not finite");
       continue;
     }
-    const NavPose p{n.header().stamp_ns(), {n.x_m(), n.y_m()}, n.depth_m(), n.heading_deg() * kDegToRad};
+    const NavPose p{n.header().stamp_ns(), {n.x_m(), n.y_m()}, n.depth_m(), deg_to_rad(n.heading_deg())};
     if (!grid_) {
       grid_ = world::OccupancyGrid::centred(p.position_E_m, size_m_, resolution_m_, log_odds_);
       spdlog::info("{}: local map {} x {} cells of {} m centred on ({:.1f}, {:.1f})", ctx.name(),

@@ -38,7 +38,7 @@
 #include <optional>
 
 #include "devre/runtime/component.h"
-#include "occupancy_grid.h"
+#include "world/occupancy_grid.h"
 #include "sensors/echo_gate.h"
 
 namespace devre {

@@ -6,12 +6,12 @@
 #include <set>
 
 #include "devre/runtime/scenario.h"
+#include "devre/units.h"
 #include "world/world_file.h"
 
 namespace devre {
 namespace {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 // splitmix64: one independent seed per transducer from the instance's seed.
 std::uint64_t mix64(std::uint64_t x) {
@@ -159,7 +159,7 @@ void SonarComponent::take_poses(Context& ctx) {
     for (const auto& n : nav_in_.take()) {
       PoseSample ps;
       ps.pose.r_E_m = {n.x_m(), n.y_m(), n.depth_m()};
-      ps.pose.theta_rad = {0.0, 0.0, n.heading_deg() * kDegToRad};
+      ps.pose.theta_rad = {0.0, 0.0, deg_to_rad(n.heading_deg())};
       if (!ps.pose.r_E_m.allFinite() || !ps.pose.theta_rad.allFinite()) {
         ctx.reject(std::string(topics::kNavState.info.name), "x_m/y_m/depth_m/heading_deg", "not finite");
         continue;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "devre/image/png.h"
+#include "devre/units.h"
 #include "world/height_map.h"
 #include "world/render.h"
 #include "world/world_file.h"
@@ -27,7 +28,6 @@ namespace {
 using devre::world::HeightMap;
 using devre::world::Vec2;
 
-constexpr double kPi = 3.14159265358979323846;
 
 double smoothstep(double e0, double e1, double x) {
   const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
@@ -97,7 +97,7 @@ HeightMap make_lake() {
   HeightMap grid = HeightMap::filled(kRows, kCols, kLakeResolution_m, kLakeOrigin_m, 0.0f);
   std::vector<cv::Point> shore;
   for (int i = 0; i < 360; ++i) {
-    const double a = i * kPi / 180.0;
+    const double a = devre::deg_to_rad(i);
     const double radius_m =
         118.0 + 14.0 * std::sin(3.0 * a) + 9.0 * std::cos(5.0 * a + 1.0) + 4.0 * std::sin(11.0 * a);
     const double x = 50.0 + radius_m * std::cos(a);

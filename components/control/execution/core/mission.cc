@@ -3,11 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <sstream>
 
 #include "devre/runtime/config.h"
 
 namespace devre::execution_core {
 namespace {
+
+std::string number_text(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
 
 const std::map<std::string, TaskKind>& kinds() {
   static const std::map<std::string, TaskKind> k{
@@ -204,6 +211,10 @@ Mission read_mission(const ConfigNode& root, const MissionChecks& checks) {
         else t.done_on = events().at(until);
         break;
       }
+    }
+    if (checks.max_depth_m && std::isfinite(t.depth_m) && t.depth_m > *checks.max_depth_m) {
+      s.fail("depth_m", "below the vehicle's maximum operating depth: " + number_text(t.depth_m) + " m > " +
+                            number_text(*checks.max_depth_m) + " m (" + checks.max_depth_from + ")");
     }
     if (checks.inside_terrain && std::isfinite(t.x_m) && std::isfinite(t.y_m)) {
       const double z = std::isfinite(t.depth_m) ? t.depth_m : 0.0;

@@ -89,12 +89,16 @@ struct Mission {
 // Reads a mission file. `known_behaviors`, when given, are the reactive layer's behaviour
 // instances (name -> kind): a task that needs one that is not there is an error at its line.
 // Checks: unknown kinds and keys, transitions to tasks that do not exist, tasks no transition
-// reaches from the start, negative timeouts, and (with `inside_terrain`) waypoints inside the
-// world's terrain. Throws ConfigError.
+// reaches from the start, negative timeouts, (with `inside_terrain`) waypoints inside the world's
+// terrain and (with `max_depth_m`) depths below the vehicle's rating. Throws ConfigError.
 struct MissionChecks {
   std::optional<std::map<std::string, std::string>> known_behaviors;
   // true if (x, y, depth) is inside the terrain (below the bottom or within an obstacle).
   std::function<bool(double, double, double)> inside_terrain;
+  // The vehicle's maximum operating depth (the vehicle file's max_depth_m): a task deeper than it
+  // is an error at its depth_m, naming max_depth_from (where the limit was read).
+  std::optional<double> max_depth_m;
+  std::string max_depth_from;
 };
 Mission load_mission(const std::filesystem::path& file, const MissionChecks& checks = {});
 Mission read_mission(const ConfigNode& root, const MissionChecks& checks = {});

@@ -6,6 +6,7 @@
 
 #include "devre/runtime/scenario.h"
 #include "plan_idl.h"
+#include "scenario_mission.h"
 #include "world/world_file.h"
 
 namespace devre {
@@ -24,7 +25,7 @@ void DeliberativeComponent::configure(const ComponentConfig& config) {
     auto map = std::make_shared<world::HeightMap>(world::load_world(*config.scenario->world()).map);
     cost_.bottom_m = [map](double x, double y) { return map->depth_at(x, y); };
   }
-  plan_ = execution_core::read_mission(config.scenario->require_mission(config.name));
+  plan_ = load_scenario_mission(*config.scenario, config.name);
 }
 
 void DeliberativeComponent::activate(Context& ctx) {

@@ -6,7 +6,7 @@
 
 #include "devre/runtime/scenario.h"
 #include "plan_idl.h"
-#include "world/world_file.h"
+#include "scenario_mission.h"
 
 namespace devre {
 namespace {
@@ -33,25 +33,7 @@ void ExecutionComponent::configure(const ComponentConfig& config) {
   autostart_ = s.boolean_or("autostart", true);
   if (config.scenario == nullptr) s.fail("", "the execution layer needs a scenario with a mission");
   const Scenario& scenario = *config.scenario;
-  execution_core::MissionChecks checks;
-  // The reactive layer's behaviours (name -> kind), from its section in this scenario.
-  for (const auto& c : scenario.instances()) {
-    if (c.kind != "reactive") continue;
-    std::map<std::string, std::string> known;
-    if (auto b = c.section.find("behaviors")) {
-      for (const auto& [name, node] : b->entries()) known[name] = node.string_or("kind", name);
-    }
-    checks.known_behaviors = known;
-  }
-  std::shared_ptr<world::HeightMap> map;
-  if (scenario.world()) {
-    map = std::make_shared<world::HeightMap>(world::load_world(*scenario.world()).map);
-    checks.inside_terrain = [map](double x, double y, double z) {
-      const auto bottom = map->depth_at(x, y);
-      return bottom && *bottom < z;  // the bottom (or the pier's top, above the surface) is above it
-    };
-  }
-  mission_ = execution_core::read_mission(scenario.require_mission(config.name), checks);
+  mission_ = load_scenario_mission(scenario, config.name);
 }
 
 void ExecutionComponent::activate(Context& ctx) {

@@ -85,7 +85,7 @@ Arbitration arbitrate(const ArbiterInputs& in, const ArbiterTimeouts& timeouts) 
     if (!in.deadman) return {Authority::kZero, "teleop: deadman released"};
     return {Authority::kTeleop, ""};
   }
-  if (!in.nav_age_ns || *in.nav_age_ns > timeouts.nav_ns) return {Authority::kZero, "no fresh nav/state"};
+  if (!in.nav_age_ns || *in.nav_age_ns > timeouts.nav_ns) return {Authority::kZero, "no fresh nav/state", true};
   if (!in.setpoint_age_ns || *in.setpoint_age_ns > timeouts.setpoint_ns) {
     return {Authority::kZero, "no fresh control/setpoint"};
   }

@@ -8,7 +8,6 @@
 
 #include <Eigen/Core>
 
-#include <string>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -100,7 +99,8 @@ struct ArbiterTimeouts {
 
 struct Arbitration {
   Authority authority;
-  std::string why_zero;  // "" unless kZero
+  std::string why_zero;      // "" unless kZero
+  bool nav_missing = false;  // kZero because the loops have no fresh navigation estimate
 };
 
 Arbitration arbitrate(const ArbiterInputs& in, const ArbiterTimeouts& timeouts);

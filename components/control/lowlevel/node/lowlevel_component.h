@@ -20,7 +20,8 @@
 //           teleop_timeout_s     teleop older than this is no teleop [s], default 0.3
 //           setpoint_timeout_s   set point older than this is none [s], default 2
 //           nav_timeout_s        navigation older than this: zero thrust and FAULT [s], 0.5
-// Thrusters come from the scenario's vehicle file (dynamics `thrusters:` list).
+// Thrusters come from the scenario's vehicle file (dynamics `thrusters:` list). The control law is
+// the core's (lowlevel/low_level.h): this node reads the topics, calls it and writes the command.
 //
 // Teleop: while teleop samples keep coming (younger than teleop_timeout_s) they command the
 // thrust, each axis demand in [-1, 1] of that axis' full force; with the deadman released, or
@@ -29,7 +30,7 @@
 #include <optional>
 
 #include "devre/runtime/component.h"
-#include "lowlevel/controller.h"
+#include "lowlevel/low_level.h"
 
 namespace devre {
 
@@ -46,15 +47,8 @@ class LowLevelComponent final : public Component {
   void command(const Eigen::VectorXd& omega);
 
   double rate_hz_ = 20.0;
-  bool teleop_only_ = false, teleop_ignored_ = false;
-  lowlevel_core::PidGains depth_g_{200.0, 1.0, 0.0}, heading_g_{}, surge_g_{}, sway_g_{};
-  std::int64_t teleop_timeout_ns_ = 300'000'000, setpoint_timeout_ns_ = 2'000'000'000, nav_timeout_ns_ = 500'000'000;
-  std::vector<lowlevel_core::Thruster> thrusters_;
-
-  std::optional<lowlevel_core::Allocator> allocator_;
-  lowlevel_core::Pid depth_pid_, heading_pid_, surge_pid_, sway_pid_;
-  bool surge_feedforward_ = true;
-  double surge_drag_linear_ = 0.0, surge_drag_quadratic_ = 0.0;  // X_u [N s/m], X_uu [N s^2/m^2]
+  lowlevel_core::LowLevelParams params_;
+  std::optional<lowlevel_core::LowLevel> core_;  // made afresh at every activation
   std::optional<control::Setpoint> setpoint_;
   std::int64_t setpoint_seen_ns_ = 0;
   std::optional<control::Teleop> teleop_;

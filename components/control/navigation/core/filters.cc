@@ -3,15 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "devre/units.h"
+
 namespace devre::nav_core {
-
-double wrap_360(double deg) {
-  double w = std::fmod(deg, 360.0);
-  if (w < 0.0) w += 360.0;
-  return w >= 360.0 ? 0.0 : w;
-}
-
-double wrap_180(double deg) { return wrap_360(deg + 180.0) - 180.0; }
 
 void RateFilter::reset(double value, double value_var, double rate_var) {
   x_ << value, 0.0;
@@ -44,34 +38,33 @@ void RateFilter::update_innovation(double innovation, double r) {
 void HeadingFilter::update(std::int64_t stamp_ns, double heading_deg, double sigma_deg) {
   const double r = sigma_deg * sigma_deg;
   if (!f_.initialized()) {
-    f_.reset(wrap_360(heading_deg), r, 100.0);
+    f_.reset(wrap_360_deg(heading_deg), r, 100.0);
     stamp_ns_ = stamp_ns;
     return;
   }
   f_.predict(static_cast<double>(stamp_ns - stamp_ns_) * 1e-9);
   if (stamp_ns > stamp_ns_) stamp_ns_ = stamp_ns;
   // The innovation is the shortest way round the circle: 359 and 1 are 2 degrees apart.
-  f_.update_innovation(wrap_180(heading_deg - f_.value()), r);
-  f_.set_value(wrap_360(f_.value()));
+  f_.update_innovation(wrap_180_deg(heading_deg - f_.value()), r);
+  f_.set_value(wrap_360_deg(f_.value()));
 }
 
 HeadingFilter::Estimate HeadingFilter::at(std::int64_t stamp_ns) const {
   RateFilter f = f_;
   f.predict(static_cast<double>(stamp_ns - stamp_ns_) * 1e-9);
   const auto& p = f.covariance();
-  return {wrap_360(f.value()), f.rate(), p(0, 0), p(1, 1), p(0, 1)};
+  return {wrap_360_deg(f.value()), f.rate(), p(0, 0), p(1, 1), p(0, 1)};
 }
 
 namespace {
-constexpr double kRad = M_PI / 180.0;
 constexpr double kMaxSubstepS = 0.01;     // integration step of the yaw model
 constexpr std::size_t kMaxPending = 256;  // commands ahead of the filter's time
 }  // namespace
 
 ModelHeadingFilter::ModelHeadingFilter(YawModel model, double rate_noise_deg2ps3, double bias_noise_deg2ps5)
     : model_(std::move(model)),
-      q_rate_(rate_noise_deg2ps3 * kRad * kRad),
-      q_bias_(bias_noise_deg2ps5 * kRad * kRad),
+      q_rate_(deg_to_rad(deg_to_rad(rate_noise_deg2ps3))),
+      q_bias_(deg_to_rad(deg_to_rad(bias_noise_deg2ps5))),
       omega_(model_.propellers.size(), 0.0),
       target_(model_.propellers.size(), 0.0) {}
 
@@ -155,33 +148,33 @@ void ModelHeadingFilter::propagate(std::int64_t to_ns) {
 }
 
 void ModelHeadingFilter::update(std::int64_t stamp_ns, double heading_deg, double sigma_deg) {
-  const double r = sigma_deg * kRad * sigma_deg * kRad;
+  const double r = deg_to_rad(sigma_deg) * deg_to_rad(sigma_deg);
   if (!initialized_) {
-    x_ << wrap_360(heading_deg) * kRad, 0.0, 0.0;
+    x_ << deg_to_rad(wrap_360_deg(heading_deg)), 0.0, 0.0;
     p_ = Eigen::Vector3d(r, 0.01, 1e-4).asDiagonal();
     stamp_ns_ = stamp_ns;
     initialized_ = true;
     return;
   }
   propagate(stamp_ns);  // a reading older than the filter is used as of now
-  const double innovation = wrap_180(heading_deg - x_(0) / kRad) * kRad;
+  const double innovation = deg_to_rad(wrap_180_deg(heading_deg - rad_to_deg(x_(0))));
   const double s = p_(0, 0) + r;
   const Eigen::Vector3d k = p_.col(0) / s;
   x_ += k * innovation;
   Eigen::Matrix3d ikh = Eigen::Matrix3d::Identity();
   ikh.col(0) -= k;
   p_ = ikh * p_ * ikh.transpose() + r * k * k.transpose();  // Joseph form
-  x_(0) = wrap_360(x_(0) / kRad) * kRad;
+  x_(0) = deg_to_rad(wrap_360_deg(rad_to_deg(x_(0))));
 }
 
 ModelHeadingFilter::Estimate ModelHeadingFilter::at(std::int64_t stamp_ns) const {
   ModelHeadingFilter f = *this;
   f.propagate(stamp_ns);
-  const double d2 = 1.0 / (kRad * kRad);
-  return {wrap_360(f.x_(0) / kRad), f.x_(1) / kRad, f.p_(0, 0) * d2, f.p_(1, 1) * d2, f.p_(0, 1) * d2};
+  const auto deg2 = [](double rad2) { return rad_to_deg(rad_to_deg(rad2)); };
+  return {wrap_360_deg(rad_to_deg(f.x_(0))), rad_to_deg(f.x_(1)), deg2(f.p_(0, 0)), deg2(f.p_(1, 1)), deg2(f.p_(0, 1))};
 }
 
-double ModelHeadingFilter::bias_degps2() const { return x_(2) / kRad; }
+double ModelHeadingFilter::bias_degps2() const { return rad_to_deg(x_(2)); }
 
 void DepthFilter::update(std::int64_t stamp_ns, double depth_m, double sigma_m) {
   const double r = sigma_m * sigma_m;
@@ -209,14 +202,14 @@ void DeadReckoning::reset(double x_m, double y_m) {
 
 void DeadReckoning::advance(double dt, double v, double v_var, double heading_deg, double heading_var_deg2) {
   if (dt <= 0.0) return;
-  const double psi = heading_deg * M_PI / 180.0;
+  const double psi = deg_to_rad(heading_deg);
   const double c = std::cos(psi), s = std::sin(psi);
   x_m_ += v * c * dt;
   y_m_ += v * s * dt;
   // d(x, y) / d(v, psi) times dt, with psi in radians.
   Eigen::Matrix2d j;
   j << c * dt, -v * s * dt, s * dt, v * c * dt;
-  const double psi_var = heading_var_deg2 * (M_PI / 180.0) * (M_PI / 180.0);
+  const double psi_var = deg_to_rad(deg_to_rad(heading_var_deg2));
   p_ += j * Eigen::Vector2d(v_var, psi_var).asDiagonal() * j.transpose();
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "sensors/sensor_models.h"
+
 namespace devre::nav_core {
 
 Navigator::Navigator(NavigatorConfig config)
@@ -61,8 +63,8 @@ Navigator::FusedSpeed Navigator::fused_speed(std::int64_t now_ns) const {
 bool Navigator::depth(const std::string& id, std::int64_t stamp_ns, double pressure_bar) {
   if (id != config_.depth_sensor) return false;
   last_pressure_bar_ = pressure_bar;
-  const double d = (pressure_bar - config_.zero_depth_pressure_bar) * 1e5 /
-                   (config_.water_density_kgm3 * config_.gravity_mps2);
+  const double d = sensors_core::depth_from_pressure_m({0.0, config_.water_density_kgm3, config_.gravity_mps2},
+                                                      pressure_bar, config_.zero_depth_pressure_bar);
   depth_.update(stamp_ns, d - config_.depth.bias, config_.depth.sigma);
   return true;
 }

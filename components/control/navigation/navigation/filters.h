@@ -12,10 +12,6 @@
 
 namespace devre::nav_core {
 
-// Wraps to [0, 360) and to [-180, 180).
-double wrap_360(double deg);
-double wrap_180(double deg);
-
 // A constant-rate model x = [value, rate] driven by white acceleration noise of spectral density
 // q, measured in value with variance sigma^2. Predict and update run on measurement stamps.
 class RateFilter {

@@ -6,8 +6,8 @@
 
 #include "devre/runtime/scenario.h"
 #include "dynamics/vehicle_model.h"
+#include "sensors/sensor_models.h"
 #include "sensors/table1.h"
-#include "state_sensor_component.h"
 
 namespace devre {
 namespace {
@@ -60,7 +60,8 @@ void NavigationComponent::configure(const ComponentConfig& config) {
   c.heading_bias_noise_deg2ps5 = s.number_or("heading_bias_noise_deg2ps5", c.heading_bias_noise_deg2ps5, Range::positive());
   c.depth_process_noise_m2ps3 = s.number_or("depth_process_noise_m2ps3", 0.05, Range::positive());
   c.stale_after_ns = s_to_ns(s.number_or("stale_after_s", 1.0, Range::positive()));
-  const auto water = scenario_water(config);
+  const auto water =
+      sensors_core::hydrostatics_of(config.scenario != nullptr ? config.scenario->vehicle() : std::nullopt);
   c.water_density_kgm3 = water.water_density_kgm3;
   c.gravity_mps2 = water.gravity_mps2;
   c.zero_depth_pressure_bar = water.atmospheric_pressure_bar;

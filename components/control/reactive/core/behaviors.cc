@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "devre/units.h"
+
 namespace devre::reactive_core {
 namespace {
 
@@ -21,10 +23,6 @@ std::string check_value(const std::string& param, double v) {
 }
 constexpr double kNoDefault = NAN;  // an optional parameter without a default value
 bool needs_sonar(const std::string& kind) { return kind == "avoid_obstacle" || kind == "follow_wall"; }
-double wrap360(double deg) {
-  const double w = std::fmod(deg, 360.0);
-  return w < 0 ? w + 360.0 : w;
-}
 
 }  // namespace
 
@@ -150,7 +148,7 @@ Proposal Behavior::propose(const Perception& in) {
     }
   }
   if (config_.kind == "keep_heading") {
-    rin["heading_error_deg"] = wrap180(prm.at("heading_deg") - nav.heading_deg);
+    rin["heading_error_deg"] = wrap_180_deg(prm.at("heading_deg") - nav.heading_deg);
   } else if (config_.kind == "keep_depth") {
     rin["depth_error_m"] = prm.at("depth_m") - nav.depth_m;
     if (std::abs(prm.at("depth_m") - nav.depth_m) <= prm.at("tolerance_m")) reached_ = true;
@@ -169,8 +167,8 @@ Proposal Behavior::propose(const Perception& in) {
       last_ = p;
       return p;
     }
-    const double bearing = std::atan2(dy, dx) * 180.0 / M_PI;  // {E}: x north, y east
-    rin["bearing_error_deg"] = wrap180(bearing - nav.heading_deg);
+    const double bearing = rad_to_deg(std::atan2(dy, dx));  // {E}: x north, y east
+    rin["bearing_error_deg"] = wrap_180_deg(bearing - nav.heading_deg);
     rin["distance_m"] = distance;
     rin["speed_goal_mps"] = prm.at("speed_mps");
     rin["depth_error_m"] = dz;
@@ -230,7 +228,7 @@ Proposal Behavior::propose(const Perception& in) {
 
 SetpointOut make_setpoint(const std::map<std::string, Decision>& decisions, const NavSample& nav) {
   SetpointOut s;
-  if (auto it = decisions.find("turn_deg"); it != decisions.end()) s.heading_deg = wrap360(nav.heading_deg + it->second.value);
+  if (auto it = decisions.find("turn_deg"); it != decisions.end()) s.heading_deg = wrap_360_deg(nav.heading_deg + it->second.value);
   if (auto it = decisions.find("dive_m"); it != decisions.end()) s.depth_m = std::max(0.0, nav.depth_m + it->second.value);
   if (auto it = decisions.find("surge_mps"); it != decisions.end()) s.surge_mps = it->second.value;
   return s;

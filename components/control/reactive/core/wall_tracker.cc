@@ -2,21 +2,21 @@
 
 #include <cmath>
 
+#include "devre/units.h"
+
 namespace devre::reactive_core {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 
 }  // namespace
 
-double wrap180(double deg) { return std::remainder(deg, 360.0); }
 
 Point2 hit_point(double x_m, double y_m, double heading_deg, double mount_x_m, double mount_y_m, double axis_x,
                  double axis_y, double range_m) {
   const double norm = std::hypot(axis_x, axis_y);
   const double ax = norm > 0 ? axis_x / norm : 1.0, ay = norm > 0 ? axis_y / norm : 0.0;
   const double bx = mount_x_m + range_m * ax, by = mount_y_m + range_m * ay;  // in {G}, horizontal
-  const double c = std::cos(heading_deg * kDeg), s = std::sin(heading_deg * kDeg);
+  const double c = std::cos(deg_to_rad(heading_deg)), s = std::sin(deg_to_rad(heading_deg));
   return {x_m + c * bx - s * by, y_m + s * bx + c * by};  // {E}: x north, y east, heading clockwise
 }
 
@@ -60,8 +60,8 @@ WallTracker::Wall WallTracker::from_line(Point2 c, double tx, double ty, double 
   }
   Wall w;
   w.distance_m = std::abs((c.x_m - x_m) * nx + (c.y_m - y_m) * ny);
-  w.direction_deg = std::atan2(ty, tx) / kDeg;
-  w.angle_deg = side_ * wrap180(heading_deg - w.direction_deg);
+  w.direction_deg = rad_to_deg(std::atan2(ty, tx));
+  w.angle_deg = side_ * wrap_180_deg(heading_deg - w.direction_deg);
   return w;
 }
 

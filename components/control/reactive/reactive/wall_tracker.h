@@ -59,9 +59,6 @@ class WallTracker {
   double last_echo_t_s_ = -1e18;
 };
 
-// An angle in degrees wrapped to [-180, 180].
-double wrap180(double deg);
-
 // The hit point in {E} of a range along a transducer's axis: the vehicle at (x, y) with heading
 // heading_deg, the transducer mounted at (mount_x, mount_y) in {G} with horizontal axis
 // (axis_x, axis_y).

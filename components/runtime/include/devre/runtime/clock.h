@@ -7,6 +7,8 @@
 #include <atomic>
 #include <cstdint>
 
+#include "devre/units.h"
+
 namespace devre {
 
 class Clock {
@@ -70,8 +72,6 @@ class ManualClock final : public Clock {
   std::int64_t epoch_ns_;
 };
 
-inline constexpr double kNsPerS = 1e9;
-inline double ns_to_s(std::int64_t ns) { return static_cast<double>(ns) / kNsPerS; }
-inline std::int64_t s_to_ns(double s) { return static_cast<std::int64_t>(s * kNsPerS); }
+// ns_to_s, s_to_ns: devre/units.h.
 
 }  // namespace devre

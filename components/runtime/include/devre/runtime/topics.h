@@ -2,7 +2,7 @@
 // The topic contract in code: every DEVRE topic is declared here exactly once, with its name,
 // its IDL type and its QoS profile (idl/qos/profiles.xml). Code reaches topics through these
 // typed handles only; no topic name appears as a string anywhere else (tests/runtime/
-// topic_literals_test.cc enforces it).
+// contract_test.cc enforces it).
 
 #include <string_view>
 #include <vector>

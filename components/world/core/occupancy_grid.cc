@@ -1,4 +1,4 @@
-#include "occupancy_grid.h"
+#include "world/occupancy_grid.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,10 +6,11 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "devre/units.h"
+
 namespace devre::world {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const cv::Scalar kInk(40, 40, 40);
 const cv::Scalar kTrack(30, 30, 220);  // BGR red
 const cv::Scalar kStart(40, 170, 40);
@@ -72,7 +73,7 @@ std::optional<SonarBeam2D> beam_in_plane(const BeamInput& in, const Eigen::Vecto
                       : SonarBeam2D::Kind::kNoEcho;
   b.apex_E_m = position_E_m + mount_E;
   b.azimuth_rad = std::atan2(axis_E.y(), axis_E.x());
-  b.half_aperture_rad = 0.5 * in.aperture_deg * kPi / 180.0;
+  b.half_aperture_rad = 0.5 * deg_to_rad(in.aperture_deg);
   b.range_m = in.range_m * horizontal;
   b.max_range_m = in.max_range_m * horizontal;
   return b;
@@ -157,7 +158,7 @@ std::size_t OccupancyGrid::update(const SonarBeam2D& b) {
   // Axial reach of the update, and the slant radius of the cone's cells up to it.
   const double reach_m = echo ? std::min(b.range_m, b.max_range_m) + half_t : b.max_range_m;
   if (!(reach_m > 0.0)) return 0;
-  const double half = std::min(b.half_aperture_rad, 85.0 * kPi / 180.0);
+  const double half = std::min(b.half_aperture_rad, deg_to_rad(85.0));
   const double radius_m = reach_m / std::cos(half) + resolution_m_;
   const Eigen::Vector2d axis(std::cos(b.azimuth_rad), std::sin(b.azimuth_rad));
 

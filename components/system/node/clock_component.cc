@@ -1,4 +1,4 @@
-#include "system/clock_component.h"
+#include "clock_component.h"
 
 namespace devre {
 

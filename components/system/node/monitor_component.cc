@@ -1,4 +1,4 @@
-#include "system/monitor_component.h"
+#include "monitor_component.h"
 
 #include <chrono>
 

@@ -1,4 +1,4 @@
-#include "system/sources_component.h"
+#include "sources_component.h"
 
 #include <spdlog/spdlog.h>
 

@@ -1,0 +1,238 @@
+#pragma once
+// The participant of a component (bus.h has the whole picture): the counters, the lockstep marks,
+// the wake-up a reader gives its component, and the Participant that owns the DDS entities.
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "devre/runtime/component_config.h"
+#include "devre/runtime/clock.h"
+#include "devre/runtime/raw.h"
+#include "devre/runtime/topics.h"
+#include "devre/runtime/validate.h"
+
+namespace devre {
+
+// Thrown when a DDS entity cannot be created.
+class BusError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Network (which participant profile) and parse_network: component_config.h.
+
+// Loads the embedded QoS profiles once per process (loading twice is an error in Fast DDS).
+void load_qos_profiles();
+
+// Counters shared by a component's readers and writers, reported in its health heartbeat.
+struct BusCounters {
+  std::atomic<std::uint64_t> samples_in{0};
+  std::atomic<std::uint64_t> samples_out{0};
+  std::atomic<std::uint64_t> deadline_missed{0};
+  std::atomic<std::uint64_t> inbox_overflow{0};
+  std::atomic<std::uint64_t> rejected{0};
+};
+
+// Lockstep marks: per topic, per writer (header.source_id), the sequence number of the last
+// sample written before the tick being stepped.
+using Marks = std::map<std::string, std::map<std::string, std::uint64_t, std::less<>>, std::less<>>;
+
+// A rejected input sample is reported here (the host counts it in the component's health).
+using RejectSink = std::function<void(const std::string& topic, const std::string& field, const std::string& why)>;
+
+// What a writer has written: its mark, read by the lockstep host between ticks.
+struct WriterSeq {
+  std::string topic;
+  std::string source_id;
+  std::atomic<std::uint64_t> seq{0};
+  bool tracked = true;  // false: not part of lockstep (heartbeats)
+  // The DDS writer; the participant may replace it before the first tick (Participant::relax).
+  std::atomic<eprosima::fastdds::dds::DataWriter*> dds{nullptr};
+};
+
+namespace detail {
+// What the participant needs of every inbox, whatever its type.
+class InboxBase {
+ public:
+  virtual ~InboxBase() = default;
+  // The DDS reader this inbox listens to; the participant may replace it before the first tick.
+  std::atomic<eprosima::fastdds::dds::DataReader*> dds_reader{nullptr};
+  virtual const std::string& topic() const = 0;
+  virtual bool tracked() const = 0;  // keeps per-writer sequence numbers (typed samples)
+  virtual std::size_t matched() const = 0;
+  virtual void reset_matched() = 0;
+  // Waits until every mark of this topic has arrived; false (and `missing` says what) at deadline.
+  virtual bool wait_marks(const Marks& marks, std::chrono::steady_clock::time_point deadline,
+                          std::string* missing) = 0;
+};
+}  // namespace detail
+
+// Wakes a component's loop when a sample arrives on a reader that asks for it.
+class Wakeup {
+ public:
+  void notify();
+  // Waits until notified or until `deadline`; returns true if notified.
+  bool wait_until(std::chrono::steady_clock::time_point deadline);
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool pending_ = false;
+};
+
+template <typename T>
+class Writer;
+template <typename T>
+class Reader;
+
+// What a writer puts in the header of each sample it writes.
+struct WriterIdentity {
+  common::Source source = common::SOURCE_VIRTUAL;
+  std::string source_id;
+};
+
+class Participant {
+ public:
+  // Creates a DDS participant named `name` on `domain_id`. Throws BusError.
+  // `listener`, if given, receives discovery callbacks (tools such as `devre topics`).
+  Participant(int domain_id, const std::string& name, Network network = Network::kLocal,
+              const Clock* clock = nullptr,
+              eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // `tracked` false: a writer outside lockstep (heartbeats), never waited for.
+  template <typename T, typename P>
+  Writer<T> writer(const Topic<T, P>& topic, WriterIdentity identity, bool tracked = true);
+  // `capacity` bounds the inbox; the oldest sample is dropped (and counted) when full.
+  template <typename T, typename P>
+  Reader<T> reader(const Topic<T, P>& topic, std::size_t capacity = 64, Wakeup* wakeup = nullptr);
+  // A writer of serialized samples (RawSample) of any declared topic; deleted with the
+  // participant. Its samples must carry their own header (see introspect::encode).
+  eprosima::fastdds::dds::DataWriter* raw_writer(const TopicInfo& topic);
+  // A reader of serialized samples of any declared topic (see raw.h), unvalidated; in lockstep
+  // it is tracked (marks, order) like a typed reader.
+  // `best_effort`: match every writer whatever its reliability (monitoring tools).
+  Reader<RawSample> raw_reader(const TopicInfo& topic, std::size_t capacity = 256, Wakeup* wakeup = nullptr,
+                               bool best_effort = false);
+
+  eprosima::fastdds::dds::DomainParticipant* dds() { return participant_; }
+  eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
+  const Clock& clock() const { return *clock_; }
+  BusCounters& counters() { return counters_; }
+  int domain_id() const { return domain_id_; }
+  const std::string& name() const { return name_; }
+
+  // True if this participant uses `type_name` as its generated type (not raw).
+  bool typed(std::string_view type_name) const {
+    auto it = type_raw_.find(type_name);
+    return it != type_raw_.end() && !it->second;
+  }
+  // Finds or creates the DDS topic for `info`, registering `type` on first use. Throws BusError
+  // when its type is already registered the other way (raw / typed) by this participant.
+  eprosima::fastdds::dds::Topic* topic(const TopicInfo& info, eprosima::fastdds::dds::TypeSupport type);
+
+  // --- validation ---
+  // Where rejected samples are reported (the host's health book); without one they are counted
+  // in counters().rejected only.
+  void set_reject_sink(RejectSink sink) { reject_sink_ = std::move(sink); }
+  void reject(const std::string& topic, const std::string& field, const std::string& why);
+  // A sample stamped later than now + this is rejected (clock skew allowed between machines).
+  std::int64_t stamp_tolerance_ns() const { return stamp_tolerance_ns_; }
+  void set_stamp_tolerance_ns(std::int64_t ns) { stamp_tolerance_ns_ = ns; }
+
+  // --- lockstep ---
+  // Switches endpoint QoS to lockstep (keep all, no wall-clock deadline; reliable unless
+  // `in_process`: every lockstep participant of the run is in this process); call before
+  // creating any reader or writer.
+  void enable_lockstep(bool in_process = false);
+  bool lockstep() const { return lockstep_; }
+  // The marks of the tick being stepped (set by the host between ticks; nullptr: no filter).
+  void set_marks(const Marks* marks) { marks_.store(marks, std::memory_order_release); }
+  const Marks* marks() const { return marks_.load(std::memory_order_acquire); }
+  // Every tracked writer's mark, and per topic the count of tracked writers and readers.
+  std::vector<system::WriterMark> writer_marks() const;
+  std::map<std::string, std::pair<std::uint32_t, std::uint32_t>, std::less<>> endpoint_counts() const;
+  // True once every tracked endpoint has matched as many peers as `totals` (topic -> writers,
+  // readers over all sites) says exist; else `why` names one that has not.
+  bool endpoints_matched(const std::map<std::string, std::pair<std::uint32_t, std::uint32_t>, std::less<>>& totals,
+                         std::string* why) const;
+  // Waits until every reader has received every sample the marks name; false at deadline.
+  bool wait_marks(const Marks& marks, std::chrono::steady_clock::time_point deadline, std::string* missing);
+
+  // Lockstep over several processes: recreates the `which` endpoints of `topics` best effort,
+  // which within a process is lossless and far cheaper than the reliable protocol: the readers of
+  // volatile topics whose every lockstep writer is in this process, the writers of those whose
+  // every reader is here too (ComponentHost::relax_local_topics). Only before the first tick.
+  // A host relaxes the readers of every participant first, then the writers: a best-effort
+  // reader matches the reliable writer still there as well as the best-effort one to come, so
+  // every endpoint stays compatible with its peers throughout (writers first would leave a
+  // best-effort writer facing reliable readers, unmatched, until they change too).
+  enum class Endpoints { kReaders, kWriters };
+  void relax(const std::set<std::string, std::less<>>& topics, Endpoints which);
+
+  std::shared_ptr<WriterSeq> track_writer(const TopicInfo& topic, const std::string& source_id, bool tracked,
+                                          eprosima::fastdds::dds::DataWriter* writer);
+  void track_reader(detail::InboxBase* inbox, eprosima::fastdds::dds::DataReaderListener* listener,
+                    eprosima::fastdds::dds::DataReader* reader, const TopicInfo& info);
+  // Deletes the DDS entity of a writer or reader and forgets it.
+  void forget_writer(const std::shared_ptr<WriterSeq>& writer);
+  void forget_reader(detail::InboxBase* inbox);
+  eprosima::fastdds::dds::DataWriterQos writer_qos(const TopicInfo& topic);
+  eprosima::fastdds::dds::DataReaderQos reader_qos(const TopicInfo& topic, bool best_effort = false);
+
+ private:
+  int domain_id_;
+  std::string name_;
+  std::unique_ptr<Clock> own_clock_;
+  const Clock* clock_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, eprosima::fastdds::dds::Topic*, std::less<>> topics_;
+  std::map<std::string, bool, std::less<>> type_raw_;  // type name -> registered raw
+  BusCounters counters_;
+  RejectSink reject_sink_;
+  std::int64_t stamp_tolerance_ns_ = 500'000'000;
+  bool lockstep_ = false;
+  bool lockstep_in_process_ = false;
+  std::atomic<const Marks*> marks_{nullptr};
+  mutable std::mutex registry_mutex_;
+  std::vector<std::shared_ptr<WriterSeq>> writers_;
+  struct TrackedReader {
+    eprosima::fastdds::dds::DataReaderListener* listener;
+    TopicInfo info;
+  };
+  std::vector<detail::InboxBase*> inboxes_;
+  std::map<detail::InboxBase*, TrackedReader> reader_info_;
+  std::map<std::string, TopicInfo, std::less<>> writer_info_;
+};
+
+// A typed writer that fills the common header (stamp, sequence, source, id) of each sample.
+
+}  // namespace devre

@@ -1,0 +1,245 @@
+#pragma once
+// A typed reader and its inbox (bus.h has the whole picture): the middleware's thread only moves
+// samples into the inbox; take() hands the component the valid ones.
+
+#include "devre/runtime/participant.h"
+
+namespace devre {
+
+namespace detail {
+
+template <typename T, typename = void>
+struct HasHeader : std::false_type {};
+template <typename T>
+struct HasHeader<T, std::void_t<decltype(std::declval<const T&>().header())>> : std::true_type {};
+
+// Receives samples in the middleware's thread and hands them over; nothing else.
+template <typename T>
+class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public InboxBase {
+ public:
+  Inbox(std::string topic, std::size_t capacity, BusCounters& counters, Wakeup* wakeup)
+      : topic_(std::move(topic)), capacity_(capacity), counters_(counters), wakeup_(wakeup) {}
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    T sample;
+    eprosima::fastdds::dds::SampleInfo info;
+    bool any = false;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (queue_.size() >= capacity_) {
+        queue_.pop_front();
+        counters_.inbox_overflow.fetch_add(1, std::memory_order_relaxed);
+      }
+      if constexpr (std::is_same_v<T, RawSample>) {
+        sample.source_timestamp_ns = info.source_timestamp.to_ns();
+        sample.received = std::chrono::steady_clock::now();
+        sample.received_tick_ns = tick_clock_ != nullptr ? tick_clock_->now_ns() : -1;
+      }
+      if constexpr (HasHeader<T>::value) {
+        auto& top = max_seq_[sample.header().source_id()];
+        top = std::max<std::uint64_t>(top, sample.header().seq());
+      }
+      queue_.push_back(std::move(sample));
+      ++received_;
+      any = true;
+    }
+    if (any) {
+      arrived_.notify_all();
+      if (wakeup_ != nullptr) wakeup_->notify();
+    }
+  }
+
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
+    counters_.deadline_missed.fetch_add(1, std::memory_order_relaxed);
+    deadline_missed_.fetch_add(1, std::memory_order_relaxed);
+    if (wakeup_ != nullptr) wakeup_->notify();
+  }
+
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& status) override {
+    alive_writers_.store(status.alive_count, std::memory_order_relaxed);
+    if (status.not_alive_count_change > 0) liveliness_lost_.fetch_add(1, std::memory_order_relaxed);
+    if (wakeup_ != nullptr) wakeup_->notify();
+  }
+
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+    matched_.store(static_cast<std::size_t>(status.current_count), std::memory_order_relaxed);
+  }
+
+  // Everything received, or with `marks` only what the marks cover (samples of writers the marks
+  // do not name are handed over at once), oldest first; typed samples in (stamp, source, seq)
+  // order, so that samples from several writers come in the same order on every run.
+  std::vector<T> take_all(const Marks* marks) {
+    std::vector<T> out;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (marks == nullptr || !HasHeader<T>::value) {
+        out.assign(std::make_move_iterator(queue_.begin()), std::make_move_iterator(queue_.end()));
+        queue_.clear();
+      } else if constexpr (HasHeader<T>::value) {
+        const auto topic_marks = marks->find(topic_);
+        std::deque<T> keep;
+        for (auto& sample : queue_) {
+          bool later = false;
+          if (topic_marks != marks->end()) {
+            const auto m = topic_marks->second.find(sample.header().source_id());
+            later = m != topic_marks->second.end() && sample.header().seq() > m->second;
+          }
+          if (later) keep.push_back(std::move(sample));
+          else out.push_back(std::move(sample));
+        }
+        queue_.swap(keep);
+      }
+    }
+    if constexpr (HasHeader<T>::value) {
+      std::stable_sort(out.begin(), out.end(), [](const T& a, const T& b) {
+        const auto& ha = a.header();
+        const auto& hb = b.header();
+        if (ha.stamp_ns() != hb.stamp_ns()) return ha.stamp_ns() < hb.stamp_ns();
+        if (ha.source_id() != hb.source_id()) return ha.source_id() < hb.source_id();
+        return ha.seq() < hb.seq();
+      });
+    }
+    return out;
+  }
+
+  bool wait_marks(const Marks& marks, std::chrono::steady_clock::time_point deadline, std::string* missing) override {
+    if constexpr (!HasHeader<T>::value) {
+      return true;
+    } else {
+      const auto topic_marks = marks.find(topic_);
+      if (topic_marks == marks.end()) return true;
+      std::unique_lock<std::mutex> lock(mutex_);
+      for (const auto& [source, seq] : topic_marks->second) {
+        if (seq == 0) continue;
+        const std::string key(source);
+        const bool ok = arrived_.wait_until(lock, deadline, [&] {
+          const auto it = max_seq_.find(key);
+          return it != max_seq_.end() && it->second >= seq;
+        });
+        if (!ok) {
+          const auto it = max_seq_.find(key);
+          if (missing != nullptr) {
+            *missing = topic_ + ": sample " + std::to_string(seq) + " of " + key + " never arrived (last " +
+                       std::to_string(it == max_seq_.end() ? 0 : it->second) + ")";
+          }
+          return false;
+        }
+      }
+      return true;
+    }
+  }
+
+  const std::string& topic() const override { return topic_; }
+  bool tracked() const override { return HasHeader<T>::value; }
+  // Raw samples note the lockstep clock's time at arrival (thread-safe clocks only).
+  void set_tick_clock(const Clock* clock) { tick_clock_ = clock; }
+  std::uint64_t received() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return received_;
+  }
+  std::size_t matched() const override { return matched_.load(std::memory_order_relaxed); }
+  void reset_matched() override { matched_.store(0, std::memory_order_relaxed); }
+  std::uint64_t deadline_missed() const { return deadline_missed_.load(std::memory_order_relaxed); }
+  std::uint64_t liveliness_lost() const { return liveliness_lost_.load(std::memory_order_relaxed); }
+  std::int32_t alive_writers() const { return alive_writers_.load(std::memory_order_relaxed); }
+
+ private:
+  const std::string topic_;
+  const std::size_t capacity_;
+  BusCounters& counters_;
+  Wakeup* wakeup_;
+  mutable std::mutex mutex_;
+  std::condition_variable arrived_;
+  std::deque<T> queue_;
+  const Clock* tick_clock_ = nullptr;
+  std::map<std::string, std::uint64_t, std::less<>> max_seq_;  // per writer (source_id)
+  std::uint64_t received_ = 0;
+  std::atomic<std::size_t> matched_{0};
+  std::atomic<std::uint64_t> deadline_missed_{0};
+  std::atomic<std::uint64_t> liveliness_lost_{0};
+  std::atomic<std::int32_t> alive_writers_{0};
+};
+
+}  // namespace detail
+
+// A typed reader. The component's loop calls take() for every valid sample received since the
+// last call; latest() keeps the newest valid sample ever taken, for latest-value inputs.
+template <typename T>
+class Reader {
+ public:
+  Reader() = default;
+  Reader(Participant& participant, std::unique_ptr<detail::Inbox<T>> inbox)
+      : participant_(&participant), inbox_(std::move(inbox)) {}
+  ~Reader() { reset(); }
+  Reader(Reader&& other) noexcept { *this = std::move(other); }
+  Reader& operator=(Reader&& other) noexcept {
+    if (this != &other) {
+      reset();
+      participant_ = other.participant_;
+      inbox_ = std::move(other.inbox_);
+      latest_ = std::move(other.latest_);
+    }
+    return *this;
+  }
+
+  explicit operator bool() const { return inbox_ != nullptr; }
+
+  // Valid samples received since the last take(), oldest first (in lockstep: those written
+  // before the tick being stepped). Invalid ones are reported to the participant's reject sink.
+  std::vector<T> take() {
+    std::vector<T> samples = inbox_->take_all(participant_->marks());
+    if (samples.empty()) return samples;
+    participant_->counters().samples_in.fetch_add(samples.size(), std::memory_order_relaxed);
+    // Raw samples are handed over as they came (the recorder keeps even what others reject).
+    if constexpr (detail::HasHeader<T>::value && !std::is_same_v<T, RawSample>) {
+      const std::int64_t limit = participant_->clock().now_ns() + participant_->stamp_tolerance_ns();
+      auto bad = [&](const T& sample) {
+        const common::Header& h = sample.header();
+        if (static_cast<int>(h.source()) < 0 || static_cast<int>(h.source()) > static_cast<int>(common::SOURCE_REPLAY)) {
+          participant_->reject(topic(), "header.source", "unknown value " + std::to_string(static_cast<int>(h.source())));
+          return true;
+        }
+        if (h.stamp_ns() > limit) {
+          participant_->reject(topic(), "header.stamp_ns",
+                               "ahead of the scenario clock by more than " +
+                                   std::to_string(ns_to_s(participant_->stamp_tolerance_ns())) + " s");
+          return true;
+        }
+        if (auto why = invalid(sample)) {
+          participant_->reject(topic(), why->field, why->why);
+          return true;
+        }
+        return false;
+      };
+      samples.erase(std::remove_if(samples.begin(), samples.end(), bad), samples.end());
+    }
+    if (!samples.empty()) latest_ = samples.back();
+    return samples;
+  }
+  const std::string& topic() const { return inbox_->topic(); }
+  // The newest sample taken so far (call take() first in each loop iteration).
+  const std::optional<T>& latest() const { return latest_; }
+  std::uint64_t received() const { return inbox_->received(); }
+  std::size_t matched() const { return inbox_->matched(); }
+  std::uint64_t deadline_missed() const { return inbox_->deadline_missed(); }
+  // Times a matched writer lost its liveliness (safety profile: it stopped asserting it).
+  std::uint64_t liveliness_lost() const { return inbox_->liveliness_lost(); }
+  std::int32_t alive_writers() const { return inbox_->alive_writers(); }
+
+  void reset() {
+    if (inbox_ != nullptr) participant_->forget_reader(inbox_.get());
+    inbox_.reset();
+  }
+
+ private:
+  Participant* participant_ = nullptr;
+  std::unique_ptr<detail::Inbox<T>> inbox_;
+  std::optional<T> latest_;
+};
+
+
+}  // namespace devre

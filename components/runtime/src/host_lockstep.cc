@@ -1,0 +1,359 @@
+// The lockstep protocol of the host (host.h): the watchdog, the relaxation of site-local topics,
+// which components are due at a tick, the master that publishes the ticks and collects the
+// sites' acknowledgements (the follower: host_follower.cc).
+#include "devre/runtime/host.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <deque>
+#include <iterator>
+#include <limits>
+#include <set>
+
+#include "host_internal.h"
+
+namespace devre {
+
+using namespace host_detail;  // NOLINT: the lockstep helpers shared with the follower
+
+void ComponentHost::run_lockstep() {
+  // A component that never returns from step() blocks the clock: the watchdog names it.
+  std::thread watchdog([this] {
+    const auto limit = wall(options_.clock.timeout_s);
+    std::uint64_t seen = progress_.load();
+    auto since = steady::now();
+    std::unique_lock<std::mutex> lock(watchdog_mutex_);
+    while (!scheduler_done_) {
+      watchdog_cv_.wait_for(lock, std::chrono::milliseconds(50));
+      const std::uint64_t now_progress = progress_.load();
+      if (now_progress != seen) {
+        seen = now_progress;
+        since = steady::now();
+        continue;
+      }
+      const Slot* s = stepping_.load(std::memory_order_acquire);
+      if (s != nullptr && steady::now() - since > limit && !hung_.load()) {
+        hung_.store(true);
+        lock.unlock();
+        finish(true, "lockstep: " + s->config->name + " has not returned from its step at t = " +
+                         std::to_string(ns_to_s(clock_->now_ns())) + " s for " +
+                         std::to_string(static_cast<int>(options_.clock.timeout_s)) + " s: it hangs");
+        lock.lock();
+      }
+    }
+  });
+  // The protocol's own participant and endpoints live here, so that they are deleted under the
+  // teardown lock like every component's (see run()).
+  std::unique_ptr<Participant> proto;
+  Wakeup wake;
+  Reader<system::LockstepAck> acks;
+  Writer<system::Clock> ticks_out;
+  Reader<system::Clock> ticks_in;
+  Writer<system::LockstepAck> ack_out;
+  try {
+    const ClockOptions& co = options_.clock;
+    proto = std::make_unique<Participant>(options_.domain_id, "lockstep@" + co.site, participant_network(), clock_.get());
+    proto->enable_lockstep();
+    proto->set_stamp_tolerance_ns(kNever / 4);
+    if (co.master) {
+      acks = proto->reader(topics::kLockstep, 4096, &wake);
+      ticks_out = proto->writer(topics::kSimClock, {common::SOURCE_VIRTUAL, "lockstep@" + co.site}, false);
+      lockstep_master(wake, acks, ticks_out);
+    } else {
+      ticks_in = proto->reader(topics::kSimClock, 1 << 16, &wake);
+      ack_out = proto->writer(topics::kLockstep, {common::SOURCE_VIRTUAL, co.site}, false);
+      lockstep_follower(wake, ticks_in, ack_out);
+    }
+  } catch (const std::exception& e) {
+    finish(true, std::string("lockstep: ") + e.what());
+  }
+  {
+    std::lock_guard<std::mutex> teardown(teardown_mutex_);
+    acks.reset();
+    ticks_out.reset();
+    ticks_in.reset();
+    ack_out.reset();
+    proto.reset();
+  }
+  {
+    std::lock_guard<std::mutex> lock(watchdog_mutex_);
+    scheduler_done_ = true;
+  }
+  watchdog_cv_.notify_all();
+  watchdog.join();
+}
+
+void ComponentHost::relax_local_topics(const Totals& totals) {
+  if (in_process_) return;  // already best effort
+  // Through a discovery server (Fast DDS 2.9) endpoints made after the first discovery are not
+  // always relayed: three_host_test's discovery-server case saw the simulator site's recreated
+  // reader of sim/thrusters never match its writer beside it (in 1 of 3 runs after the lockstep
+  // case, either order of recreation), and the run stopped at start-up. Such a lab keeps its
+  // site-local topics reliable: slower, and every endpoint discovered once.
+  if (const char* servers = std::getenv("ROS_DISCOVERY_SERVER");
+      options_.network == Network::kLab && servers != nullptr && *servers != '\0') {
+    spdlog::info("lockstep: through a discovery server: this site's own topics stay reliable");
+    return;
+  }
+  Totals local;
+  for (const auto& slot : slots_) add_counts(local, slot->bus->endpoint_counts());
+  // A reader whose topic is written in this process only is served inside write() (best effort,
+  // lossless); a writer whose readers are all here too needs the reliable protocol for nobody. So
+  // a topic written here and read elsewhere as well (a recorder on the surface site records
+  // everything) keeps a reliable writer for its remote readers and best-effort readers here.
+  std::set<std::string, std::less<>> readers, writers;
+  for (const auto& [topic, counts] : local) {
+    const auto it = totals.find(topic);
+    const TopicInfo* info = topics::find(topic);
+    if (it == totals.end() || info == nullptr || info->profile == qos::kLatched) continue;
+    const auto [local_writers, local_readers] = counts;
+    if (local_writers > 0 && it->second.first == local_writers && local_readers > 0) readers.insert(topic);
+    if (it->second == counts) writers.insert(topic);
+  }
+  auto list = [](const std::set<std::string, std::less<>>& topics) {
+    std::string out;
+    for (const auto& t : topics) out += (out.empty() ? "" : ", ") + t;
+    return out;
+  };
+  if (!writers.empty()) spdlog::info("lockstep: topics of this site only, best effort: {}", list(writers));
+  std::set<std::string, std::less<>> read_only;
+  std::set_difference(readers.begin(), readers.end(), writers.begin(), writers.end(),
+                      std::inserter(read_only, read_only.end()));
+  if (!read_only.empty()) {
+    spdlog::info("lockstep: written on this site and read elsewhere too, best-effort readers here: {}", list(read_only));
+  }
+  // Every reader before any writer (Participant::relax says why).
+  for (const auto& slot : slots_) slot->bus->relax(readers, Participant::Endpoints::kReaders);
+  for (const auto& slot : slots_) slot->bus->relax(writers, Participant::Endpoints::kWriters);
+}
+
+std::string ComponentHost::step_due(std::int64_t t) {
+  const auto timeout = wall(options_.clock.timeout_s);
+  std::vector<Slot*> due;
+  for (auto& slot : slots_) {
+    if (slot->next_due_ns == t) due.push_back(slot.get());
+  }
+  // One after another in this thread: a step sees only samples written before the tick, so the
+  // order does not change what any component computes, and no thread hand-off is paid.
+  for (Slot* s : due) {
+    std::string missing;
+    const auto t0 = steady::now();
+    if (!s->bus->wait_marks(marks_, t0 + timeout, &missing)) {
+      return s->config->name + " waited " + std::to_string(static_cast<int>(options_.clock.timeout_s)) +
+             " s for its inputs: " + missing;
+    }
+    stepping_.store(s, std::memory_order_release);
+    try {
+      s->component->step(*s->ctx);
+    } catch (const std::exception& e) {
+      s->ctx->error(std::string("step failed: ") + e.what());
+    }
+    stepping_.store(nullptr, std::memory_order_release);
+    progress_.fetch_add(1, std::memory_order_relaxed);
+    s->step_time += steady::now() - t0;
+    ++s->steps;
+  }
+  for (Slot* s : due) {
+    ++s->k;
+    s->next_due_ns = static_cast<std::int64_t>(std::llround(static_cast<double>(s->k) * s->period_ns));
+  }
+  return "";
+}
+
+void ComponentHost::lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& acks, Writer<system::Clock>& ticks_out) {
+  const ClockOptions& co = options_.clock;
+
+  std::map<std::string, Site> sites;
+  std::set<std::string> local;
+  for (const auto& slot : slots_) local.insert(slot->config->name);
+  std::string fault;
+  auto handle = [&](const system::LockstepAck& a, bool running) {
+    const std::string& name = a.header().source_id();
+    switch (a.phase()) {
+      case system::LOCKSTEP_READY: {
+        if (running && !sites.count(name)) {
+          spdlog::warn("lockstep: site {} came up after the start; ignored", name);
+          return;
+        }
+        Site& s = sites[name];
+        s.components = a.components();
+        s.endpoints = from_idl(a.endpoints());
+        break;
+      }
+      case system::LOCKSTEP_MATCHED:
+      case system::LOCKSTEP_DONE: {
+        auto it = sites.find(name);
+        if (it == sites.end()) return;
+        it->second.matched = true;
+        it->second.acked = a.tick();
+        it->second.next_due_ns = a.next_due_ns();
+        it->second.marks = a.marks();
+        break;
+      }
+      case system::LOCKSTEP_FAULT:
+        if (fault.empty()) fault = "site " + name + ": " + a.error();
+        break;
+    }
+  };
+  auto drain = [&](bool running) {
+    for (const auto& a : acks.take()) handle(a, running);
+  };
+  auto publish = [&](system::Clock& c) {
+    c.lockstep(true);
+    c.rate(co.speed);
+    c.epoch_ns(0);
+    ticks_out.write_stamped(c, c.scenario_time_ns());
+  };
+  std::optional<steady::time_point> ticking_since;
+  auto stop_all = [&](const std::string& why, bool failed) {
+    if (ticking_since) tick_wall_s_.store(std::chrono::duration<double>(steady::now() - *ticking_since).count());
+    system::Clock c;
+    c.phase(system::CLOCK_STOP);
+    c.scenario_time_ns(clock_->now_ns());
+    c.tick(ticks_.load());
+    c.reason((failed ? "fault: " : "") + why);
+    publish(c);
+    ticks_out.wait_acknowledged(std::chrono::milliseconds(2000));
+    finish(failed, "lockstep: " + why);
+  };
+
+  // 1. Every instance of the run is hosted somewhere.
+  const auto startup_deadline = steady::now() + wall(co.startup_timeout_s);
+  for (;;) {
+    drain(false);
+    std::vector<std::string> missing;
+    std::map<std::string, std::string> where;
+    for (const auto& n : local) where[n] = co.site;
+    for (const auto& [site, s] : sites) {
+      for (const auto& n : s.components) {
+        if (where.count(n) && where[n] != site) {
+          stop_all("instance " + n + " is hosted twice (sites " + where[n] + " and " + site + ")", true);
+          return;
+        }
+        where[n] = site;
+      }
+    }
+    for (const auto& n : co.expected) {
+      if (!where.count(n)) missing.push_back(n);
+    }
+    if (!fault.empty()) return stop_all(fault, true);
+    if (missing.empty()) break;
+    if (stop_.load()) return stop_all("stopped before the start", false);
+    if (steady::now() > startup_deadline) {
+      return stop_all("no site hosts " + join_names(missing) + " after " + std::to_string(static_cast<int>(co.startup_timeout_s)) +
+                          " s: start their sites (devre node --scenario S --site NAME --clock lockstep)",
+                      true);
+    }
+    wake.wait_until(steady::now() + std::chrono::milliseconds(20));
+  }
+
+  // 2. Every endpoint matches its peers (else the first samples could be lost to discovery).
+  Totals totals;
+  for (const auto& slot : slots_) add_counts(totals, slot->bus->endpoint_counts());
+  for (const auto& [name, s] : sites) add_counts(totals, s.endpoints);
+  relax_local_topics(totals);
+  auto publish_match = [&] {
+    system::Clock c;
+    c.phase(system::CLOCK_MATCH);
+    c.endpoints(to_idl(totals));
+    publish(c);
+  };
+  const auto match_deadline = steady::now() + wall(co.startup_timeout_s);
+  while (ticks_out.matched() < sites.size()) {
+    if (steady::now() > match_deadline || stop_.load()) return stop_all("the other sites never subscribed to sim/clock", true);
+    wake.wait_until(steady::now() + std::chrono::milliseconds(5));
+  }
+  publish_match();
+  for (;;) {
+    std::size_t ready_again = 0;
+    for (const auto& a : acks.take()) {
+      if (a.phase() == system::LOCKSTEP_READY) ++ready_again;  // it missed the match: say it again
+      handle(a, true);
+    }
+    if (ready_again > 0) publish_match();
+    if (!fault.empty()) return stop_all(fault, true);
+    std::string why;
+    bool all = true;
+    for (const auto& slot : slots_) all = all && slot->bus->endpoints_matched(totals, &why);
+    for (const auto& [name, s] : sites) {
+      if (!s.matched) {
+        all = false;
+        why = "site " + name + " has not matched";
+      }
+    }
+    if (all) break;
+    if (stop_.load()) return stop_all("stopped before the start", false);
+    if (steady::now() > match_deadline) return stop_all("endpoints never matched: " + why, true);
+    wake.wait_until(steady::now() + std::chrono::milliseconds(2));
+  }
+  spdlog::info("lockstep: {} site(s) matched; clock starts{}", sites.size() + 1,
+               co.speed > 0 ? " at " + std::to_string(co.speed) + "x real time" : " (as fast as possible)");
+
+  // 3. Ticks.
+  const std::int64_t end_ns = co.duration_s > 0 ? s_to_ns(co.duration_s) : kNever;
+  const auto wall_start = steady::now();
+  ticking_since = wall_start;
+  const auto timeout = wall(co.timeout_s);
+  for (std::uint64_t tick = 1;; ++tick) {
+    std::int64_t t = kNever;
+    for (const auto& slot : slots_) t = std::min(t, slot->next_due_ns);
+    for (const auto& [name, s] : sites) t = std::min(t, s.next_due_ns);
+    if (t > end_ns) return stop_all("duration reached (" + std::to_string(co.duration_s) + " s of scenario time)", false);
+    if (stop_.load()) return stop_all("stopped at t = " + std::to_string(ns_to_s(clock_->now_ns())) + " s", false);
+    if (co.speed > 0) std::this_thread::sleep_until(wall_start + wall(ns_to_s(t) / co.speed));
+
+    marks_.clear();
+    for (const auto& slot : slots_) add_marks(marks_, slot->bus->writer_marks());
+    std::vector<std::string> due_sites;
+    for (const auto& [name, s] : sites) {
+      add_marks(marks_, s.marks);
+      if (s.next_due_ns == t) due_sites.push_back(name);
+    }
+    lockstep_clock_->set_ns(t);
+    system::Clock c;
+    c.phase(system::CLOCK_TICK);
+    c.tick(tick);
+    c.scenario_time_ns(t);
+    c.due(due_sites);
+    for (const auto& [topic, writers] : marks_) {
+      for (const auto& [source, seq] : writers) {
+        system::WriterMark m;
+        m.topic(topic);
+        m.source_id(source);
+        m.seq(seq);
+        c.marks().push_back(std::move(m));
+      }
+    }
+    if (!due_sites.empty()) publish(c);
+
+    // Local components that are due.
+    if (const std::string e = step_due(t); !e.empty()) return stop_all(e, true);
+    // Remote sites that were due.
+    const auto site_deadline = steady::now() + timeout;
+    for (;;) {
+      drain(true);
+      if (!fault.empty()) return stop_all(fault, true);
+      std::vector<std::string> late;
+      for (const auto& n : due_sites) {
+        if (sites[n].acked < tick) late.push_back(n);
+      }
+      if (late.empty()) break;
+      if (stop_.load()) return stop_all("stopped at t = " + std::to_string(ns_to_s(t)) + " s", false);
+      if (steady::now() > site_deadline) {
+        std::string who;
+        for (const auto& n : late) who += (who.empty() ? "" : "; ") + n + " (" + join_names(sites[n].components) + ")";
+        return stop_all("site " + who + " did not finish tick " + std::to_string(tick) + " (t = " +
+                            std::to_string(ns_to_s(t)) + " s) within " + std::to_string(static_cast<int>(co.timeout_s)) +
+                            " s: it died or hangs",
+                        true);
+      }
+      wake.wait_until(std::min(site_deadline, steady::now() + std::chrono::milliseconds(50)));
+    }
+    ticks_.store(tick);
+  }
+}
+
+}  // namespace devre
