@@ -404,13 +404,22 @@ TEST(Recorder, TheRecorderComponentStartsAndStopsOnCommand) {
   ASSERT_EQ(test::run({kDevre, "pub", kSetpoint, R"({"depth_m": 1.1})", "--rate", "100", "-n", "50", "--domain",
                        test::domain()}, 30s).exit_code, 0);
   ASSERT_EQ(test::run({kDevre, "pub", kRecorderCommand, R"({"record": false})", "--domain", test::domain()}).exit_code, 0);
+  // Until the recorder has taken the stop, the file is still being written: its bytes may not
+  // even have reached the disk yet (a scan then finds no magic and throws), or it has no footer.
   mcap::FileInfo info;
+  std::string why;
   ASSERT_TRUE(test::eventually([&] {
     mcap::Reader::Options o;
     o.strict = false;
-    info = mcap::Reader::scan(out.string(), {}, o);
+    try {
+      info = mcap::Reader::scan(out.string(), {}, o);
+    } catch (const mcap::McapError& e) {
+      why = e.what();
+      return false;
+    }
+    why = info.incomplete_why;
     return info.complete;
-  }, 10s)) << info.incomplete_why;
+  }, 10s)) << why;
   EXPECT_EQ(count_messages(out, kSetpoint), 50u);
   run.signal(SIGINT);
   EXPECT_TRUE(run.wait(10s));

@@ -52,7 +52,6 @@ class ConsoleComponent final : public Component, private web::ServerHandler {
   void step(Context& ctx) override;
   void deactivate(Context& ctx) override;
   void shutdown() override;
-  double rate_hz() const override { return rate_hz_; }
 
  private:
   // ServerHandler: on the server's I/O thread; queued for step().
@@ -110,7 +109,6 @@ class ConsoleComponent final : public Component, private web::ServerHandler {
   std::uint64_t stamp_of(Context& ctx, const RawSample& s) const;
 
   std::string name_;
-  double rate_hz_ = 100.0;
   web::ServerOptions server_options_;
   std::string token_;
   std::regex publish_;

@@ -119,9 +119,6 @@ void ThrustersComponent::shutdown() {
     driver_->stop();
   }
   driver_.reset();
-  in_.reset();
-  sources_.reset();
-  out_.reset();
 }
 
 }  // namespace devre

@@ -32,10 +32,8 @@ class ThrustersComponent final : public Component {
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
   void shutdown() override;
-  double rate_hz() const override { return rate_hz_; }
 
  private:
-  double rate_hz_ = 50.0;
   std::int64_t timeout_ns_ = 250'000'000;
   std::vector<actuators_core::PropellerLimits> limits_;
   std::optional<actuators_core::Propellers> propellers_;

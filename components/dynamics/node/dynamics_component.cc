@@ -275,11 +275,6 @@ void DynamicsComponent::publish_clock(Context& ctx, std::int64_t stamp) {
 }
 
 void DynamicsComponent::shutdown() {
-  thrusters_in_.reset();
-  sources_in_.reset();
-  state_out_.reset();
-  clock_out_.reset();
-  contact_out_.reset();
   if (contacts_ > 0) spdlog::info("dynamics: {} contacts with the terrain", contacts_);
 }
 

@@ -88,10 +88,6 @@ void DepthLogComponent::shutdown() {
   } catch (const std::exception& e) {
     spdlog::error("depth_log: cannot write {}: {}", output_dir_.string(), e.what());
   }
-  depth_in_.reset();
-  calibration_in_.reset();
-  setpoint_in_.reset();
-  nav_in_.reset();
 }
 
 }  // namespace devre

@@ -27,13 +27,11 @@ class DepthLogComponent final : public Component {
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
   void shutdown() override;
-  double rate_hz() const override { return rate_hz_; }
 
   // Writes depth.csv and depth.png; returns the PNG's path.
   std::filesystem::path write(const std::vector<Row>& rows) const;
 
  private:
-  double rate_hz_ = 20.0;
   std::filesystem::path output_dir_;
   std::string title_;
   double density_kgm3_ = 0.0, gravity_mps2_ = 0.0;  // the scenario's water (sensors_core::hydrostatics_of)

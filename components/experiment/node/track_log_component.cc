@@ -289,12 +289,6 @@ void TrackLogComponent::shutdown() {
   } catch (const std::exception& e) {
     spdlog::error("track_log: cannot write {}: {}", output_dir_.string(), e.what());
   }
-  nav_in_.reset();
-  setpoint_in_.reset();
-  truth_in_.reset();
-  events_in_.reset();
-  behaviors_in_.reset();
-  map_in_.reset();
 }
 
 }  // namespace devre

@@ -51,7 +51,6 @@ class TrackLogComponent final : public Component {
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
   void shutdown() override;
-  double rate_hz() const override { return rate_hz_; }
 
   // Writes track.csv, heading.png and track.png into output_dir.
   void write(const std::vector<Row>& rows) const;
@@ -63,7 +62,6 @@ class TrackLogComponent final : public Component {
   };
   void settle(bool final);
 
-  double rate_hz_ = 20.0;
   std::filesystem::path output_dir_;
   std::string scenario_;
   std::int64_t start_ns_ = 0;

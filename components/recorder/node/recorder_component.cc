@@ -84,7 +84,6 @@ void RecorderComponent::step(Context& ctx) {
 void RecorderComponent::deactivate(Context& ctx) { stop(ctx); }
 
 void RecorderComponent::shutdown() {
-  command_in_.reset();
   recording_.reset();
 }
 

@@ -32,14 +32,12 @@ class RecorderComponent final : public Component {
   void step(Context& ctx) override;
   void deactivate(Context& ctx) override;
   void shutdown() override;
-  double rate_hz() const override { return rate_hz_; }
 
  private:
   void start(Context& ctx, const std::string& path);
   void stop(Context& ctx);
 
   std::string name_;
-  double rate_hz_ = 10.0;
   recorder::RecordOptions options_;
   bool record_at_start_ = true;
   bool started_once_ = false;

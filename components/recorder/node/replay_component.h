@@ -34,10 +34,8 @@ class ReplayComponent final : public Component {
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
   void shutdown() override;
-  double rate_hz() const override { return rate_hz_; }
 
  private:
-  double rate_hz_ = 100.0;
   bool loop_ = false;
   bool started_ = false;
   std::string name_;

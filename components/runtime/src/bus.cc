@@ -170,6 +170,7 @@ Participant::Participant(int domain_id, const std::string& name, Network network
 
 Participant::~Participant() {
   if (participant_ == nullptr) return;
+  release_endpoints();
   std::vector<eprosima::fastdds::dds::DataWriter*> writers;
   publisher_->get_datawriters(writers);
   for (auto* w : writers) delete_writer(publisher_, w);
@@ -338,6 +339,24 @@ void Participant::forget_reader(detail::InboxBase* inbox) {
   if (auto* r = inbox->dds_reader.exchange(nullptr)) {
     r->set_listener(nullptr);
     subscriber_->delete_datareader(r);
+  }
+}
+
+void Participant::release_endpoints() {
+  std::vector<std::shared_ptr<WriterSeq>> writers;
+  std::vector<detail::InboxBase*> inboxes;
+  {
+    std::lock_guard<std::mutex> lock(registry_mutex_);
+    writers = writers_;
+    inboxes = inboxes_;
+  }
+  for (const auto& w : writers) {
+    forget_writer(w);
+    w->released.store(true);
+  }
+  for (auto* inbox : inboxes) {
+    forget_reader(inbox);
+    inbox->released.store(true);
   }
 }
 

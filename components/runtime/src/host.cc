@@ -291,6 +291,7 @@ void ComponentHost::run(Slot& slot) {
   std::lock_guard<std::mutex> teardown(teardown_mutex_);
   guarded("shutdown", [&] { slot.component->shutdown(); });
   health.reset();
+  slot.bus->release_endpoints();  // the component's readers and writers: it need not reset them
   slot.bus.reset();
   spdlog::info("{} stopped", config.name);
 }

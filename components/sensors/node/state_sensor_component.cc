@@ -252,10 +252,6 @@ void StateSensorComponent::Output::reset() {
 void StateSensorComponent::shutdown() {
   if (driver_) driver_->stop();
   driver_.reset();
-  real_out_.reset();
-  state_.reset();
-  sources_.reset();
-  virtual_out_.reset();
 }
 
 }  // namespace devre

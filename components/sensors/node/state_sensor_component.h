@@ -47,7 +47,6 @@ class StateSensorComponent final : public Component {
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
   void shutdown() override;
-  double rate_hz() const override { return rate_hz_; }
 
   double error_mean() const { return error_mean_; }
   double error_sigma() const { return error_sigma_; }
@@ -58,7 +57,6 @@ class StateSensorComponent final : public Component {
   void follow_sources(Context& ctx);
 
   Kind kind_;
-  double rate_hz_ = 10.0;
   double error_mean_ = 0.0;
   double error_sigma_ = 0.0;
   double dead_zone_mps_ = 0.05;

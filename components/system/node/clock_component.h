@@ -14,11 +14,8 @@ class ClockComponent final : public Component {
   void configure(const ComponentConfig& config) override;
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
-  void shutdown() override { writer_.reset(); }
-  double rate_hz() const override { return rate_hz_; }
 
  private:
-  double rate_hz_ = 10.0;
   Writer<system::Clock> writer_;
 };
 

@@ -100,10 +100,6 @@ void MonitorComponent::step(Context& ctx) {
   }
 }
 
-void MonitorComponent::shutdown() {
-  health_.reset();
-  clock_.reset();
-}
 
 std::map<std::string, Heartbeat> MonitorComponent::heartbeats() const {
   std::lock_guard<std::mutex> lock(mutex_);

@@ -22,8 +22,6 @@ class MonitorComponent final : public Component {
   void configure(const ComponentConfig& config) override;
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
-  void shutdown() override;
-  double rate_hz() const override { return rate_hz_; }
 
   // For tests and the console: a copy of what the monitor knows.
   std::map<std::string, Heartbeat> heartbeats() const;
@@ -31,7 +29,6 @@ class MonitorComponent final : public Component {
   std::vector<std::string> problems() const;
 
  private:
-  double rate_hz_ = 2.0;
   std::int64_t stale_after_ns_ = 3'000'000'000;
   std::int64_t report_period_ns_ = 5'000'000'000;
   std::optional<HeartbeatTable> table_;

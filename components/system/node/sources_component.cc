@@ -69,9 +69,5 @@ void SourcesComponent::step(Context& ctx) {
   }
 }
 
-void SourcesComponent::shutdown() {
-  writer_.reset();
-  reader_.reset();
-}
 
 }  // namespace devre

@@ -24,11 +24,8 @@ class SourcesComponent final : public Component {
   void configure(const ComponentConfig& config) override;
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
-  void shutdown() override;
-  double rate_hz() const override { return rate_hz_; }
 
  private:
-  double rate_hz_ = 10.0;
   system::SourceSelection current_;
   std::int64_t current_stamp_ns_ = 0;
   Writer<system::SourceSelection> writer_;

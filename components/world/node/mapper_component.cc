@@ -231,9 +231,6 @@ void MapperComponent::shutdown() {
   } catch (const std::exception& e) {
     spdlog::error("mapper: cannot write {}: {}", output_dir_.string(), e.what());
   }
-  sonar_in_.reset();
-  nav_in_.reset();
-  map_out_.reset();
 }
 
 }  // namespace devre

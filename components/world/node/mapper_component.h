@@ -49,7 +49,6 @@ class MapperComponent final : public Component {
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
   void shutdown() override;
-  double rate_hz() const override { return rate_hz_; }
 
   // Writes local_map.png into output_dir; returns its path (nullopt before the grid exists).
   std::optional<std::filesystem::path> write_png() const;
@@ -66,7 +65,6 @@ class MapperComponent final : public Component {
   const NavPose* pose_at(std::int64_t stamp_ns) const;
   void publish(Context& ctx);
 
-  double rate_hz_ = 10.0;
   double publish_rate_hz_ = 1.0;
   double resolution_m_ = 0.25;
   Eigen::Vector2d size_m_{100.0, 100.0};

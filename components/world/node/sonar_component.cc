@@ -221,10 +221,6 @@ void SonarComponent::shutdown() {
     glitches += n.glitches();
   }
   if (glitches > 0) spdlog::info("sonar: {} echoes, {} with a multipath glitch", readings, glitches);
-  truth_in_.reset();
-  nav_in_.reset();
-  sources_.reset();
-  out_.reset();
 }
 
 }  // namespace devre

@@ -44,7 +44,6 @@ class SonarComponent final : public Component {
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
   void shutdown() override;
-  double rate_hz() const override { return rate_hz_; }
 
   PoseFrom pose_from() const { return pose_from_; }
   const std::vector<world::SonarBeam>& beams() const { return beams_; }
@@ -58,7 +57,6 @@ class SonarComponent final : public Component {
   void take_poses(Context& ctx);
   void publish(const PoseSample& pose);
 
-  double rate_hz_ = 10.0;
   PoseFrom pose_from_ = PoseFrom::kTruth;
   std::vector<world::SonarBeam> beams_;
   std::vector<std::string> names_;

@@ -110,13 +110,5 @@ void DeliberativeComponent::step(Context& ctx) {
   }
 }
 
-void DeliberativeComponent::shutdown() {
-  requests_in_.reset();
-  status_in_.reset();
-  events_in_.reset();
-  nav_in_.reset();
-  plan_out_.reset();
-  events_out_.reset();
-}
 
 }  // namespace devre

@@ -32,14 +32,11 @@ class DeliberativeComponent final : public Component {
   void configure(const ComponentConfig& config) override;
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
-  void shutdown() override;
-  double rate_hz() const override { return rate_hz_; }
 
  private:
   void publish(Context& ctx, const execution_core::Replan& r);
   execution_core::Point3 where() const;
 
-  double rate_hz_ = 2.0;
   bool plan_at_start_ = true, planned_at_start_ = false;
   std::string goto_behavior_ = "goto";
   execution_core::CostModel cost_;

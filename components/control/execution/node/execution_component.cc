@@ -120,14 +120,5 @@ void ExecutionComponent::step(Context& ctx) {
   status_out_.write(st);
 }
 
-void ExecutionComponent::shutdown() {
-  events_in_.reset();
-  plans_in_.reset();
-  requests_in_.reset();
-  nav_in_.reset();
-  commands_out_.reset();
-  status_out_.reset();
-  events_out_.reset();
-}
 
 }  // namespace devre

@@ -31,13 +31,10 @@ class ExecutionComponent final : public Component {
   void configure(const ComponentConfig& config) override;
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
-  void shutdown() override;
-  double rate_hz() const override { return rate_hz_; }
 
  private:
   void apply(Context& ctx, const execution_core::Step& step);
 
-  double rate_hz_ = 10.0;
   bool autostart_ = true, autostarted_ = false;
   std::optional<execution_core::Mission> mission_;
   std::optional<execution_core::Executor> executor_;

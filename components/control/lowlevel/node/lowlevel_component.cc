@@ -84,11 +84,5 @@ void LowLevelComponent::deactivate(Context& ctx) {
   if (core_) command(core_->stop());  // stop before leaving
 }
 
-void LowLevelComponent::shutdown() {
-  setpoint_in_.reset();
-  nav_in_.reset();
-  teleop_in_.reset();
-  out_.reset();
-}
 
 }  // namespace devre

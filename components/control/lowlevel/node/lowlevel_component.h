@@ -40,13 +40,10 @@ class LowLevelComponent final : public Component {
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
   void deactivate(Context& ctx) override;
-  void shutdown() override;
-  double rate_hz() const override { return rate_hz_; }
 
  private:
   void command(const Eigen::VectorXd& omega);
 
-  double rate_hz_ = 20.0;
   lowlevel_core::LowLevelParams params_;
   std::optional<lowlevel_core::LowLevel> core_;  // made afresh at every activation
   std::optional<control::Setpoint> setpoint_;

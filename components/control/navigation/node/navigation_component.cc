@@ -195,14 +195,5 @@ void NavigationComponent::step(Context& ctx) {
   state_out_.write_stamped(out, now);
 }
 
-void NavigationComponent::shutdown() {
-  compass_in_.reset();
-  speed_in_.reset();
-  depth_in_.reset();
-  calibration_in_.reset();
-  thrusters_in_.reset();
-  state_out_.reset();
-  calibration_out_.reset();
-}
 
 }  // namespace devre

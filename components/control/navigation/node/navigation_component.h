@@ -38,13 +38,10 @@ class NavigationComponent final : public Component {
   void configure(const ComponentConfig& config) override;
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
-  void shutdown() override;
-  double rate_hz() const override { return rate_hz_; }
 
  private:
   void publish_calibration(Context& ctx);
 
-  double rate_hz_ = 20.0;
   nav_core::NavigatorConfig config_;
   std::optional<std::array<double, 2>> initial_position_m_;  // nullopt: (0, 0)
   std::optional<nav_core::Navigator> navigator_;

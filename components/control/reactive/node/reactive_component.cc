@@ -296,14 +296,6 @@ void ReactiveComponent::shutdown() {
     passed += gate.passed();
   }
   if (held > 0) spdlog::info("reactive: held back {} sonar echoes as multipath glitches, {} passed", held, passed);
-  nav_in_.reset();
-  commands_in_.reset();
-  setpoint_out_.reset();
-  status_out_.reset();
-  events_out_.reset();
-  sonar_in_.reset();
-  teleop_in_.reset();
-  bottle_in_.reset();
 }
 
 }  // namespace devre

@@ -59,7 +59,6 @@ class ReactiveComponent final : public Component {
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
   void shutdown() override;
-  double rate_hz() const override { return rate_hz_; }
 
  private:
   void apply(Context& ctx, const control::BehaviorCommand& command);
@@ -71,7 +70,6 @@ class ReactiveComponent final : public Component {
     std::vector<std::string> enable, disable;
   };
 
-  double rate_hz_ = 10.0;
   std::vector<reactive_core::BehaviorConfig> configs_;
   std::vector<reactive_core::Behavior> behaviors_;
   std::optional<nav::NavState> nav_;

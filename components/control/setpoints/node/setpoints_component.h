@@ -21,11 +21,8 @@ class SetpointsComponent final : public Component {
   void configure(const ComponentConfig& config) override;
   void activate(Context& ctx) override;
   void step(Context& ctx) override;
-  void shutdown() override { out_.reset(); }
-  double rate_hz() const override { return rate_hz_; }
 
  private:
-  double rate_hz_ = 5.0;
   std::optional<setpoints_core::Schedule> schedule_;
   std::int64_t start_ns_ = 0;
   Writer<control::Setpoint> out_;

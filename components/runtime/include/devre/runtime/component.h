@@ -40,8 +40,11 @@ class Component {
   virtual void step(Context& ctx) = 0;
   virtual void deactivate(Context& ctx) { (void)ctx; }
   virtual void shutdown() {}
-  // Loop rate [Hz]; fixed after configure().
-  virtual double rate_hz() const = 0;
+  // Loop rate [Hz]; fixed after configure(), which sets rate_hz_ (or overrides this).
+  virtual double rate_hz() const { return rate_hz_; }
+
+ protected:
+  double rate_hz_ = 10.0;
 };
 
 // Per-component counters, the latest error and the latest rejection, published on

@@ -71,6 +71,7 @@ struct WriterSeq {
   bool tracked = true;  // false: not part of lockstep (heartbeats)
   // The DDS writer; the participant may replace it before the first tick (Participant::relax).
   std::atomic<eprosima::fastdds::dds::DataWriter*> dds{nullptr};
+  std::atomic<bool> released{false};  // the participant deleted it (release_endpoints)
 };
 
 namespace detail {
@@ -80,6 +81,7 @@ class InboxBase {
   virtual ~InboxBase() = default;
   // The DDS reader this inbox listens to; the participant may replace it before the first tick.
   std::atomic<eprosima::fastdds::dds::DataReader*> dds_reader{nullptr};
+  std::atomic<bool> released{false};  // the participant deleted its reader (release_endpoints)
   virtual const std::string& topic() const = 0;
   virtual bool tracked() const = 0;  // keeps per-writer sequence numbers (typed samples)
   virtual std::size_t matched() const = 0;
@@ -203,6 +205,11 @@ class Participant {
   // Deletes the DDS entity of a writer or reader and forgets it.
   void forget_writer(const std::shared_ptr<WriterSeq>& writer);
   void forget_reader(detail::InboxBase* inbox);
+  // Deletes every typed writer and reader made on this participant and leaves their handles
+  // (Writer<T>, Reader<T>) inert: their reset() and destructors no longer touch the participant,
+  // so a component need not release its endpoints itself. The host calls it after a component's
+  // shutdown(); the destructor does too.
+  void release_endpoints();
   eprosima::fastdds::dds::DataWriterQos writer_qos(const TopicInfo& topic);
   eprosima::fastdds::dds::DataReaderQos reader_qos(const TopicInfo& topic, bool best_effort = false);
 

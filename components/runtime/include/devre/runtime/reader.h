@@ -231,7 +231,7 @@ class Reader {
   std::int32_t alive_writers() const { return inbox_->alive_writers(); }
 
   void reset() {
-    if (inbox_ != nullptr) participant_->forget_reader(inbox_.get());
+    if (inbox_ != nullptr && !inbox_->released.load()) participant_->forget_reader(inbox_.get());
     inbox_.reset();
   }
 

@@ -52,7 +52,7 @@ class Writer {
   std::size_t matched() const;
 
   void reset() {
-    if (seq_ != nullptr) participant_->forget_writer(seq_);
+    if (seq_ != nullptr && !seq_->released.load()) participant_->forget_writer(seq_);
     seq_.reset();
   }
 
