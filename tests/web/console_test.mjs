@@ -379,10 +379,17 @@ try {
       `thrust ${moving ? `${seconds(moving.t - tHold)} after the deadman` : "never"}; zero ${zero ? `${seconds(zero.t - tLet)} after it was let go` : "not within 3 s"}`);
   }
 
-  // --- the XY view: the vehicle where nav/state says (it has moved and turned under teleop)
+  // --- the XY view: the vehicle where nav/state says (it has moved and turned under teleop). The
+  // position is read, then the view screenshotted: the vehicle must have come to rest first (it
+  // coasts after the gamepad's thrust), or the hull may have moved off the pixel meanwhile.
   {
     await page.locator("[data-testid=xy-fit]").click();
-    await sleep(300);
+    await eventually(() => {
+      const n = latest(T.navState);
+      return n && Math.abs(n.msg.speed_mps) < 0.02 && Math.abs(n.msg.yaw_rate_degps) < 0.5;
+    }, 20000);
+    // Two frames drawn after the fit: the view's state below is the fitted one.
+    await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
     const { xy, nav } = await page.evaluate((topic) => ({ xy: window.devre.xy, nav: window.devre.latest[topic] }), T.navState);
     const node = latest(T.navState).msg;
     const v = xy.vehicle;

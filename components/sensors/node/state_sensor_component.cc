@@ -49,6 +49,7 @@ hardware::DeviceKind device_kind(StateSensorComponent::Kind kind) {
 
 void StateSensorComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
+  name_ = config.name;
   const Defaults d = defaults_for(kind_, config.name);
   const std::string mean_key = std::string("error_mean_") + d.unit;
   const std::string sigma_key = std::string("error_sigma_") + d.unit;
@@ -133,6 +134,7 @@ void StateSensorComponent::publish_real(Context& ctx) {
   const bool real = source_->mode() == SourceMode::kReal;
   for (const auto& m : driver_->take()) {
     if (!real) continue;  // the device goes on talking; only the source in force is published
+    if (!in_order(m.stamp_ns, /*real=*/true)) continue;
     real_out_.write(m.value, m.stamp_ns);
     awaiting_real_ = false;
     if (stale_reported_) {  // the virtual twin's complaint (no sim/state) is no longer the point
@@ -199,7 +201,20 @@ void StateSensorComponent::publish(Context& ctx, const sim::State& st) {
     case Kind::kDepth: value = sensors_core::pressure_bar(hydro_, st.position_E_m().z() + error_->sample()); break;
     case Kind::kBottle: value = bottle_->bottle_bar() + error_->sample(); break;
   }
-  virtual_out_.write(value, stamp);
+  if (in_order(stamp, /*real=*/false)) virtual_out_.write(value, stamp);
+}
+
+bool StateSensorComponent::in_order(std::int64_t stamp_ns, bool real) {
+  // Across a swap the twins' stamps interleave (the device's at arrival, the virtual twin's at the
+  // simulated instant): a sample of one twin stamped before the other twin's last is an instant
+  // the other already covered, and goes nowhere, so that the device's samples stay in time order
+  // on its topic.
+  if (stamp_ns <= (real ? last_virtual_ns_ : last_real_ns_)) {
+    ++out_of_order_;
+    return false;
+  }
+  (real ? last_real_ns_ : last_virtual_ns_) = stamp_ns;
+  return true;
 }
 
 void StateSensorComponent::Output::open(Context& ctx, Kind kind, common::Source source) {
@@ -242,14 +257,11 @@ void StateSensorComponent::Output::write(double value, std::int64_t stamp_ns) {
   }
 }
 
-void StateSensorComponent::Output::reset() {
-  compass_.reset();
-  speed_.reset();
-  depth_.reset();
-  bottle_.reset();
-}
-
 void StateSensorComponent::shutdown() {
+  if (out_of_order_ > 0) {
+    spdlog::info("{}: {} samples of one twin dropped at a swap (stamped before the other's last)", name_,
+                 out_of_order_);
+  }
   if (driver_) driver_->stop();
   driver_.reset();
 }

@@ -28,6 +28,8 @@
 // port is opened when the sensor is first real and kept open after; on a swap to real the
 // virtual twin goes on until the device's first sample (no gap longer than one period).
 
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -53,6 +55,7 @@ class StateSensorComponent final : public Component {
 
  private:
   void publish(Context& ctx, const sim::State& state);
+  bool in_order(std::int64_t stamp_ns, bool real);  // later than the other twin's last sample
   void publish_real(Context& ctx);
   void follow_sources(Context& ctx);
 
@@ -64,6 +67,7 @@ class StateSensorComponent final : public Component {
   double hull_volume_m3_ = 0.0, bottle_volume_m3_ = 0.0, initial_bottle_bar_ = 0.0;
   std::uint64_t seed_ = 0;
 
+  std::string name_;
   std::optional<sensors_core::ErrorSource> error_;
   std::optional<sensors_core::BottleModel> bottle_;
   std::optional<SourceFollower> source_;
@@ -75,7 +79,6 @@ class StateSensorComponent final : public Component {
    public:
     void open(Context& ctx, Kind kind, common::Source source);
     void write(double value, std::int64_t stamp_ns);
-    void reset();
 
    private:
     Kind kind_ = Kind::kCompass;
@@ -90,6 +93,10 @@ class StateSensorComponent final : public Component {
   std::unique_ptr<SensorDriver> driver_;
   Output real_out_;
   bool awaiting_real_ = false;  // switched from virtual to real, no device sample yet
+  // The stamps of each twin's last published sample, and the samples dropped at swaps.
+  std::int64_t last_real_ns_ = std::numeric_limits<std::int64_t>::min();
+  std::int64_t last_virtual_ns_ = std::numeric_limits<std::int64_t>::min();
+  std::uint64_t out_of_order_ = 0;
   std::int64_t next_publish_ns_ = 0;
   std::int64_t period_ns_ = 0;
   std::int64_t activated_ns_ = 0;
