@@ -134,7 +134,14 @@ void StateSensorComponent::publish_real(Context& ctx) {
   const bool real = source_->mode() == SourceMode::kReal;
   for (const auto& m : driver_->take()) {
     if (!real) continue;  // the device goes on talking; only the source in force is published
-    if (!in_order(m.stamp_ns, /*real=*/true)) continue;
+    // Bridging a swap to real, the virtual twin may already have covered the instant of a device
+    // sample that arrived just before it went out: that sample goes nowhere (counted), so that
+    // the device's samples stay in time order on its topic.
+    if (m.stamp_ns <= last_virtual_ns_) {
+      ++out_of_order_;
+      continue;
+    }
+    last_real_ns_ = m.stamp_ns;
     real_out_.write(m.value, m.stamp_ns);
     awaiting_real_ = false;
     if (stale_reported_) {  // the virtual twin's complaint (no sim/state) is no longer the point
@@ -183,7 +190,7 @@ void StateSensorComponent::step(Context& ctx) {
 
 void StateSensorComponent::publish(Context& ctx, const sim::State& st) {
   (void)ctx;
-  const std::int64_t stamp = st.header().stamp_ns();  // measured at the simulated instant
+  std::int64_t stamp = st.header().stamp_ns();  // measured at the simulated instant
   double value = 0.0;
   switch (kind_) {
     case Kind::kCompass:
@@ -201,20 +208,15 @@ void StateSensorComponent::publish(Context& ctx, const sim::State& st) {
     case Kind::kDepth: value = sensors_core::pressure_bar(hydro_, st.position_E_m().z() + error_->sample()); break;
     case Kind::kBottle: value = bottle_->bottle_bar() + error_->sample(); break;
   }
-  if (in_order(stamp, /*real=*/false)) virtual_out_.write(value, stamp);
-}
-
-bool StateSensorComponent::in_order(std::int64_t stamp_ns, bool real) {
-  // Across a swap the twins' stamps interleave (the device's at arrival, the virtual twin's at the
-  // simulated instant): a sample of one twin stamped before the other twin's last is an instant
-  // the other already covered, and goes nowhere, so that the device's samples stay in time order
-  // on its topic.
-  if (stamp_ns <= (real ? last_virtual_ns_ : last_real_ns_)) {
+  // At a swap to virtual the simulated instant may lag the device's last arrival stamp (by up to a
+  // dynamics period): the first virtual samples are stamped just after it, keeping time order
+  // without a gap.
+  if (stamp <= last_real_ns_) {
+    stamp = last_real_ns_ + 1;
     ++out_of_order_;
-    return false;
   }
-  (real ? last_real_ns_ : last_virtual_ns_) = stamp_ns;
-  return true;
+  last_virtual_ns_ = stamp;
+  virtual_out_.write(value, stamp);
 }
 
 void StateSensorComponent::Output::open(Context& ctx, Kind kind, common::Source source) {
@@ -259,7 +261,7 @@ void StateSensorComponent::Output::write(double value, std::int64_t stamp_ns) {
 
 void StateSensorComponent::shutdown() {
   if (out_of_order_ > 0) {
-    spdlog::info("{}: {} samples of one twin dropped at a swap (stamped before the other's last)", name_,
+    spdlog::info("{}: {} samples dropped or restamped at a swap to keep the twins' stamps in order", name_,
                  out_of_order_);
   }
   if (driver_) driver_->stop();

@@ -55,7 +55,6 @@ class StateSensorComponent final : public Component {
 
  private:
   void publish(Context& ctx, const sim::State& state);
-  bool in_order(std::int64_t stamp_ns, bool real);  // later than the other twin's last sample
   void publish_real(Context& ctx);
   void follow_sources(Context& ctx);
 
@@ -93,7 +92,7 @@ class StateSensorComponent final : public Component {
   std::unique_ptr<SensorDriver> driver_;
   Output real_out_;
   bool awaiting_real_ = false;  // switched from virtual to real, no device sample yet
-  // The stamps of each twin's last published sample, and the samples dropped at swaps.
+  // The stamps of each twin's last published sample, and the samples dropped or restamped at swaps.
   std::int64_t last_real_ns_ = std::numeric_limits<std::int64_t>::min();
   std::int64_t last_virtual_ns_ = std::numeric_limits<std::int64_t>::min();
   std::uint64_t out_of_order_ = 0;
