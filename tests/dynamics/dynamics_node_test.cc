@@ -8,9 +8,9 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "eventually.h"
+#include "lockstep_run.h"
 #include "scenario_host.h"
 
 namespace devre {
@@ -22,101 +22,98 @@ const std::filesystem::path kScenario = std::filesystem::path(DEVRE_SOURCE_DIR) 
 
 using test::last_of;
 
-class VehicleNodes : public test::ScenarioHostTest {
- protected:
-  VehicleNodes() : ScenarioHostTest("scenarios/thruster_test.yaml", 0.2) {}
-};
-
-TEST_F(VehicleNodes, SurgeCommandMovesTheVehicleNorth) {
-  Participant p(kDomain, "test-lowlevel");
-  auto cmd = p.writer(topics::kThrusterCommand, {common::SOURCE_REAL, "lowlevel"});
-  auto state = p.reader(topics::kSimState, 64);
-  auto applied = p.reader(topics::kSimThrusters, 256);
-  const auto start = last_of(state);
-  for (int i = 0; i < 100; ++i) {  // 5 s at 20 Hz
-    actuators::ThrusterCommand c;
-    c.omega_radps({150.0, 150.0, 0.0, 0.0});
-    cmd.write(c);
-    std::this_thread::sleep_for(50ms);
-  }
-  const auto s = last_of(state);
+// 20 Hz, as lowlevel: the probe plays the low level and reads what the vehicle does.
+TEST(VehicleNodes, SurgeCommandMovesTheVehicleNorth) {
+  test::LockstepRun run("scenarios/thruster_test.yaml", 0.2);
+  Writer<actuators::ThrusterCommand> cmd;
+  Reader<sim::State> state;
+  Reader<sim::AppliedThrusters> applied;
+  std::optional<sim::State> s;
+  std::optional<sim::AppliedThrusters> a;
+  run.probe(
+      20.0,
+      [&](Context& ctx) {
+        cmd = ctx.bus().writer(topics::kThrusterCommand, {common::SOURCE_REAL, "lowlevel"});
+        state = ctx.bus().reader(topics::kSimState, 64);
+        applied = ctx.bus().reader(topics::kSimThrusters, 256);
+      },
+      [&](Context&, std::uint64_t) {
+        actuators::ThrusterCommand c;
+        c.omega_radps({150.0, 150.0, 0.0, 0.0});
+        cmd.write(c);
+        s = last_of(state);
+        a = last_of(applied);
+      });
+  ASSERT_TRUE(run.run(5.0));
   ASSERT_TRUE(s.has_value());
   EXPECT_GT(s->position_E_m().x(), 1.0) << "5 s of 2 x 56 N surge";
   EXPECT_GT(s->linear_velocity_G_mps().x(), 0.5);
   EXPECT_LT(std::abs(s->position_E_m().y()), 0.2) << "equal thrust: no turn";
   EXPECT_LT(std::abs(s->orientation().yaw_rad()), 0.05);
-  const auto a = last_of(applied);
   ASSERT_TRUE(a.has_value());
   EXPECT_NEAR(a->omega_radps()[0], 150.0, 1e-9);
   EXPECT_EQ(a->header().source(), common::SOURCE_VIRTUAL);
 }
 
-TEST_F(VehicleNodes, BadSetPointsAreRejectedAndSilenceStopsThePropellers) {
-  Participant p(kDomain, "test-bad-lowlevel");
-  auto cmd = p.writer(topics::kThrusterCommand, {common::SOURCE_REAL, "lowlevel"});
-  auto applied = p.reader(topics::kSimThrusters, 256);
-  auto health = p.reader(topics::kHealth, 512);
-  for (int i = 0; i < 20; ++i) {
-    actuators::ThrusterCommand c;
-    c.omega_radps({i % 2 == 0 ? std::nan("") : 100.0, 100.0, 0.0, 0.0});
-    cmd.write(c);
-    actuators::ThrusterCommand wrong;
-    wrong.omega_radps({1.0, 2.0});  // two entries for four thrusters
-    cmd.write(wrong);
-    std::this_thread::sleep_for(50ms);
-  }
-  for (const auto& a : applied.take()) {
+// One second of bad set points (every other one NaN, and each followed by one of the wrong size),
+// then silence: the bad are rejected and counted, never applied; after the 0.25 s timeout and the
+// slew to zero the propellers are still and the thrusters say why.
+TEST(VehicleNodes, BadSetPointsAreRejectedAndSilenceStopsThePropellers) {
+  test::LockstepRun run("scenarios/thruster_test.yaml", 0.2);
+  Writer<actuators::ThrusterCommand> cmd;
+  Reader<sim::AppliedThrusters> applied;
+  std::vector<sim::AppliedThrusters> all;
+  run.probe(
+      20.0,
+      [&](Context& ctx) {
+        cmd = ctx.bus().writer(topics::kThrusterCommand, {common::SOURCE_REAL, "lowlevel"});
+        applied = ctx.bus().reader(topics::kSimThrusters, 256);
+      },
+      [&](Context&, std::uint64_t k) {
+        if (k < 20) {
+          actuators::ThrusterCommand c;
+          c.omega_radps({k % 2 == 0 ? std::nan("") : 100.0, 100.0, 0.0, 0.0});
+          cmd.write(c);
+          actuators::ThrusterCommand wrong;
+          wrong.omega_radps({1.0, 2.0});  // two entries for four thrusters
+          cmd.write(wrong);
+        }
+        for (auto& x : applied.take()) all.push_back(std::move(x));
+      });
+  ASSERT_TRUE(run.run(2.0));
+  ASSERT_FALSE(all.empty());
+  for (const auto& a : all) {
     for (double w : a.omega_radps()) EXPECT_TRUE(std::isfinite(w));
   }
-  std::this_thread::sleep_for(1s);  // silence: more than the 0.25 s timeout and a slew to zero
-  const auto a = last_of(applied);
-  ASSERT_TRUE(a.has_value());
-  for (double w : a->omega_radps()) EXPECT_EQ(w, 0.0);
-  std::uint64_t rejected = 0;
-  std::string why;
-  system::ComponentState state = system::STATE_ACTIVE;
-  for (const auto& h : health.take()) {
-    if (h.header().source_id() != "thrusters") continue;
-    rejected = h.rejected();
-    why = h.last_error();
-    state = h.state();
-  }
-  EXPECT_GE(rejected, 20u) << "10 NaN and 20 wrongly sized set points";
-  EXPECT_EQ(state, system::STATE_FAULT);
-  EXPECT_NE(why.find("set points stopped"), std::string::npos) << why;
+  for (double w : all.back().omega_radps()) EXPECT_EQ(w, 0.0);
+  const HealthBook& thrusters = run.health("thrusters");
+  EXPECT_EQ(thrusters.rejected(), 30u) << "10 NaN and 20 wrongly sized set points";
+  EXPECT_TRUE(thrusters.fault());
+  EXPECT_NE(thrusters.last_error().find("set points stopped"), std::string::npos) << thrusters.last_error();
 }
 
 // A model that diverges (tests/data/vehicles/unstable.yaml: a heave damping far too stiff for
 // its RK4 step; commands cannot do it, the model clamps them to the propellers' limits) puts the
 // dynamics in FAULT for good, with why, and it publishes no more states: never one that is not
 // finite.
-class DivergingNodes : public test::ScenarioHostTest {
- protected:
-  DivergingNodes() : ScenarioHostTest("tests/data/scenarios/diverging.yaml", 0.2) {}
-};
-
-TEST_F(DivergingNodes, ADivergingModelIsAFaultAndStopsPublishing) {
-  Participant p(kDomain, "test-observer");
-  auto state = p.reader(topics::kSimState, 4096);
-  auto health = p.reader(topics::kHealth, 1024);
-  std::optional<system::Health> dyn;
-  ASSERT_TRUE(test::eventually([&] {
-    for (auto& h : health.take()) {
-      if (h.header().source_id() == "dynamics") dyn = h;
-    }
-    return dyn && dyn->state() == system::STATE_FAULT;
-  }));
-  EXPECT_NE(dyn->last_error().find("the model diverged"), std::string::npos) << dyn->last_error();
-  EXPECT_EQ(dyn->errors(), 1u) << "reported once, not at every tick";
-  state.take();
-  std::this_thread::sleep_for(500ms);  // the stimulus: 10 periods of the 20 Hz dynamics
-  EXPECT_TRUE(state.take().empty()) << "states after the divergence";
-  EXPECT_EQ(p.counters().rejected.load(), 0u) << "no state that is not finite ever went out";
-  for (auto& h : health.take()) {
-    if (h.header().source_id() == "dynamics") {
-      EXPECT_EQ(h.state(), system::STATE_FAULT) << "FAULT for good";
-    }
-  }
+TEST(DivergingNodes, ADivergingModelIsAFaultAndStopsPublishing) {
+  test::LockstepRun run("tests/data/scenarios/diverging.yaml", 0.2);
+  Reader<sim::State> state;
+  std::int64_t last_state_ns = -1;
+  std::uint64_t probe_rejected = 0;
+  run.probe(
+      20.0, [&](Context& ctx) { state = ctx.bus().reader(topics::kSimState, 4096); },
+      [&](Context& ctx, std::uint64_t) {
+        if (!state.take().empty()) last_state_ns = ctx.now_ns();
+        probe_rejected = ctx.bus().counters().rejected.load();
+      });
+  ASSERT_TRUE(run.run(5.0));
+  const HealthBook& dyn = run.health("dynamics");
+  EXPECT_TRUE(dyn.failed());
+  EXPECT_NE(dyn.last_error().find("the model diverged"), std::string::npos) << dyn.last_error();
+  EXPECT_EQ(dyn.errors(), 1u) << "reported once, not at every tick";
+  EXPECT_LT(last_state_ns, s_to_ns(4.5)) << "states after the divergence: the last seen at " << ns_to_s(last_state_ns);
+  EXPECT_EQ(probe_rejected, 0u) << "no state that is not finite ever went out";
 }
 
 // The sea (components.dynamics.disturbance) moves a vehicle that nothing drives: its yaw moment of

@@ -5,12 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <atomic>
 #include <map>
 #include <set>
 #include <thread>
 
 #include "devre/runtime/sources.h"
 #include "eventually.h"
+#include "lockstep_run.h"
 #include "scenario_host.h"
 
 namespace devre {
@@ -19,18 +21,25 @@ namespace {
 using namespace std::chrono_literals;
 const int kDomain = std::stoi(test::domain());
 
-// Publishes a constant sim/state at 50 Hz from its own participant.
+constexpr const char* kScenario = "tests/data/scenarios/sensors_virtual.yaml";
+
+// The truth the virtual sensors measure: a constant sim/state, written by the probe at each step.
+void write_truth(Writer<sim::State>& out) {
+  sim::State s;
+  s.orientation().yaw_rad(1.0);
+  s.position_E_m().z(2.0);
+  s.linear_velocity_G_mps().x(0.5);
+  out.write(s);
+}
+
+// For the real-time test of `devre source`: the same truth at 50 Hz from a thread of its own.
 class TruthPublisher {
  public:
   TruthPublisher() : bus_(kDomain, "truth"), writer_(bus_.writer(topics::kSimState, {common::SOURCE_VIRTUAL, "dynamics"})) {
     thread_ = std::thread([this] {
       while (!stop_) {
-        sim::State s;
-        s.orientation().yaw_rad(1.0);
-        s.position_E_m().z(2.0);
-        s.linear_velocity_G_mps().x(0.5);
-        writer_.write(s);
-        std::this_thread::sleep_for(20ms);
+        write_truth(writer_);
+        std::this_thread::sleep_for(20ms);  // the stimulus's period, on the wall clock
       }
     });
   }
@@ -46,9 +55,9 @@ class TruthPublisher {
   std::thread thread_;
 };
 
-class SensorsTest : public test::ScenarioHostTest {
+class SensorsCli : public test::ScenarioHostTest {
  protected:
-  SensorsTest() : ScenarioHostTest("tests/data/scenarios/sensors_virtual.yaml") {}
+  SensorsCli() : ScenarioHostTest(kScenario) {}
 };
 
 template <typename T>
@@ -58,25 +67,46 @@ std::map<std::string, std::vector<T>> by_source(std::vector<T> samples) {
   return out;
 }
 
-TEST_F(SensorsTest, EverySensorPublishesOnItsTopicMarkedVirtual) {
-  TruthPublisher truth;
-  Participant probe(kDomain, "probe");
-  auto compass = probe.reader(topics::kCompass, 1024);
-  auto speed = probe.reader(topics::kWaterSpeed, 1024);
-  auto depth = probe.reader(topics::kDepthPressure, 1024);
-  auto bottle = probe.reader(topics::kBottlePressure, 1024);
-  auto sources = probe.reader(topics::kSources, 16);
-  // Until every sensor has been heard, each compass more than 20 times (20 Hz, about a second).
-  const auto c = by_source(test::collect(compass, [](const auto& all) {
-    const auto m = by_source(all);
-    return m.count("compass1") && m.count("compass2") && m.at("compass1").size() > 20 && m.at("compass2").size() > 20;
-  }));
-  const auto v = by_source(test::collect(speed, [](const auto& all) {
-    const auto m = by_source(all);
-    return m.count("speed1") && m.count("speed2");
-  }));
-  const auto d = test::collect(depth, [](const auto& all) { return !all.empty(); });
-  const auto b = test::collect(bottle, [](const auto& all) { return !all.empty(); });
+template <typename T>
+void drain(Reader<T>& reader, std::vector<T>& into) {
+  for (auto& x : reader.take()) into.push_back(std::move(x));
+}
+
+// 2 s of a constant truth at 50 Hz: every sensor heard, each compass 40 times at 20 Hz.
+TEST(SensorsTest, EverySensorPublishesOnItsTopicMarkedVirtual) {
+  test::LockstepRun run(kScenario);
+  Writer<sim::State> truth;
+  Reader<sensors::Heading> compass;
+  Reader<sensors::WaterSpeed> speed;
+  Reader<sensors::Pressure> depth;
+  Reader<sensors::BottlePressure> bottle;
+  Reader<system::SourceSelection> sources;
+  std::vector<sensors::Heading> compass_all;
+  std::vector<sensors::WaterSpeed> speed_all;
+  std::vector<sensors::Pressure> d;
+  std::vector<sensors::BottlePressure> b;
+  std::vector<system::SourceSelection> sel;
+  run.probe(
+      50.0,
+      [&](Context& ctx) {
+        truth = ctx.bus().writer(topics::kSimState, {common::SOURCE_VIRTUAL, "dynamics"});
+        compass = ctx.bus().reader(topics::kCompass, 1024);
+        speed = ctx.bus().reader(topics::kWaterSpeed, 1024);
+        depth = ctx.bus().reader(topics::kDepthPressure, 1024);
+        bottle = ctx.bus().reader(topics::kBottlePressure, 1024);
+        sources = ctx.bus().reader(topics::kSources, 16);
+      },
+      [&](Context&, std::uint64_t) {
+        write_truth(truth);
+        drain(compass, compass_all);
+        drain(speed, speed_all);
+        drain(depth, d);
+        drain(bottle, b);
+        drain(sources, sel);
+      });
+  ASSERT_TRUE(run.run(2.0));
+  const auto c = by_source(compass_all);
+  const auto v = by_source(speed_all);
   ASSERT_EQ(c.count("compass1"), 1u);
   ASSERT_EQ(c.count("compass2"), 1u);
   ASSERT_EQ(v.count("speed1"), 1u);
@@ -95,35 +125,42 @@ TEST_F(SensorsTest, EverySensorPublishesOnItsTopicMarkedVirtual) {
   EXPECT_NEAR(d.back().pressure_bar(), 1.01325 + 0.196, 0.02);
   EXPECT_NEAR(b.back().pressure_bar(), 200.0, 0.05);  // constant depth: no air used
   // The keeper published the scenario's selection.
-  const auto sel = sources.take();
   ASSERT_FALSE(sel.empty());
   EXPECT_EQ(sel.back().entries().size(), 6u);
   EXPECT_EQ(sel.back().mode(), "virtual");
 }
 
-TEST_F(SensorsTest, SwitchingOneSensorOffAndOnLeavesTheOthersAlone) {
-  TruthPublisher truth;
-  Participant console(kDomain, "console");
-  auto compass = console.reader(topics::kCompass, 4096);
-  auto selection_writer = console.writer(topics::kSources, {common::SOURCE_REAL, "console"});
-  // Samples flowing and the selection writer matched before the first switch.
-  ASSERT_TRUE(test::eventually([&] { return selection_writer.matched() >= 1 && !compass.take().empty(); }));
-  compass.take();
-
+// compass1 switched off at 0.5 s and on again at 2 s; the run ends at 3.5 s.
+TEST(SensorsTest, SwitchingOneSensorOffAndOnLeavesTheOthersAlone) {
+  test::LockstepRun run(kScenario);
+  Writer<sim::State> truth;
+  Reader<sensors::Heading> compass;
+  Writer<system::SourceSelection> selection_writer;
+  std::vector<sensors::Heading> all;
+  std::int64_t off_at = 0, on_at = 0;
   auto publish = [&](SourceMode compass1_mode) {
-    system::SourceSelection sel = selection_of(*scenario_);
+    system::SourceSelection sel = selection_of(run.scenario());
     for (auto& e : sel.entries()) {
       if (e.device_id() == "compass1") e.mode(to_idl(compass1_mode));
     }
     selection_writer.write(sel);
     return sel.header().stamp_ns();
   };
-
-  const std::int64_t off_at = publish(SourceMode::kOff);
-  std::this_thread::sleep_for(1500ms);
-  const std::int64_t on_at = publish(SourceMode::kVirtual);
-  std::this_thread::sleep_for(1500ms);
-  const auto got = by_source(compass.take());
+  run.probe(
+      50.0,
+      [&](Context& ctx) {
+        truth = ctx.bus().writer(topics::kSimState, {common::SOURCE_VIRTUAL, "dynamics"});
+        compass = ctx.bus().reader(topics::kCompass, 4096);
+        selection_writer = ctx.bus().writer(topics::kSources, {common::SOURCE_REAL, "console"});
+      },
+      [&](Context&, std::uint64_t k) {
+        write_truth(truth);
+        drain(compass, all);
+        if (k == 25) off_at = publish(SourceMode::kOff);
+        if (k == 100) on_at = publish(SourceMode::kVirtual);
+      });
+  ASSERT_TRUE(run.run(3.5));
+  const auto got = by_source(all);
 
   // One sample period (50 ms at 20 Hz) plus delivery for the switch to take effect.
   const std::int64_t grace = 100'000'000;
@@ -143,7 +180,8 @@ TEST_F(SensorsTest, SwitchingOneSensorOffAndOnLeavesTheOthersAlone) {
   EXPECT_GT(c2_during_off, 15u) << "compass2 was disturbed";
 }
 
-TEST_F(SensorsTest, DevreSourceSwitchesFromTheCommandLine) {
+// Real time: `devre source` is a process of its own, on the wall clock.
+TEST_F(SensorsCli, DevreSourceSwitchesFromTheCommandLine) {
   TruthPublisher truth;
   Participant probe(kDomain, "probe2");
   auto speed = probe.reader(topics::kWaterSpeed, 4096);
@@ -156,12 +194,24 @@ TEST_F(SensorsTest, DevreSourceSwitchesFromTheCommandLine) {
   const auto r = test::run({DEVRE_EXECUTABLE, "source", "speed2", "off", "--domain", test::domain()}, 15s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "speed2 -> off\n");
-  std::this_thread::sleep_for(300ms);  // the bound on the switch's latency (real-time behaviour)
-  speed.take();
-  std::this_thread::sleep_for(1s);  // the observation window: speed2 silent, speed1 at 20 Hz
-  const auto got = by_source(speed.take());
-  EXPECT_EQ(got.count("speed2"), 0u);
-  EXPECT_GT(got.at("speed1").size(), 10u);
+  // Real time: from the command's return, speed2 is silent within 300 ms (the switch's latency
+  // bound) while speed1 goes on at 20 Hz. Collected until speed1 has been heard ten times after
+  // that bound.
+  const std::int64_t settled_ns = probe.clock().now_ns() + 300'000'000;
+  const auto got = by_source(test::collect(speed, [&](const auto& all) {
+    std::size_t n = 0;
+    for (const auto& m : all) n += m.header().source_id() == "speed1" && m.header().stamp_ns() > settled_ns ? 1 : 0;
+    return n > 10;
+  }));
+  std::size_t speed1_after = 0, speed2_after = 0;
+  for (const auto& m : got.count("speed1") ? got.at("speed1") : std::vector<sensors::WaterSpeed>{}) {
+    speed1_after += m.header().stamp_ns() > settled_ns ? 1 : 0;
+  }
+  for (const auto& m : got.count("speed2") ? got.at("speed2") : std::vector<sensors::WaterSpeed>{}) {
+    speed2_after += m.header().stamp_ns() > settled_ns ? 1 : 0;
+  }
+  EXPECT_EQ(speed2_after, 0u) << "speed2 published more than 300 ms after it was switched off";
+  EXPECT_GT(speed1_after, 10u);
   // An unknown device is a usage error naming the allowed ones.
   const auto bad = test::run({DEVRE_EXECUTABLE, "source", "sextant", "off", "--domain", test::domain()}, 15s);
   EXPECT_EQ(bad.exit_code, 2);

@@ -8,15 +8,14 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <map>
-#include <mutex>
 #include <set>
-#include <thread>
 
 #include "eventually.h"
+#include "lockstep_run.h"
 #include "scenario_host.h"
 #include "sonar_component.h"
 #include "world/ray_tracer.h"
@@ -27,62 +26,67 @@ namespace devre {
 namespace {
 
 using namespace std::chrono_literals;
-constexpr double kPi = 3.14159265358979323846;
 const std::filesystem::path kSource = DEVRE_SOURCE_DIR;
 
 struct TestPose {
   double x_m, y_m, depth_m, heading_deg;
 };
 
-// Publishes a constant sim/state and, if asked, a constant nav/state at 50 Hz; remembers the
+// The probe's side of a lockstep run: from step `from_k` on, a constant sim/state at 50 Hz or,
+// when a navigation pose is given too, the truth at even steps and nav/state at odd ones (25 Hz
+// each, so that a reading's stamp tells which pose it was measured from); every sonar reading and the newest map it receives, and the
 // stamps of the truth samples it wrote.
-class PosePublisher {
- public:
-  PosePublisher(TestPose truth, std::optional<TestPose> nav)
-      : bus_(std::stoi(test::domain()), "test-poses"),
-        truth_out_(bus_.writer(topics::kSimState, {common::SOURCE_VIRTUAL, "dynamics"})),
-        nav_out_(bus_.writer(topics::kNavState, {common::SOURCE_REAL, "navigation"})) {
-    thread_ = std::thread([this, truth, nav] {
-      while (!stop_) {
-        sim::State s;
-        s.position_E_m().x(truth.x_m);
-        s.position_E_m().y(truth.y_m);
-        s.position_E_m().z(truth.depth_m);
-        s.orientation().yaw_rad(truth.heading_deg * kPi / 180.0);
-        truth_out_.write(s);
-        {
-          std::lock_guard<std::mutex> lock(mutex_);
-          truth_stamps_.insert(s.header().stamp_ns());
-        }
-        if (nav) {
-          nav::NavState n;
-          n.x_m(nav->x_m);
-          n.y_m(nav->y_m);
-          n.depth_m(nav->depth_m);
-          n.heading_deg(nav->heading_deg);
-          nav_out_.write(n);
-        }
-        std::this_thread::sleep_for(20ms);
-      }
-    });
+struct PoseProbe {
+  void attach(test::LockstepRun& run, TestPose truth, std::optional<TestPose> nav, std::uint64_t from_k = 0) {
+    run.probe(
+        50.0,
+        [this](Context& ctx) {
+          truth_out = ctx.bus().writer(topics::kSimState, {common::SOURCE_VIRTUAL, "dynamics"});
+          nav_out = ctx.bus().writer(topics::kNavState, {common::SOURCE_REAL, "navigation"});
+          sonar_in = ctx.bus().reader(topics::kSonar, 4096);
+          maps_in = ctx.bus().reader(topics::kLocalMap, 16);
+        },
+        [this, truth, nav, from_k](Context& ctx, std::uint64_t k) {
+          for (auto& r : sonar_in.take()) sonar.emplace_back(ctx.now_ns(), std::move(r));
+          if (auto m = test::last_of(maps_in)) map = std::move(m);
+          if (before) before(ctx, k);
+          if (k < from_k) return;
+          if (nav && k % 2 == 1) {
+            nav::NavState n;
+            n.x_m(nav->x_m);
+            n.y_m(nav->y_m);
+            n.depth_m(nav->depth_m);
+            n.heading_deg(nav->heading_deg);
+            nav_out.write(n);
+            return;
+          }
+          sim::State s;
+          s.position_E_m().x(truth.x_m);
+          s.position_E_m().y(truth.y_m);
+          s.position_E_m().z(truth.depth_m);
+          s.orientation().yaw_rad(deg_to_rad(truth.heading_deg));
+          truth_out.write(s);
+          truth_stamps.insert(s.header().stamp_ns());
+        });
   }
-  ~PosePublisher() {
-    stop_ = true;
-    thread_.join();
-  }
-  bool published_truth_at(std::int64_t stamp_ns) const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return truth_stamps_.count(stamp_ns) != 0;
+  bool published_truth_at(std::int64_t stamp_ns) const { return truth_stamps.count(stamp_ns) != 0; }
+  // The readings received at or after scenario time t_s.
+  std::vector<sensors::SonarRange> sonar_from(double t_s) const {
+    std::vector<sensors::SonarRange> out;
+    for (const auto& [at_ns, r] : sonar) {
+      if (at_ns >= s_to_ns(t_s)) out.push_back(r);
+    }
+    return out;
   }
 
- private:
-  Participant bus_;
-  Writer<sim::State> truth_out_;
-  Writer<nav::NavState> nav_out_;
-  std::atomic<bool> stop_{false};
-  mutable std::mutex mutex_;
-  std::set<std::int64_t> truth_stamps_;
-  std::thread thread_;
+  std::function<void(Context&, std::uint64_t)> before;  // the test's own work at each step
+  Writer<sim::State> truth_out;
+  Writer<nav::NavState> nav_out;
+  Reader<sensors::SonarRange> sonar_in;
+  Reader<world::LocalMap> maps_in;
+  std::vector<std::pair<std::int64_t, sensors::SonarRange>> sonar;  // (received at, reading)
+  std::optional<world::LocalMap> map;
+  std::set<std::int64_t> truth_stamps;
 };
 
 // GARBI's transducer `index` from the vehicle file, with the sonar's default cone sampling.
@@ -98,7 +102,7 @@ world::SonarReading ideal(std::size_t index, const TestPose& p) {
   static const world::GridTracer tracer(dock.map);
   world::Pose pose;
   pose.r_E_m = Eigen::Vector3d(p.x_m, p.y_m, p.depth_m);
-  pose.theta_rad = Eigen::Vector3d(0.0, 0.0, p.heading_deg * kPi / 180.0);
+  pose.theta_rad = Eigen::Vector3d(0.0, 0.0, deg_to_rad(p.heading_deg));
   return garbi_beam(index).measure(tracer, pose);
 }
 
@@ -134,22 +138,14 @@ void expect_matches(const std::vector<sensors::SonarRange>& list, const world::S
 // Beside the pier (x 39..44, y 12..31), heading east at 3 m: the port transducer looks at its wall.
 constexpr TestPose kBesidePier{35.0, 20.0, 3.0, 90.0};
 
-class SonarVirtualTest : public test::ScenarioHostTest {
- protected:
-  SonarVirtualTest() : ScenarioHostTest("tests/data/scenarios/sonar_virtual.yaml") {}
-};
+constexpr const char* kVirtual = "tests/data/scenarios/sonar_virtual.yaml";
 
-TEST_F(SonarVirtualTest, PortReadsTheDistanceToThePierWithTableOneNoise) {
-  PosePublisher poses(kBesidePier, kBesidePier);
-  Participant probe(domain_id(), "probe");
-  auto sonar = probe.reader(topics::kSonar, 4096);
-  auto maps = probe.reader(topics::kLocalMap, 16);
-  // Discovery: the first readings; then at least 50 of the port transducer's (20 Hz, ~2.5 s).
-  ASSERT_TRUE(test::eventually([&] { return !sonar.take().empty(); }, 10s));
-  const auto got = by_transducer(test::collect(sonar, [](const auto& all) {
-    const auto b = by_transducer(all);
-    return b.size() == 4 && b.count(1) && b.at(1).size() > 50;
-  }));
+TEST(SonarVirtualTest, PortReadsTheDistanceToThePierWithTableOneNoise) {
+  test::LockstepRun run(kVirtual);
+  PoseProbe poses;
+  poses.attach(run, kBesidePier, kBesidePier);
+  ASSERT_TRUE(run.run(4.0));  // 80 readings of each transducer at 20 Hz
+  const auto got = by_transducer(poses.sonar_from(0.0));
 
   // Every transducer of the vehicle file, by index, marked VIRTUAL with the instance's name,
   // carrying its cone, stamped with a pose sample's stamp.
@@ -184,11 +180,7 @@ TEST_F(SonarVirtualTest, PortReadsTheDistanceToThePierWithTableOneNoise) {
   for (const auto& s : got.at(2)) EXPECT_EQ(s.status(), sensors::RANGE_NO_ECHO);
 
   // The mapper: the pier's wall occupied, the water between it and the vehicle free.
-  std::optional<world::LocalMap> map;
-  ASSERT_TRUE(test::eventually([&] {
-    if (auto m = test::last_of(maps)) map = std::move(m);
-    return map.has_value();
-  }));
+  const auto& map = poses.map;
   ASSERT_TRUE(map.has_value());
   EXPECT_EQ(map->size_x(), 400u);
   EXPECT_EQ(map->size_y(), 400u);
@@ -208,52 +200,35 @@ TEST_F(SonarVirtualTest, PortReadsTheDistanceToThePierWithTableOneNoise) {
   EXPECT_EQ(cell(2.0, 20.0), 255);   // beyond them: unknown
 }
 
-TEST_F(SonarVirtualTest, NonFinitePosesAreRejectedAndDoNotStopTheSonar) {
-  Participant probe(domain_id(), "probe-bad");
-  auto sonar = probe.reader(topics::kSonar, 4096);
-  auto health = probe.reader(topics::kHealth, 1024);
-  auto truth = probe.writer(topics::kSimState, {common::SOURCE_VIRTUAL, "dynamics"});
-  ASSERT_TRUE(test::eventually([&] { return truth.matched() > 0 && sonar.matched() > 0; }, 10s));
-  for (int k = 0; k < 20; ++k) {
+// 0-0.4 s: 20 poses that are not finite; 0.4-0.7 s: silence (six sonar periods); from 0.7 s a
+// good pose at 50 Hz.
+TEST(SonarVirtualTest, NonFinitePosesAreRejectedAndDoNotStopTheSonar) {
+  test::LockstepRun run(kVirtual);
+  PoseProbe poses;
+  poses.before = [&](Context&, std::uint64_t k) {
+    if (k >= 20) return;
     sim::State s;
     s.position_E_m().x(std::nan(""));
-    truth.write(s);
-    std::this_thread::sleep_for(20ms);
-  }
-  std::this_thread::sleep_for(300ms);  // the observation window: six sonar periods of silence
-  EXPECT_TRUE(sonar.take().empty()) << "published from a non-finite pose";
-  std::map<unsigned, std::vector<sensors::SonarRange>> after;
-  {
-    PosePublisher poses(kBesidePier, std::nullopt);
-    after = by_transducer(test::collect(sonar, [](const auto& all) {
-      const auto b = by_transducer(all);
-      return b.count(1) && b.at(1).size() > 10;
-    }));
-  }
+    poses.truth_out.write(s);
+  };
+  poses.attach(run, kBesidePier, std::nullopt, 35);
+  ASSERT_TRUE(run.run(2.0));
+  std::size_t before_good = 0;
+  for (const auto& [at_ns, r] : poses.sonar) before_good += at_ns <= s_to_ns(0.7) ? 1 : 0;
+  EXPECT_EQ(before_good, 0u) << "published from a non-finite pose";
+  const auto after = by_transducer(poses.sonar_from(0.7));
   EXPECT_GT(after.count(1) != 0 ? after.at(1).size() : 0u, 10u) << "the sonar stopped after bad input";
-  std::uint64_t rejected = 0;
-  for (const auto& h : health.take()) {
-    if (h.header().source_id() == "sonar") rejected = std::max<std::uint64_t>(rejected, h.rejected());
-  }
-  EXPECT_GE(rejected, 15u);
+  EXPECT_EQ(run.health("sonar").rejected(), 20u) << run.health("sonar").last_reject();
 }
 
-class SonarHybridTest : public test::ScenarioHostTest {
- protected:
-  SonarHybridTest() : ScenarioHostTest("tests/data/scenarios/sonar_hybrid.yaml") {}
-};
-
-TEST_F(SonarHybridTest, ReadingsFollowTheNavigationPoseNotTheTruth) {
+TEST(SonarHybridTest, ReadingsFollowTheNavigationPoseNotTheTruth) {
   // The navigation estimate puts the vehicle 2 m closer to the pier than the truth does.
   const TestPose nav{37.0, 20.0, 3.0, 90.0};
-  PosePublisher poses(kBesidePier, nav);
-  Participant probe(domain_id(), "probe-hybrid");
-  auto sonar = probe.reader(topics::kSonar, 4096);
-  ASSERT_TRUE(test::eventually([&] { return !sonar.take().empty(); }, 10s));
-  const auto got = by_transducer(test::collect(sonar, [](const auto& all) {
-    const auto b = by_transducer(all);
-    return b.count(1) && b.at(1).size() > 40;
-  }));
+  test::LockstepRun run("tests/data/scenarios/sonar_hybrid.yaml");
+  PoseProbe poses;
+  poses.attach(run, kBesidePier, nav);
+  ASSERT_TRUE(run.run(3.0));
+  const auto got = by_transducer(poses.sonar_from(0.0));
   ASSERT_EQ(got.count(1), 1u);
   const world::SonarReading from_nav = ideal(1, nav);
   const world::SonarReading from_truth = ideal(1, kBesidePier);

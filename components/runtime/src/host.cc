@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <stdexcept>
 
 #include "host_internal.h"
 
@@ -86,6 +87,13 @@ std::vector<ComponentHost::StepProfile> ComponentHost::profile() const {
     out.push_back({slot->config->name, slot->steps, std::chrono::duration<double>(slot->step_time).count()});
   }
   return out;
+}
+
+const HealthBook& ComponentHost::health(const std::string& name) const {
+  for (const auto& slot : slots_) {
+    if (slot->config->name == name) return slot->book;
+  }
+  throw std::out_of_range("this host runs no component named '" + name + "'");
 }
 
 std::int64_t ComponentHost::scenario_ns() const { return clock_->now_ns() - clock_->epoch_ns(); }

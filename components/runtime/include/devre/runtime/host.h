@@ -86,6 +86,9 @@ class ComponentHost {
     double wall_s;
   };
   std::vector<StepProfile> profile() const;
+  // A hosted component's counters and latest error (its heartbeat's content), by instance name;
+  // throws std::out_of_range for a name this host does not run. Final once join() returned.
+  const HealthBook& health(const std::string& name) const;
 
  private:
   struct Slot;
