@@ -148,9 +148,9 @@ Action add_record(CLI::App& app) {
       wakeup.wait_until(std::min(end, clock::now() + std::chrono::milliseconds(50)));
       for (const auto& [topic, type] : foreign.take()) {
         if (!std::regex_match(topic, include) || std::regex_match(topic, exclude)) continue;
+        rec.add_foreign(topic, type, &wakeup);  // said once its reader exists
         std::cerr << (tty() ? "\r\033[K" : "") << "devre record: also recording " << topic << " (" << type
                   << ", outside the topic contract: no schema)\n";
-        rec.add_foreign(topic, type, &wakeup);
       }
       try {
         rec.poll();

@@ -18,7 +18,6 @@
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <thread>
 
 #include "eventually.h"
 #include "process.h"
@@ -158,10 +157,10 @@ TEST(Experiment1, ASiteThatDiesIsNamedAndTheRunStops) {
     sites[site] = std::make_unique<test::Process>(std::vector<std::string>{
         DEVRE_EXECUTABLE, "node", "--scenario", scenario, "--site", site, "--domain", test::domain()});
   }
-  // Paced at 20x real time, the 160 s run would take 8 s; kill the onboard site once it steps.
+  // Paced at 20x real time, the 160 s run would take 8 s; kill the onboard site once the clock
+  // has started (every site matched and stepping).
   ASSERT_TRUE(test::eventually([&] { return sites["simulator"]->err().find("clock starts") != std::string::npos; },
                                std::chrono::seconds(30)));
-  std::this_thread::sleep_for(std::chrono::seconds(1));  // the stimulus: a second of running
   sites["onboard"]->signal(SIGKILL);
   const auto killed = std::chrono::steady_clock::now();
   ASSERT_TRUE(sites["simulator"]->wait(std::chrono::seconds(20)));

@@ -1,4 +1,4 @@
-// The deliberative and execution layers over a real bus, in real time
+// The deliberative and execution layers over a real bus, in lockstep scenario time
 // (tests/data/scenarios/planner_node.yaml): an operator's mission/request adds a waypoint, and the
 // plan's next revision has it, with its reason; bad requests (a repeated id, not a waypoint, inside
 // the terrain, a NaN) are rejected and counted, and the plan in force is untouched; a pause and a
@@ -9,18 +9,12 @@
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <thread>
+#include <vector>
 
-#include "eventually.h"
-#include "scenario_host.h"
+#include "lockstep_run.h"
 
 namespace devre {
 namespace {
-
-class PlannerNode : public test::ScenarioHostTest {
- protected:
-  PlannerNode() : ScenarioHostTest("tests/data/scenarios/planner_node.yaml", 0.2) {}
-};
 
 mission::MissionRequest add(const std::string& id, double x, double y, double depth) {
   mission::MissionRequest r;
@@ -37,86 +31,76 @@ mission::MissionRequest add(const std::string& id, double x, double y, double de
   return r;
 }
 
-TEST_F(PlannerNode, AnAddedWaypointIsPlannedAndBadRequestsAreRejectedAndCounted) {
-  Participant probe(domain_id(), "probe-planner");
-  auto requests = probe.writer(topics::kMissionRequest, {common::SOURCE_REAL, "console"});
-  auto plans = probe.reader(topics::kMissionPlan, 16);
-  auto commands = probe.reader(topics::kBehaviors, 16);
-  auto health = probe.reader(topics::kHealth, 256);
-  // The first revision: the free waypoints ordered at the start.
-  std::optional<mission::MissionPlan> plan;
-  ASSERT_TRUE(test::eventually([&] {
-    for (auto& p : plans.take()) plan = p;
-    return plan && plan->revision() >= 1;
-  }, std::chrono::seconds(10)));
-  EXPECT_EQ(plan->revision(), 1u);
-  EXPECT_NE(plan->reason().find("order dive -> "), std::string::npos) << plan->reason();
-  ASSERT_TRUE(test::eventually([&] { return requests.matched() > 0; }));
-
-  const auto rejected = [&] {
-    std::uint64_t n = 0;
-    for (const auto& h : health.take()) {
-      if (h.header().source_id() == "deliberative") n = h.rejected();
-    }
-    return n;
-  };
-  // Bad requests, each sent until its rejection is counted.
+// The operator's probe at 20 Hz: at 0.5 s the first revision is in; four bad requests at 0.5,
+// 0.7, 0.9 and 1.1 s; a good one at 1.5 s; a pause at 2 s and a resume at 2.8 s; the run ends at
+// 3 s.
+TEST(PlannerNode, AnAddedWaypointIsPlannedAndBadRequestsAreRejectedAndCounted) {
+  test::LockstepRun run("tests/data/scenarios/planner_node.yaml", 0.2);
+  Writer<mission::MissionRequest> requests;
+  Reader<mission::MissionPlan> plans;
+  Reader<mission::MissionStatus> status;
+  std::vector<std::pair<std::int64_t, mission::MissionPlan>> all_plans;  // (received at, plan)
+  std::optional<mission::MissionStatus> st, paused, still_paused, resumed;
   mission::MissionRequest repeated = add("w1", 10, 10, 3);   // w1 is in the plan
   mission::MissionRequest inside = add("pier", 41, 20, 3);   // inside the dock's pier
   mission::MissionRequest not_goto = add("hold", 10, 10, 3);
   not_goto.new_task().kind(mission::TASK_HOLD);
   mission::MissionRequest nan = add("nan", std::numeric_limits<double>::quiet_NaN(), 10, 3);  // the validated read's
-  std::uint64_t count = 0;
-  for (auto* bad : {&repeated, &inside, &not_goto, &nan}) {
-    const std::uint64_t before = count;
-    EXPECT_TRUE(test::eventually([&] {
-      requests.write(*bad);
-      std::this_thread::sleep_for(std::chrono::milliseconds(150));
-      count = std::max(count, rejected());
-      return count > before;
-    }, std::chrono::seconds(10))) << bad->new_task().id();
-  }
-  // None of them changed the plan.
-  for (auto& p : plans.take()) EXPECT_EQ(p.revision(), 1u) << p.reason();
-
-  // A good one: the next revision has it, free, with the reason.
   mission::MissionRequest good = add("extra", 12, -2, 3);
-  requests.write(good);
-  ASSERT_TRUE(test::eventually([&] {
-    for (auto& p : plans.take()) plan = p;
-    return plan->revision() >= 2;
-  }, std::chrono::seconds(10)));
-  EXPECT_EQ(plan->revision(), 2u);
-  EXPECT_NE(plan->reason().find("added extra"), std::string::npos) << plan->reason();
+  mission::MissionRequest pause, resume;
+  pause.kind(mission::REQUEST_PAUSE);
+  resume.kind(mission::REQUEST_RESUME);
+  run.probe(
+      20.0,
+      [&](Context& ctx) {
+        requests = ctx.bus().writer(topics::kMissionRequest, {common::SOURCE_REAL, "console"});
+        plans = ctx.bus().reader(topics::kMissionPlan, 16);
+        status = ctx.bus().reader(topics::kMissionStatus, 64);
+      },
+      [&](Context& ctx, std::uint64_t k) {
+        for (auto& p : plans.take()) all_plans.emplace_back(ctx.now_ns(), std::move(p));
+        for (auto& x : status.take()) st = std::move(x);
+        if (k == 10) requests.write(repeated);
+        if (k == 14) requests.write(inside);
+        if (k == 18) requests.write(not_goto);
+        if (k == 22) requests.write(nan);
+        if (k == 30) requests.write(good);
+        if (k == 40) requests.write(pause);
+        if (k == 45) paused = st;
+        if (k == 55) still_paused = st;
+        if (k == 56) requests.write(resume);
+        if (k == 60) resumed = st;
+      });
+  ASSERT_TRUE(run.run(3.0));
+
+  // The first revision: the free waypoints ordered at the start.
+  ASSERT_FALSE(all_plans.empty());
+  EXPECT_LE(all_plans.front().first, s_to_ns(0.5));
+  EXPECT_EQ(all_plans.front().second.revision(), 1u);
+  EXPECT_NE(all_plans.front().second.reason().find("order dive -> "), std::string::npos) << all_plans.front().second.reason();
+  // The bad requests rejected and counted; none of them changed the plan.
+  EXPECT_EQ(run.health("deliberative").rejected(), 4u) << run.health("deliberative").last_reject();
+  for (const auto& [ns, p] : all_plans) {
+    if (ns <= s_to_ns(1.5)) EXPECT_EQ(p.revision(), 1u) << p.reason();
+  }
+  // The good one: the next revision has it, free, with the reason.
+  const mission::MissionPlan& plan = all_plans.back().second;
+  EXPECT_EQ(plan.revision(), 2u);
+  EXPECT_NE(plan.reason().find("added extra"), std::string::npos) << plan.reason();
   bool has = false;
-  for (const auto& t : plan->tasks()) has |= t.id() == "extra" && t.free();
+  for (const auto& t : plan.tasks()) has |= t.id() == "extra" && t.free();
   EXPECT_TRUE(has);
 
   // Pause: mission/status says paused and the task's clock stands still; resume: running, and
   // the clock goes on from where it stood.
-  auto status = probe.reader(topics::kMissionStatus, 64);
-  mission::MissionRequest pause;
-  pause.kind(mission::REQUEST_PAUSE);
-  requests.write(pause);
-  std::optional<mission::MissionStatus> st;
-  ASSERT_TRUE(test::eventually([&] {
-    for (auto& x : status.take()) st = x;
-    return st && st->state() == mission::MISSION_PAUSED;
-  }, std::chrono::seconds(10)));
-  const double frozen = st->task_elapsed_s();
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  for (auto& x : status.take()) st = x;
-  EXPECT_EQ(st->state(), mission::MISSION_PAUSED);
-  EXPECT_DOUBLE_EQ(st->task_elapsed_s(), frozen);
-  EXPECT_EQ(st->current_task(), "dive");
-  mission::MissionRequest resume;
-  resume.kind(mission::REQUEST_RESUME);
-  requests.write(resume);
-  ASSERT_TRUE(test::eventually([&] {
-    for (auto& x : status.take()) st = x;
-    return st && st->state() == mission::MISSION_RUNNING && st->task_elapsed_s() > frozen;
-  }, std::chrono::seconds(10)));
-  EXPECT_LT(st->task_elapsed_s(), frozen + 0.45);  // not the 0.5 s it was paused
+  ASSERT_TRUE(paused && still_paused && resumed);
+  EXPECT_EQ(paused->state(), mission::MISSION_PAUSED);
+  EXPECT_EQ(still_paused->state(), mission::MISSION_PAUSED);
+  EXPECT_DOUBLE_EQ(still_paused->task_elapsed_s(), paused->task_elapsed_s()) << "0.5 s later";
+  EXPECT_EQ(still_paused->current_task(), "dive");
+  EXPECT_EQ(resumed->state(), mission::MISSION_RUNNING);
+  EXPECT_GT(resumed->task_elapsed_s(), paused->task_elapsed_s());
+  EXPECT_LT(resumed->task_elapsed_s(), paused->task_elapsed_s() + 0.45) << "not the 0.8 s it was paused";
 }
 
 }  // namespace

@@ -9,17 +9,16 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <sstream>
-#include <thread>
 #include <vector>
 
 #include "eventually.h"
+#include "lockstep_run.h"
 #include "process.h"
 #include "scenario_host.h"
 #include "devre/image/png.h"
@@ -359,12 +358,10 @@ TEST(Reactive, AVehicleDrivenIntoThePierStopsAtItsFaceAndTheContactIsReported) {
   EXPECT_GE(t.num(t.rows.size() - 1, "true_x_m"), face - 0.1);
 }
 
-// Over a real bus, in real time: the reactive component fed a navigation estimate, commanded
-// over control/behaviors; bad commands are rejected and counted and change nothing.
-class ReactiveNode : public test::ScenarioHostTest {
- protected:
-  ReactiveNode() : ScenarioHostTest("tests/data/scenarios/reactive_node.yaml", 0.2) {}
-};
+// Over a real bus, in lockstep scenario time: the reactive component fed a navigation estimate
+// at 50 Hz by the test's probe (at the origin, heading north, at 3 m), commanded over
+// control/behaviors; bad commands are rejected and counted and change nothing.
+constexpr const char* kReactiveNode = "tests/data/scenarios/reactive_node.yaml";
 
 control::BehaviorActivation activation(const std::string& name, bool enabled, std::vector<std::pair<std::string, double>> params = {}) {
   control::BehaviorActivation a;
@@ -380,140 +377,127 @@ control::BehaviorActivation activation(const std::string& name, bool enabled, st
   return a;
 }
 
-TEST_F(ReactiveNode, CommandsSwitchBehavioursAndBadOnesChangeNothing) {
-  Participant probe(domain_id(), "probe-reactive");
-  auto nav = probe.writer(topics::kNavState, {common::SOURCE_VIRTUAL, "navigation"});
-  auto commands = probe.writer(topics::kBehaviors, {common::SOURCE_REAL, "console"});
-  auto setpoints = probe.reader(topics::kSetpoint, 256);
-  auto health = probe.reader(topics::kHealth, 256);
-  std::atomic<bool> stop{false};
-  std::thread feeder([&] {  // at the origin, heading north, at 3 m
-    while (!stop.load()) {
-      nav::NavState n;
-      n.depth_m(3.0);
-      nav.write(n);
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the stimulus: 50 Hz
+// The set points the probe received, with the scenario time of the step that took them.
+struct Setpoints {
+  void take(const Context& ctx, Reader<control::Setpoint>& in) {
+    for (auto& s : in.take()) seen.emplace_back(ctx.now_ns(), std::move(s));
+  }
+  // The newest one received by scenario time t_s.
+  std::optional<control::Setpoint> at(double t_s) const {
+    std::optional<control::Setpoint> out;
+    for (const auto& [ns, s] : seen) {
+      if (ns <= s_to_ns(t_s)) out = s;
     }
-  });
-  auto latest_setpoint = [&](auto&& pred) {
-    std::optional<control::Setpoint> seen;
-    return test::eventually([&] {
-      for (auto& s : setpoints.take()) seen = s;
-      return seen && pred(*seen);
-    }, std::chrono::seconds(10));
-  };
-  // As configured: keep_heading 90 alone, from heading 0: a hard turn (at most 45 deg ahead of the
-  // heading per set point), nothing on surge or depth.
-  EXPECT_TRUE(latest_setpoint([](const auto& s) {
-    return s.heading_active() && std::abs(s.heading_deg() - 45.0) < 1e-9 && !s.surge_active() && !s.depth_active();
-  }));
+    return out;
+  }
+  std::vector<std::pair<std::int64_t, control::Setpoint>> seen;
+};
 
-  // go_to_point on with a new goal 10 deg to starboard, keep_heading off (not listed).
-  control::BehaviorCommand c;
-  c.behaviors().push_back(activation("goto", true, {{"x_m", 50.0}, {"y_m", 50.0 * std::tan(10.0 * M_PI / 180.0)}}));
-  ASSERT_TRUE(test::eventually([&] { return commands.matched() > 0; }));
-  commands.write(c);
-  EXPECT_TRUE(latest_setpoint([](const auto& s) {
-    return s.surge_active() && s.heading_active() && std::abs(s.heading_deg() - 10.0) < 1e-6;  // turn = bearing error
-  }));
+void write_nav(Writer<nav::NavState>& out) {
+  nav::NavState n;
+  n.depth_m(3.0);
+  out.write(n);
+}
 
-  // Bad commands: an unknown behaviour, an unknown parameter, a NaN (refused by the validated
-  // read itself). Each is rejected whole and counted; each is sent until its count is seen (a
-  // keep-last topic may drop a command that the next one supersedes before the reader runs).
-  control::BehaviorCommand unknown, param, nan;
+bool heading_alone(const std::optional<control::Setpoint>& s) {  // keep_heading 90 from heading 0:
+  // a hard turn (at most 45 deg ahead of the heading per set point), nothing on surge or depth
+  return s && s->heading_active() && std::abs(s->heading_deg() - 45.0) < 1e-9 && !s->surge_active() && !s->depth_active();
+}
+
+// 0.5 s as configured; then go_to_point on with a goal 10 deg to starboard; at 1, 1.2 and 1.4 s
+// three bad commands (an unknown behaviour, an unknown parameter, a NaN: refused by the validated
+// read itself); the run ends at 2 s.
+TEST(ReactiveNode, CommandsSwitchBehavioursAndBadOnesChangeNothing) {
+  test::LockstepRun run(kReactiveNode, 0.2);
+  Writer<nav::NavState> nav;
+  Writer<control::BehaviorCommand> commands;
+  Reader<control::Setpoint> setpoints_in;
+  Setpoints setpoints;
+  control::BehaviorCommand go, unknown, param, nan;
+  go.behaviors().push_back(activation("goto", true, {{"x_m", 50.0}, {"y_m", 50.0 * std::tan(10.0 * M_PI / 180.0)}}));
   unknown.behaviors().push_back(activation("wall", true));
   param.behaviors().push_back(activation("heading", true, {{"depth_m", 2.0}}));
   nan.behaviors().push_back(activation("goto", true, {{"x_m", std::numeric_limits<double>::quiet_NaN()}}));
-  std::uint64_t rejected = 0;
-  for (auto* bad : {&unknown, &param, &nan}) {
-    const std::uint64_t before = rejected;
-    EXPECT_TRUE(test::eventually([&] {
-      commands.write(*bad);
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      for (const auto& h : health.take()) {
-        if (h.header().source_id() == "reactive") rejected = h.rejected();
-      }
-      return rejected > before;
-    }, std::chrono::seconds(10)));
+  run.probe(
+      50.0,
+      [&](Context& ctx) {
+        nav = ctx.bus().writer(topics::kNavState, {common::SOURCE_VIRTUAL, "navigation"});
+        commands = ctx.bus().writer(topics::kBehaviors, {common::SOURCE_REAL, "console"});
+        setpoints_in = ctx.bus().reader(topics::kSetpoint, 256);
+      },
+      [&](Context& ctx, std::uint64_t k) {
+        write_nav(nav);
+        setpoints.take(ctx, setpoints_in);
+        if (k == 25) commands.write(go);
+        if (k == 50) commands.write(unknown);
+        if (k == 60) commands.write(param);
+        if (k == 70) commands.write(nan);
+      });
+  ASSERT_TRUE(run.run(2.0));
+  EXPECT_TRUE(heading_alone(setpoints.at(0.5)));
+  const auto turn = setpoints.at(1.0);
+  ASSERT_TRUE(turn.has_value());
+  EXPECT_TRUE(turn->surge_active());
+  EXPECT_TRUE(turn->heading_active());
+  EXPECT_NEAR(turn->heading_deg(), 10.0, 1e-6) << "turn = bearing error";
+  // Each bad command rejected whole and counted; the configuration in force stayed.
+  EXPECT_EQ(run.health("reactive").rejected(), 3u) << run.health("reactive").last_reject();
+  for (const auto& [ns, s] : setpoints.seen) {
+    if (ns > s_to_ns(1.0)) EXPECT_TRUE(s.surge_active() && std::abs(s.heading_deg() - 10.0) < 1e-6) << ns_to_s(ns);
   }
-  // And the configuration in force stayed: still going to the point.
-  setpoints.take();
-  EXPECT_TRUE(latest_setpoint([](const auto& s) { return s.surge_active(); }));
-  stop = true;
-  feeder.join();
 }
 
-// Teleoperation pass-through and the navigation-stale monitor, over the bus in real time: while
+// Teleoperation pass-through and the navigation-stale monitor, in lockstep scenario time: while
 // the operator holds the deadman the joystick's set point wins (dominant); released, or silent
 // longer than 0.3 s, the other behaviours decide again. Navigation falling silent raises
 // EVENT_SENSOR_STALE once, and the set points stop.
-TEST_F(ReactiveNode, TheJoystickWinsWhileItsDeadmanIsHeldAndSilentNavigationIsAnEvent) {
-  Participant probe(domain_id(), "probe-teleop");
-  auto nav = probe.writer(topics::kNavState, {common::SOURCE_VIRTUAL, "navigation"});
-  auto teleop = probe.writer(topics::kTeleop, {common::SOURCE_REAL, "console"});
-  auto setpoints = probe.reader(topics::kSetpoint, 256);
-  auto events = probe.reader(topics::kMissionEvents, 64);
-  std::atomic<bool> feeding{true}, stop{false};
-  std::atomic<int> stick{0};  // 0: silent, 1: held, 2: released
-  std::thread feeder([&] {
-    while (!stop.load()) {
-      if (feeding.load()) {
-        nav::NavState n;
-        n.depth_m(3.0);
-        nav.write(n);
-      }
-      if (stick.load() != 0) {
-        control::Teleop t;
-        t.deadman(stick.load() == 1);
-        t.surge(0.5);
-        t.yaw(0.5);
-        teleop.write(t);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  });
-  auto latest_setpoint = [&](auto&& pred) {
-    std::optional<control::Setpoint> seen;
-    return test::eventually([&] {
-      for (auto& s : setpoints.take()) seen = s;
-      return seen && pred(*seen);
-    }, std::chrono::seconds(10));
+//   0-0.5 s nav only; 0.5-1 s the stick held; 1-1.5 s released; 1.5-2 s held; from 2 s the
+//   console silent; from 2.6 s navigation silent; the run ends at 4.5 s.
+TEST(ReactiveNode, TheJoystickWinsWhileItsDeadmanIsHeldAndSilentNavigationIsAnEvent) {
+  test::LockstepRun run(kReactiveNode, 0.2);
+  Writer<nav::NavState> nav;
+  Writer<control::Teleop> teleop;
+  Reader<control::Setpoint> setpoints_in;
+  Reader<mission::MissionEvent> events_in;
+  Setpoints setpoints;
+  std::vector<std::pair<std::int64_t, mission::MissionEvent>> stale;
+  run.probe(
+      50.0,
+      [&](Context& ctx) {
+        nav = ctx.bus().writer(topics::kNavState, {common::SOURCE_VIRTUAL, "navigation"});
+        teleop = ctx.bus().writer(topics::kTeleop, {common::SOURCE_REAL, "console"});
+        setpoints_in = ctx.bus().reader(topics::kSetpoint, 256);
+        events_in = ctx.bus().reader(topics::kMissionEvents, 64);
+      },
+      [&](Context& ctx, std::uint64_t k) {
+        if (k < 130) write_nav(nav);
+        if (k >= 25 && k < 100) {
+          control::Teleop t;
+          t.deadman(k < 50 || k >= 75);
+          t.surge(0.5);
+          t.yaw(0.5);
+          teleop.write(t);
+        }
+        setpoints.take(ctx, setpoints_in);
+        for (auto& e : events_in.take()) {
+          if (e.kind() == mission::EVENT_SENSOR_STALE) stale.emplace_back(ctx.now_ns(), std::move(e));
+        }
+      });
+  ASSERT_TRUE(run.run(4.5));
+  const auto joystick = [](const std::optional<control::Setpoint>& s) {  // 1.2 m/s x 0.5, 30 deg x 0.5, dive 0
+    return s && s->surge_active() && std::abs(s->surge_mps() - 0.6) < 1e-9 && std::abs(s->heading_deg() - 15.0) < 1e-9 &&
+           s->depth_active() && std::abs(s->depth_m() - 3.0) < 1e-9;
   };
-  const auto joystick = [](const control::Setpoint& s) {  // 1.2 m/s x 0.5, 30 deg x 0.5, dive 0
-    return s.surge_active() && std::abs(s.surge_mps() - 0.6) < 1e-9 && std::abs(s.heading_deg() - 15.0) < 1e-9 &&
-           s.depth_active() && std::abs(s.depth_m() - 3.0) < 1e-9;
-  };
-  const auto heading_alone = [](const control::Setpoint& s) {
-    return s.heading_active() && std::abs(s.heading_deg() - 45.0) < 1e-9 && !s.surge_active() && !s.depth_active();
-  };
-  EXPECT_TRUE(latest_setpoint(heading_alone));
-  stick = 1;
-  EXPECT_TRUE(latest_setpoint(joystick));
-  stick = 2;  // deadman released
-  EXPECT_TRUE(latest_setpoint(heading_alone));
-  stick = 1;
-  EXPECT_TRUE(latest_setpoint(joystick));
-  stick = 0;  // the console stops sending
-  EXPECT_TRUE(latest_setpoint(heading_alone));
+  EXPECT_TRUE(heading_alone(setpoints.at(0.5)));
+  EXPECT_TRUE(joystick(setpoints.at(1.0)));
+  EXPECT_TRUE(heading_alone(setpoints.at(1.5))) << "deadman released";
+  EXPECT_TRUE(joystick(setpoints.at(2.0)));
+  EXPECT_TRUE(heading_alone(setpoints.at(2.6))) << "the console stopped sending 0.6 s ago";
 
-  feeding = false;
-  std::vector<mission::MissionEvent> stale;
-  EXPECT_TRUE(test::eventually([&] {
-    for (auto& e : events.take()) {
-      if (e.kind() == mission::EVENT_SENSOR_STALE) stale.push_back(e);
-    }
-    return !stale.empty();
-  }, std::chrono::seconds(10)));
-  ASSERT_FALSE(stale.empty());
-  EXPECT_NE(stale[0].detail().find("nav/state silent"), std::string::npos) << stale[0].detail();
-  // No set point from a stale estimate, and the event is not repeated.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  setpoints.take();
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  EXPECT_TRUE(setpoints.take().empty());
-  for (auto& e : events.take()) EXPECT_NE(e.kind(), mission::EVENT_SENSOR_STALE) << e.detail();
-  stop = true;
-  feeder.join();
+  ASSERT_EQ(stale.size(), 1u) << "one event, not repeated";
+  EXPECT_NE(stale[0].second.detail().find("nav/state silent"), std::string::npos) << stale[0].second.detail();
+  // No set point from a stale estimate: none received a reactive period after the event.
+  for (const auto& [ns, s] : setpoints.seen) EXPECT_LE(ns, stale[0].first + 50'000'000) << ns_to_s(ns);
 }
 
 }  // namespace

@@ -67,13 +67,21 @@ fs::path experiment1(const std::string& name, const std::string& recorder, const
   return p;
 }
 
-std::uint64_t count_messages(const fs::path& file, const std::string& topic = "") {
+// The messages of `topic` (all when empty) in a recording; `tolerant`: also of one still being
+// written (its chunks flushed so far).
+std::uint64_t count_messages(const fs::path& file, const std::string& topic = "", bool tolerant = false) {
   std::map<std::uint16_t, std::string> names;
   std::uint64_t n = 0;
   mcap::Reader::Callbacks cb;
   cb.on_channel = [&](const mcap::Channel& c) { names[c.id] = c.topic; };
   cb.on_message = [&](const mcap::Message& m) { n += topic.empty() || names[m.channel_id] == topic; };
-  mcap::Reader::scan(file.string(), cb);
+  mcap::Reader::Options options;
+  options.strict = !tolerant;
+  try {
+    mcap::Reader::scan(file.string(), cb, options);
+  } catch (const std::exception&) {
+    if (!tolerant) throw;
+  }
   return n;
 }
 
@@ -313,9 +321,10 @@ TEST(Recorder, AKilledRecorderLeavesWhatItFlushedAndRecoverMakesItWhole) {
   test::Process rec({kDevre, "record", "-o", k.string(), "--topics", kSetpoint, "--domain", test::domain()});
   test::Process pub({kDevre, "pub", kSetpoint, R"({"depth_m": 1.5})", "--rate", "200", "--duration", "6", "--domain",
                      test::domain()});
-  // Once the file holds a second's worth, kill the recorder where it stands.
+  // Once the file holds two flushed chunks (one a second), kill the recorder where it stands.
   ASSERT_TRUE(test::eventually([&] { return fs::exists(k) && fs::file_size(k) > 4000; }, 10s));
-  std::this_thread::sleep_for(1500ms);
+  const auto first = fs::file_size(k);
+  ASSERT_TRUE(test::eventually([&] { return fs::file_size(k) > first; }, 10s)) << "no second chunk";
   const auto killed_at = std::chrono::system_clock::now();
   rec.signal(SIGKILL);
   ASSERT_TRUE(rec.wait(5s));
@@ -362,22 +371,22 @@ TEST(Recorder, ATopicOutsideTheContractIsRecordedWithoutASchema) {
   Participant p(std::stoi(test::domain()), "foreign-writer");
   auto* w = p.raw_writer(custom);
 
+  // Matched on both sides: the recorder says it records the topic once its reader exists (and a
+  // reader created after its participant discovered the writer matches it at once), and the
+  // writer has seen that reader.
   ASSERT_TRUE(test::eventually([&] {
     eprosima::fastdds::dds::PublicationMatchedStatus st;
     w->get_publication_matched_status(st);
-    return st.current_count > 0;
+    return st.current_count > 0 && rec.err().find("also recording lab/custom_probe") != std::string::npos;
   }, 10s)) << rec.err();
-  std::this_thread::sleep_for(200ms);  // the reader's side of the match (as devre pub waits)
   for (int i = 1; i <= 30; ++i) {
     RawSample s;
     s.bytes = {0, 1, 0, 0};
     s.bytes.resize(40, static_cast<std::uint8_t>(i));
     ASSERT_TRUE(w->write(&s)) << "sample " << i;
-    std::this_thread::sleep_for(10ms);
   }
-  ASSERT_TRUE(test::eventually([&] { return rec.err().find("also recording lab/custom_probe") != std::string::npos; }));
-
-  std::this_thread::sleep_for(300ms);  // best effort: the last samples' way to the recorder
+  // All 30 in the file's flushed chunks (a chunk a second) before the recorder is stopped.
+  EXPECT_TRUE(test::eventually([&] { return count_messages(f, "lab/custom_probe", true) == 30; }, 10s));
   rec.signal(SIGINT);
   ASSERT_TRUE(rec.wait(10s));
   EXPECT_EQ(count_messages(f, "lab/custom_probe"), 30u) << rec.err();

@@ -9,6 +9,7 @@
 # The Node tests need `npm ci` in tests/web and bridge/web/console (deploy/setup.sh does it).
 devre_add_test(web_protocol_test SOURCES web_protocol_test.cc LIBS devre_web_core)
 set_source_files_properties(web_protocol_test.cc PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+target_include_directories(web_protocol_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)  # eventually.h (header only: no DDS)
 
 find_program(DEVRE_NODE_EXECUTABLE node)
 if(NOT DEVRE_NODE_EXECUTABLE)

@@ -12,7 +12,7 @@ const { FoxgloveClient } = wsProtocol;
 import WebSocket from "ws";
 
 import { TOPICS as T } from "../../bridge/web/console/src/contract.js";
-import { args, bridge_address, check, connect, devre, eventually, failed, header, sleep, stop } from "./support.mjs";
+import { args, bridge_address, check, connect, devre, eventually, failed, header, stop } from "./support.mjs";
 
 const opt = args({ devre: "build/bin/devre", domain: "33" });
 const domain = ["--domain", opt.domain];
@@ -54,10 +54,13 @@ try {
   // 3. Publish a command that reaches a DDS reader: devre echo, a separate process.
   const echo = devre(opt.devre, ["echo", T.calibration, "--json", "--count", "1", "--timeout", "20", ...domain]);
   procs.push(echo);
-  await sleep(1500);  // the reader's discovery
+  // The reader is volatile: it gets what is written once discovery has matched it with the
+  // bridge's writer, which nothing here can see. So the command goes again every 0.25 s until
+  // the reader prints one (within its own --timeout, 20 s).
   const send = c.writer(T.calibration);
   let echoed = null;
-  for (let i = 0; i < 40 && !echoed; ++i) {
+  const echoEnd = Date.now() + 20000;
+  while (!echoed && Date.now() < echoEnd) {
     send({ header: header(), kind: 1, zero_depth_pressure_bar: 1.234, x_m: 0, y_m: 0 });
     echoed = await eventually(() => /^\{.*\}$/m.exec(echo.log), 250);
   }
@@ -69,19 +72,24 @@ try {
 
   // 4. Without the token: watch, never command. A new subscriber to a latched topic gets each
   //    writer's newest sample at once, as a late DDS reader would (published before it came).
+  //    The first client, subscribed before the sample is published, sees when the bridge has it.
+  c.subscribe(T.navCalibration);
+  const fromNavigation7 = (m) => m.msg.header.source_id === "navigation7";
   const latched = devre(opt.devre, ["pub", T.navCalibration, '{"zero_depth_pressure_bar": 1.0125}', "--from", "navigation7", ...domain]);
   procs.push(latched);
   await latched.exited;
-  await sleep(500);
+  const bridged = await eventually(() => c.messages.get(T.navCalibration)?.find(fromNavigation7), 5000);
   const watcher = await connect(address);
-  watcher.subscribe(T.navCalibration);
+  // The bridge takes one connection's requests in order and replays a topic's kept samples as it
+  // takes its subscribe: anything replayed on hmi/calibration comes before nav/calibration's.
   watcher.subscribe(T.calibration);
+  watcher.subscribe(T.navCalibration);
   const late = await eventually(() => watcher.messages.get(T.navCalibration)?.[0]?.msg, 3000);
   check(late && late.zero_depth_pressure_bar === 1.0125 && late.header.source_id === "navigation7",
-    "a new subscriber to a latched topic gets its newest sample at once", late ? String(late.zero_depth_pressure_bar) : "nothing");
-  await sleep(500);
-  check(!watcher.messages.has(T.calibration), "a command topic's old samples are not replayed to a new subscriber",
-    String(watcher.messages.get(T.calibration)?.length));
+    "a new subscriber to a latched topic gets its newest sample at once",
+    late ? String(late.zero_depth_pressure_bar) : `nothing (the bridge ${bridged ? "had forwarded it to the first client" : "never forwarded it, within 5 s of the publisher's exit"})`);
+  check(late && !watcher.messages.has(T.calibration), "a command topic's old samples are not replayed to a new subscriber",
+    late ? String(watcher.messages.get(T.calibration)?.length) : "no replay came at all");
   check(!watcher.info.capabilities.includes("clientPublish"), "without the token serverInfo does not offer clientPublish", watcher.info.capabilities.join(","));
   watcher.subscribe(T.compass);
   check(await eventually(() => watcher.messages.get(T.compass)?.length > 0, 10000), "without the token a client still watches");

@@ -25,7 +25,7 @@ import crypto from "node:crypto";
 import { chromium } from "playwright-core";
 import { parseIDL } from "@foxglove/omgidl-parser";
 
-import { args, bridge_address, check, connect, devre, eventually, failed, sleep, stop } from "./support.mjs";
+import { args, bridge_address, check, connect, devre, eventually, failed, stop } from "./support.mjs";
 import { decodePng, luminanceStddev, pixelAt } from "./png.mjs";
 import { TOPICS as T } from "../../bridge/web/console/src/contract.js";
 
@@ -76,6 +76,44 @@ function latest(topic, filter = () => true) {
   return null;
 }
 const num = (v) => (typeof v === "bigint" ? Number(v) : v);
+const escapeRe = (s) => s.replace(/[.*+?^${}()|[\]\\]/g, "\\$&");
+
+// Time in the system is read off the samples' stamps [ns, BigInt], never off a sleep: the
+// scenario's clock "now" is the newest nav/state stamp (navigation publishes at 20 Hz here).
+const stampOf = (msg) => BigInt(msg.header.stamp_ns);
+const ns = (s) => BigInt(Math.round(s * 1e9));
+function clockNs() {
+  const n = latest(T.navState);
+  return n ? stampOf(n.msg) : null;
+}
+// A sample of `topic` stamped at or after `atNs` once one has arrived, or null after `ms`.
+async function reaches(topic, atNs, ms) {
+  return (await eventually(() => latest(topic, (m) => stampOf(m) >= atNs), ms)) ?? null;
+}
+// Waits until the scenario's clock is `s` seconds past `fromNs` (now by default); throws if it
+// does not get there within `ms`.
+async function scenarioAdvances(s, fromNs = clockNs(), ms = 5000 + 2000 * s) {
+  if (fromNs === null) throw new Error("no nav/state sample yet: the scenario's clock is not known");
+  const got = await reaches(T.navState, fromNs + ns(s), ms);
+  if (!got) throw new Error(`the scenario's clock did not get ${s} s further within ${seconds(ms)} (newest nav/state stamp ${clockNs()})`);
+  return got;
+}
+
+// Waits until fn(arg) holds in the page (checked every frame); throws naming `what` if it does
+// not within `ms`.
+async function pageUntil(page, what, fn, arg, ms = 10000) {
+  try {
+    return await page.waitForFunction(fn, arg, { timeout: ms });
+  } catch (e) {
+    throw new Error(`${what}: not within ${seconds(ms)} (${String(e.message).split("\n")[0]})`);
+  }
+}
+// Waits until the page has drawn `view` (xy, z, three or panels) again after this call, so that
+// what it shows reflects the page's state as of the call.
+async function drawnAgain(page, view, ms = 5000) {
+  const n = await page.evaluate((v) => window.devre.renders[v] ?? 0, view);
+  await pageUntil(page, `the page drawing its ${view} again`, ([v, k]) => (window.devre.renders[v] ?? 0) > k, [view, n], ms);
+}
 
 const bin = opt.devre;
 const argv = ["run", opt.scenario, "--domain", opt.domain];
@@ -172,10 +210,12 @@ try {
       if (v) seen.add(v);
       return seen.size >= 3;
     }, 8000, 150);
+    // its age at five panel refreshes, 0.2 s of the scenario apart
     const ages = [];
     for (let i = 0; i < 5; i++) {
+      if (i > 0) await scenarioAdvances(0.2);
+      await drawnAgain(page, "panels");
       ages.push(Number(await page.locator("[data-testid=sensor-age-compass1]").textContent()));
-      await sleep(200);
     }
     const src = await page.locator("[data-testid=sensor-source-compass1]").textContent();
     check(!!ok && Math.max(...ages) <= 1.0 && src === "VIRTUAL", "sensor values update: compass1's value changes, its age stays small",
@@ -186,8 +226,9 @@ try {
   const xyBox = await page.locator("[data-testid=view-xy]").boundingBox();
   const toCanvas = (xy, x, y) => [xy.width / 2 + (y - xy.center.y) * xy.scale_px_per_m, xy.height / 2 - (x - xy.center.x) * xy.scale_px_per_m];
   if (world) {
+    await pageUntil(page, "the page loading the world", () => window.devre.world !== null);
     await page.locator("[data-testid=xy-fit]").click();
-    await sleep(300);
+    await drawnAgain(page, "xy"); // with the world fitted to the view
     const xy = await page.evaluate(() => window.devre.xy);
     const shot = decodePng(await page.locator("[data-testid=view-xy]").screenshot({ path: path.join(opt.out, "xy.png") }));
     // a cell deep in water and one of land, each with neighbours like it, away from the vehicle
@@ -226,15 +267,35 @@ try {
 
   // --- frames per second while the run goes on
   {
-    const readings = [];
-    for (let i = 0; i < 6; i++) {
-      await sleep(1000);
-      readings.push(await page.evaluate(() => window.devre.fps));
-    }
+    // the page's next six fps windows of about 1 s each, every one as the render loop ends it (it
+    // sets window.devre.fps once a window; the test notes each value set, then puts fps back)
+    await page.evaluate(() => {
+      const d = window.devre;
+      let fps = d.fps;
+      d.fpsWindows = [];
+      Object.defineProperty(d, "fps", {
+        configurable: true,
+        enumerable: true,
+        get: () => fps,
+        set: (v) => {
+          fps = v;
+          d.fpsWindows.push(v);
+        },
+      });
+    });
+    await pageUntil(page, "six fps windows of the page's render loop", () => window.devre.fpsWindows.length >= 6, undefined, 20000);
+    const readings = await page.evaluate(() => {
+      const d = window.devre;
+      const fps = d.fps;
+      const windows = d.fpsWindows.slice(0, 6);
+      Object.defineProperty(d, "fps", { configurable: true, enumerable: true, writable: true, value: fps });
+      delete d.fpsWindows;
+      return windows;
+    });
     const info = await page.evaluate(() => ({ timing: window.devre.timing, rx: document.querySelector("[data-testid=rx-rate]").textContent }));
     const timing = Object.entries(info.timing).map(([k, v]) => `${k} ${v.toFixed(1)} ms`).join(", ");
     check(mean(readings) >= 5, "the page's render loop runs with the scenario going",
-      `fps ${mean(readings).toFixed(1)} (min ${Math.min(...readings).toFixed(1)}, max ${Math.max(...readings).toFixed(1)}) over 6 s; ${info.rx} samples/s in; draw cost ${timing}`);
+      `fps ${mean(readings).toFixed(1)} (min ${Math.min(...readings).toFixed(1)}, max ${Math.max(...readings).toFixed(1)}) over 6 windows of ~1 s; ${info.rx} samples/s in; draw cost ${timing}`);
   }
 
   // --- calibration: a value, then zero depth here. Navigation publishes the calibration in force
@@ -252,10 +313,10 @@ try {
     // how far nav/state's depth is from what the pressure and `zero` make it
     const offBy = (zero) => depthNow() - ((windowMean(T.depth, "pressure_bar") - zero) * 1e5) / RHO_G;
     // waits until nav/state agrees with the zero in force (its depth filter takes a second or so
-    // to get there), then a second more, and says where it is then
+    // to get there), then a second more of the scenario, and says where it is then
     const settled = async (zero) => {
       if (!(await eventually(() => Math.abs(offBy(zero)) < 0.15, 6000, 100))) return null;
-      await sleep(1000);
+      if (!(await reaches(T.navState, clockNs() + ns(1.0), 5000))) return null;
       const r = { depth: depthNow(), off: offBy(zero) };
       return Math.abs(r.off) < 0.15 ? r : null;
     };
@@ -300,14 +361,15 @@ try {
     await page.locator("[data-testid=source-compass1-off]").click();
     const sel = await eventually(() => since(T.sources, tOff, isCompass1(E.sourceMode.SOURCE_MODE_OFF))[0], 5000);
     const shownOff = await eventually(async () => (await page.locator("[data-testid=source-mode-compass1]").textContent()) === "off", 5000);
-    await sleep(2000);
+    // quiet from 0.5 s after the selection until the scenario's clock is 2 s past it
+    await scenarioAdvances(2.0, sel ? stampOf(sel.msg) : clockNs());
     const last = latest(T.compass, fromCompass1);
     const quietFrom = sel ? sel.t + 500 : Date.now();
     const during = since(T.compass, quietFrom, fromCompass1).length;
     const others = since(T.compass, quietFrom, (m) => m.header.source_id === "compass2").length;
     check(!!sel && !!shownOff && during === 0 && others > 5,
       "compass1 switched off on the page: its samples stop on sensors/compass (compass2's go on)",
-      `system/sources after ${sel ? seconds(sel.t - tOff) : "never"}; last compass1 sample ${last && sel ? seconds(last.t - sel.t) : "?"} after it; in the next 1.5 s ${during} from compass1, ${others} from compass2`);
+      `system/sources after ${sel ? seconds(sel.t - tOff) : "never"}; last compass1 sample ${last && sel ? seconds(last.t - sel.t) : "?"} after it; in the next ${seconds(Date.now() - quietFrom)} ${during} from compass1, ${others} from compass2`);
 
     const tOn = Date.now();
     await page.locator("[data-testid=source-compass1-virtual]").click();
@@ -327,6 +389,7 @@ try {
     const biggest = (m) => Math.max(...Array.from(m.omega_radps, (w) => Math.abs(num(w))));
     await page.mouse.move(cx, cy);
     const tDown = Date.now();
+    const clockDown = clockNs();
     await page.mouse.down();
     await page.mouse.move(cx + 0.3 * r, cy - 0.8 * r, { steps: 8 });
     // the first sample of each kind since the event (the drag itself takes a while to send)
@@ -334,23 +397,25 @@ try {
     const stream = await page.evaluate(() => window.devre.teleop);
     const firstTeleop = since(T.teleop, tDown, (m) => m.deadman)[0];
     const pushed = since(T.teleop, tDown, (m) => m.deadman && m.surge > 0.5)[0];
-    await sleep(Math.max(0, 3000 - (Date.now() - tDown)));
+    // held until a set point stamped 3 s of the scenario after the press
+    const heldTo = await reaches(T.thrusters, clockDown + ns(3.0), 8000);
     const held = since(T.thrusters, tDown + 1000);
     const heldMin = held.length ? Math.min(...held.map((m) => biggest(m.msg))) : 0;
-    check(!!moving && heldMin > 5, "dragging the on-screen joystick gives thrust on actuators/thrusters",
-      moving ? `first after ${seconds(moving.t - tDown)} (the page's stream began ${stream.streamStartedMs ? seconds(stream.streamStartedMs - tDown) : "?"} after the press, on hmi/teleop after ${firstTeleop ? seconds(firstTeleop.t - tDown) : "?"}, surge > 0.5 after ${pushed ? seconds(pushed.t - tDown) : "?"}): ${Array.from(moving.msg.omega_radps, (w) => num(w).toFixed(1)).join(" ")} rad/s; held 3 s, the smallest largest set point ${heldMin.toFixed(1)} rad/s` : "no thrust within 5 s");
+    check(!!moving && !!heldTo && heldMin > 5, "dragging the on-screen joystick gives thrust on actuators/thrusters",
+      moving ? `first after ${seconds(moving.t - tDown)} (the page's stream began ${stream.streamStartedMs ? seconds(stream.streamStartedMs - tDown) : "?"} after the press, on hmi/teleop after ${firstTeleop ? seconds(firstTeleop.t - tDown) : "?"}, surge > 0.5 after ${pushed ? seconds(pushed.t - tDown) : "?"}): ${Array.from(moving.msg.omega_radps, (w) => num(w).toFixed(1)).join(" ")} rad/s; ${heldTo ? "held 3 s" : "no set point stamped 3 s after the press"}, the smallest largest set point ${heldMin.toFixed(1)} rad/s` : "no thrust within 5 s");
 
     const tUp = Date.now();
     await page.mouse.up();
     const zero = await eventually(() => since(T.thrusters, tUp, (m) => biggest(m) < 1e-6)[0], 3000);
-    await sleep(600);
+    // and after it: the set points until one stamped 0.6 s of the scenario later
+    const zeroTo = zero ? await reaches(T.thrusters, stampOf(zero.msg) + ns(0.6), 5000) : null;
     const after = zero ? since(T.thrusters, zero.t + 1) : [];
     const stayed = after.every((m) => biggest(m.msg) < 1e-6);
     const state = await page.locator("[data-testid=teleop-state]").textContent();
     const released = await page.evaluate(() => window.devre.teleop.releasedMs);
-    check(!!zero && zero.t - tUp <= 500 && stayed && after.length > 3,
+    check(!!zero && !!zeroTo && zero.t - tUp <= 500 && stayed && after.length > 3,
       "released, the thruster set points are zero within 0.5 s and stay zero",
-      zero ? `zero ${seconds(zero.t - tUp)} after release (the page sent deadman off ${released ? seconds(released - tUp) : "?"} after it), then ${after.length} samples all zero: ${stayed}; page says '${state}'` : "not zero within 3 s");
+      zero ? `zero ${seconds(zero.t - tUp)} after release (the page sent deadman off ${released ? seconds(released - tUp) : "?"} after it), then ${after.length} samples${zeroTo ? "" : " (none stamped 0.6 s after it)"} all zero: ${stayed}; page says '${state}'` : "not zero within 3 s");
   }
 
   // --- teleoperation: a gamepad (the Gamepad API, faked in the page: headless Chromium has no pads)
@@ -366,7 +431,8 @@ try {
     });
     const tHold = Date.now();
     const moving = await eventually(() => since(T.thrusters, tHold, (m) => biggest(m) > 5)[0], 5000);
-    await sleep(1000);
+    // driven a while: until a set point stamped 1 s of the scenario after the first thrust
+    const driven = moving ? await reaches(T.thrusters, stampOf(moving.msg) + ns(1.0), 5000) : null;
     const tLet = Date.now();
     await page.evaluate(() => {
       window.__testPad.buttons[0] = { pressed: false, touched: false, value: 0 };
@@ -375,8 +441,8 @@ try {
     await page.evaluate(() => {
       navigator.getGamepads = () => [];
     });
-    check(!!moving && !!zero && zero.t - tLet <= 500, "a gamepad with its deadman held drives the thrusters; let go, zero within 0.5 s",
-      `thrust ${moving ? `${seconds(moving.t - tHold)} after the deadman` : "never"}; zero ${zero ? `${seconds(zero.t - tLet)} after it was let go` : "not within 3 s"}`);
+    check(!!moving && !!driven && !!zero && zero.t - tLet <= 500, "a gamepad with its deadman held drives the thrusters; let go, zero within 0.5 s",
+      `thrust ${moving ? `${seconds(moving.t - tHold)} after the deadman${driven ? ", held 1 s" : ", no set point stamped 1 s after it"}` : "never"}; zero ${zero ? `${seconds(zero.t - tLet)} after it was let go` : "not within 3 s"}`);
   }
 
   // --- the XY view: the vehicle where nav/state says (it has moved and turned under teleop). The
@@ -408,10 +474,14 @@ try {
   // --- commands: a behaviour enabled with a parameter, a mission request, the recorder
   {
     await page.locator("[data-testid=tab-commands]").click();
+    // The bridge takes one connection's subscribes in order: once a behaviour status (the reactive
+    // layer's, 10 Hz) has come, the command topics subscribed before it are in force too.
     track(bus, T.behaviors);
-    track(bus, T.behaviorStatus);
     track(bus, T.missionRequest);
-    await sleep(300);
+    track(bus, T.behaviorStatus);
+    if (!(await eventually(() => since(T.behaviorStatus, 0).length > 0, 5000))) {
+      throw new Error("no control/behavior_status within 5 s of subscribing: the bus client's subscriptions are not known to be in force");
+    }
     await page.locator("[data-testid=behavior-depth-enabled]").check();
     await page.locator("[data-testid=behavior-depth-param-depth_m]").fill("1.5");
     const tSend = Date.now();
@@ -441,17 +511,21 @@ try {
     await page.locator("[data-testid=recorder-path]").fill(path.resolve(file));
     await page.locator("[data-testid=recorder-start]").click();
     const opened = await eventually(() => fs.existsSync(file), 5000);
-    await sleep(2000);
+    // recording until the scenario's clock is 2 s past the file's opening
+    if (opened) await scenarioAdvances(2.0);
     await page.locator("[data-testid=recorder-stop]").click();
-    await sleep(1500);
-    const info = opened ? devre(opt.devre, ["info", file]) : null;
+    // the recorder logs "NAME: N messages (M MB) in PATH" once it has closed the file
+    const closedLine = new RegExp(`: \\d+ messages \\([0-9.]+ MB\\) in ${escapeRe(path.resolve(file))}$`, "m");
+    const closed = opened ? await eventually(() => closedLine.exec(system.log), 5000) : null;
+    const info = closed ? devre(opt.devre, ["info", file]) : null;
     const r = info ? await info.exited : null;
-    check(opened && r.code === 0 && /state\s+complete/.test(info.log) && /nav\/state/.test(info.log),
-      "logging: Start and Stop on the page record a complete MCAP file", info ? info.log.split("\n").filter((l) => /state|messages/.test(l)).join("; ") : "no file");
+    check(opened && closed && r.code === 0 && /state\s+complete/.test(info.log) && /nav\/state/.test(info.log),
+      "logging: Start and Stop on the page record a complete MCAP file",
+      info ? info.log.split("\n").filter((l) => /state|messages/.test(l)).join("; ") : opened ? "the recorder never said it closed the file (within 5 s of Stop)" : "no file");
   }
 
   await page.locator("[data-testid=tab-monitor]").click();
-  await sleep(500);
+  await drawnAgain(page, "panels"); // the monitor tab filled in
   await page.screenshot({ path: path.join(opt.out, "page.png") });
   check(pageErrors.length === 0, "no errors in the page", pageErrors.slice(0, 5).join(" | "));
 } catch (e) {

@@ -28,6 +28,8 @@ export function failed() {
   return failures;
 }
 
+// A fixed pause: eventually's, between its polls. Not for the tests, which wait on conditions,
+// never on a sleep; exported only because tests/bench/bench_console.mjs imports it.
 export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 // Polls `fn` until it returns a truthy value or `ms` pass; returns the value (or undefined).

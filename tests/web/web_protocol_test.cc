@@ -10,11 +10,12 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
-#include <thread>
 
+#include "eventually.h"
 #include "web/protocol.h"
 #include "web/server.h"
 
@@ -223,13 +224,13 @@ TEST_F(ServerTest, AWebSocketMustOfferTheFoxgloveSubprotocolAndMessagesAreBounde
   ws.handshake(res, "127.0.0.1", "/?token=t");
   EXPECT_EQ(res[http::field::sec_websocket_protocol], kSubprotocol);
   ws.write(net::buffer(std::string(R"({"op":"subscribe","subscriptions":[]})")));
-  for (int i = 0; i < 100; ++i) {
-    {
-      std::lock_guard<std::mutex> l(handler.m);
-      if (!handler.texts.empty()) break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  // the server's thread hands the text to the handler
+  devre::test::eventually(
+      [&] {
+        std::lock_guard<std::mutex> l(handler.m);
+        return !handler.texts.empty();
+      },
+      std::chrono::seconds(5));
   {
     std::lock_guard<std::mutex> l(handler.m);
     ASSERT_EQ(handler.opened.size(), 1u);
@@ -251,7 +252,14 @@ TEST_F(ServerTest, AWebSocketMustOfferTheFoxgloveSubprotocolAndMessagesAreBounde
   // (closed, broken pipe, reset or not connected, by timing): the close code is what counts.
   EXPECT_TRUE(ec) << "the connection must end";
   EXPECT_EQ(ws.reason().code, websocket::close_code::too_big) << ws.reason().reason;
-  for (int i = 0; i < 100 && server->connections() > 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  // the server's thread drops the connection and tells the handler once its side of the close
+  // is done
+  devre::test::eventually(
+      [&] {
+        std::lock_guard<std::mutex> l(handler.m);
+        return server->connections() == 0 && !handler.closes.empty();
+      },
+      std::chrono::seconds(5));
   EXPECT_EQ(server->connections(), 0u);
   std::lock_guard<std::mutex> l(handler.m);
   ASSERT_EQ(handler.closes.size(), 1u);
