@@ -58,6 +58,33 @@ TEST(Bus, TwoParticipantsExchangeStampedSamples) {
   EXPECT_EQ(b.counters().samples_in.load(), 10u);
 }
 
+// Discovery on a machine probes the ports of participant ids 0..31, and Fast DDS 2.9 alone never
+// gives a process a freed id again: after 32 participants in one process's life (a test of
+// several lockstep runs, a restarted component) a new one met nobody. Ids are reused now, each
+// participant with a GUID of its own: after 40 come and gone, two new ones still meet, and
+// another process (devre echo) still meets them.
+TEST(Bus, AProcessCanOutliveFarMoreParticipantsThanDiscoveryProbes) {
+  for (int i = 0; i < 40; ++i) Participant gone(kDomain, "gone-" + std::to_string(i));
+  Participant a(kDomain, "after-a");
+  Participant b(kDomain, "after-b");
+  EXPECT_NE(a.dds()->guid().guidPrefix, b.dds()->guid().guidPrefix);
+  auto writer = a.writer(topics::kSetpoint, {common::SOURCE_REAL, "reactive"});
+  auto reader = b.reader(topics::kSetpoint);
+  ASSERT_TRUE(eventually([&] { return writer.matched() == 1 && reader.matched() == 1; }, 10s));
+  control::Setpoint sp;
+  sp.depth_m(2.5);
+  ASSERT_TRUE(writer.write(sp));
+  ASSERT_TRUE(eventually([&] { return !reader.take().empty(); }));
+  test::Process echo({DEVRE_EXECUTABLE, "echo", std::string(topics::kSetpoint.info.name), "--count", "1", "--json",
+                      "--timeout", "10", "--domain", test::domain()});
+  ASSERT_TRUE(eventually([&] {
+    writer.write(sp);
+    return !echo.running() || echo.wait(std::chrono::milliseconds(100));
+  }, 15s));
+  EXPECT_EQ(echo.exit_code(), 0) << echo.err();
+  EXPECT_NE(echo.out().find("2.5"), std::string::npos) << echo.out();
+}
+
 // The participant networks as a host picks them: shared memory beside UDP on loopback for a
 // machine's processes, UDP alone for a run whose every participant is in this process.
 TEST(Bus, ProcessProfileHasNoSharedMemory) {
