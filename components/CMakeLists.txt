@@ -1,3 +1,4 @@
+add_subdirectory(faults)
 add_subdirectory(runtime)
 add_subdirectory(image)
 add_subdirectory(system)

@@ -5,9 +5,14 @@ target_include_directories(devre_config PUBLIC include)
 target_link_libraries(devre_config PUBLIC yaml-cpp PRIVATE devre_warnings)
 
 # Scenario files and what they say about each component instance: no DDS either.
+# The mission-to-behaviour contract (devre/behaviors.h): DDS-free, below every layer that uses it.
+add_library(devre_behaviors STATIC src/behaviors.cc)
+target_include_directories(devre_behaviors PUBLIC include)
+target_link_libraries(devre_behaviors PUBLIC devre_config PRIVATE devre_warnings)
+
 add_library(devre_scenario STATIC src/scenario.cc src/component_config.cc)
 target_include_directories(devre_scenario PUBLIC include)
-target_link_libraries(devre_scenario PUBLIC devre_config yaml-cpp PRIVATE devre_warnings)
+target_link_libraries(devre_scenario PUBLIC devre_config devre_faults_core yaml-cpp PRIVATE devre_warnings)
 
 # Introspection of the topic contract (the IDL parser, the CDR codec, the IDL emitter) over the
 # embedded IDL texts: no DDS either, so that the recorder's reader and the tools decode without it.
@@ -29,5 +34,5 @@ add_library(devre_runtime STATIC
   src/validate.cc)
 target_include_directories(devre_runtime PUBLIC include)
 target_link_libraries(devre_runtime
-  PUBLIC devre_config devre_scenario devre_introspect devre_idl yaml-cpp nlohmann_json::nlohmann_json fastrtps fastcdr Threads::Threads
+  PUBLIC devre_config devre_scenario devre_behaviors devre_introspect devre_idl yaml-cpp nlohmann_json::nlohmann_json fastrtps fastcdr Threads::Threads
   PRIVATE devre_embedded spdlog::spdlog devre_warnings)

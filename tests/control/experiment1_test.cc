@@ -113,6 +113,26 @@ TEST(Experiment1, LockstepRunsAreByteIdenticalEvenUnderLoad) {
   EXPECT_EQ(third, first) << "under load";
 }
 
+// A scenario with an empty faults: section is the scenario without one: the same depth.csv, byte
+// for byte (the fault layer passes every reading through untouched).
+TEST(Experiment1, AnEmptyFaultsSectionChangesNothing) {
+  const std::string plain = run_virtual_depth();
+  const auto dir = std::filesystem::current_path() / "out/empty_faults";
+  std::filesystem::create_directories(dir);
+  std::string text = slurp(std::string(DEVRE_SOURCE_DIR) + "/scenarios/virtual_depth.yaml");
+  const std::string vehicle = "vehicle: vehicles/garbi.yaml";
+  ASSERT_NE(text.find(vehicle), std::string::npos);
+  text.replace(text.find(vehicle), vehicle.size(), "vehicle: " + std::string(DEVRE_SOURCE_DIR) + "/scenarios/vehicles/garbi.yaml");
+  std::ofstream(dir / "virtual_depth_faults.yaml") << text << "\nfaults: []\n";
+  const auto out = std::filesystem::current_path() / "out/virtual_depth";
+  std::filesystem::remove_all(out);
+  const auto r = test::run({DEVRE_EXECUTABLE, "run", (dir / "virtual_depth_faults.yaml").string(), "--domain", test::domain(),
+                            "--clock", "lockstep", "--speed", "max"},
+                           std::chrono::seconds(60));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(slurp(out / "depth.csv"), plain);
+}
+
 // The same control loop spread over the paper's three sites (scenarios/lab_depth.yaml), each a
 // separate `devre node` process in lockstep: the onboard site's controller drives the simulator
 // site's vehicle, and the console site records it. Over 160 s of scenario time the console's

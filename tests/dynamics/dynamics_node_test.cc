@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "eventually.h"
@@ -90,6 +91,38 @@ TEST(VehicleNodes, BadSetPointsAreRejectedAndSilenceStopsThePropellers) {
   EXPECT_EQ(thrusters.rejected(), 30u) << "10 NaN and 20 wrongly sized set points";
   EXPECT_TRUE(thrusters.fault());
   EXPECT_NE(thrusters.last_error().find("set points stopped"), std::string::npos) << thrusters.last_error();
+}
+
+// The thrusters' fault layer between the commands and the propellers
+// (tests/data/scenarios/thruster_faults.yaml): what the propellers turn at, once they have slewed,
+// is the faulted command, and each fault clears on time.
+TEST(VehicleNodes, ThrusterFaultsActOnTheirThrusterForTheirInterval) {
+  test::LockstepRun run("tests/data/scenarios/thruster_faults.yaml", 0.2);
+  Writer<actuators::ThrusterCommand> cmd;
+  Reader<sim::AppliedThrusters> applied;
+  std::map<std::uint64_t, std::vector<double>> at;  // probe step -> the propellers' speeds
+  run.probe(
+      20.0,
+      [&](Context& ctx) {
+        cmd = ctx.bus().writer(topics::kThrusterCommand, {common::SOURCE_REAL, "lowlevel"});
+        applied = ctx.bus().reader(topics::kSimThrusters, 256);
+      },
+      [&](Context&, std::uint64_t k) {
+        actuators::ThrusterCommand c;
+        if (k < 80) c.omega_radps({150.0, 150.0, 0.0, 0.0});
+        else c.omega_radps({-100.0, -100.0, 20.0, 20.0});  // from 4 s, in the stuck fault
+        cmd.write(c);
+        if (auto a = last_of(applied)) at[k] = a->omega_radps();
+      });
+  ASSERT_TRUE(run.run(6.0));
+  using V = std::vector<double>;
+  EXPECT_EQ(at.at(19), (V{150, 150, 0, 0})) << "0.95 s: no fault yet";
+  EXPECT_EQ(at.at(38), (V{150, 0, 0, 0})) << "1.9 s: thruster 1 failed";
+  EXPECT_EQ(at.at(48), (V{150, 150, 0, 0})) << "2.4 s: cleared at 2 s";
+  EXPECT_EQ(at.at(68), (V{75, 150, 0, 0})) << "3.4 s: thruster 0 at half its speed";
+  EXPECT_EQ(at.at(79), (V{150, 150, 0, 0})) << "3.95 s: cleared at 3.5 s";
+  EXPECT_EQ(at.at(98), (V{150, 150, 0, 0})) << "4.9 s: stuck at the last speeds, whatever the command";
+  EXPECT_EQ(at.at(118), (V{-100, -100, 20, 20})) << "5.9 s: cleared at 5 s, the command obeyed";
 }
 
 // A model that diverges (tests/data/vehicles/unstable.yaml: a heave damping far too stiff for

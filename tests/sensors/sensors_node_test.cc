@@ -180,6 +180,88 @@ TEST(SensorsTest, SwitchingOneSensorOffAndOnLeavesTheOthersAlone) {
   EXPECT_GT(c2_during_off, 15u) << "compass2 was disturbed";
 }
 
+// Every sample each sensor published in 1.5 s of a constant truth, by sensor: (stamp, value).
+struct Published {
+  std::map<std::string, std::vector<std::pair<std::int64_t, double>>> by_sensor;
+  std::uint64_t rejected_by_probe = 0;
+};
+Published run_sensors(const std::string& scenario) {
+  test::LockstepRun run(scenario);
+  Writer<sim::State> truth;
+  Reader<sensors::Heading> compass;
+  Reader<sensors::WaterSpeed> speed;
+  Reader<sensors::Pressure> depth;
+  Published out;
+  run.probe(
+      50.0,
+      [&](Context& ctx) {
+        truth = ctx.bus().writer(topics::kSimState, {common::SOURCE_VIRTUAL, "dynamics"});
+        compass = ctx.bus().reader(topics::kCompass, 1024);
+        speed = ctx.bus().reader(topics::kWaterSpeed, 1024);
+        depth = ctx.bus().reader(topics::kDepthPressure, 1024);
+      },
+      [&](Context& ctx, std::uint64_t) {
+        write_truth(truth);
+        for (const auto& m : compass.take()) out.by_sensor[m.header().source_id()].emplace_back(m.header().stamp_ns(), m.heading_deg());
+        for (const auto& m : speed.take()) out.by_sensor[m.header().source_id()].emplace_back(m.header().stamp_ns(), m.speed_mps());
+        for (const auto& m : depth.take()) out.by_sensor[m.header().source_id()].emplace_back(m.header().stamp_ns(), m.pressure_bar());
+        out.rejected_by_probe = ctx.health().rejected();
+      });
+  EXPECT_TRUE(run.run(1.5));
+  return out;
+}
+
+// tests/data/scenarios/sensors_faults.yaml is sensors_virtual.yaml with a fault on each sensor from
+// 0.5 s to 1 s. Reading by reading against the fault-free run: the same outside the interval, and
+// inside it exactly what each kind says.
+TEST(SensorFaults, EachKindChangesItsTopicExactlyAsSpecifiedAndClearsOnTime) {
+  const Published clean = run_sensors(kScenario);
+  const Published faulted = run_sensors("tests/data/scenarios/sensors_faults.yaml");
+  const auto inside = [](std::int64_t t) { return t >= 500'000'000 && t < 1'000'000'000; };
+  const auto by_stamp = [](const std::vector<std::pair<std::int64_t, double>>& list) {
+    return std::map<std::int64_t, double>(list.begin(), list.end());
+  };
+  for (const std::string sensor : {"compass1", "compass2", "speed2", "depth"}) {
+    SCOPED_TRACE(sensor);
+    const auto a = by_stamp(clean.by_sensor.at(sensor));
+    const auto b = by_stamp(faulted.by_sensor.at(sensor));
+    ASSERT_GE(a.size(), 28u) << "20 Hz for 1.5 s";
+    std::optional<double> before;  // the last clean reading before the fault
+    std::size_t compared = 0;
+    for (const auto& [t, v] : a) {
+      if (t < 500'000'000) before = v;
+      if (!inside(t)) {
+        ASSERT_EQ(b.count(t), 1u) << "at " << ns_to_s(t);
+        EXPECT_EQ(b.at(t), v) << "outside the fault, the same reading at " << ns_to_s(t);
+        ++compared;
+        continue;
+      }
+      if (sensor == "depth") {
+        EXPECT_EQ(b.count(t), 0u) << "off: nothing at " << ns_to_s(t);
+        continue;
+      }
+      ASSERT_EQ(b.count(t), 1u) << "at " << ns_to_s(t);
+      if (sensor == "compass1") {
+        EXPECT_DOUBLE_EQ(b.at(t), v + 5.0) << "bias";
+      }
+      if (sensor == "compass2") {
+        EXPECT_DOUBLE_EQ(b.at(t), *before) << "stuck";
+      }
+      if (sensor == "speed2") {
+        EXPECT_DOUBLE_EQ(b.at(t), 1.5) << "wrong";
+      }
+      ++compared;
+    }
+    EXPECT_GE(compared, sensor == "depth" ? 18u : 28u);
+  }
+  // Garbage: the readers reject each one and count it; nothing else of speed1 changes.
+  std::size_t garbage = 0;
+  for (const auto& [t, v] : clean.by_sensor.at("speed1")) garbage += inside(t) ? 1 : 0;
+  EXPECT_EQ(garbage, 10u);
+  EXPECT_EQ(faulted.by_sensor.at("speed1").size() + garbage, clean.by_sensor.at("speed1").size());
+  EXPECT_EQ(faulted.rejected_by_probe, clean.rejected_by_probe + garbage);
+}
+
 // Real time: `devre source` is a process of its own, on the wall clock.
 TEST_F(SensorsCli, DevreSourceSwitchesFromTheCommandLine) {
   TruthPublisher truth;

@@ -7,6 +7,7 @@
 
 #include "devre/runtime/scenario.h"
 #include "dynamics/vehicle_params.h"
+#include "devre/runtime/scenario_faults.h"
 
 namespace devre {
 
@@ -23,6 +24,15 @@ void ThrustersComponent::configure(const ComponentConfig& config) {
   actuators_core::Propellers check(limits_);  // the vehicle file's limits are usable
   (void)check;
   source_.emplace(config.name, config.source);
+  faults_ = faults::ThrusterFaults(faults::scenario_faults_of(*config.scenario, config.name));
+  for (const auto& f : faults_.faults()) {
+    if (f.thruster >= static_cast<int>(limits_.size())) {
+      config.scenario->root().child("faults").fail("", "a fault of " + config.name + " names thruster " +
+                                                            std::to_string(f.thruster) + "; the vehicle has " +
+                                                            std::to_string(limits_.size()) + " (0 to " +
+                                                            std::to_string(limits_.size() - 1) + ")");
+    }
+  }
 }
 
 void ThrustersComponent::activate(Context& ctx) {
@@ -67,9 +77,22 @@ void ThrustersComponent::step(Context& ctx) {
       ctx.reject(topic, "omega_radps", "not finite");
       continue;
     }
-    propellers_->command(c.omega_radps());
+    commanded_.assign(c.omega_radps().begin(), c.omega_radps().end());
+    propellers_->command(commanded_);
     target_seen_ns_ = now;
     silent_ = false;
+  }
+  // The fault layer, between the commands and the propellers, at every step (a fault begins and
+  // ends on the scenario clock, not at the next command).
+  if (!faults_.empty() && !commanded_.empty()) {
+    const auto faulted = faults_.apply(commanded_, now);
+    propellers_->command(faulted);
+    const bool in_fault = faulted != commanded_ || faults_.active(now);
+    if (in_fault != in_fault_) {
+      if (in_fault) spdlog::warn("{}: fault in force at {:.3f} s", ctx.name(), ns_to_s(now));
+      else spdlog::info("{}: fault cleared at {:.3f} s", ctx.name(), ns_to_s(now));
+      in_fault_ = in_fault;
+    }
   }
   // Silence means stop. In real time the safety profile says so: a missed deadline (no set point
   // for 250 ms) or a writer that lost its liveliness. In lockstep, where DDS deadlines (wall time)

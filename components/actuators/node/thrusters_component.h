@@ -20,17 +20,15 @@
 #include <optional>
 
 #include "actuators/propellers.h"
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "devre/runtime/sources.h"
 #include "device_driver.h"
+#include "faults/faults.h"
 
 namespace devre {
 
 class ThrustersComponent final : public Component {
- public:
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
+  DEVRE_NODE_HOOKS;
   void shutdown() override;
 
  private:
@@ -38,6 +36,9 @@ class ThrustersComponent final : public Component {
   std::vector<actuators_core::PropellerLimits> limits_;
   std::optional<actuators_core::Propellers> propellers_;
   std::int64_t target_seen_ns_ = 0;
+  std::vector<double> commanded_;  // the last valid command [rad/s]
+  faults::ThrusterFaults faults_;  // the scenario's faults of the thrusters (faults/faults.h)
+  bool in_fault_ = false;
   std::uint64_t silence_seen_ = 0;  // deadlines missed + liveliness lost, as last seen
   bool silent_ = false;
   std::int64_t last_ns_ = 0;

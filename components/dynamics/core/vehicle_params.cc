@@ -179,6 +179,15 @@ VehicleParams load_vehicle(const ConfigNode& vehicle) {
   if (llt.info() != Eigen::Success) dyn.fail("added_mass", "mass matrix M_RB + M_A is not positive definite");
 
   p.max_depth_m = vehicle.number_or("max_depth_m", kDeepestOceanM, Range{0.0, kDeepestOceanM, true});
+  const auto optional_positive = [](const std::optional<ConfigNode>& section, const char* key) -> std::optional<double> {
+    if (!section || !section->has(key)) return std::nullopt;
+    return section->number(key, Range::positive());
+  };
+  if (const auto hull = vehicle.find("hull")) hull->allow_keys({"volume_m3"});
+  if (const auto bottle = vehicle.find("bottle")) bottle->allow_keys({"volume_m3", "initial_pressure_bar"});
+  p.hull_volume_m3 = optional_positive(vehicle.find("hull"), "volume_m3");
+  p.bottle_volume_m3 = optional_positive(vehicle.find("bottle"), "volume_m3");
+  p.bottle_initial_pressure_bar = optional_positive(vehicle.find("bottle"), "initial_pressure_bar");
   read_thrusters(vehicle, half, p);
   return p;
 }

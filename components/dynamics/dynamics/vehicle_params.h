@@ -46,10 +46,12 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "devre/runtime/config.h"
+#include "devre/units.h"
 
 namespace devre::dynamics {
 
@@ -83,7 +85,7 @@ struct ModelTerms {
   bool surface = true;
 };
 
-inline constexpr double kDeepestOceanM = 11000.0;  // the Challenger Deep, rounded up [m]
+using devre::kDeepestOceanM;  // devre/units.h
 
 struct VehicleParams {
   Eigen::Vector3d dimensions_m = Eigen::Vector3d::Ones();  // envelope L, W, H
@@ -104,6 +106,9 @@ struct VehicleParams {
   // paper): missions and set points deeper than it are refused when the scenario is checked.
   // Without the key: the deepest ocean.
   double max_depth_m = kDeepestOceanM;
+  // The air system, for the virtual bottle-pressure sensor: hull.volume_m3 (the air space kept at
+  // ambient pressure), bottle.volume_m3 and bottle.initial_pressure_bar; absent without the key.
+  std::optional<double> hull_volume_m3, bottle_volume_m3, bottle_initial_pressure_bar;
   std::vector<ThrusterParams> thrusters;  // enabled thrusters, command order
   ModelTerms terms;
 

@@ -7,6 +7,8 @@
 #include <map>
 #include <set>
 
+#include "devre/runtime/scenario_faults.h"
+
 namespace devre {
 namespace {
 
@@ -52,7 +54,7 @@ std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file,
   const ConfigNode& root = s->root_;
   if (!root.is_map()) root.fail("", "a scenario must be a map of keys");
   root.allow_keys({"name", "description", "domain_id", "network", "seed", "clock", "duration_s", "mode",
-                   "world", "vehicle", "mission", "sensors", "actuators", "components", "deploy"});
+                   "world", "vehicle", "mission", "sensors", "actuators", "components", "deploy", "faults"});
 
   s->name_ = root.string("name");
   if (!valid_name(s->name_)) {
@@ -108,6 +110,8 @@ std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file,
   }
   if (auto d = root.find("deploy")) s->load_deploy(*d);
   for (auto& inst : s->instances_) inst.scenario = s.get();
+  // The faults, checked whole now (each device reads its own when it configures).
+  if (auto f = root.find("faults")) faults::read_faults(*f, faults::scenario_devices(*s));
   return s;
 }
 

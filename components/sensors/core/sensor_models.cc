@@ -26,14 +26,18 @@ double water_speed_reading_mps(double true_relative_mps, double dead_zone_mps, d
   return true_relative_mps + error_mps;
 }
 
-Hydrostatics hydrostatics_of(const std::optional<ConfigNode>& vehicle_file) {
+Hydrostatics hydrostatics_of(const std::optional<dynamics::VehicleParams>& vehicle) {
   Hydrostatics h;
-  if (vehicle_file) {
-    const auto vehicle = dynamics::load_vehicle(*vehicle_file);
-    h.water_density_kgm3 = vehicle.water_density_kgm3;
-    h.gravity_mps2 = vehicle.gravity_mps2;
+  if (vehicle) {
+    h.water_density_kgm3 = vehicle->water_density_kgm3;
+    h.gravity_mps2 = vehicle->gravity_mps2;
   }
   return h;
+}
+
+Hydrostatics hydrostatics_of(const std::optional<ConfigNode>& vehicle_file) {
+  if (!vehicle_file) return hydrostatics_of(std::optional<dynamics::VehicleParams>{});
+  return hydrostatics_of(std::optional<dynamics::VehicleParams>(dynamics::load_vehicle(*vehicle_file)));
 }
 
 double pressure_bar(const Hydrostatics& h, double depth_m) {

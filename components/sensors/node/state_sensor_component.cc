@@ -4,6 +4,7 @@
 
 #include "devre/runtime/scenario.h"
 #include "dynamics/vehicle_params.h"
+#include "devre/runtime/scenario_faults.h"
 #include "sensors/table1.h"
 
 namespace devre {
@@ -65,30 +66,32 @@ void StateSensorComponent::configure(const ComponentConfig& config) {
   error_mean_ = s.number_or(mean_key, d.mean);
   error_sigma_ = s.number_or(sigma_key, d.sigma, Range::at_least(0.0));
   dead_zone_mps_ = s.number_or("dead_zone_mps", 0.05, Range::at_least(0.0));
-  const sensors_core::Hydrostatics water = sensors_core::hydrostatics_of(config.scenario != nullptr ? config.scenario->vehicle() : std::nullopt);
+  // The vehicle file, parsed by its one parser (dynamics/vehicle_params.h): the water and the air
+  // system, which the sensor's own section may override.
+  std::optional<dynamics::VehicleParams> vehicle;
+  if (config.scenario != nullptr && config.scenario->vehicle()) vehicle = dynamics::load_vehicle(*config.scenario->vehicle());
+  const sensors_core::Hydrostatics water = sensors_core::hydrostatics_of(vehicle);
   hydro_.atmospheric_pressure_bar =
       s.number_or("atmospheric_pressure_bar", water.atmospheric_pressure_bar, {0.0, 10.0, true});
   hydro_.water_density_kgm3 = s.number_or("water_density_kgm3", water.water_density_kgm3, Range::between(900.0, 1100.0));
   hydro_.gravity_mps2 = s.number_or("gravity_mps2", water.gravity_mps2, Range::between(9.7, 9.9));
   if (kind_ == Kind::kBottle) {
-    // The volumes belong to the vehicle; the sensor section may override them.
-    std::optional<ConfigNode> hull, bottle;
-    if (config.scenario != nullptr && config.scenario->vehicle()) {
-      hull = config.scenario->vehicle()->find("hull");
-      bottle = config.scenario->vehicle()->find("bottle");
-    }
-    auto value = [&](const char* key, const std::optional<ConfigNode>& vehicle_section, const char* section,
-                     const char* vehicle_key) {
+    auto value = [&](const char* key, const std::optional<double>& from_vehicle, const char* vehicle_key) {
       if (s.has(key)) return s.number(key, Range::positive());
-      if (vehicle_section && vehicle_section->has(vehicle_key)) return vehicle_section->number(vehicle_key, Range::positive());
-      s.fail(key, std::string("missing: give it here or as ") + section + "." + vehicle_key + " in the vehicle file");
+      if (from_vehicle) return *from_vehicle;
+      s.fail(key, std::string("missing: give it here or as ") + vehicle_key + " in the vehicle file");
     };
-    hull_volume_m3_ = value("hull_volume_m3", hull, "hull", "volume_m3");
-    bottle_volume_m3_ = value("bottle_volume_m3", bottle, "bottle", "volume_m3");
-    initial_bottle_bar_ = value("initial_pressure_bar", bottle, "bottle", "initial_pressure_bar");
+    hull_volume_m3_ = value("hull_volume_m3", vehicle ? vehicle->hull_volume_m3 : std::nullopt, "hull.volume_m3");
+    bottle_volume_m3_ = value("bottle_volume_m3", vehicle ? vehicle->bottle_volume_m3 : std::nullopt, "bottle.volume_m3");
+    initial_bottle_bar_ = value("initial_pressure_bar", vehicle ? vehicle->bottle_initial_pressure_bar : std::nullopt,
+                                "bottle.initial_pressure_bar");
   }
   driver_config_ = driver_section(config, device_kind(kind_));
   seed_ = config.scenario != nullptr ? config.scenario->seed_for(config.name) : 1;
+  if (config.scenario != nullptr) {
+    faults_ = faults::ReadingFaults(faults::scenario_faults_of(*config.scenario, config.name),
+                                    config.scenario->seed_for(config.name + "/faults"));
+  }
   source_.emplace(config.name, config.source);
 }
 
@@ -129,6 +132,23 @@ void StateSensorComponent::follow_sources(Context& ctx) {
   }
 }
 
+void StateSensorComponent::emit(Context& ctx, Output& out, double value, std::int64_t stamp_ns) {
+  if (faults_.empty()) {
+    out.write(value, stamp_ns);
+    return;
+  }
+  // The fault layer: between the reading, whatever its source, and the topic.
+  fault_out_.clear();
+  faults_.apply(value, stamp_ns, ctx.now_ns(), fault_out_);
+  for (const auto& o : fault_out_) out.write(o.value, o.stamp_ns);
+  const faults::Fault* f = faults_.active(stamp_ns);
+  if (f != fault_in_force_) {
+    if (f != nullptr) spdlog::warn("{}: fault {} from {:.3f} s", ctx.name(), faults::to_string(f->kind), ns_to_s(f->start_ns));
+    else spdlog::info("{}: fault {} cleared at {:.3f} s", ctx.name(), faults::to_string(fault_in_force_->kind), ns_to_s(stamp_ns));
+    fault_in_force_ = f;
+  }
+}
+
 void StateSensorComponent::publish_real(Context& ctx) {
   if (!driver_) return;
   const bool real = source_->mode() == SourceMode::kReal;
@@ -142,7 +162,7 @@ void StateSensorComponent::publish_real(Context& ctx) {
       continue;
     }
     last_real_ns_ = m.stamp_ns;
-    real_out_.write(m.value, m.stamp_ns);
+    emit(ctx, real_out_, m.value, m.stamp_ns);
     awaiting_real_ = false;
     if (stale_reported_) {  // the virtual twin's complaint (no sim/state) is no longer the point
       ctx.health().set_fault(false);
@@ -216,7 +236,7 @@ void StateSensorComponent::publish(Context& ctx, const sim::State& st) {
     ++out_of_order_;
   }
   last_virtual_ns_ = stamp;
-  virtual_out_.write(value, stamp);
+  emit(ctx, virtual_out_, value, stamp);
 }
 
 void StateSensorComponent::Output::open(Context& ctx, Kind kind, common::Source source) {
@@ -230,32 +250,26 @@ void StateSensorComponent::Output::open(Context& ctx, Kind kind, common::Source 
   }
 }
 
+namespace {
+
+// One reading as its kind's message, stamped with the instant it was measured at.
+template <typename T, typename Set>
+void write_reading(Writer<T>& writer, std::int64_t stamp_ns, Set&& set) {
+  T m;
+  set(m);
+  writer.write_stamped(m, stamp_ns);
+}
+
+}  // namespace
+
 void StateSensorComponent::Output::write(double value, std::int64_t stamp_ns) {
   switch (kind_) {
-    case Kind::kCompass: {
-      sensors::Heading m;
-      m.heading_deg(value);
-      compass_.write_stamped(m, stamp_ns);
+    case Kind::kCompass: write_reading(compass_, stamp_ns, [&](sensors::Heading& m) { m.heading_deg(value); }); break;
+    case Kind::kSpeed: write_reading(speed_, stamp_ns, [&](sensors::WaterSpeed& m) { m.speed_mps(value); }); break;
+    case Kind::kDepth: write_reading(depth_, stamp_ns, [&](sensors::Pressure& m) { m.pressure_bar(value); }); break;
+    case Kind::kBottle:
+      write_reading(bottle_, stamp_ns, [&](sensors::BottlePressure& m) { m.pressure_bar(value); });
       break;
-    }
-    case Kind::kSpeed: {
-      sensors::WaterSpeed m;
-      m.speed_mps(value);
-      speed_.write_stamped(m, stamp_ns);
-      break;
-    }
-    case Kind::kDepth: {
-      sensors::Pressure m;
-      m.pressure_bar(value);
-      depth_.write_stamped(m, stamp_ns);
-      break;
-    }
-    case Kind::kBottle: {
-      sensors::BottlePressure m;
-      m.pressure_bar(value);
-      bottle_.write_stamped(m, stamp_ns);
-      break;
-    }
   }
 }
 

@@ -33,21 +33,18 @@
 #include <memory>
 #include <optional>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "devre/runtime/sources.h"
 #include "device_driver.h"
+#include "faults/faults.h"
 #include "sensors/sensor_models.h"
 
 namespace devre {
 
 class StateSensorComponent final : public Component {
- public:
+  DEVRE_NODE_HOOKS;
   enum class Kind { kCompass, kSpeed, kDepth, kBottle };
   explicit StateSensorComponent(Kind kind) : kind_(kind) {}
-
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
   void shutdown() override;
 
   double error_mean() const { return error_mean_; }
@@ -86,6 +83,11 @@ class StateSensorComponent final : public Component {
     Writer<sensors::Pressure> depth_;
     Writer<sensors::BottlePressure> bottle_;
   };
+  // A reading to its topic through the scenario's faults of this sensor (faults/faults.h).
+  void emit(Context& ctx, Output& out, double value, std::int64_t stamp_ns);
+  faults::ReadingFaults faults_;
+  std::vector<faults::ReadingFaults::Out> fault_out_;
+  const faults::Fault* fault_in_force_ = nullptr;
   Output virtual_out_;
   // The physical sensor: its driver and its writer (SOURCE_REAL).
   std::optional<hardware::DriverConfig> driver_config_;

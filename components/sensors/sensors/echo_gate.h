@@ -62,4 +62,13 @@ class EchoGate {
   std::uint64_t passed_ = 0;
 };
 
+// What several gates (one per transducer) did over a run, for the log line at the end.
+struct GateTally {
+  std::uint64_t held_back = 0, passed = 0;
+  void add(const EchoGate& gate) {
+    held_back += gate.held_back();
+    passed += gate.passed();
+  }
+};
+
 }  // namespace devre::sensors

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "devre/runtime/config.h"
+#include "dynamics/vehicle_params.h"
 
 namespace devre::sensors_core {
 
@@ -49,6 +50,8 @@ struct Hydrostatics {
 // The water of a run: the vehicle file's (dynamics: water_density_kgm3, gravity_mps2), or the
 // defaults above without one. The one place a component learns its water from.
 Hydrostatics hydrostatics_of(const std::optional<ConfigNode>& vehicle_file);
+// The same from the vehicle already parsed (a component that reads more of it).
+Hydrostatics hydrostatics_of(const std::optional<dynamics::VehicleParams>& vehicle);
 double pressure_bar(const Hydrostatics& h, double depth_m);
 double depth_from_pressure_m(const Hydrostatics& h, double pressure_bar, double zero_depth_pressure_bar);
 

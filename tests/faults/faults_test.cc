@@ -1,0 +1,188 @@
+// The fault layer's core (faults/faults.h) without a bus: the scenario's faults section and its
+// errors, and each kind's effect on a device's readings or commands, reading by reading.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "devre/units.h"
+#include "faults/faults.h"
+
+namespace devre::faults {
+namespace {
+
+const std::map<std::string, std::string> kDevices{
+    {"compass1", "compass"}, {"depth", "depth"}, {"thrusters", "thrusters"}, {"sonar", "sonar"}};
+
+std::vector<Fault> parse(const std::string& text) {
+  return read_faults(ConfigNode::load_string(text, "/s/faults.yaml"), kDevices);
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(FaultsSection, ReadsEachFaultWithItsInterval) {
+  const auto f = parse(
+      "- {device: compass1, kind: stuck, at_s: 60, for_s: 30}\n"
+      "- {device: depth, kind: bias, at_s: 10, until_s: 20, offset: 0.05}\n"
+      "- {device: thrusters, kind: failed, thruster: 1, at_s: 100}\n");
+  ASSERT_EQ(f.size(), 3u);
+  EXPECT_EQ(f[0].kind, Kind::kStuck);
+  EXPECT_EQ(f[0].start_ns, s_to_ns(60.0));
+  EXPECT_EQ(f[0].end_ns, s_to_ns(90.0));
+  EXPECT_EQ(f[1].kind, Kind::kBias);
+  EXPECT_DOUBLE_EQ(f[1].value, 0.05);
+  EXPECT_EQ(f[1].end_ns, s_to_ns(20.0));
+  EXPECT_EQ(f[2].thruster, 1);
+  EXPECT_EQ(f[2].end_ns, kForever) << "no for_s nor until_s: to the end of the run";
+  EXPECT_TRUE(parse("[]").empty());
+}
+
+TEST(FaultsSection, BadFaultsAreRefusedNamingTheLineAndKey) {
+  EXPECT_NE(error_of("- {device: compas1, kind: stuck, at_s: 1}\n").find("/s/faults.yaml:1:"), std::string::npos);
+  EXPECT_NE(error_of("- {device: compas1, kind: stuck, at_s: 1}\n").find("unknown device 'compas1' (allowed: compass1, depth, sonar, thrusters)"),
+            std::string::npos);
+  EXPECT_NE(error_of("- {device: compass1, kind: frozen, at_s: 1}\n").find("unknown fault kind 'frozen'"), std::string::npos);
+  EXPECT_NE(error_of("- {device: compass1, kind: failed, at_s: 1}\n").find("'failed' is not a fault of a sensor's readings"),
+            std::string::npos);
+  EXPECT_NE(error_of("- {device: thrusters, kind: bias, at_s: 1, offset: 2}\n").find("'bias' is not a fault of the thrusters"),
+            std::string::npos);
+  EXPECT_NE(error_of("- {device: sonar, kind: off, at_s: 1}\n").find("has no fault layer"), std::string::npos)
+      << "refused with its reason, not accepted and ignored";
+  EXPECT_NE(error_of("- {device: depth, kind: off, at_s: 1, for_s: 0}\n").find("for_s"), std::string::npos);
+  EXPECT_NE(error_of("- {device: depth, kind: off, at_s: 1, for_s: -2}\n").find("for_s"), std::string::npos);
+  EXPECT_NE(error_of("- {device: depth, kind: off, at_s: 5, until_s: 4}\n").find("must be after at_s (5 s)"), std::string::npos);
+  EXPECT_NE(error_of("- {device: depth, kind: off, at_s: 5, for_s: 1, until_s: 9}\n").find("not both"), std::string::npos);
+  EXPECT_NE(error_of("- {device: depth, kind: bias, at_s: 5}\n").find("offset"), std::string::npos) << "its parameter";
+  EXPECT_NE(error_of("- {device: depth, kind: intermittent, at_s: 5, probability: 1.5}\n").find("probability"), std::string::npos);
+  const std::string overlap = error_of(
+      "- {device: depth, kind: off, at_s: 5, for_s: 10}\n"
+      "- {device: depth, kind: bias, at_s: 14, for_s: 1, offset: 1}\n");
+  EXPECT_NE(overlap.find("/s/faults.yaml:2:"), std::string::npos) << overlap;
+  EXPECT_NE(overlap.find("overlaps the fault of depth at line 1"), std::string::npos) << overlap;
+  // One after the other is not an overlap; two thrusters at once are not either.
+  EXPECT_EQ(error_of("- {device: depth, kind: off, at_s: 5, for_s: 10}\n- {device: depth, kind: off, at_s: 15, for_s: 1}\n"), "");
+  EXPECT_EQ(error_of("- {device: thrusters, kind: failed, thruster: 0, at_s: 5}\n"
+                     "- {device: thrusters, kind: degraded, thruster: 1, gain: 0.5, at_s: 5}\n"),
+            "");
+}
+
+// Readings 0, 1, 2, ... at 10 Hz (value = 100 + k), through one fault from 1 s to 2 s; returns
+// what came out, as (value, stamp, step at which it came out).
+struct Emitted {
+  double value;
+  std::int64_t stamp_ns;
+  int k;
+};
+std::vector<Emitted> run(const std::string& fault, int n = 30, std::uint64_t seed = 7) {
+  ReadingFaults layer(parse(fault), seed);
+  std::vector<Emitted> out;
+  std::vector<ReadingFaults::Out> o;
+  for (int k = 0; k < n; ++k) {
+    o.clear();
+    const std::int64_t t = static_cast<std::int64_t>(k) * 100'000'000;
+    layer.apply(100.0 + k, t, t, o);
+    for (const auto& x : o) out.push_back({x.value, x.stamp_ns, k});
+  }
+  return out;
+}
+bool in_fault(std::int64_t stamp_ns) { return stamp_ns >= s_to_ns(1.0) && stamp_ns < s_to_ns(2.0); }
+
+TEST(ReadingFaults, OffSilencesExactlyTheInterval) {
+  const auto out = run("- {device: depth, kind: off, at_s: 1, for_s: 1}\n");
+  ASSERT_EQ(out.size(), 20u);
+  for (const auto& e : out) {
+    EXPECT_FALSE(in_fault(e.stamp_ns));
+    EXPECT_DOUBLE_EQ(e.value, 100.0 + e.k);
+  }
+}
+
+TEST(ReadingFaults, StuckRepeatsTheLastReadingBeforeIt) {
+  const auto out = run("- {device: depth, kind: stuck, at_s: 1, for_s: 1}\n");
+  ASSERT_EQ(out.size(), 30u);
+  for (const auto& e : out) EXPECT_DOUBLE_EQ(e.value, in_fault(e.stamp_ns) ? 109.0 : 100.0 + e.k) << e.k;
+}
+
+TEST(ReadingFaults, BiasDriftAndWrongAreExact) {
+  for (const auto& e : run("- {device: depth, kind: bias, at_s: 1, for_s: 1, offset: 2.5}\n")) {
+    EXPECT_DOUBLE_EQ(e.value, 100.0 + e.k + (in_fault(e.stamp_ns) ? 2.5 : 0.0)) << e.k;
+  }
+  for (const auto& e : run("- {device: depth, kind: drift, at_s: 1, for_s: 1, rate_per_s: 3}\n")) {
+    EXPECT_NEAR(e.value, 100.0 + e.k + (in_fault(e.stamp_ns) ? 3.0 * (ns_to_s(e.stamp_ns) - 1.0) : 0.0), 1e-12) << e.k;
+  }
+  for (const auto& e : run("- {device: depth, kind: wrong, at_s: 1, for_s: 1, value: -7}\n")) {
+    EXPECT_DOUBLE_EQ(e.value, in_fault(e.stamp_ns) ? -7.0 : 100.0 + e.k) << e.k;
+  }
+}
+
+TEST(ReadingFaults, GarbageIsNotFiniteInTurn) {
+  const auto out = run("- {device: depth, kind: garbage, at_s: 1, for_s: 1}\n");
+  ASSERT_EQ(out.size(), 30u);
+  int g = 0;
+  for (const auto& e : out) {
+    if (!in_fault(e.stamp_ns)) continue;
+    EXPECT_TRUE(g++ % 2 == 0 ? std::isnan(e.value) : std::isinf(e.value)) << e.k;
+  }
+  EXPECT_EQ(g, 10);
+}
+
+TEST(ReadingFaults, DelayedHoldsEachReadingItsDelayAndKeepsItsStamp) {
+  const auto out = run("- {device: depth, kind: delayed, at_s: 1, for_s: 1, delay_s: 0.3}\n");
+  ASSERT_EQ(out.size(), 30u) << "nothing lost";
+  std::int64_t previous = -1;
+  for (const auto& e : out) {
+    EXPECT_DOUBLE_EQ(e.value, 100.0 + static_cast<double>(e.stamp_ns / 100'000'000)) << "its own stamp";
+    EXPECT_GT(e.stamp_ns, previous) << "in stamp order";
+    previous = e.stamp_ns;
+    const int measured = static_cast<int>(e.stamp_ns / 100'000'000);
+    if (!in_fault(e.stamp_ns)) {
+      EXPECT_EQ(e.k, measured);
+    } else if (measured <= 16) {
+      EXPECT_EQ(e.k, measured + 3) << "0.3 s late";
+    } else {
+      EXPECT_EQ(e.k, 20) << "held at the end of the fault: out before the first clean reading";
+    }
+  }
+}
+
+TEST(ReadingFaults, NoiseAndIntermittentHaveTheirStatisticsAndRepeatWithTheSeed) {
+  const int n = 4000;
+  const auto noisy = run("- {device: depth, kind: noise, at_s: 0, sigma: 0.5}\n", n);
+  ASSERT_EQ(noisy.size(), static_cast<std::size_t>(n));
+  double sum = 0, sum2 = 0;
+  for (const auto& e : noisy) sum += e.value - (100.0 + e.k);
+  const double mean = sum / n;
+  for (const auto& e : noisy) sum2 += std::pow(e.value - (100.0 + e.k) - mean, 2);
+  const double sd = std::sqrt(sum2 / (n - 1));
+  EXPECT_NEAR(mean, 0.0, 4.5 * 0.5 / std::sqrt(n));
+  EXPECT_NEAR(sd, 0.5, 4.5 * 0.5 / std::sqrt(2.0 * (n - 1)));
+  const auto dropped = run("- {device: depth, kind: intermittent, at_s: 0, probability: 0.3}\n", n);
+  const double kept = static_cast<double>(dropped.size()) / n;
+  EXPECT_NEAR(kept, 0.7, 4.5 * std::sqrt(0.3 * 0.7 / n));
+  const auto again = run("- {device: depth, kind: intermittent, at_s: 0, probability: 0.3}\n", n);
+  ASSERT_EQ(again.size(), dropped.size()) << "the same seed, the same drops";
+  for (std::size_t i = 0; i < again.size(); ++i) EXPECT_EQ(again[i].stamp_ns, dropped[i].stamp_ns);
+  EXPECT_NE(run("- {device: depth, kind: intermittent, at_s: 0, probability: 0.3}\n", n, 8).size(), 0u);
+}
+
+TEST(ThrusterFaults, FailedDegradedAndStuckActOnTheirThrusterForTheirInterval) {
+  ThrusterFaults layer(parse(
+      "- {device: thrusters, kind: failed, thruster: 1, at_s: 1, for_s: 1}\n"
+      "- {device: thrusters, kind: degraded, thruster: 0, gain: 0.5, at_s: 1, for_s: 1}\n"
+      "- {device: thrusters, kind: stuck, at_s: 3, for_s: 1}\n"));
+  EXPECT_EQ(layer.apply({100, 100, 10, 10}, s_to_ns(0.5)), (std::vector<double>{100, 100, 10, 10}));
+  EXPECT_EQ(layer.apply({100, 100, 10, 10}, s_to_ns(1.0)), (std::vector<double>{50, 0, 10, 10}));
+  EXPECT_EQ(layer.apply({120, 80, 0, 0}, s_to_ns(2.0)), (std::vector<double>{120, 80, 0, 0})) << "cleared on time";
+  EXPECT_EQ(layer.apply({60, 60, 5, 5}, s_to_ns(3.5)), (std::vector<double>{120, 80, 0, 0})) << "the last speeds";
+  EXPECT_EQ(layer.apply({-60, 60, 5, 5}, s_to_ns(3.9)), (std::vector<double>{120, 80, 0, 0}));
+  EXPECT_EQ(layer.apply({-60, 60, 5, 5}, s_to_ns(4.0)), (std::vector<double>{-60, 60, 5, 5}));
+}
+
+}  // namespace
+}  // namespace devre::faults
