@@ -26,13 +26,8 @@ Action add_echo(CLI::App& app) {
   app.add_option("--from", o->source_id, "only samples whose header.source_id is this");
   o->bus.add_to(app);
   return [o] {
-    const TopicInfo* info = topics::find(o->topic);
-    if (info == nullptr) {
-      std::vector<std::string> names;
-      for (const auto& t : topics::all()) names.emplace_back(t.name);
-      std::cerr << "devre echo: unknown topic '" << o->topic << "' (allowed: " << join(names) << ")\n";
-      return 2;
-    }
+    const TopicInfo* info = find_topic("echo", o->topic);
+    if (info == nullptr) return 2;
     const introspect::Type* type = introspect::TypeLibrary::embedded().find(info->type_name);
     if (type == nullptr) throw std::logic_error("type " + std::string(info->type_name) + " missing from the IDL");
     Participant p(o->bus.resolve_domain(nullptr), "devre-echo", o->bus.resolve_network(nullptr));

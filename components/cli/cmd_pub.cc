@@ -87,13 +87,8 @@ Action add_pub(CLI::App& app) {
   app.footer("Example: devre pub actuators/thrusters '{\"omega_radps\": [120, 120, 0, 0]}' --rate 20\n"
              "Fields are those of the topic's IDL type (idl/*.idl); enumerators by name.");
   return [o] {
-    const TopicInfo* info = topics::find(o->topic);
-    if (info == nullptr) {
-      std::vector<std::string> names;
-      for (const auto& t : topics::all()) names.emplace_back(t.name);
-      std::cerr << "devre pub: unknown topic '" << o->topic << "' (allowed: " << join(names) << ")\n";
-      return 2;
-    }
+    const TopicInfo* info = find_topic("pub", o->topic);
+    if (info == nullptr) return 2;
     nlohmann::ordered_json sample;
     try {
       sample = parse_json_with_non_finite(o->json);

@@ -16,6 +16,7 @@ namespace devre::cli {
 using Action = std::function<int()>;
 
 Action add_check(CLI::App& app);
+Action add_behaviors(CLI::App& app);
 Action add_run(CLI::App& app);
 Action add_node(CLI::App& app);
 Action add_topics(CLI::App& app);
@@ -55,6 +56,9 @@ struct ClockFlags {
 
 // Loads a scenario, printing a configuration error as one line on stderr. nullptr on error.
 std::shared_ptr<Scenario> load_scenario(const std::string& path);
+// The contract's topic of that name, or nullptr after saying on stderr, as `command`, that there
+// is none and which there are.
+const TopicInfo* find_topic(const std::string& command, const std::string& name);
 
 // Runs the named instances of `scenario` (all if empty) until SIGINT/SIGTERM or `duration_s`
 // (0 = forever; wall time in real time, scenario time in lockstep). `site` names this process on

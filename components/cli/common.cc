@@ -63,6 +63,16 @@ std::shared_ptr<Scenario> load_scenario(const std::string& path) {
   }
 }
 
+const TopicInfo* find_topic(const std::string& command, const std::string& name) {
+  const TopicInfo* info = topics::find(name);
+  if (info == nullptr) {
+    std::vector<std::string> names;
+    for (const auto& t : topics::all()) names.emplace_back(t.name);
+    std::cerr << "devre " << command << ": unknown topic '" << name << "' (allowed: " << join(names) << ")\n";
+  }
+  return info;
+}
+
 int run_instances(Scenario& scenario, const std::vector<std::string>& names, double duration_s,
                   const BusOptions& bus, const ClockFlags& clock_flags, const std::string& site) {
   ComponentHost::Instances instances;

@@ -48,6 +48,8 @@ int main(int argc, char** argv) {
     actions[sub] = make(*sub);
   };
   add("check", "validate scenarios and every file they include", devre::cli::add_check);
+  add("behaviors", "the behaviour kinds and their parameters: units, ranges, defaults (the mission contract)",
+      devre::cli::add_behaviors);
   add("run", "run every component of a scenario on this machine", devre::cli::add_run);
   add("node", "host some components of a scenario (the daemon deployment scripts start)", devre::cli::add_node);
   add("topics", "list the topics seen on the bus with their types, writers and readers", devre::cli::add_topics);

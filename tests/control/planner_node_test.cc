@@ -81,7 +81,9 @@ TEST(PlannerNode, AnAddedWaypointIsPlannedAndBadRequestsAreRejectedAndCounted) {
   // The bad requests rejected and counted; none of them changed the plan.
   EXPECT_EQ(run.health("deliberative").rejected(), 4u) << run.health("deliberative").last_reject();
   for (const auto& [ns, p] : all_plans) {
-    if (ns <= s_to_ns(1.5)) EXPECT_EQ(p.revision(), 1u) << p.reason();
+    if (ns <= s_to_ns(1.5)) {
+      EXPECT_EQ(p.revision(), 1u) << p.reason();
+    }
   }
   // The good one: the next revision has it, free, with the reason.
   const mission::MissionPlan& plan = all_plans.back().second;

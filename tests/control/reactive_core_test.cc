@@ -364,7 +364,7 @@ TEST(Behavior, ParameterUpdatesAreChecked) {
   EXPECT_EQ(b.check_update({{"x_m", 3.0}}), "");
   EXPECT_NE(b.check_update({{"heading_deg", 3.0}}).find("unknown parameter 'heading_deg'"), std::string::npos);
   EXPECT_NE(b.check_update({{"x_m", kNaN}}).find("not finite"), std::string::npos);
-  EXPECT_NE(b.check_update({{"radius_m", 0.0}}).find("> 0"), std::string::npos);
+  EXPECT_EQ(b.check_update({{"radius_m", 0.0}}), "parameter 'radius_m' must be (0, 10000] m");  // the contract's range
 }
 
 TEST(Behavior, ARuleBaseNeedingAnInputTheKindDoesNotFeedIsRefused) {
@@ -526,8 +526,8 @@ TEST(Behavior, SideAndTimeoutParametersAreChecked) {
   Behavior b(wall_config());
   EXPECT_EQ(b.check_update({{"side", 1.0}, {"timeout_s", 30.0}}), "");
   EXPECT_NE(b.check_update({{"side", 0.5}}).find("'side' must be 1 (starboard) or -1 (port)"), std::string::npos);
-  EXPECT_NE(b.check_update({{"timeout_s", -1.0}}).find("'timeout_s' must be >= 0"), std::string::npos);
-  EXPECT_NE(b.check_update({{"standoff_m", 0.0}}).find("> 0"), std::string::npos);
+  EXPECT_EQ(b.check_update({{"timeout_s", -1.0}}), "parameter 'timeout_s' must be [0, 1e+09] s");
+  EXPECT_EQ(b.check_update({{"standoff_m", 0.0}}), "parameter 'standoff_m' must be (0, 1000] m");
 }
 
 TEST(Monitors, EachSituationIsRaisedOnceAndReArmedWhenOver) {

@@ -443,7 +443,9 @@ TEST(ReactiveNode, CommandsSwitchBehavioursAndBadOnesChangeNothing) {
   // Each bad command rejected whole and counted; the configuration in force stayed.
   EXPECT_EQ(run.health("reactive").rejected(), 3u) << run.health("reactive").last_reject();
   for (const auto& [ns, s] : setpoints.seen) {
-    if (ns > s_to_ns(1.0)) EXPECT_TRUE(s.surge_active() && std::abs(s.heading_deg() - 10.0) < 1e-6) << ns_to_s(ns);
+    if (ns > s_to_ns(1.0)) {
+      EXPECT_TRUE(s.surge_active() && std::abs(s.heading_deg() - 10.0) < 1e-6) << ns_to_s(ns);
+    }
   }
 }
 

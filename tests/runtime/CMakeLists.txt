@@ -8,3 +8,4 @@ devre_add_test(bus_test DOMAIN 11 SOURCES bus_test.cc LIBS devre_components devr
 devre_add_test(cli_test DOMAIN 12 SOURCES cli_test.cc LIBS devre_runtime devre_test_support)
 devre_add_test(lockstep_test DOMAIN 21 SOURCES lockstep_test.cc LIBS devre_runtime devre_test_support)
 devre_add_test(bad_input_test DOMAIN 22 SOURCES bad_input_test.cc LIBS devre_components devre_test_support)
+devre_add_test(behaviors_test SOURCES behaviors_test.cc LIBS devre_runtime devre_execution_core)

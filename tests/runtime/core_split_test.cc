@@ -47,7 +47,7 @@ std::vector<std::filesystem::directory_entry> sources() {
 }
 
 TEST(CoreSplit, NoCoreSourceIncludesDdsOrTheRuntime) {
-  const std::regex bad(R"(#include\s*[<"](fastdds/|fastrtps/|devre/runtime/(bus|participant|reader|writer|component|host|topics|scenario|raw|sources)\.h))");
+  const std::regex bad(R"(#include\s*[<"](fastdds/|fastrtps/|devre/runtime/(bus|participant|reader|writer|component|node|host|topics|scenario|raw|sources)\.h))");
   int files = 0;
   for (const auto& entry : sources()) {
     if (!entry.is_regular_file()) continue;
@@ -75,7 +75,7 @@ TEST(CoreSplit, NoCoreSourceIncludesDdsOrTheRuntime) {
 // component runtime itself or through its own header. A node/ source that does neither is a core
 // in the wrong place, which the checks above would never see (the mapper's occupancy grid was).
 TEST(CoreSplit, EveryNodeSourceIsANode) {
-  const std::regex node(R"(#include\s*[<"](fastdds/|fastrtps/|devre/runtime/(bus|participant|reader|writer|component|host|topics|scenario|raw|sources)\.h))");
+  const std::regex node(R"(#include\s*[<"](fastdds/|fastrtps/|devre/runtime/(bus|participant|reader|writer|component|node|host|topics|scenario|raw|sources)\.h))");
   const auto reaches = [&](const std::filesystem::path& p) {
     std::ifstream in(p);
     std::string line;

@@ -34,7 +34,7 @@
 #include <string>
 #include <vector>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "devre/runtime/introspect.h"
 #include "devre/runtime/raw.h"
 #include "web/protocol.h"
@@ -43,13 +43,10 @@
 namespace devre {
 
 class ConsoleComponent final : public Component, private web::ServerHandler {
- public:
+  DEVRE_NODE_HOOKS;
   // The health topic label of a client's bad input.
   static constexpr const char* kClientInput = "websocket";
 
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
   void deactivate(Context& ctx) override;
   void shutdown() override;
 

@@ -2,7 +2,7 @@
 # state machine, no DDS; node/: the execution component.
 add_library(devre_execution_core STATIC core/mission.cc core/executor.cc core/planner.cc)
 target_include_directories(devre_execution_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(devre_execution_core PUBLIC devre_config PRIVATE devre_warnings)
+target_link_libraries(devre_execution_core PUBLIC devre_config devre_behaviors PRIVATE devre_warnings)
 
 add_library(devre_execution STATIC node/execution_component.cc node/deliberative_component.cc node/plan_idl.cc
   node/scenario_mission.cc)

@@ -229,34 +229,31 @@ std::optional<std::string> DynamicsComponent::contact(const dynamics::Vector6d& 
   return surface;
 }
 
+namespace {
+
+void set_vector(common::Vector3& out, const Eigen::Vector3d& v) {
+  out.x(v(0));
+  out.y(v(1));
+  out.z(v(2));
+}
+
+}  // namespace
+
 void DynamicsComponent::publish(Context& ctx) {
   const std::int64_t stamp = start_ns_ + sim_ns_;  // the simulated instant on the scenario clock
   sim::State s;
   const auto& e = state_.eta;
   const auto& n = state_.nu;
-  s.position_E_m().x(e(0));
-  s.position_E_m().y(e(1));
-  s.position_E_m().z(e(2));
+  set_vector(s.position_E_m(), e.head<3>());
   s.orientation().roll_rad(e(3));
   s.orientation().pitch_rad(e(4));
   s.orientation().yaw_rad(e(5));
-  s.linear_velocity_G_mps().x(n(0));
-  s.linear_velocity_G_mps().y(n(1));
-  s.linear_velocity_G_mps().z(n(2));
-  s.angular_velocity_G_radps().x(n(3));
-  s.angular_velocity_G_radps().y(n(4));
-  s.angular_velocity_G_radps().z(n(5));
+  set_vector(s.linear_velocity_G_mps(), n.head<3>());
+  set_vector(s.angular_velocity_G_radps(), n.tail<3>());
   // The paper's acceleration vector is nu_dot of eq. 2 (rates of the {G} components).
-  s.linear_accel_G_mps2().x(state_.nu_dot(0));
-  s.linear_accel_G_mps2().y(state_.nu_dot(1));
-  s.linear_accel_G_mps2().z(state_.nu_dot(2));
-  s.angular_accel_G_radps2().x(state_.nu_dot(3));
-  s.angular_accel_G_radps2().y(state_.nu_dot(4));
-  s.angular_accel_G_radps2().z(state_.nu_dot(5));
-  const auto& c = params_->current_E_mps;
-  s.water_current_E_mps().x(c(0));
-  s.water_current_E_mps().y(c(1));
-  s.water_current_E_mps().z(c(2));
+  set_vector(s.linear_accel_G_mps2(), state_.nu_dot.head<3>());
+  set_vector(s.angular_accel_G_radps2(), state_.nu_dot.tail<3>());
+  set_vector(s.water_current_E_mps(), params_->current_E_mps);
   s.step(state_.step);
   state_out_.write_stamped(s, stamp);
   publish_clock(ctx, stamp);

@@ -35,7 +35,7 @@
 #include <string>
 #include <vector>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "devre/runtime/sources.h"
 #include "dynamics/disturbance.h"
 #include "dynamics/vehicle_model.h"
@@ -44,10 +44,7 @@
 namespace devre {
 
 class DynamicsComponent final : public Component {
- public:
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
+  DEVRE_NODE_HOOKS;
   void shutdown() override;
   double rate_hz() const override { return publish_rate_hz_; }
 

@@ -14,18 +14,15 @@
 #include <filesystem>
 #include <optional>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 
 namespace devre {
 
 class DepthLogComponent final : public Component {
- public:
+  DEVRE_NODE_HOOKS;
   struct Row {
     double t_s, sensor_m, setpoint_m, nav_m;
   };
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
   void shutdown() override;
 
   // Writes depth.csv and depth.png; returns the PNG's path.

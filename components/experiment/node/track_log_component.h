@@ -30,13 +30,13 @@
 
 #include <memory>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "world/height_map.h"
 
 namespace devre {
 
 class TrackLogComponent final : public Component {
- public:
+  DEVRE_NODE_HOOKS;
   struct Truth {
     std::int64_t stamp_ns;
     double x_m, y_m, depth_m, heading_deg, yaw_rate_degps, speed_mps;
@@ -47,9 +47,6 @@ class TrackLogComponent final : public Component {
     std::optional<Truth> truth;
     std::optional<double> setpoint_heading_deg, setpoint_depth_m;
   };
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
   void shutdown() override;
 
   // Writes track.csv, heading.png and track.png into output_dir.

@@ -20,16 +20,13 @@
 #include <memory>
 #include <optional>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "recording.h"
 
 namespace devre {
 
 class RecorderComponent final : public Component {
- public:
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
+  DEVRE_NODE_HOOKS;
   void deactivate(Context& ctx) override;
   void shutdown() override;
 

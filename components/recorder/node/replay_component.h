@@ -23,16 +23,13 @@
 
 #include <memory>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "replay.h"
 
 namespace devre {
 
 class ReplayComponent final : public Component {
- public:
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
+  DEVRE_NODE_HOOKS;
   void shutdown() override;
 
  private:

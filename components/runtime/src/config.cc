@@ -16,13 +16,13 @@ std::string format_error(const std::string& file, int line, int column, const st
   return out.str();
 }
 
+}  // namespace
+
 std::string format_number(double v) {
   std::ostringstream out;
   out << v;
   return out.str();
 }
-
-}  // namespace
 
 ConfigError::ConfigError(std::string file, int line, int column, std::string key,
                          std::string problem)

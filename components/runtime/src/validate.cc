@@ -4,6 +4,9 @@
 #include <initializer_list>
 #include <utility>
 
+#include "devre/behaviors.h"
+#include "devre/units.h"
+
 namespace devre {
 namespace {
 
@@ -17,9 +20,9 @@ Result finite(std::initializer_list<std::pair<const char*, double>> fields) {
   return std::nullopt;
 }
 
-Result in_range(const char* name, double v, double lo, double hi, const char* range) {
+Result in_range(const char* name, double v, double lo, double hi, const std::string& range) {
   if (!std::isfinite(v)) return Invalid{name, "not finite"};
-  if (v < lo || v > hi) return Invalid{name, std::string("outside ") + range};
+  if (v < lo || v > hi) return Invalid{name, "outside " + range};
   return std::nullopt;
 }
 
@@ -46,7 +49,8 @@ Result first(std::initializer_list<Result> results) {
 }
 
 Result setpoint_fields(const control::Setpoint& s, const std::string& prefix) {
-  auto r = first({in_range("depth_m", s.depth_m(), -1.0, 1000.0, "[-1, 1000] m"),
+  const Range& depth = behaviors::param(behaviors::key::kDepth)->range;  // one depth range, the contract's
+  auto r = first({in_range("depth_m", s.depth_m(), depth.min, depth.max, depth.describe() + " m"),
                   in_range("heading_deg", s.heading_deg(), 0.0, 360.0, "[0, 360] deg"),
                   in_range("surge_mps", s.surge_mps(), -10.0, 10.0, "[-10, 10] m/s"),
                   in_range("sway_mps", s.sway_mps(), -10.0, 10.0, "[-10, 10] m/s")});
@@ -60,8 +64,10 @@ Result activations(const std::vector<control::BehaviorActivation>& list, const s
     const std::string at = prefix + "[" + std::to_string(i) + "].";
     if (!std::isfinite(b.priority()) || b.priority() < 0) return Invalid{at + "priority", "not finite or negative"};
     for (std::size_t k = 0; k < b.parameters().size(); ++k) {
-      if (!std::isfinite(b.parameters()[k].value())) {
-        return Invalid{at + "parameters[" + std::to_string(k) + "] " + b.parameters()[k].key(), "not finite"};
+      // The contract's parameter (devre/behaviors.h): a known key, a finite value in its range.
+      const auto& p = b.parameters()[k];
+      if (const std::string why = behaviors::check(p.key(), p.value()); !why.empty()) {
+        return Invalid{at + "parameters[" + std::to_string(k) + "] " + p.key(), why};
       }
     }
   }
@@ -150,7 +156,8 @@ Result invalid(const actuators::ThrusterCommand& s) {
 Result invalid(const nav::NavState& s) {
   auto r = first({finite({{"x_m", s.x_m()}, {"y_m", s.y_m()}, {"depth_rate_mps", s.depth_rate_mps()},
                           {"yaw_rate_degps", s.yaw_rate_degps()}}),
-                  in_range("depth_m", s.depth_m(), -100.0, 1000.0, "[-100, 1000] m"),
+                  // An estimate may read above the surface (an offset not yet calibrated away).
+                  in_range("depth_m", s.depth_m(), -100.0, kDeepestOceanM, Range::between(-100.0, kDeepestOceanM).describe() + " m"),
                   in_range("speed_mps", s.speed_mps(), -20.0, 20.0, "[-20, 20] m/s")});
   if (r) return r;
   if (!std::isfinite(s.heading_deg()) || s.heading_deg() < 0.0 || s.heading_deg() >= 360.0) {

@@ -5,15 +5,12 @@
 // In real-time runs it is the clock source of a scenario that has no dynamics engine (a real
 // vehicle); with lockstep the dynamics engine takes this role.
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 
 namespace devre {
 
 class ClockComponent final : public Component {
- public:
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
+  DEVRE_NODE_HOOKS;
 
  private:
   Writer<system::Clock> writer_;

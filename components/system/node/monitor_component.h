@@ -12,16 +12,13 @@
 #include <mutex>
 #include <optional>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "system/heartbeat_table.h"
 
 namespace devre {
 
 class MonitorComponent final : public Component {
- public:
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
+  DEVRE_NODE_HOOKS;
 
   // For tests and the console: a copy of what the monitor knows.
   std::map<std::string, Heartbeat> heartbeats() const;

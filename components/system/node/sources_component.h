@@ -14,16 +14,13 @@
 #include <utility>
 #include <vector>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "devre/runtime/sources.h"
 
 namespace devre {
 
 class SourcesComponent final : public Component {
- public:
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
+  DEVRE_NODE_HOOKS;
 
  private:
   system::SourceSelection current_;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include "devre/image/png.h"
@@ -10,15 +9,9 @@
 namespace devre::world {
 namespace {
 
-std::string format_m(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
 std::string extent_text(const HeightMap& map) {
-  return "x in [" + format_m(map.x_min_m()) + ", " + format_m(map.x_max_m()) + "], y in [" +
-         format_m(map.y_min_m()) + ", " + format_m(map.y_max_m()) + "]";
+  return "x in [" + format_number(map.x_min_m()) + ", " + format_number(map.x_max_m()) + "], y in [" +
+         format_number(map.y_min_m()) + ", " + format_number(map.y_max_m()) + "]";
 }
 
 // Decodes the image named by `image` and checks that it is a single-channel 8 or 16 bit picture.
@@ -98,7 +91,7 @@ World load_world(const ConfigNode& node) {
   const double depth_black_m = node.number("depth_black_m");
   const double depth_white_m = node.number("depth_white_m");
   if (depth_black_m == depth_white_m) {
-    node.fail("depth_white_m", "must differ from depth_black_m (" + format_m(depth_black_m) +
+    node.fail("depth_white_m", "must differ from depth_black_m (" + format_number(depth_black_m) +
                                    "), else every gray level means the same depth");
   }
   const std::filesystem::path image_path = node.file_path("image");
@@ -111,7 +104,7 @@ World load_world(const ConfigNode& node) {
     const std::vector<double> start = node.numbers("start_m", 2);
     start_E_m = Vec2(start[0], start[1]);
     if (!map.contains(start_E_m.x(), start_E_m.y())) {
-      node.fail("start_m", "start point (" + format_m(start[0]) + ", " + format_m(start[1]) +
+      node.fail("start_m", "start point (" + format_number(start[0]) + ", " + format_number(start[1]) +
                                ") lies outside the map (" + extent_text(map) + ")");
     }
   } else if (!map.contains(0.0, 0.0)) {
@@ -122,8 +115,8 @@ World load_world(const ConfigNode& node) {
   const double start_depth_m = *map.depth_at(start_E_m.x(), start_E_m.y());
   if (start_depth_m <= 0.0) {
     node.fail(node.has("start_m") ? "start_m" : "origin_m",
-              "the vehicle start (" + format_m(start_E_m.x()) + ", " + format_m(start_E_m.y()) +
-                  ") is on dry land (bottom depth " + format_m(start_depth_m) + " m)");
+              "the vehicle start (" + format_number(start_E_m.x()) + ", " + format_number(start_E_m.y()) +
+                  ") is on dry land (bottom depth " + format_number(start_depth_m) + " m)");
   }
   return World{name, description, image_path, depth_black_m, depth_white_m, start_E_m, std::move(map)};
 }

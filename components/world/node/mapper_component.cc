@@ -214,12 +214,11 @@ void MapperComponent::write_csv() const {
 }
 
 void MapperComponent::shutdown() {
-  std::uint64_t held = 0, passed = 0;
-  for (const auto& [transducer, gate] : gates_) {
-    held += gate.held_back();
-    passed += gate.passed();
+  sensors::GateTally tally;
+  for (const auto& [transducer, gate] : gates_) tally.add(gate);
+  if (tally.held_back > 0) {
+    spdlog::info("mapper: held back {} echoes as multipath glitches, {} passed", tally.held_back, tally.passed);
   }
-  if (held > 0) spdlog::info("mapper: held back {} echoes as multipath glitches, {} passed", held, passed);
   try {
     if (const auto png = write_png()) {
       write_csv();

@@ -37,17 +37,14 @@
 #include <map>
 #include <optional>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "world/occupancy_grid.h"
 #include "sensors/echo_gate.h"
 
 namespace devre {
 
 class MapperComponent final : public Component {
- public:
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
+  DEVRE_NODE_HOOKS;
   void shutdown() override;
 
   // Writes local_map.png into output_dir; returns its path (nullopt before the grid exists).

@@ -28,7 +28,7 @@
 #include <optional>
 #include <vector>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "devre/runtime/sources.h"
 #include "world/ray_tracer.h"
 #include "world/sonar.h"
@@ -37,12 +37,8 @@
 namespace devre {
 
 class SonarComponent final : public Component {
- public:
+  DEVRE_NODE_HOOKS;
   enum class PoseFrom { kTruth, kNavigation };
-
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
   void shutdown() override;
 
   PoseFrom pose_from() const { return pose_from_; }

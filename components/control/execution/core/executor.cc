@@ -1,5 +1,7 @@
 #include "execution/executor.h"
 
+#include "devre/behaviors.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -59,7 +61,7 @@ Command Executor::hold_command() const {
   for (const auto& a : t->behaviors) {
     if (a.name == mission_.depth_behavior) c.behaviors.push_back(a);
   }
-  if (c.behaviors.empty() && std::isfinite(t->depth_m)) c.behaviors.push_back({mission_.depth_behavior, 1.0, {{"depth_m", t->depth_m}}});
+  if (c.behaviors.empty() && std::isfinite(t->depth_m)) c.behaviors.push_back({mission_.depth_behavior, 1.0, {{behaviors::key::kDepth, t->depth_m}}});
   return c;
 }
 

@@ -3,17 +3,24 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <sstream>
 
+#include "devre/behaviors.h"
 #include "devre/runtime/config.h"
 
 namespace devre::execution_core {
 namespace {
 
-std::string number_text(double v) {
-  std::ostringstream o;
-  o << v;
-  return o.str();
+// A task's depth below the vehicle's rating ("" when it is not).
+std::string too_deep(const Task& t, const MissionChecks& checks) {
+  if (!checks.max_depth_m || !std::isfinite(t.depth_m) || t.depth_m <= *checks.max_depth_m) return "";
+  return "below the vehicle's maximum operating depth: " + format_number(t.depth_m) + " m > " +
+         format_number(*checks.max_depth_m) + " m (" + checks.max_depth_from + ")";
+}
+// A waypoint inside the world's terrain ("" when it is not); without a depth, at the surface.
+std::string in_terrain(const Task& t, const MissionChecks& checks) {
+  if (!checks.inside_terrain || !std::isfinite(t.x_m) || !std::isfinite(t.y_m)) return "";
+  const double z = std::isfinite(t.depth_m) ? t.depth_m : 0.0;
+  return checks.inside_terrain(t.x_m, t.y_m, z) ? "the waypoint is inside the world's terrain" : "";
 }
 
 const std::map<std::string, TaskKind>& kinds() {
@@ -134,29 +141,29 @@ Mission read_mission(const ConfigNode& root, const MissionChecks& checks) {
     t.kind = k->second;
     s.allow_keys(keys_of(t.kind));
     t.timeout_s = s.number_or("timeout_s", 0.0, Range::between(0.0, 1e9));
-    const Range anywhere = Range::between(-1e6, 1e6), depth = Range::between(0.0, 11000.0);
+    // Each value is a behaviour parameter of the contract (devre/behaviors.h): its key, its range.
+    using namespace behaviors::key;
+    const auto range = [](const char* key) { return behaviors::param(key)->range; };
     const auto with_avoid = [&] {
-      if (avoid_m) t.behaviors.push_back({use(s, "avoid"), 1.0, {{"distance_m", *avoid_m}}});
+      if (avoid_m) t.behaviors.push_back({use(s, "avoid"), 1.0, {{kDistance, *avoid_m}}});
     };
     switch (t.kind) {
       case TaskKind::kGoto:
-        t.x_m = s.number("x_m", anywhere);
-        t.y_m = s.number("y_m", anywhere);
-        t.depth_m = s.number("depth_m", depth);
-        t.speed_mps = s.number_or("speed_mps", 1.0, Range::positive());
-        t.tolerance_m = s.number_or("tolerance_m", 1.5, Range::positive());
+        t.x_m = s.number(kX, range(kX));
+        t.y_m = s.number(kY, range(kY));
+        t.depth_m = s.number(kDepth, range(kDepth));
+        t.speed_mps = s.number_or(kSpeed, 1.0, range(kSpeed));
+        t.tolerance_m = s.number_or(kTolerance, 1.5, range(kRadius));
         t.done_on = Event::kPositionReached;
         t.free = s.boolean_or("free", false);
-        t.behaviors.push_back({use(s, "goto"), 1.0,
-                               {{"x_m", t.x_m}, {"y_m", t.y_m}, {"depth_m", t.depth_m}, {"speed_mps", t.speed_mps},
-                                {"radius_m", t.tolerance_m}}});
+        t.behaviors.push_back(goto_activation(use(s, "goto"), t));
         with_avoid();
         break;
       case TaskKind::kDive:
-        t.depth_m = s.number("depth_m", depth);
-        t.tolerance_m = s.number_or("tolerance_m", 0.3, Range::positive());
+        t.depth_m = s.number(kDepth, range(kDepth));
+        t.tolerance_m = s.number_or(kTolerance, 0.3, range(kTolerance));
         t.done_on = Event::kDepthReached;
-        t.behaviors.push_back({use(s, "depth"), 1.0, {{"depth_m", t.depth_m}, {"tolerance_m", t.tolerance_m}}});
+        t.behaviors.push_back({use(s, "depth"), 1.0, {{kDepth, t.depth_m}, {kTolerance, t.tolerance_m}}});
         break;
       case TaskKind::kSurface:
         t.done_on = Event::kDepthReached;
@@ -164,34 +171,34 @@ Mission read_mission(const ConfigNode& root, const MissionChecks& checks) {
         break;
       case TaskKind::kCircumnavigate: {
         t.side = s.choice_or("side", "port", {"port", "starboard"}) == "port" ? -1.0 : 1.0;
-        t.standoff_m = s.number_or("standoff_m", 4.0, Range::positive());
-        t.depth_m = s.number("depth_m", depth);
-        t.speed_mps = s.number_or("speed_mps", 0.8, Range::positive());
-        t.behaviors.push_back({use(s, "wall"), 1.0, {{"side", t.side}, {"standoff_m", t.standoff_m}, {"speed_mps", t.speed_mps}}});
-        t.behaviors.push_back({use(s, "depth"), 1.0, {{"depth_m", t.depth_m}}});
-        if (s.has("x_m") || s.has("y_m")) {  // where to leave the wall: its go-to only says when
-          t.x_m = s.number("x_m", anywhere);
-          t.y_m = s.number("y_m", anywhere);
-          t.tolerance_m = s.number_or("tolerance_m", 1.5, Range::positive());
+        t.standoff_m = s.number_or(kStandoff, 4.0, range(kStandoff));
+        t.depth_m = s.number(kDepth, range(kDepth));
+        t.speed_mps = s.number_or(kSpeed, 0.8, range(kSpeed));
+        t.behaviors.push_back({use(s, "wall"), 1.0, {{kSide, t.side}, {kStandoff, t.standoff_m}, {kSpeed, t.speed_mps}}});
+        t.behaviors.push_back({use(s, "depth"), 1.0, {{kDepth, t.depth_m}}});
+        if (s.has(kX) || s.has(kY)) {  // where to leave the wall: its go-to only says when
+          t.x_m = s.number(kX, range(kX));
+          t.y_m = s.number(kY, range(kY));
+          t.tolerance_m = s.number_or(kTolerance, 1.5, range(kRadius));
           t.done_on = Event::kPositionReached;
           t.behaviors.push_back({use(s, "goto"), 0.2,
-                                 {{"x_m", t.x_m}, {"y_m", t.y_m}, {"speed_mps", t.speed_mps}, {"radius_m", t.tolerance_m}}});
+                                 {{kX, t.x_m}, {kY, t.y_m}, {kSpeed, t.speed_mps}, {kRadius, t.tolerance_m}}});
         } else {
           t.duration_s = s.number("duration_s", Range::positive());
         }
         break;
       }
       case TaskKind::kHold:
-        t.depth_m = s.number("depth_m", depth);
+        t.depth_m = s.number(kDepth, range(kDepth));
         t.duration_s = s.number("duration_s", Range::positive());
-        t.behaviors.push_back({use(s, "depth"), 1.0, {{"depth_m", t.depth_m}}});
+        t.behaviors.push_back({use(s, "depth"), 1.0, {{kDepth, t.depth_m}}});
         break;
       case TaskKind::kTeleop:
         t.duration_s = s.number("duration_s", Range::positive());
         t.behaviors.push_back({use(s, "teleop"), 1.0, {}});
-        if (s.has("depth_m")) {
-          t.depth_m = s.number("depth_m", depth);
-          t.behaviors.push_back({use(s, "depth"), 1.0, {{"depth_m", t.depth_m}}});
+        if (s.has(kDepth)) {
+          t.depth_m = s.number(kDepth, range(kDepth));
+          t.behaviors.push_back({use(s, "depth"), 1.0, {{kDepth, t.depth_m}}});
         }
         break;
       case TaskKind::kBehaviors: {
@@ -202,7 +209,11 @@ Mission read_mission(const ConfigNode& root, const MissionChecks& checks) {
             item.fail("name", "no behaviour '" + a.name + "' in the reactive layer");
           }
           if (auto p = item.find("parameters")) {
-            for (const auto& [key, value] : p->entries()) a.params[key] = value.as_number(Range::between(-1e6, 1e6));
+            for (const auto& [key, value] : p->entries()) {
+              const behaviors::ParamSpec* spec = behaviors::param(key);
+              if (spec == nullptr) value.fail("", behaviors::check(key, 0.0));
+              a.params[key] = value.as_number(spec->range);
+            }
           }
           t.behaviors.push_back(std::move(a));
         }
@@ -212,14 +223,8 @@ Mission read_mission(const ConfigNode& root, const MissionChecks& checks) {
         break;
       }
     }
-    if (checks.max_depth_m && std::isfinite(t.depth_m) && t.depth_m > *checks.max_depth_m) {
-      s.fail("depth_m", "below the vehicle's maximum operating depth: " + number_text(t.depth_m) + " m > " +
-                            number_text(*checks.max_depth_m) + " m (" + checks.max_depth_from + ")");
-    }
-    if (checks.inside_terrain && std::isfinite(t.x_m) && std::isfinite(t.y_m)) {
-      const double z = std::isfinite(t.depth_m) ? t.depth_m : 0.0;
-      if (checks.inside_terrain(t.x_m, t.y_m, z)) s.fail("x_m", "the waypoint is inside the world's terrain");
-    }
+    if (const std::string why = too_deep(t, checks); !why.empty()) s.fail("depth_m", why);
+    if (const std::string why = in_terrain(t, checks); !why.empty()) s.fail("x_m", why);
     t.on_done = i + 1 < entries.size() ? entries[i + 1].first : kEnd;
     if (t.free) t.on_failed = t.on_timeout = t.on_done;  // a free waypoint that fails is skipped
     m.tasks.push_back(std::move(t));
@@ -255,6 +260,16 @@ Mission read_mission(const ConfigNode& root, const MissionChecks& checks) {
     if (!seen.count(m.tasks[i].id)) nodes[i].fail("", "task '" + m.tasks[i].id + "' is unreachable from the start '" + m.start + "'");
   }
   return m;
+}
+
+Activation goto_activation(const std::string& behavior, const Task& t) {
+  using namespace behaviors::key;
+  return {behavior, 1.0, {{kX, t.x_m}, {kY, t.y_m}, {kDepth, t.depth_m}, {kSpeed, t.speed_mps}, {kRadius, t.tolerance_m}}};
+}
+
+std::string unreachable(const Task& t, const MissionChecks& checks) {
+  const std::string deep = too_deep(t, checks);
+  return deep.empty() ? in_terrain(t, checks) : deep;
 }
 
 }  // namespace devre::execution_core

@@ -95,12 +95,22 @@ struct MissionChecks {
   std::optional<std::map<std::string, std::string>> known_behaviors;
   // true if (x, y, depth) is inside the terrain (below the bottom or within an obstacle).
   std::function<bool(double, double, double)> inside_terrain;
+  // The terrain's bottom (or an obstacle's top) at (x, y), where the world knows it; the same
+  // world as inside_terrain's, for the planner's cost.
+  std::function<std::optional<double>(double, double)> bottom_m;
   // The vehicle's maximum operating depth (the vehicle file's max_depth_m): a task deeper than it
   // is an error at its depth_m, naming max_depth_from (where the limit was read).
   std::optional<double> max_depth_m;
   std::string max_depth_from;
 };
 Mission load_mission(const std::filesystem::path& file, const MissionChecks& checks = {});
+// The go-to activation of a waypoint task (its behaviour instance `behavior`): the contract's
+// x_m, y_m, depth_m (absolute), speed_mps and radius_m (the task's tolerance). The mission loader's
+// and the deliberative layer's, for a waypoint an operator adds.
+Activation goto_activation(const std::string& behavior, const Task& t);
+// Why a waypoint cannot be reached ("" when it can): inside the terrain, or deeper than the
+// vehicle's maximum operating depth.
+std::string unreachable(const Task& t, const MissionChecks& checks);
 Mission read_mission(const ConfigNode& root, const MissionChecks& checks = {});
 
 }  // namespace devre::execution_core

@@ -7,7 +7,6 @@
 #include "devre/runtime/scenario.h"
 #include "plan_idl.h"
 #include "scenario_mission.h"
-#include "world/world_file.h"
 
 namespace devre {
 
@@ -21,11 +20,10 @@ void DeliberativeComponent::configure(const ComponentConfig& config) {
   plan_at_start_ = s.boolean_or("plan_at_start", true);
   goto_behavior_ = s.string_or("goto_behavior", "goto");
   if (config.scenario == nullptr) s.fail("", "the deliberative layer needs a scenario with a mission");
-  if (config.scenario->world()) {
-    auto map = std::make_shared<world::HeightMap>(world::load_world(*config.scenario->world()).map);
-    cost_.bottom_m = [map](double x, double y) { return map->depth_at(x, y); };
-  }
-  plan_ = load_scenario_mission(*config.scenario, config.name);
+  // The mission's checks (the world read once) also judge the waypoints an operator adds.
+  checks_ = mission_checks(*config.scenario);
+  cost_.bottom_m = checks_.bottom_m;
+  plan_ = load_scenario_mission(*config.scenario, config.name, checks_);
 }
 
 void DeliberativeComponent::activate(Context& ctx) {
@@ -84,21 +82,14 @@ void DeliberativeComponent::step(Context& ctx) {
         continue;
       }
       execution_core::Task task = task_from_idl(t);
-      if (cost_.bottom_m) {
-        const auto bottom = cost_.bottom_m(task.x_m, task.y_m);
-        if (bottom && *bottom < task.depth_m) {
-          ctx.reject(topic, "new_task.target_E_m", "inside the world's terrain");
-          continue;
-        }
+      if (const std::string why = execution_core::unreachable(task, checks_); !why.empty()) {
+        ctx.reject(topic, "new_task.target_E_m", why);
+        continue;
       }
       if (task.tolerance_m <= 0) task.tolerance_m = 1.5;
       if (task.speed_mps <= 0) task.speed_mps = 1.0;
       task.done_on = execution_core::Event::kPositionReached;
-      if (task.behaviors.empty()) {
-        task.behaviors.push_back({goto_behavior_, 1.0,
-                                  {{"x_m", task.x_m}, {"y_m", task.y_m}, {"depth_m", task.depth_m},
-                                   {"speed_mps", task.speed_mps}, {"radius_m", task.tolerance_m}}});
-      }
+      if (task.behaviors.empty()) task.behaviors.push_back(execution_core::goto_activation(goto_behavior_, task));
       publish(ctx, execution_core::replan(*plan_, current_, where(), cost_, task));
     }
   }

@@ -22,16 +22,13 @@
 #include <memory>
 #include <optional>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "execution/planner.h"
 
 namespace devre {
 
 class DeliberativeComponent final : public Component {
- public:
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
+  DEVRE_NODE_HOOKS;
 
  private:
   void publish(Context& ctx, const execution_core::Replan& r);
@@ -39,6 +36,7 @@ class DeliberativeComponent final : public Component {
 
   bool plan_at_start_ = true, planned_at_start_ = false;
   std::string goto_behavior_ = "goto";
+  execution_core::MissionChecks checks_;
   execution_core::CostModel cost_;
   std::optional<execution_core::Mission> plan_;
   std::string current_;

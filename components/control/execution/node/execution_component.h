@@ -21,16 +21,13 @@
 
 #include <optional>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "execution/executor.h"
 
 namespace devre {
 
 class ExecutionComponent final : public Component {
- public:
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
+  DEVRE_NODE_HOOKS;
 
  private:
   void apply(Context& ctx, const execution_core::Step& step);

@@ -21,6 +21,7 @@ execution_core::MissionChecks mission_checks(const Scenario& scenario) {
   }
   if (scenario.world()) {
     auto map = std::make_shared<world::HeightMap>(world::load_world(*scenario.world()).map);
+    checks.bottom_m = [map](double x, double y) { return map->depth_at(x, y); };
     checks.inside_terrain = [map](double x, double y, double z) {
       const auto bottom = map->depth_at(x, y);
       return bottom && *bottom < z;  // the bottom (or the pier's top, above the surface) is above it
@@ -34,8 +35,13 @@ execution_core::MissionChecks mission_checks(const Scenario& scenario) {
   return checks;
 }
 
+execution_core::Mission load_scenario_mission(const Scenario& scenario, const std::string& who,
+                                              const execution_core::MissionChecks& checks) {
+  return execution_core::read_mission(scenario.require_mission(who), checks);
+}
+
 execution_core::Mission load_scenario_mission(const Scenario& scenario, const std::string& who) {
-  return execution_core::read_mission(scenario.require_mission(who), mission_checks(scenario));
+  return load_scenario_mission(scenario, who, mission_checks(scenario));
 }
 
 }  // namespace devre

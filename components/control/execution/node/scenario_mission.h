@@ -12,5 +12,8 @@ namespace devre {
 execution_core::MissionChecks mission_checks(const Scenario& scenario);
 // The scenario's mission (require_mission: an error naming `who` when it has none), checked.
 execution_core::Mission load_scenario_mission(const Scenario& scenario, const std::string& who);
+// The same with checks already made (a layer that keeps them, to check what comes later).
+execution_core::Mission load_scenario_mission(const Scenario& scenario, const std::string& who,
+                                              const execution_core::MissionChecks& checks);
 
 }  // namespace devre

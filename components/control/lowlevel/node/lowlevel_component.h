@@ -29,16 +29,13 @@
 
 #include <optional>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "lowlevel/low_level.h"
 
 namespace devre {
 
 class LowLevelComponent final : public Component {
- public:
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
+  DEVRE_NODE_HOOKS;
   void deactivate(Context& ctx) override;
 
  private:

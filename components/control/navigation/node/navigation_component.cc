@@ -129,6 +129,21 @@ void NavigationComponent::publish_calibration(Context& ctx) {
   calibration_out_.write(c);
 }
 
+namespace {
+
+// Gives each sample of one sensor topic to the navigator (accept: false when it does not know
+// the sender, which is then rejected and counted as why(sample) says); `source` follows the last
+// accepted sample's.
+template <typename T, typename Accept, typename Why>
+void feed(Context& ctx, Reader<T>& in, common::Source& source, Accept&& accept, Why&& why) {
+  for (const auto& m : in.take()) {
+    if (accept(m)) source = m.header().source();
+    else ctx.reject(in.topic(), "header.source_id", why(m));
+  }
+}
+
+}  // namespace
+
 void NavigationComponent::step(Context& ctx) {
   // The readers have validated every value; what is left to check is who sent it.
   // Commands first: a compass reading is predicted through the commands stamped before it.
@@ -137,30 +152,15 @@ void NavigationComponent::step(Context& ctx) {
       navigator_->thrusters(m.header().stamp_ns(), std::vector<double>(m.omega_radps().begin(), m.omega_radps().end()));
     }
   }
-  const std::string compass_topic(topics::kCompass.info.name);
-  for (const auto& m : compass_in_.take()) {
-    if (!navigator_->compass(m.header().source_id(), m.header().stamp_ns(), m.heading_deg())) {
-      ctx.reject(compass_topic, "header.source_id", "unknown compass '" + m.header().source_id() + "'");
-    } else {
-      heading_source_ = m.header().source();
-    }
-  }
-  const std::string speed_topic(topics::kWaterSpeed.info.name);
-  for (const auto& m : speed_in_.take()) {
-    if (!navigator_->speed(m.header().source_id(), m.header().stamp_ns(), m.speed_mps())) {
-      ctx.reject(speed_topic, "header.source_id", "unknown speed sensor '" + m.header().source_id() + "'");
-    } else {
-      speed_source_ = m.header().source();
-    }
-  }
-  const std::string depth_topic(topics::kDepthPressure.info.name);
-  for (const auto& m : depth_in_.take()) {
-    if (!navigator_->depth(m.header().source_id(), m.header().stamp_ns(), m.pressure_bar())) {
-      ctx.reject(depth_topic, "header.source_id", "not the configured depth sensor '" + config_.depth_sensor + "'");
-    } else {
-      depth_source_ = m.header().source();
-    }
-  }
+  feed(ctx, compass_in_, heading_source_,
+       [&](const auto& m) { return navigator_->compass(m.header().source_id(), m.header().stamp_ns(), m.heading_deg()); },
+       [](const auto& m) { return "unknown compass '" + m.header().source_id() + "'"; });
+  feed(ctx, speed_in_, speed_source_,
+       [&](const auto& m) { return navigator_->speed(m.header().source_id(), m.header().stamp_ns(), m.speed_mps()); },
+       [](const auto& m) { return "unknown speed sensor '" + m.header().source_id() + "'"; });
+  feed(ctx, depth_in_, depth_source_,
+       [&](const auto& m) { return navigator_->depth(m.header().source_id(), m.header().stamp_ns(), m.pressure_bar()); },
+       [&](const auto&) { return "not the configured depth sensor '" + config_.depth_sensor + "'"; });
   for (const auto& c : calibration_in_.take()) {
     switch (c.kind()) {
       case nav::CALIBRATE_ZERO_DEPTH_HERE:

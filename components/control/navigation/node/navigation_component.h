@@ -27,17 +27,14 @@
 #include <map>
 #include <optional>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "navigation/navigator.h"
 #include "sensors/table1.h"
 
 namespace devre {
 
 class NavigationComponent final : public Component {
- public:
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
+  DEVRE_NODE_HOOKS;
 
  private:
   void publish_calibration(Context& ctx);

@@ -8,41 +8,10 @@
 namespace devre::reactive_core {
 namespace {
 
-// Parameters that must be > 0 (the others may be any finite number).
-bool must_be_positive(const std::string& param) {
-  return param == "radius_m" || param == "speed_mps" || param == "tolerance_m" || param == "distance_m" ||
-         param == "standoff_m" || param == "window_s" || param == "acquire_m";
-}
-// Why a parameter's value cannot be used ("" if it can).
-std::string check_value(const std::string& param, double v) {
-  if (!std::isfinite(v)) return "parameter '" + param + "' not finite";
-  if (must_be_positive(param) && !(v > 0)) return "parameter '" + param + "' must be > 0";
-  if (param == "timeout_s" && v < 0) return "parameter 'timeout_s' must be >= 0 (0: none)";
-  if (param == "side" && v != 1.0 && v != -1.0) return "parameter 'side' must be 1 (starboard) or -1 (port)";
-  return "";
-}
-constexpr double kNoDefault = NAN;  // an optional parameter without a default value
-bool needs_sonar(const std::string& kind) { return kind == "avoid_obstacle" || kind == "follow_wall"; }
+// A parameter's range as the contract states it.
+const Range& range_of(const std::string& param) { return behaviors::param(param)->range; }
 
 }  // namespace
-
-const std::map<std::string, KindSpec>& behavior_kinds() {
-  static const std::map<std::string, KindSpec> kinds{
-      {"keep_heading", {{{"heading_deg", std::nullopt}}, {"heading_error_deg"}}},
-      {"keep_depth", {{{"depth_m", std::nullopt}, {"tolerance_m", 0.3}}, {"depth_error_m"}}},
-      {"surface", {{{"tolerance_m", 0.2}, {"floating_depth_m", 0.0}}, {}}},
-      {"go_to_point",
-       {{{"x_m", std::nullopt}, {"y_m", std::nullopt}, {"depth_m", kNoDefault}, {"speed_mps", 1.0}, {"radius_m", 1.0}},
-        {"bearing_error_deg", "distance_m", "speed_goal_mps", "depth_error_m"}}},
-      {"avoid_obstacle",
-       {{{"distance_m", 3.0}}, {"clearance_forward_m", "clearance_port_m", "clearance_starboard_m", "side_balance_m"}}},
-      {"follow_wall",
-       {{{"standoff_m", 3.0}, {"side", 1.0}, {"speed_mps", 0.8}, {"window_s", 3.0}, {"acquire_m", kNoDefault}},
-        {"standoff_error_m", "wall_angle_deg", "range_forward_m", "speed_goal_mps"}}},
-      {"teleop", {{}, {"deadman", "joy_surge", "joy_yaw", "joy_heave"}}},
-  };
-  return kinds;
-}
 
 BehaviorConfig read_behavior(const std::string& name, const ConfigNode& s, const std::filesystem::path& rules_dir) {
   BehaviorConfig c;
@@ -61,13 +30,13 @@ BehaviorConfig read_behavior(const std::string& name, const ConfigNode& s, const
   c.priority = s.number_or("priority", 1.0, Range::positive());
   c.dominant = s.boolean_or("dominant", false);
   c.enabled = s.boolean_or("enabled", true);
-  c.params["timeout_s"] = s.number_or("timeout_s", 0.0, Range::between(0.0, 1e9));
+  c.params[behaviors::key::kTimeout] = s.number_or(behaviors::key::kTimeout, 0.0, range_of(behaviors::key::kTimeout));
   for (const auto& [p, def] : spec.params) {
     if (p == "side") {  // port | starboard in a file; -1 | 1 in a command
       c.params[p] = s.choice_or("side", "starboard", {"port", "starboard"}) == "port" ? -1.0 : 1.0;
       continue;
     }
-    const Range range = must_be_positive(p) ? Range::positive() : Range::between(-1e6, 1e6);
+    const Range& range = range_of(p);
     if (def && std::isnan(*def)) c.params[p] = s.has(p) ? s.number(p, range) : *def;  // optional, no default
     else if (def) c.params[p] = s.number_or(p, *def, range);
     else if (s.has(p)) c.params[p] = s.number(p, range);
@@ -102,7 +71,7 @@ std::string Behavior::check_update(const std::map<std::string, double>& params) 
   const KindSpec& spec = behavior_kinds().at(config_.kind);
   for (const auto& [k, v] : params) {
     if (!spec.params.count(k) && k != "timeout_s") return "unknown parameter '" + k + "' for a " + config_.kind + " behaviour";
-    if (const auto why = check_value(k, v); !why.empty()) return why;
+    if (const auto why = behaviors::check(k, v); !why.empty()) return why;
   }
   return "";
 }
@@ -137,7 +106,7 @@ Proposal Behavior::propose(const Perception& in) {
   std::map<std::string, double> rin{{"depth_m", nav.depth_m}, {"speed_mps", nav.speed_mps}};
   const auto& prm = config_.params;
   bool has_wall = false;
-  if (needs_sonar(config_.kind)) {
+  if (behavior_kinds().at(config_.kind).needs_sonar) {
     const bool fresh = config_.kind == "follow_wall"
                            ? in.forward.fresh && (prm.at("side") > 0 ? in.starboard.fresh : in.port.fresh)
                            : in.forward.fresh && in.port.fresh && in.starboard.fresh;

@@ -290,12 +290,11 @@ void ReactiveComponent::step(Context& ctx) {
 }
 
 void ReactiveComponent::shutdown() {
-  std::uint64_t held = 0, passed = 0;
-  for (const auto& gate : gates_) {
-    held += gate.held_back();
-    passed += gate.passed();
+  sensors::GateTally tally;
+  for (const auto& gate : gates_) tally.add(gate);
+  if (tally.held_back > 0) {
+    spdlog::info("reactive: held back {} sonar echoes as multipath glitches, {} passed", tally.held_back, tally.passed);
   }
-  if (held > 0) spdlog::info("reactive: held back {} sonar echoes as multipath glitches, {} passed", held, passed);
 }
 
 }  // namespace devre

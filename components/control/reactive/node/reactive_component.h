@@ -46,7 +46,7 @@
 #include <optional>
 #include <vector>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "reactive/behaviors.h"
 #include "reactive/monitors.h"
 #include "sensors/echo_gate.h"
@@ -54,10 +54,7 @@
 namespace devre {
 
 class ReactiveComponent final : public Component {
- public:
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
+  DEVRE_NODE_HOOKS;
   void shutdown() override;
 
  private:

@@ -50,6 +50,7 @@
 #include <string>
 #include <vector>
 
+#include "devre/behaviors.h"
 #include "devre/runtime/config.h"
 #include "reactive/coordinator.h"
 #include "reactive/rule_base.h"
@@ -87,11 +88,9 @@ struct Perception {
   Joystick joystick;
 };
 
-struct KindSpec {
-  std::map<std::string, std::optional<double>> params;  // name -> default (nullopt: required)
-  std::set<std::string> feeds;                           // inputs it computes
-};
-const std::map<std::string, KindSpec>& behavior_kinds();
+// The kinds and their parameters: the mission-to-behaviour contract's (devre/behaviors.h).
+using KindSpec = behaviors::KindSpec;
+inline const std::map<std::string, KindSpec, std::less<>>& behavior_kinds() { return behaviors::kinds(); }
 
 struct BehaviorConfig {
   std::string name, kind;

@@ -11,16 +11,13 @@
 
 #include <optional>
 
-#include "devre/runtime/component.h"
+#include "devre/runtime/node.h"
 #include "setpoints/schedule.h"
 
 namespace devre {
 
 class SetpointsComponent final : public Component {
- public:
-  void configure(const ComponentConfig& config) override;
-  void activate(Context& ctx) override;
-  void step(Context& ctx) override;
+  DEVRE_NODE_HOOKS;
 
  private:
   std::optional<setpoints_core::Schedule> schedule_;

@@ -26,6 +26,10 @@ inline double wrap_180_deg(double deg) { return std::remainder(deg, 360.0); }
 // An angle in radians wrapped to [-pi, pi).
 inline double wrap_pi_rad(double rad) { return rad - 2.0 * kPi * std::floor((rad + kPi) / (2.0 * kPi)); }
 
+// The deepest a depth can be: the Challenger Deep, rounded up [m]. A vehicle's rating (its file's
+// max_depth_m) narrows it.
+inline constexpr double kDeepestOceanM = 11000.0;
+
 // The scenario clock's nanoseconds.
 inline constexpr double kNsPerS = 1e9;
 inline double ns_to_s(std::int64_t ns) { return static_cast<double>(ns) / kNsPerS; }

@@ -133,6 +133,9 @@ class ConfigNode {
   std::shared_ptr<const std::vector<std::string>> reserved_;
 };
 
+// A number as messages show it (the stream's default: 0.3, 200, 1e+06).
+std::string format_number(double v);
+
 // "a, b, c" from a list of names.
 std::string join(const std::vector<std::string>& names, std::string_view separator = ", ");
 
