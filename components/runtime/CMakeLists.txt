@@ -22,6 +22,7 @@ target_link_libraries(devre_introspect PUBLIC nlohmann_json::nlohmann_json PRIVA
 
 add_library(devre_runtime STATIC
   src/bus.cc
+  src/participant_ids.cc
   src/clock.cc
   src/component.cc
   src/host.cc

@@ -9,12 +9,11 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <map>
 #include <memory>
 #include <mutex>
-#include <set>
 
 #include "devre/runtime/embedded.h"
+#include "participant_ids.h"
 #include "devre/runtime/shm.h"
 
 namespace devre {
@@ -116,61 +115,6 @@ void configure_lab_network(eprosima::fastdds::dds::DomainParticipantQos& qos) {
 
 }  // namespace
 
-namespace {
-
-// Participant ids, reused. Fast DDS 2.9 numbers a process's participants 0, 1, 2, ... and never
-// gives a freed number again (RTPSDomain's counter only grows), while discovery on a machine
-// probes the ports of ids 0..31 (maxInitialPeersRange): a process that creates more than 32
-// participants in its life (a test of several lockstep runs, a component restarted by its host)
-// got participants that nobody discovered. Each participant takes the lowest id this process is
-// not using (its ports; a port another process holds, Fast DDS moves past as before) and a GUID
-// prefix of its own that is never reused, so that no peer can take a new participant for one
-// that has gone.
-class ParticipantIds {
- public:
-  int take(eprosima::fastdds::dds::DomainParticipantQos& qos) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    int id = 0;
-    while (used_.count(id) != 0) ++id;
-    used_.insert(id);
-    qos.wire_protocol().participant_id = id;
-    auto& prefix = qos.wire_protocol().prefix;
-    const std::uint32_t pid = static_cast<std::uint32_t>(::getpid());
-    const std::uint32_t serial = next_serial_++;
-    prefix.value[0] = 0x01;  // eProsima's vendor id, as Fast DDS makes its own prefixes
-    prefix.value[1] = 0x0f;
-    prefix.value[2] = static_cast<std::uint8_t>(host_ >> 8);
-    prefix.value[3] = static_cast<std::uint8_t>(host_);
-    for (int b = 0; b < 4; ++b) prefix.value[4 + b] = static_cast<std::uint8_t>(pid >> (8 * b));
-    for (int b = 0; b < 4; ++b) prefix.value[8 + b] = static_cast<std::uint8_t>(serial >> (8 * b));
-    return id;
-  }
-  void give(int id) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    used_.erase(id);
-  }
-  static ParticipantIds& instance() {
-    static ParticipantIds ids;
-    return ids;
-  }
-
- private:
-  ParticipantIds() {
-    char name[256] = {};
-    ::gethostname(name, sizeof name - 1);
-    for (const char* c = name; *c != '\0'; ++c) host_ = static_cast<std::uint16_t>(host_ * 31 + static_cast<unsigned char>(*c));
-  }
-  std::mutex mutex_;
-  std::set<int> used_;
-  std::uint32_t next_serial_ = 0;
-  std::uint16_t host_ = 0;
-};
-
-std::mutex ids_mutex;
-std::map<const void*, int> ids_of;  // participant -> its id
-
-}  // namespace
-
 Participant::Participant(int domain_id, const std::string& name, Network network, const Clock* clock,
                          eprosima::fastdds::dds::DomainParticipantListener* listener)
     : domain_id_(domain_id), name_(name) {
@@ -211,27 +155,20 @@ Participant::Participant(int domain_id, const std::string& name, Network network
   // The listener is for discovery, which no status mask gates. A mask with data_on_readers would
   // route every sample to the listener's (empty) on_data_on_readers instead of the readers'
   // on_data_available (DDS: the subscriber-level status takes precedence): nothing would arrive.
-  const int id = ParticipantIds::instance().take(qos);
+  const int id = participant_ids::take(qos);
   participant_ = factory->create_participant(static_cast<eprosima::fastdds::dds::DomainId_t>(domain_id), qos, listener,
                                              eprosima::fastdds::dds::StatusMask::none());
   if (participant_ == nullptr) {
-    ParticipantIds::instance().give(id);
+    participant_ids::give(id);
     throw BusError("cannot create DDS participant '" + name + "' on domain " + std::to_string(domain_id));
   }
-  {
-    std::lock_guard<std::mutex> lock(ids_mutex);
-    ids_of[participant_] = id;
-  }
+  participant_ids::bind(participant_, id);
   publisher_ = participant_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     participant_->delete_contained_entities();
     factory->delete_participant(participant_);
-    {
-      std::lock_guard<std::mutex> lock(ids_mutex);
-      ids_of.erase(participant_);
-    }
-    ParticipantIds::instance().give(id);
+    participant_ids::release(participant_);
     throw BusError("cannot create publisher/subscriber for participant '" + name + "'");
   }
 }
@@ -244,11 +181,7 @@ Participant::~Participant() {
   for (auto* w : writers) delete_writer(publisher_, w);
   participant_->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
-  std::lock_guard<std::mutex> lock(ids_mutex);
-  if (const auto it = ids_of.find(participant_); it != ids_of.end()) {
-    ParticipantIds::instance().give(it->second);
-    ids_of.erase(it);
-  }
+  participant_ids::release(participant_);
 }
 
 eprosima::fastdds::dds::Topic* Participant::topic(const TopicInfo& info,

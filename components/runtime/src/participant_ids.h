@@ -1,0 +1,16 @@
+#pragma once
+// Participant ids, reused (bus.cc's participants; participant_ids.cc says why).
+
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
+namespace devre::participant_ids {
+
+// Sets qos's participant id to the lowest this process is not using, and a GUID prefix never used
+// before; returns the id, which give() or release() hands back.
+int take(eprosima::fastdds::dds::DomainParticipantQos& qos);
+void give(int id);
+// The id a created participant holds, until release(participant).
+void bind(const void* participant, int id);
+void release(const void* participant);
+
+}  // namespace devre::participant_ids
