@@ -239,6 +239,8 @@ TEST(ThreeHosts, WithoutMulticastThroughInitialPeers) {
 }
 
 // A recording's topic as (stamp, JSON line) pairs.
+// A recording's samples of one topic: (header stamp, the JSON line, which also has log_time_ns:
+// when the recorder received it).
 std::vector<std::pair<std::int64_t, std::string>> messages(const std::string& file, const std::string& topic) {
   const auto r = test::run({DEVRE_EXECUTABLE, "export", file, "--topic", topic, "--json"}, 60s);
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -332,16 +334,27 @@ void cut_and_kill(Lab& lab, const std::vector<std::string>& env, bool interface)
   EXPECT_LT(worst, 0.2) << "the vehicle kept its depth while the console was cut off";
   std::printf("during the cut: %d nav/state samples on the vehicle's side, worst depth error %.3f m\n", during, worst);
 
-  // The console: nothing from the vehicle during the cut, data again within 5 s of the return.
+  // The console: nothing from the vehicle arrives during the cut, data again within 5 s of the
+  // return. Judged by arrival (the recorder's log time), not by stamp: what the network held for
+  // an unreachable neighbour (the kernel queues a few packets while it asks for the address) is
+  // delivered once the link is back, late and with its own stamps; nav/state keeps only its last
+  // sample (state profile, keep last 1), so DDS repairs nothing older. The console then has those
+  // few stale samples, in order, before the fresh ones (19 in the run issue 28 quotes).
   const auto nav_console = messages(console, kNav);
   ASSERT_FALSE(nav_console.empty());
-  std::int64_t first_after = 0;
-  int inside = 0;
+  std::int64_t first_after = 0, previous = 0;
+  int inside = 0, late = 0;
   for (const auto& [stamp, json] : nav_console) {
-    if (stamp > cut + 500'000'000 && stamp < restored) ++inside;
+    const auto arrived = static_cast<std::int64_t>(number(json, "log_time_ns"));
+    if (arrived > cut + 500'000'000 && arrived < restored) ++inside;
+    if (stamp > cut + 500'000'000 && stamp < restored && arrived >= restored) ++late;
+    EXPECT_GE(stamp, previous) << "in stamp order";
+    previous = stamp;
     if (stamp >= restored && first_after == 0) first_after = stamp;
   }
   EXPECT_EQ(inside, 0) << "nothing crossed a cut link";
+  EXPECT_LE(late, 60) << "stamped during the cut, delivered after it: what a neighbour queue holds, never the cut's 200";
+  std::printf("console: %d samples stamped during the cut arrived after it\n", late);
   ASSERT_GT(first_after, 0);
   EXPECT_LT(first_after - restored, 5'000'000'000) << "data resumes within 5 s";
   std::printf("console: nav/state again %.2f s after the link came back\n", (first_after - restored) / 1e9);
