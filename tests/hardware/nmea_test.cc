@@ -269,6 +269,9 @@ TEST(DeviceLink, ReportsACablePulledAndReconnectsWhenItIsBack) {
   ASSERT_TRUE(eventually([&] { return !link.counts().connected; }, std::chrono::seconds(2)));
   EXPECT_LT(std::chrono::steady_clock::now() - pulled, std::chrono::seconds(1)) << "the loss is seen within a second";
   EXPECT_EQ(link.counts().disconnects, 1u);
+  // The link tells its owner after it has updated its counts (close_port): the callback may run
+  // a moment after the counts say so (seen once in a full ctest -j2 run: 0 downs at this line).
+  EXPECT_TRUE(eventually([&] { return downs.load() >= 1; }, std::chrono::seconds(1)));
   EXPECT_EQ(downs.load(), 1);
   // While it is away the link keeps trying and says why.
   ASSERT_TRUE(eventually([&] { return !link.counts().last_error.empty(); }));
