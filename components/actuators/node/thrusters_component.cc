@@ -87,7 +87,7 @@ void ThrustersComponent::step(Context& ctx) {
   if (!faults_.empty() && !commanded_.empty()) {
     const auto faulted = faults_.apply(commanded_, now);
     propellers_->command(faulted);
-    const bool in_fault = faulted != commanded_ || faults_.active(now);
+    const bool in_fault = faults_.active(now);
     if (in_fault != in_fault_) {
       if (in_fault) spdlog::warn("{}: fault in force at {:.3f} s", ctx.name(), ns_to_s(now));
       else spdlog::info("{}: fault cleared at {:.3f} s", ctx.name(), ns_to_s(now));

@@ -49,7 +49,7 @@ Result first(std::initializer_list<Result> results) {
 }
 
 Result setpoint_fields(const control::Setpoint& s, const std::string& prefix) {
-  const Range& depth = behaviors::param(behaviors::key::kDepth)->range;  // one depth range, the contract's
+  static const Range depth = behaviors::param(behaviors::key::kDepth)->range;  // one depth range, the contract's (looked up once)
   auto r = first({in_range("depth_m", s.depth_m(), depth.min, depth.max, depth.describe() + " m"),
                   in_range("heading_deg", s.heading_deg(), 0.0, 360.0, "[0, 360] deg"),
                   in_range("surge_mps", s.surge_mps(), -10.0, 10.0, "[-10, 10] m/s"),
