@@ -21,6 +21,7 @@
 #include "clock_component.h"
 #include "monitor_component.h"
 #include "sources_component.h"
+#include "safety_component.h"
 
 namespace devre {
 
@@ -62,10 +63,14 @@ void register_builtin_components(ComponentRegistry& registry) {
                [] { return std::make_unique<Sensor>(Sensor::Kind::kDepth); });
   registry.add("bottle", Role::kSensor, "virtual air-bottle pressure sensor on sensors/bottle",
                [] { return std::make_unique<Sensor>(Sensor::Kind::kBottle); });
+  registry.add("leak", Role::kSensor, "leak detector: water inside the hull on sensors/leak (the simulated hull is dry)",
+               [] { return std::make_unique<Sensor>(Sensor::Kind::kLeak); });
   registry.add("sonar", Role::kSensor, "virtual sonar: cones cast against the world -> sensors/sonar",
                [] { return std::make_unique<SonarComponent>(); });
   registry.add("mapper", Role::kControl, "local occupancy map from sonar and navigation -> map/local, PNG",
                [] { return std::make_unique<MapperComponent>(); });
+  registry.add("safety", Role::kControl, "the safety supervisor: rules with levels WARN, ABORT, EMERGENCY -> safety/status",
+               [] { return std::make_unique<SafetyComponent>(); });
   registry.add("console", Role::kControl, "the operator console: every topic over WebSocket (Foxglove protocol) and the page",
                [] { return std::make_unique<ConsoleComponent>(); });
   registry.add(kSourcesKind, Role::kControl, "keeps the real / virtual / off selection on system/sources",

@@ -31,6 +31,10 @@ components:
     output_dir: out/virtual_depth
   recorder:                            # every topic, as MCAP: devre info / plot / replay / diff
     output: out/virtual_depth/experiment1.mcap
+  safety:                              # the supervisor (docs/SAFETY.md); with no mission layer to
+    rules:                             # abort to, its responses are emergencies (thrusters to zero)
+      max_depth: {depth_m: 8, level: emergency}
+      nav_stale: {after_s: 2, level: emergency}
 
 # The driver: sections are the physical devices, used where a source is real (real_depth.yaml,
 # hybrid_dock.yaml): here the ports `devre emulate` opens; on the vehicle /dev/ttyUSB0 and so on.

@@ -45,6 +45,16 @@ components:
   track_log:
     output_dir: out/virtual_dock
     map_png: fig7c.png
+  safety:                 # the supervisor (docs/SAFETY.md): none of its rules trips on this mission
+    rules:
+      max_depth: {depth_m: 10, level: abort}
+      cage: {polygon_m: [[-15, -15], [-15, 55], [75, 55], [75, -15]], level: abort}
+      nav_stale: {after_s: 2, max_depth_sigma_m: 3, level: abort}
+      sensor_faulted: {level: warn}
+      bottle_low: {min_bar: 20, level: abort}
+      leak: {level: abort}
+      # real time only: a critical component silent for 3 s stops the vehicle (crash_restart_test)
+      component_missing: {components: [navigation, lowlevel, reactive, execution, thrusters], after_s: 3, level: emergency}
 
 # The driver: sections are the physical devices, used where a source is real (hybrid_dock.yaml):
 # here the ports `devre emulate` opens; on the vehicle /dev/ttyUSB0 and so on.
@@ -55,6 +65,7 @@ sensors:
   speed2: {driver: {port: out/emulator/speed2}}
   depth: {driver: {port: out/emulator/depth}}
   bottle: {driver: {port: out/emulator/bottle}}
+  leak: {driver: {port: out/emulator/leak}}
   sonar:
     rate_hz: 10
     # The paper's multipath glitches on: one reading in 20 lengthened by N(1, 1) m (the sonar's

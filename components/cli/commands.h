@@ -22,6 +22,8 @@ Action add_node(CLI::App& app);
 Action add_topics(CLI::App& app);
 Action add_echo(CLI::App& app);
 Action add_source(CLI::App& app);
+Action add_fault(CLI::App& app);
+Action add_safety(CLI::App& app);
 Action add_pub(CLI::App& app);
 Action add_world(CLI::App& app);
 Action add_record(CLI::App& app);

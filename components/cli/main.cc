@@ -58,6 +58,9 @@ int main(int argc, char** argv) {
   add("emulate", "emulate the vehicle's sensors and thrusters behind their serial protocols (real mode on a desk)",
       devre::cli::add_emulate);
   add("source", "switch one sensor or actuator to real, virtual or off while running", devre::cli::add_source);
+  add("fault", "inject a fault on a device, or clear it, while running (system/faults)", devre::cli::add_fault);
+  add("safety", "the safety supervisor's level and rules tripped; reset it (safety/status, safety/request)",
+      devre::cli::add_safety);
   add("console", "the operator console in a browser (and Foxglove Studio) over WebSocket, outside a scenario",
       devre::cli::add_console);
   add("record", "record topics into an MCAP file (opens in Foxglove Studio and Lichtblick)", devre::cli::add_record);

@@ -7,5 +7,6 @@ devre_add_test(reactive_core_test SOURCES reactive_core_test.cc LIBS devre_react
 devre_add_test(reactive_test DOMAIN 24 TIMEOUT 120 SOURCES reactive_test.cc LIBS devre_components devre_test_support)
 devre_add_test(execution_core_test SOURCES execution_core_test.cc LIBS devre_execution_core)
 devre_add_test(experiment2_test DOMAIN 25 TIMEOUT 180 SOURCES experiment2_test.cc LIBS devre_runtime devre_image devre_test_support)
+devre_add_test(faults_dock_test DOMAIN 34 TIMEOUT 240 SOURCES faults_dock_test.cc LIBS devre_runtime devre_image devre_test_support)
 devre_add_test(planner_node_test DOMAIN 26 TIMEOUT 60 SOURCES planner_node_test.cc LIBS devre_components devre_test_support)
 devre_add_test(setpoints_schedule_test SOURCES setpoints_schedule_test.cc LIBS devre_setpoints_core)

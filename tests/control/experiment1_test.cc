@@ -96,6 +96,9 @@ std::string run_virtual_depth() {
                             "--domain", test::domain(), "--clock", "lockstep", "--speed", "max"},
                            std::chrono::seconds(60));
   EXPECT_EQ(r.exit_code, 0) << r.err;
+  // The safety supervisor watched the experiment, and none of its rules tripped.
+  EXPECT_NE(r.err.find("safety: watching max_depth (EMERGENCY), nav_stale (EMERGENCY)"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(" tripped ("), std::string::npos) << r.err;
   return slurp(out / "depth.csv");
 }
 

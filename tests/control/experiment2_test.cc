@@ -65,6 +65,11 @@ TEST(Experiment2, TheDockMissionPassesItsWaypointsKeepsOffThePierAndMapsIt) {
   EXPECT_GT(mapper_held, glitches / 4);
   EXPECT_GT(reactive_held, 0);
 
+  // The safety supervisor watched, and none of its rules tripped on the fault-free mission.
+  EXPECT_NE(r.err.find("safety: watching max_depth (ABORT), cage (ABORT), nav_stale (ABORT)"), std::string::npos);
+  EXPECT_TRUE(test::tasks_with_event(out / "events.csv", mission::EVENT_SAFETY).empty());
+  EXPECT_EQ(r.err.find(" tripped ("), std::string::npos) << r.err;
+
   // The tasks, each done once, in the mission's order, and nothing failed.
   EXPECT_TRUE(test::tasks_with_event(out / "events.csv", mission::EVENT_TASK_FAILED).empty());
   EXPECT_EQ(test::tasks_with_event(out / "events.csv", mission::EVENT_TASK_DONE),

@@ -177,13 +177,15 @@ TEST(Wrap, Angles) {
 }  // namespace
 }  // namespace devre::nav_core
 
+#include <optional>
+
 #include "navigation/navigator.h"
 
 namespace devre::nav_core {
 namespace {
 
 NavigatorConfig table1_config() {
-  NavigatorConfig c;
+  NavigatorConfig c;  // (noiseless readings here: a repeated one is no sign of a stuck sensor)
   c.compasses = {{"compass1", {2.9, 2.7133}}, {"compass2", {-2.14, 4.14}}};
   c.speeds = {{"speed1", {-0.02357, 0.02765}}, {"speed2", {-0.02357, 0.02765}}};
   c.depth = {0.06767, 0.03336};
@@ -228,6 +230,40 @@ TEST(Navigator, CalibrationMovesZeroDepthToThePressureNow) {
   ASSERT_TRUE(after && after->depth_m);
   EXPECT_NEAR(*before->depth_m - *after->depth_m, 2.0, 1e-6);
   EXPECT_TRUE(after->depth_calibrated);
+}
+
+TEST(Navigator, AStuckOrSilentSensorIsLeftOutAndReportedUntilItReadsAgain) {
+  NavigatorConfig c = table1_config();
+  c.frozen_after_ns = 2'000'000'000;
+  Navigator n(c);
+  // The vehicle turns at 2 deg/s; compass1 sticks at 3 s, and the depth sensor falls silent at 4 s.
+  const double p1 = c.zero_depth_pressure_bar + c.water_density_kgm3 * c.gravity_mps2 / 1e5;
+  std::optional<NavEstimate> e;
+  for (std::int64_t k = 0; k <= 80; ++k) {
+    const std::int64_t t = k * 100'000'000;
+    const double truth = 10.0 + 0.2 * static_cast<double>(k);
+    const double c1 = k < 30 ? truth : 10.0 + 0.2 * 29;
+    ASSERT_TRUE(n.compass("compass1", t, c1 + 2.9));
+    ASSERT_TRUE(n.compass("compass2", t, truth - 2.14 + 1e-3 * static_cast<double>(k % 3)));
+    if (k < 40) n.depth("depth", t, p1 + 1e-6 * static_cast<double>(k % 2));
+    e = n.estimate(t);
+    ASSERT_TRUE(e.has_value());
+    if (k == 48) {
+      EXPECT_TRUE(e->sensors_faulted.empty()) << "1.9 s of one reading, 0.9 s of silence";
+    }
+    if (k == 49) {
+      EXPECT_EQ(e->sensors_faulted, (std::vector<std::string>{"compass1: stuck (the same reading for 2.0 s)"}))
+          << "2 s of one reading: stuck; 1.0 s of silence is not yet stale";
+    }
+  }
+  ASSERT_EQ(e->sensors_faulted.size(), 2u);
+  EXPECT_EQ(e->sensors_faulted[0], "compass1: stuck (the same reading for 5.1 s)");
+  EXPECT_EQ(e->sensors_faulted[1], "depth: silent for 4.1 s");
+  EXPECT_NEAR(e->heading_deg, 10.0 + 0.2 * 80, 0.5) << "compass2 alone carries the heading through the turn";
+  // compass1 reads anew: back in the fusion.
+  ASSERT_TRUE(n.compass("compass1", 8'100'000'000, 26.2 + 2.9));
+  n.depth("depth", 8'100'000'000, p1);
+  EXPECT_TRUE(n.estimate(8'100'000'000)->sensors_faulted.empty());
 }
 
 TEST(Navigator, DeadReckoningFollowsTheSpeedUntilItGoesStale) {

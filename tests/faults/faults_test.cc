@@ -184,5 +184,58 @@ TEST(ThrusterFaults, FailedDegradedAndStuckActOnTheirThrusterForTheirInterval) {
   EXPECT_EQ(layer.apply({-60, 60, 5, 5}, s_to_ns(4.0)), (std::vector<double>{-60, 60, 5, 5}));
 }
 
+
+// Faults that arrive at run time (system/faults, `devre fault`) are checked like the scenario's.
+TEST(RunTimeFaults, KindsAndParametersAreCheckedPerDeviceClass) {
+  EXPECT_EQ(parse_kind("stuck"), Kind::kStuck);
+  EXPECT_EQ(parse_kind("frozen"), std::nullopt);
+  EXPECT_EQ(kinds_of(Device::kSwitch), (std::vector<std::string>{"delayed", "intermittent", "off", "stuck", "wrong"}));
+  EXPECT_EQ(param_of(Kind::kBias, Device::kReadings), "offset");
+  EXPECT_EQ(param_of(Kind::kStuck, Device::kThrusters), "");
+  Fault f{"compass1", Kind::kBias, 0, s_to_ns(5.0), 3.0, -1};
+  EXPECT_EQ(refusal(f, Device::kReadings), "");
+  f.kind = Kind::kFailed;
+  EXPECT_NE(refusal(f, Device::kReadings).find("'failed' is not a fault of a sensor's readings"), std::string::npos);
+  Fault leak{"leak", Kind::kWrong, 0, kForever, 2.0, -1};
+  EXPECT_NE(refusal(leak, Device::kSwitch).find("value 2 outside [0, 1]"), std::string::npos) << refusal(leak, Device::kSwitch);
+  leak.kind = Kind::kGarbage;
+  EXPECT_NE(refusal(leak, Device::kSwitch).find("not a fault of a switch"), std::string::npos);
+  Fault t{"thrusters", Kind::kDegraded, 0, kForever, 0.5, 4};
+  EXPECT_NE(refusal(t, Device::kThrusters, 4).find("thruster 4: the vehicle has 4 (0 to 3)"), std::string::npos);
+  t.thruster = 3;
+  EXPECT_EQ(refusal(t, Device::kThrusters, 4), "");
+  Fault empty{"depth", Kind::kOff, s_to_ns(5.0), s_to_ns(5.0), 0, -1};
+  EXPECT_EQ(refusal(empty, Device::kReadings), "ends before it starts");
+  EXPECT_EQ(refusal(Fault{"sonar", Kind::kOff, 0, kForever, 0, -1}, Device::kNone).rfind("'sonar' has no fault layer", 0), 0u);
+  EXPECT_EQ(describe(Fault{"depth", Kind::kBias, s_to_ns(10.0), s_to_ns(20.0), 0.05, -1}), "depth bias offset 0.05 from 10 s to 20 s");
+  EXPECT_EQ(describe(Fault{"thrusters", Kind::kFailed, s_to_ns(100.0), kForever, 0, 1}), "thrusters failed (thruster 1) from 100 s");
+}
+
+TEST(RunTimeFaults, ANewListKeepsWhatAStuckFaultHoldsAndTheCleanHistory) {
+  ReadingFaults r({}, 7);
+  std::vector<ReadingFaults::Out> out;
+  r.apply(1.0, s_to_ns(1.0), s_to_ns(1.0), out);
+  r.replace({Fault{"depth", Kind::kStuck, s_to_ns(2.0), s_to_ns(4.0), 0, -1}});  // injected at run time
+  r.apply(2.0, s_to_ns(2.0), s_to_ns(2.0), out);
+  r.apply(3.0, s_to_ns(3.0), s_to_ns(3.0), out);
+  // Cleared early (devre fault depth clear): the list now ends the fault at 3.5 s.
+  r.replace({Fault{"depth", Kind::kStuck, s_to_ns(2.0), s_to_ns(3.5), 0, -1}});
+  r.apply(3.4, s_to_ns(3.4), s_to_ns(3.4), out);
+  r.apply(3.6, s_to_ns(3.6), s_to_ns(3.6), out);
+  ASSERT_EQ(out.size(), 5u);
+  EXPECT_EQ(out[1].value, 1.0) << "stuck at the last clean reading";
+  EXPECT_EQ(out[2].value, 1.0);
+  EXPECT_EQ(out[3].value, 1.0) << "the same fault after a new list holds the same value";
+  EXPECT_EQ(out[4].value, 3.6) << "cleared on time";
+
+  ThrusterFaults t;
+  EXPECT_EQ(t.apply({10.0, 20.0}, s_to_ns(1.0)), (std::vector<double>{10.0, 20.0}));
+  t.replace({Fault{"thrusters", Kind::kStuck, s_to_ns(2.0), kForever, 0, 0}});
+  EXPECT_EQ(t.apply({30.0, 40.0}, s_to_ns(2.0)), (std::vector<double>{10.0, 40.0}));
+  t.replace({Fault{"thrusters", Kind::kStuck, s_to_ns(2.0), kForever, 0, 0},
+             Fault{"thrusters", Kind::kFailed, s_to_ns(3.0), kForever, 0, 1}});
+  EXPECT_EQ(t.apply({50.0, 60.0}, s_to_ns(3.0)), (std::vector<double>{10.0, 0.0})) << "the stuck speed kept across lists";
+}
+
 }  // namespace
 }  // namespace devre::faults

@@ -383,5 +383,48 @@ TEST(RealMode, OneSensorSwappedToItsVirtualTwinAndBackKeepsNavigationSteady) {
   }
 }
 
+
+// The fault layer sits between a device and its topic whatever the source: on the physical depth
+// sensor (its driver, the emulator behind it) `devre fault depth wrong 1.5 --for 2` puts exactly
+// 1.5 bar on sensors/depth, marked real, for 2 s of the run's clock, and the device's own readings
+// come back after it.
+TEST(RealMode, AFaultActsOnARealDeviceAsOnAVirtualOne) {
+  std::filesystem::remove_all(kOut);
+  test::Process emulator({DEVRE_EXECUTABLE, "emulate", kScenario, "--domain", test::domain()});
+  ASSERT_TRUE(test::eventually(ports_open, 10s)) << emulator.err();
+  Participant bus(domain(), "test");
+  auto depth = bus.reader(topics::kDepthPressure, 4096);
+  test::Process run({DEVRE_EXECUTABLE, "run", kScenario, "--domain", test::domain(), "--duration", "40"});
+  std::vector<sensors::Pressure> seen;
+  const auto drain = [&] {
+    for (auto& s : depth.take()) seen.push_back(s);
+  };
+  ASSERT_TRUE(test::eventually([&] { drain(); return seen.size() > 20; }, 30s)) << run.err();
+  const std::string out = run_ok({DEVRE_EXECUTABLE, "fault", "depth", "wrong", "1.5", "--for", "2", "--domain", test::domain()});
+  EXPECT_NE(out.find("depth wrong value 1.5 from "), std::string::npos) << out;
+  const std::size_t before = seen.size();
+  ASSERT_TRUE(test::eventually([&] { drain(); return seen.size() > before && seen.back().pressure_bar() == 1.5; }, 10s));
+  ASSERT_TRUE(test::eventually([&] { drain(); return seen.back().pressure_bar() != 1.5; }, 10s)) << "cleared on time";
+  run.signal(SIGINT);
+  ASSERT_TRUE(run.wait(20s));
+  emulator.signal(SIGTERM);
+  ASSERT_TRUE(emulator.wait(10s));
+  std::size_t faulted = 0;
+  std::int64_t first = 0, last = 0;
+  for (std::size_t i = before; i < seen.size(); ++i) {
+    const auto& s = seen[i];
+    EXPECT_EQ(s.header().source(), common::SOURCE_REAL) << "the physical sensor's topic";
+    if (s.pressure_bar() != 1.5) continue;
+    if (faulted++ == 0) first = s.header().stamp_ns();
+    last = s.header().stamp_ns();
+  }
+  // 10 Hz for 2 s: about 20 readings, spanning under the fault's 2 s.
+  std::printf("measured: %zu real readings faulted over %.2f s\n", faulted, (last - first) / 1e9);
+  EXPECT_GE(faulted, 15u);
+  EXPECT_LE(faulted, 21u);
+  EXPECT_LT(last - first, 2'000'000'000);
+  EXPECT_NE(run.err().find("depth: faults now depth wrong value 1.5"), std::string::npos) << run.err();
+}
+
 }  // namespace
 }  // namespace devre

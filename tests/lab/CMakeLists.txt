@@ -1,3 +1,5 @@
 # The three-host lab (network namespaces; needs root: without, it exits 77 and ctest says skipped).
 devre_add_test(three_host_test DOMAIN 31 TIMEOUT 700 SOURCES three_host_test.cc LIBS devre_runtime devre_test_support)
 set_tests_properties(three_host_test PROPERTIES RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+# Every component of experiment 2 in its own process, each killed and restarted in turn (real time).
+devre_add_test(crash_restart_test DOMAIN 37 TIMEOUT 900 SOURCES crash_restart_test.cc LIBS devre_components devre_test_support)

@@ -13,7 +13,8 @@
 //   teleoperation: the on-screen joystick dragged gives thrust on actuators/thrusters; released,
 //   zero within 0.5 s; the same with a gamepad's deadman (the Gamepad API faked in the page)
 //   commands: a behaviour enabled with a parameter (control/behaviors, control/behavior_status),
-//   all off, a mission start (mission/request); logging: the recorder started and stopped
+//   all off, a mission start (mission/request); logging: the recorder started and stopped;
+//   safety: a leak injected with `devre fault` warns, Reset refused while it holds, accepted after
 // One line per check; exit 1 if any failed.
 //
 //   node tests/web/console_test.mjs --devre build/bin/devre \
@@ -522,6 +523,38 @@ try {
     check(opened && closed && r.code === 0 && /state\s+complete/.test(info.log) && /nav\/state/.test(info.log),
       "logging: Start and Stop on the page record a complete MCAP file",
       info ? info.log.split("\n").filter((l) => /state|messages/.test(l)).join("; ") : opened ? "the recorder never said it closed the file (within 5 s of Stop)" : "no file");
+
+    // Safety: a leak injected with `devre fault` warns; Reset on the page is refused while it holds
+    // (the supervisor says why) and accepted once `devre fault leak clear` has ended it.
+    track(bus, T.safetyRequest);
+    await page.locator("[data-testid=tab-safety]").click();
+    const within = (fn, arg, ms = 10000) => page.waitForFunction(fn, arg, { timeout: ms }).then(() => true, () => false);
+    const levelIs = (name) => within((n) => document.querySelector("[data-testid=safety-level]")?.textContent === n, name);
+    check(await levelIs("OK"), "safety: the Safety tab shows the supervisor at OK", await page.locator("[data-testid=safety-level]").textContent());
+    const fault = async (...a) => {
+      const p = devre(opt.devre, ["fault", ...a, "--domain", opt.domain]);
+      const r = await p.exited;
+      return { code: r.code, log: p.log };
+    };
+    let f = await fault("leak", "wrong", "1");
+    check(f.code === 0, "safety: devre fault leak wrong 1 is accepted", f.log.trim());
+    check(await levelIs("WARN"), "  the supervisor warns (the leak rule's level), shown on the Safety tab", "");
+    const faultRow = await page.locator("[data-testid=faults-list]").textContent();
+    check(/leak\s*wrong 1/.test(faultRow) && /in force/.test(faultRow), "  the Safety tab lists the fault, in force", faultRow.slice(0, 160));
+    const tReset = Date.now();
+    await page.locator("[data-testid=safety-reset]").click();
+    const sent = await eventually(() => since(T.safetyRequest, tReset)[0], 5000);
+    check(!!sent && sent.msg.header.source_id === "console", "  Reset on the page is a request on safety/request from the console", sent ? "" : "nothing");
+    const refused = await within(() => /refused: leak still holds/.test(document.querySelector("[data-testid=safety-refusal]")?.textContent ?? ""), null);
+    const still = await page.locator("[data-testid=safety-level]").textContent();
+    check(refused && still === "WARN", "  refused while the leak holds, with why, and the level stays WARN",
+      `${await page.locator("[data-testid=safety-refusal]").textContent()}; level ${still}`);
+    f = await fault("leak", "clear");
+    check(f.code === 0, "safety: devre fault leak clear ends it", f.log.trim());
+    const cleared = await within(() => document.querySelector("[data-testid=safety-active]")?.textContent === "none", null);
+    await page.locator("[data-testid=safety-reset]").click();
+    check(cleared && (await levelIs("OK")), "  Reset on the page, once nothing holds, brings the level back to OK",
+      await page.locator("[data-testid=safety-level]").textContent());
   }
 
   await page.locator("[data-testid=tab-monitor]").click();

@@ -10,6 +10,7 @@ const char* to_string(DeviceKind kind) {
     case DeviceKind::kSpeed: return "speed";
     case DeviceKind::kDepth: return "depth";
     case DeviceKind::kBottle: return "bottle";
+    case DeviceKind::kLeak: return "leak";
     case DeviceKind::kThrusters: return "thrusters";
   }
   return "?";
@@ -24,7 +25,8 @@ DriverConfig parse_driver(const ConfigNode& driver, DeviceKind kind) {
   if (!driver.is_map()) driver.fail("", "expected a map: {port: /dev/ttyUSB0, ...}");
   std::vector<std::string> keys{"port", "baud", "timeout_s", "reconnect_s"};
   if (kind == DeviceKind::kCompass) keys.push_back("sentence");
-  if (kind == DeviceKind::kDepth || kind == DeviceKind::kBottle) keys.push_back("transducer");
+  const bool xdr = kind == DeviceKind::kDepth || kind == DeviceKind::kBottle || kind == DeviceKind::kLeak;
+  if (xdr) keys.push_back("transducer");
   if (kind == DeviceKind::kThrusters) keys.push_back("watchdog_s");
   driver.allow_keys(keys);
   DriverConfig c;
@@ -39,8 +41,10 @@ DriverConfig parse_driver(const ConfigNode& driver, DeviceKind kind) {
   c.link.reconnect_s = driver.number_or("reconnect_s", 0.5, {0.01, 60.0, false});
   c.timeout_s = driver.number_or("timeout_s", 0.0, {0.01, 60.0, false});
   if (kind == DeviceKind::kCompass) c.sentence = driver.choice_or("sentence", "HDT", {"HDT", "HDG"});
-  if (kind == DeviceKind::kDepth || kind == DeviceKind::kBottle) {
-    c.transducer = driver.string_or("transducer", kind == DeviceKind::kDepth ? "DEPTH" : "BOTTLE");
+  if (xdr) {
+    c.transducer = driver.string_or("transducer", kind == DeviceKind::kDepth    ? "DEPTH"
+                                                  : kind == DeviceKind::kBottle ? "BOTTLE"
+                                                                                : "LEAK");
     if (c.transducer.empty() || c.transducer.find_first_of(",*$") != std::string::npos) {
       driver.fail("transducer", "must be a name without ',', '*' or '$'");
     }
@@ -57,6 +61,7 @@ DeviceLink::Decoder sensor_decoder(DeviceKind kind, const DriverConfig& config, 
       case DeviceKind::kSpeed: r = decode_water_speed_mps(s); break;
       case DeviceKind::kDepth:
       case DeviceKind::kBottle: r = decode_pressure_bar(s, transducer); break;
+      case DeviceKind::kLeak: r = decode_switch(s, transducer); break;
       case DeviceKind::kThrusters: return LineStatus::kDropped;
     }
     if (r.status == LineStatus::kGood) sink(r.value);

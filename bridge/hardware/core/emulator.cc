@@ -245,6 +245,9 @@ void Emulator::sample(Sensor& s) {
     case DeviceKind::kBottle:
       std::snprintf(body, sizeof body, "YXXDR,P,%.4f,B,%s", bottle_.bottle_bar() + e, s.cfg.driver.transducer.c_str());
       break;
+    case DeviceKind::kLeak:  // the emulated hull is dry
+      std::snprintf(body, sizeof body, "YXXDR,S,0,,%s", s.cfg.driver.transducer.c_str());
+      break;
     case DeviceKind::kThrusters: return;
   }
   if (s.port.write(make_sentence(body))) ++stats_.sentences_out;

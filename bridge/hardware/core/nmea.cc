@@ -253,6 +253,20 @@ Reading decode_pressure_bar(const Sentence& s, std::string_view name) {
   return reading_fail(LineStatus::kDropped, "no transducer " + std::string(name));
 }
 
+Reading decode_switch(const Sentence& s, std::string_view name) {
+  if (s.type != "XDR") return reading_fail(LineStatus::kDropped, "not XDR");
+  const auto& f = s.fields;
+  if (f.empty() || f.size() % 4 != 0) return reading_fail(LineStatus::kMalformed, "XDR: fields not in fours");
+  for (std::size_t i = 0; i < f.size(); i += 4) {
+    if (f[i + 3] != name) continue;
+    if (f[i] != "S") return reading_fail(LineStatus::kMalformed, "XDR " + std::string(name) + ": not a switch (S)");
+    if (f[i + 1] == "0") return {LineStatus::kGood, 0.0, ""};
+    if (f[i + 1] == "1") return {LineStatus::kGood, 1.0, ""};
+    return reading_fail(LineStatus::kMalformed, "XDR " + std::string(name) + ": switch value not 0 or 1");
+  }
+  return reading_fail(LineStatus::kDropped, "no transducer " + std::string(name));
+}
+
 std::string make_thruster_command(const ThrusterFrame& frame) { return format_frame("PDVRTC", frame, ""); }
 std::string make_thruster_status(const ThrusterFrame& frame) {
   return format_frame("PDVRTS", frame, frame.watchdog_stopped ? ",W" : ",A");

@@ -7,7 +7,7 @@
 //     baud: 4800                4800 (NMEA 0183) .. 230400; thrusters default 115200
 //     sentence: HDT             compass only: HDT (true heading) or HDG (magnetic + deviation +
 //                               variation)
-//     transducer: DEPTH         depth and bottle: the XDR transducer name (default DEPTH, BOTTLE)
+//     transducer: DEPTH         depth, bottle, leak: the XDR transducer name (default DEPTH, BOTTLE, LEAK)
 //     timeout_s: 1.0            silence longer than this is a fault [s] (default: three sample
 //                               periods of the device, at least 0.5 s; thrusters 0.5 s)
 //     reconnect_s: 0.5          between attempts to open a port that is not there [s]
@@ -22,7 +22,7 @@
 
 namespace devre::hardware {
 
-enum class DeviceKind { kCompass, kSpeed, kDepth, kBottle, kThrusters };
+enum class DeviceKind { kCompass, kSpeed, kDepth, kBottle, kLeak, kThrusters };
 const char* to_string(DeviceKind kind);
 
 struct DriverConfig {

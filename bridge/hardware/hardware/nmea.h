@@ -70,6 +70,9 @@ Reading decode_water_speed_mps(const Sentence& s);
 // Transducer measurement, XDR: the pressure of the transducer named `name` [bar], from the
 // quadruplets (type 'P', value, unit 'B' bar or 'P' pascal, name). Another name is dropped.
 Reading decode_pressure_bar(const Sentence& s, std::string_view name);
+// Transducer measurement, XDR: the switch named `name` (type 'S', value 0 or 1, no unit): 1 wet,
+// 0 dry for a leak detector. Another name is dropped; another value is malformed.
+Reading decode_switch(const Sentence& s, std::string_view name);
 
 // Thruster frames (proprietary, manufacturer "DVR"):
 //   command  $PDVRTC,<seq>,<n>,<w_1>,...,<w_n>*HH   propeller set points [rad/s], 0.1 rad/s

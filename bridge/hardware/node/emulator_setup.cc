@@ -49,6 +49,9 @@ hardware::EmulatorOptions emulator_options(const Scenario& scenario) {
       s.error_mean = devre::table1::kPressureSensor.mean;
       s.error_sigma = devre::table1::kPressureSensor.sigma;
       s.rate_hz = 1.0;
+    } else if (i.kind == "leak") {
+      s.kind = hardware::DeviceKind::kLeak;
+      s.rate_hz = 1.0;
     } else {
       continue;  // the component refuses a driver it does not have
     }

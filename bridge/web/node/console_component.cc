@@ -23,7 +23,8 @@ using nlohmann::json;
 // The operator's topics: what the paper's HMI commands.
 std::string default_publish() {
   const TopicInfo* list[] = {&topics::kTeleop.info,      &topics::kCalibrationCommand.info, &topics::kBehaviors.info,
-                             &topics::kMissionRequest.info, &topics::kSources.info,     &topics::kRecorderCommand.info};
+                             &topics::kMissionRequest.info, &topics::kSources.info,     &topics::kRecorderCommand.info,
+                             &topics::kSafetyRequest.info};
   std::string re;
   for (const TopicInfo* t : list) re += (re.empty() ? "" : "|") + std::string(t->name);
   return re;

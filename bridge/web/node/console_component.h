@@ -14,7 +14,7 @@
 //           topics        regular expression of the topics offered, default ".*"
 //           publish       regular expression of the topics clients may publish, default the
 //                         operator's: hmi/*, control/behaviors, mission/request, system/sources,
-//                         system/recorder
+//                         system/recorder, safety/request
 //           www           directory of the page, default the build's share/console
 //           max_frame_kb  largest message a client may send [KiB], default 1024
 //           rate_hz       forwarding loop [Hz], default 100 (a reader's sample wakes it sooner)

@@ -7,13 +7,13 @@
 
 #include "devre/runtime/scenario.h"
 #include "dynamics/vehicle_params.h"
-#include "devre/runtime/scenario_faults.h"
+#include "devre/runtime/fault_list.h"
 
 namespace devre {
 
 void ThrustersComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
-  s.allow_keys({"rate_hz", "command_timeout_s", "driver"});
+  s.allow_keys({"rate_hz", "command_timeout_s", "safety_timeout_s", "driver"});
   rate_hz_ = s.number_or("rate_hz", 50.0, {0.0, 1000.0, true});
   timeout_ns_ = s_to_ns(s.number_or("command_timeout_s", 0.25, Range::positive()));
   driver_config_ = driver_section(config, hardware::DeviceKind::kThrusters);
@@ -24,6 +24,10 @@ void ThrustersComponent::configure(const ComponentConfig& config) {
   actuators_core::Propellers check(limits_);  // the vehicle file's limits are usable
   (void)check;
   source_.emplace(config.name, config.source);
+  const auto& instances = config.scenario->instances();
+  supervised_ = std::any_of(instances.begin(), instances.end(), [](const ComponentConfig& c) { return c.kind == "safety"; });
+  safety_timeout_ns_ = s_to_ns(s.number_or("safety_timeout_s", 1.0, Range::positive()));
+  faults_stamp_ns_ = std::numeric_limits<std::int64_t>::min();
   faults_ = faults::ThrusterFaults(faults::scenario_faults_of(*config.scenario, config.name));
   for (const auto& f : faults_.faults()) {
     if (f.thruster >= static_cast<int>(limits_.size())) {
@@ -41,7 +45,12 @@ void ThrustersComponent::activate(Context& ctx) {
   in_ = ctx.bus().reader(topics::kThrusterCommand, 16, &ctx.wakeup());
   sources_ = ctx.bus().reader(topics::kSources, 16, &ctx.wakeup());
   out_ = ctx.bus().writer(topics::kSimThrusters, {common::SOURCE_VIRTUAL, ctx.name()});
+  faults_in_ = ctx.bus().reader(topics::kFaults, 16, &ctx.wakeup());
+  if (supervised_) safety_in_ = ctx.bus().reader(topics::kSafetyStatus, 16, &ctx.wakeup());
   last_ns_ = ctx.now_ns();
+  faults_.replace(faults::on_clock(faults_.faults(), ctx.clock().epoch_ns()));  // onto the clock's stamps
+  safety_seen_ns_ = last_ns_;  // the supervisor has safety_timeout_s to say its first word
+  emergency_ = false;
   if (driver_config_ && !ctx.lockstep()) driver_ = std::make_unique<ThrusterDriver>(ctx.name(), *driver_config_);
   if (source_->mode() == SourceMode::kReal) {
     require_real_time(ctx, ctx.name() + " (source real)");
@@ -49,7 +58,35 @@ void ThrustersComponent::activate(Context& ctx) {
   }
 }
 
+void ThrustersComponent::follow_faults(Context& ctx) {
+  faults::follow(ctx, faults_in_, faults_stamp_ns_, faults::Device::kThrusters, static_cast<int>(limits_.size()), faults_);
+}
+
+// With a supervisor: SAFETY_EMERGENCY stops the propellers, and so does its silence (in real time
+// the DDS deadline would be wall time; the scenario clock decides in both modes, like a set point's
+// age in lockstep).
+void ThrustersComponent::follow_safety(Context& ctx, std::int64_t now) {
+  if (!supervised_) return;
+  for (const auto& st : safety_in_.take()) {
+    safety_level_ = st.level();
+    safety_seen_ns_ = now;
+  }
+  std::string why;
+  if (safety_level_ == safety::SAFETY_EMERGENCY) why = "safety supervisor: EMERGENCY";
+  if (now - safety_seen_ns_ > safety_timeout_ns_) {
+    why = "no safety/status for " + format_number(ns_to_s(now - safety_seen_ns_)) + " s: the supervisor is gone";
+  }
+  const bool emergency = !why.empty();
+  if (emergency != emergency_) {
+    if (emergency) spdlog::warn("{}: propellers to zero: {}", ctx.name(), why);
+    else spdlog::info("{}: the safety supervisor allows the propellers again", ctx.name());
+  }
+  emergency_ = emergency;
+  emergency_why_ = why;
+}
+
 void ThrustersComponent::step(Context& ctx) {
+  follow_faults(ctx);
   for (const auto& sel : sources_.take()) {
     const SourceMode before = source_->mode();
     if (!source_->apply(sel)) continue;
@@ -89,8 +126,8 @@ void ThrustersComponent::step(Context& ctx) {
     propellers_->command(faulted);
     const bool in_fault = faults_.active(now);
     if (in_fault != in_fault_) {
-      if (in_fault) spdlog::warn("{}: fault in force at {:.3f} s", ctx.name(), ns_to_s(now));
-      else spdlog::info("{}: fault cleared at {:.3f} s", ctx.name(), ns_to_s(now));
+      if (in_fault) spdlog::warn("{}: fault in force at {:.3f} s", ctx.name(), ns_to_s(now - ctx.clock().epoch_ns()));
+      else spdlog::info("{}: fault cleared at {:.3f} s", ctx.name(), ns_to_s(now - ctx.clock().epoch_ns()));
       in_fault_ = in_fault;
     }
   }
@@ -106,15 +143,17 @@ void ThrustersComponent::step(Context& ctx) {
   } else {
     silent_ = now - target_seen_ns_ > timeout_ns_;
   }
-  const bool stopped = silent_ || target_seen_ns_ == 0;
+  follow_safety(ctx, now);
+  const bool stopped = silent_ || target_seen_ns_ == 0 || emergency_;
   if (stopped) propellers_->stop();
-  if (stopped != stopped_) {
+  if (stopped != stopped_ && !emergency_) {
     if (stopped) spdlog::warn("{}: no set point on {} for {:.0f} ms: propellers to zero", ctx.name(), topic,
                               static_cast<double>(timeout_ns_) / 1e6);
     else spdlog::info("{}: set points arriving", ctx.name());
-    stopped_ = stopped;
   }
-  ctx.health().set_fault(stopped && target_seen_ns_ != 0, "set points stopped: propellers commanded to zero");
+  stopped_ = stopped;
+  if (emergency_) ctx.health().set_fault(true, emergency_why_ + ": propellers commanded to zero");
+  else ctx.health().set_fault(stopped && target_seen_ns_ != 0, "set points stopped: propellers commanded to zero");
   propellers_->advance(dt);
   if (source_->mode() == SourceMode::kReal) {
     driver_->send(propellers_->targets());  // the board slews its propellers itself

@@ -51,6 +51,8 @@ cv::Mat time_series(const std::vector<Series>& series, const Options& o) {
   const double pad = std::max((y1 - y0) * 0.08, 0.1);
   y0 -= pad;
   y1 += pad;
+  if (o.fixed_x) x0 = o.x_min, x1 = o.x_max;
+  if (o.fixed_y) y0 = o.y_min, y1 = o.y_max;
   auto px = [&](const cv::Point2d& p) {
     const double fx = (p.x - x0) / (x1 - x0);
     double fy = (p.y - y0) / (y1 - y0);
@@ -72,6 +74,17 @@ cv::Mat time_series(const std::vector<Series>& series, const Options& o) {
     cv::putText(img, label_of(t), {8, a.y + 5}, font, 0.45, ink, 1, cv::LINE_AA);
   }
   cv::rectangle(img, area, ink, 1);
+  int band_row = 0;
+  for (const auto& b : o.bands) {  // light, behind the series, each label on its own row
+    const double from = std::max(b.from, x0), to = std::min(b.to, x1);
+    if (!(to > from)) continue;
+    const cv::Point a = px({from, y0}), c = px({to, y1});
+    cv::Rect r(cv::Point(std::min(a.x, c.x), area.y), cv::Point(std::max(a.x, c.x), area.y + area.height));
+    cv::Mat roi = img(r & cv::Rect(0, 0, img.cols, img.rows));
+    cv::Mat tint(roi.size(), roi.type(), b.color);
+    cv::addWeighted(roi, 0.75, tint, 0.25, 0.0, roi);
+    cv::putText(img, b.label, {r.x + 3, area.y + 14 + 16 * (band_row++ % 3)}, font, 0.42, ink, 1, cv::LINE_AA);
+  }
   for (const auto& s : series) {
     if (s.points.empty()) continue;
     if (s.dots) {

@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
+#include <limits>
+#include <map>
 
 #include "devre/image/png.h"
 #include "devre/runtime/scenario.h"
@@ -42,11 +45,12 @@ TrackLogComponent::Truth lerp(const TrackLogComponent::Truth& a, const TrackLogC
 
 void TrackLogComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
-  s.allow_keys({"rate_hz", "output_dir", "map_png"});
+  s.allow_keys({"rate_hz", "output_dir", "map_png", "faults_png"});
   rate_hz_ = s.number_or("rate_hz", 20.0, {0.0, 1000.0, true});
   scenario_ = config.scenario != nullptr ? config.scenario->name() : "experiment";
   output_dir_ = s.string_or("output_dir", "out/" + scenario_);
   map_png_ = s.string_or("map_png", "map.png");
+  faults_png_ = s.string_or("faults_png", "");
   world_.reset();
   waypoints_.clear();
   if (config.scenario != nullptr && config.scenario->world()) {
@@ -83,6 +87,12 @@ void TrackLogComponent::activate(Context& ctx) {
   behavior_rows_.clear();
   if (world_) map_in_ = ctx.bus().reader(topics::kLocalMap, 4);
   local_map_.reset();
+  faults_.reset();
+  levels_.clear();
+  if (!faults_png_.empty()) {
+    faults_in_ = ctx.bus().reader(topics::kFaults, 16);
+    safety_in_ = ctx.bus().reader(topics::kSafetyStatus, 256);
+  }
   start_ns_ = ctx.now_ns();
   rows_.clear();
 }
@@ -103,6 +113,15 @@ void TrackLogComponent::step(Context&) {
       behavior_rows_.push_back(fmt::format("{:.3f},{},{},{:.4f},{},{},{}", t, b.name(), b.enabled() ? 1 : 0, b.activation(),
                                            axis(c.heading_active(), c.heading_deg()), axis(c.depth_active(), c.depth_m()),
                                            axis(c.surge_active(), c.surge_mps())));
+    }
+  }
+  if (!faults_png_.empty()) {
+    for (auto& f : faults_in_.take()) {
+      if (!faults_ || f.header().stamp_ns() > faults_->header().stamp_ns()) faults_ = std::move(f);
+    }
+    for (const auto& st : safety_in_.take()) {
+      const int level = static_cast<int>(st.level());
+      if (levels_.empty() || levels_.back().level != level) levels_.push_back({ns_to_s(st.header().stamp_ns() - start_ns_), level});
     }
   }
   for (const auto& e : events_in_.take()) {
@@ -279,13 +298,89 @@ void TrackLogComponent::write_map(const std::vector<Row>& rows) const {
   image::write_png(output_dir_ / map_png_, img);
 }
 
+void TrackLogComponent::write_faults(const std::vector<Row>& rows) const {
+  const double end_s = rows.empty() ? 1.0 : rows.back().t_s;
+  // The faults, each a band on the depth and level panels, in the colour of its device.
+  const cv::Scalar palette[] = {{0, 140, 255}, {200, 0, 200}, {0, 200, 200}, {255, 100, 0}, {0, 0, 230}, {120, 120, 0}};
+  std::map<std::string, cv::Scalar> colour_of;
+  std::vector<plot::Band> bands;
+  std::ofstream csv(output_dir_ / "faults.csv");
+  csv << "device,kind,from_s,to_s,origin\n";
+  if (faults_) {
+    for (const auto& f : faults_->faults()) {
+      const auto c = colour_of.try_emplace(f.device(), palette[colour_of.size() % std::size(palette)]).first->second;
+      const double from = ns_to_s(f.start_ns());
+      const double to = f.end_ns() == std::numeric_limits<std::int64_t>::max() ? end_s : ns_to_s(f.end_ns());
+      bands.push_back({from, to, f.device() + " " + f.kind(), c});
+      csv << f.device() << ',' << f.kind() << ',' << from << ',';
+      if (f.end_ns() != std::numeric_limits<std::int64_t>::max()) csv << to;
+      csv << ',' << f.origin() << '\n';
+    }
+  }
+  const int width = 1200;
+  plot::Series true_depth{"true depth", cv::Scalar(200, 120, 30), {}, false, false};
+  plot::Series nav_depth{"navigation depth", cv::Scalar(40, 160, 40), {}, false, false};
+  for (const auto& r : rows) {
+    nav_depth.points.emplace_back(r.t_s, r.nav[2]);
+    if (r.truth) true_depth.points.emplace_back(r.t_s, r.truth->depth_m);
+  }
+  plot::Options d;
+  d.title = scenario_ + ": depth, with the faults in force shaded";
+  d.y_label = "depth [m]";
+  d.invert_y = true;
+  d.width = width;
+  d.height = 420;
+  d.bands = bands;
+  d.fixed_x = true;
+  d.x_min = 0.0;
+  d.x_max = end_s;
+  plot::Series level{"safety level", cv::Scalar(30, 30, 220), {}, true, false};
+  for (const auto& l : levels_) level.points.emplace_back(l.t_s, l.level);
+  if (!level.points.empty()) level.points.emplace_back(end_s, level.points.back().y);
+  plot::Options lv = d;
+  lv.title = "safety supervisor's level";
+  lv.y_label = "level: 0 OK, 1 WARN, 2 ABORT, 3 EMERGENCY";
+  lv.invert_y = false;
+  lv.height = 260;
+  lv.fixed_y = true;
+  lv.y_min = -0.3;
+  lv.y_max = 3.3;
+  std::vector<cv::Mat> panels;
+  if (world_) {  // the track on the world, scaled to the figure's width
+    world::RenderOptions o;
+    o.title = scenario_ + ": track navigated (green) and true (blue)";
+    o.contour_interval_m = 1.0;
+    world::MapFrame f;
+    cv::Mat img = world::render_map(*world_, o, &f);
+    const auto polyline = [&](auto&& point_of, const cv::Scalar& colour, int thickness) {
+      std::vector<cv::Point> pts;
+      for (const auto& r : rows) {
+        if (const auto p = point_of(r)) pts.push_back(f.to_px(*p));
+      }
+      if (pts.size() > 1) cv::polylines(img, pts, false, colour, thickness, cv::LINE_AA);
+    };
+    polyline([](const Row& r) { return r.truth ? std::optional(world::Vec2(r.truth->x_m, r.truth->y_m)) : std::nullopt; },
+             cv::Scalar(230, 120, 0), 4);
+    polyline([](const Row& r) { return std::optional(world::Vec2(r.nav[0], r.nav[1])); }, cv::Scalar(0, 170, 0), 2);
+    cv::Mat scaled;
+    cv::resize(img, scaled, cv::Size(width, std::max(1, img.rows * width / std::max(1, img.cols))), 0, 0, cv::INTER_AREA);
+    panels.push_back(scaled);
+  }
+  panels.push_back(plot::time_series({true_depth, nav_depth}, d));
+  panels.push_back(plot::time_series({level}, lv));
+  cv::Mat figure;
+  cv::vconcat(panels, figure);
+  image::write_png(output_dir_ / faults_png_, figure);
+}
+
 void TrackLogComponent::shutdown() {
   try {
     settle(true);
     write(rows_);
     if (world_) write_map(rows_);
-    spdlog::info("track_log: {} samples -> {}/track.csv, heading.png, track.png{}", rows_.size(), output_dir_.string(),
-                 world_ ? ", " + map_png_ : "");
+    if (!faults_png_.empty()) write_faults(rows_);
+    spdlog::info("track_log: {} samples -> {}/track.csv, heading.png, track.png{}{}", rows_.size(), output_dir_.string(),
+                 world_ ? ", " + map_png_ : "", faults_png_.empty() ? "" : ", faults.csv, " + faults_png_);
   } catch (const std::exception& e) {
     spdlog::error("track_log: cannot write {}: {}", output_dir_.string(), e.what());
   }

@@ -3,7 +3,7 @@
 // for post-mission study and for tests of the control loops.
 //
 //   reads   nav/state, control/setpoint, sim/state (the truth: virtual runs only),
-//           mission/events, control/behavior_status, map/local
+//           mission/events, control/behavior_status, map/local, system/faults, safety/status
 //   writes  at shutdown, in output_dir: track.csv, one row per nav/state sample:
 //             t_s, nav_x_m, nav_y_m, nav_depth_m, nav_heading_deg, nav_yaw_rate_degps, nav_speed_mps,
 //             true_x_m, true_y_m, true_depth_m, true_heading_deg, true_yaw_rate_degps, true_speed_mps,
@@ -18,9 +18,13 @@
 //           With a world in the scenario, also map.png (the paper's Fig. 7c/7d view): the
 //           world's depth and contour lines, the local map's occupied cells (map/local, the
 //           latest), the track as navigated and as simulated, and the mission's waypoints.
+//           With faults_png, that figure too (docs/SAFETY.md): the track on the world, depth
+//           against time (truth and navigation), the faults' intervals shaded, and the safety
+//           supervisor's level against time; and faults.csv (device, kind, from_s, to_s, origin).
 //   params  rate_hz     [Hz], default 20
 //           output_dir  default out/<scenario name>
 //           map_png     the name of that figure, default map.png
+//           faults_png  the name of the faults figure, default none
 
 #include <deque>
 #include <filesystem>
@@ -89,6 +93,17 @@ class TrackLogComponent final : public Component {
   };
   std::vector<Waypoint> waypoints_;
   std::vector<std::string> behavior_rows_;  // behaviors.csv, formatted as they arrive
+  // The faults figure: the newest fault list, and the supervisor's level at each change.
+  void write_faults(const std::vector<Row>& rows) const;
+  std::string faults_png_;
+  Reader<system::FaultList> faults_in_;
+  Reader<safety::SafetyStatus> safety_in_;
+  std::optional<system::FaultList> faults_;
+  struct Level {
+    double t_s;
+    int level;
+  };
+  std::vector<Level> levels_;
 };
 
 }  // namespace devre

@@ -17,15 +17,24 @@ struct KindInfo {
 
 const std::map<std::string, std::vector<KindInfo>>& kind_table() {
   static const std::map<std::string, std::vector<KindInfo>> table{
-      {"off", {{Kind::kOff, Device::kReadings, nullptr, {}}}},
-      {"stuck", {{Kind::kStuck, Device::kReadings, nullptr, {}}, {Kind::kStuck, Device::kThrusters, nullptr, {}}}},
+      {"off", {{Kind::kOff, Device::kReadings, nullptr, {}}, {Kind::kOff, Device::kSwitch, nullptr, {}}}},
+      {"stuck",
+       {{Kind::kStuck, Device::kReadings, nullptr, {}},
+        {Kind::kStuck, Device::kSwitch, nullptr, {}},
+        {Kind::kStuck, Device::kThrusters, nullptr, {}}}},
       {"bias", {{Kind::kBias, Device::kReadings, "offset", Range::between(-1e6, 1e6)}}},
       {"drift", {{Kind::kDrift, Device::kReadings, "rate_per_s", Range::between(-1e6, 1e6)}}},
       {"noise", {{Kind::kNoise, Device::kReadings, "sigma", Range::positive()}}},
       {"garbage", {{Kind::kGarbage, Device::kReadings, nullptr, {}}}},
-      {"delayed", {{Kind::kDelayed, Device::kReadings, "delay_s", {0.0, 3600.0, true}}}},
-      {"intermittent", {{Kind::kIntermittent, Device::kReadings, "probability", {0.0, 1.0, true}}}},
-      {"wrong", {{Kind::kWrong, Device::kReadings, "value", Range::between(-1e9, 1e9)}}},
+      {"delayed",
+       {{Kind::kDelayed, Device::kReadings, "delay_s", {0.0, 3600.0, true}},
+        {Kind::kDelayed, Device::kSwitch, "delay_s", {0.0, 3600.0, true}}}},
+      {"intermittent",
+       {{Kind::kIntermittent, Device::kReadings, "probability", {0.0, 1.0, true}},
+        {Kind::kIntermittent, Device::kSwitch, "probability", {0.0, 1.0, true}}}},
+      {"wrong",
+       {{Kind::kWrong, Device::kReadings, "value", Range::between(-1e9, 1e9)},
+        {Kind::kWrong, Device::kSwitch, "value", Range::between(0.0, 1.0)}}},
       {"failed", {{Kind::kFailed, Device::kThrusters, nullptr, {}}}},
       {"degraded", {{Kind::kDegraded, Device::kThrusters, "gain", Range::between(0.0, 1.0)}}},
   };
@@ -33,7 +42,22 @@ const std::map<std::string, std::vector<KindInfo>>& kind_table() {
 }
 
 const char* device_text(Device d) {
-  return d == Device::kReadings ? "a sensor's readings" : d == Device::kThrusters ? "the thrusters" : "this device";
+  switch (d) {
+    case Device::kReadings: return "a sensor's readings";
+    case Device::kSwitch: return "a switch (the leak detector)";
+    case Device::kThrusters: return "the thrusters";
+    case Device::kNone: break;
+  }
+  return "this device";
+}
+
+const KindInfo* info_of(Kind kind, Device device) {
+  for (const auto& [name, infos] : kind_table()) {
+    for (const auto& i : infos) {
+      if (i.kind == kind && i.device == device) return &i;
+    }
+  }
+  return nullptr;
 }
 
 }  // namespace
@@ -59,8 +83,62 @@ Device device_of_kind(const std::string& component_kind) {
   if (component_kind == "compass" || component_kind == "speed" || component_kind == "depth" || component_kind == "bottle") {
     return Device::kReadings;
   }
+  if (component_kind == "leak") return Device::kSwitch;
   if (component_kind == "thrusters") return Device::kThrusters;
   return Device::kNone;
+}
+
+std::optional<Kind> parse_kind(const std::string& name) {
+  const auto k = kind_table().find(name);
+  if (k == kind_table().end()) return std::nullopt;
+  return k->second.front().kind;
+}
+
+std::vector<std::string> kinds_of(Device device) {
+  std::vector<std::string> names;
+  for (const auto& [n, infos] : kind_table()) {
+    if (std::any_of(infos.begin(), infos.end(), [&](const KindInfo& i) { return i.device == device; })) names.push_back(n);
+  }
+  return names;
+}
+
+std::string param_of(Kind kind, Device device) {
+  const KindInfo* i = info_of(kind, device);
+  return i != nullptr && i->param != nullptr ? i->param : "";
+}
+
+std::string refusal(const Fault& f, Device cls, int thrusters) {
+  if (cls == Device::kNone) {
+    return "'" + f.device + "' has no fault layer: faults act on the state sensors (compass, speed, depth, bottle), "
+           "the leak detector and the thrusters";
+  }
+  const KindInfo* i = info_of(f.kind, cls);
+  if (i == nullptr) {
+    return std::string("'") + to_string(f.kind) + "' is not a fault of " + device_text(cls) + " (allowed: " +
+           join(kinds_of(cls)) + ")";
+  }
+  if (i->param != nullptr && !i->range.contains(f.value)) {
+    return std::string(i->param) + " " + format_number(f.value) + " outside " + i->range.describe();
+  }
+  if (f.start_ns < 0) return "starts before the run (" + format_number(ns_to_s(f.start_ns)) + " s)";
+  if (f.end_ns <= f.start_ns) return "ends before it starts";
+  if (cls == Device::kThrusters && f.thruster >= thrusters) {
+    return "thruster " + std::to_string(f.thruster) + ": the vehicle has " + std::to_string(thrusters) + " (0 to " +
+           std::to_string(thrusters - 1) + ")";
+  }
+  if (cls != Device::kThrusters && f.thruster >= 0) return "a thruster index on a sensor";
+  return "";
+}
+
+std::string describe(const Fault& f) {
+  std::string s = f.device + " " + to_string(f.kind);
+  const Device cls = f.thruster >= 0 || f.kind == Kind::kFailed || f.kind == Kind::kDegraded ? Device::kThrusters
+                                                                                              : Device::kReadings;
+  if (const std::string p = param_of(f.kind, cls); !p.empty()) s += " " + p + " " + format_number(f.value);
+  if (f.thruster >= 0) s += " (thruster " + std::to_string(f.thruster) + ")";
+  s += " from " + format_number(ns_to_s(f.start_ns)) + " s";
+  if (f.end_ns != kForever) s += " to " + format_number(ns_to_s(f.end_ns)) + " s";
+  return s;
 }
 
 std::vector<Fault> read_faults(const ConfigNode& list, const std::map<std::string, std::string>& devices) {
@@ -81,7 +159,7 @@ std::vector<Fault> read_faults(const ConfigNode& list, const std::map<std::strin
     if (device == Device::kNone) {
       item.fail("device", "'" + f.device + "' (" + dev->second +
                               ") has no fault layer: faults act on the state sensors (compass, speed, depth, "
-                              "bottle) and the thrusters");
+                              "bottle), the leak detector and the thrusters");
     }
     const std::string kind = item.string("kind");
     const auto k = kind_table().find(kind);
@@ -92,11 +170,7 @@ std::vector<Fault> read_faults(const ConfigNode& list, const std::map<std::strin
     }
     const auto info = std::find_if(k->second.begin(), k->second.end(), [&](const KindInfo& i) { return i.device == device; });
     if (info == k->second.end()) {
-      std::vector<std::string> names;
-      for (const auto& [n, infos] : kind_table()) {
-        if (std::any_of(infos.begin(), infos.end(), [&](const KindInfo& i) { return i.device == device; })) names.push_back(n);
-      }
-      item.fail("kind", "'" + kind + "' is not a fault of " + device_text(device) + " (allowed: " + join(names) + ")");
+      item.fail("kind", "'" + kind + "' is not a fault of " + device_text(device) + " (allowed: " + join(kinds_of(device)) + ")");
     }
     f.kind = info->kind;
     std::vector<std::string> keys{"device", "kind", "at_s", "for_s", "until_s"};
@@ -129,6 +203,24 @@ std::vector<Fault> read_faults(const ConfigNode& list, const std::map<std::strin
 }
 
 ReadingFaults::ReadingFaults(std::vector<Fault> faults, std::uint64_t seed) : faults_(std::move(faults)), rng_(seed) {}
+
+void ReadingFaults::replace(std::vector<Fault> faults) {
+  faults_ = std::move(faults);
+  // A stuck fault still in force holds the same value: the clean history stops at its start.
+  stuck_of_ = nullptr;
+}
+
+void ThrusterFaults::replace(std::vector<Fault> faults) {
+  // What each stuck fault holds is kept for the same fault in the new list.
+  std::map<std::size_t, std::vector<double>> kept;
+  for (const auto& [i, held] : stuck_) {
+    for (std::size_t j = 0; j < faults.size(); ++j) {
+      if (faults[j] == faults_[i]) kept[j] = held;
+    }
+  }
+  faults_ = std::move(faults);
+  stuck_ = std::move(kept);
+}
 
 const Fault* ReadingFaults::active(std::int64_t t_ns) const {
   for (const auto& f : faults_) {
@@ -185,9 +277,10 @@ void ReadingFaults::apply(double value, std::int64_t stamp_ns, std::int64_t now_
 std::vector<double> ThrusterFaults::apply(const std::vector<double>& omega_radps, std::int64_t now_ns) {
   std::vector<double> out = omega_radps;
   bool any = false;
-  for (const auto& f : faults_) {
+  for (std::size_t k = 0; k < faults_.size(); ++k) {
+    const Fault& f = faults_[k];
     if (!f.active_at(now_ns)) {
-      stuck_.erase(&f);
+      stuck_.erase(k);
       continue;
     }
     any = true;
@@ -197,7 +290,7 @@ std::vector<double> ThrusterFaults::apply(const std::vector<double>& omega_radps
         case Kind::kFailed: out[i] = 0.0; break;
         case Kind::kDegraded: out[i] *= f.value; break;
         case Kind::kStuck: {
-          auto [it, fresh] = stuck_.try_emplace(&f, last_clean_.size() == out.size() ? last_clean_ : std::vector<double>(out.size(), 0.0));
+          auto [it, fresh] = stuck_.try_emplace(k, last_clean_.size() == out.size() ? last_clean_ : std::vector<double>(out.size(), 0.0));
           out[i] = it->second[i];
           break;
         }

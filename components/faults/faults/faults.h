@@ -43,10 +43,18 @@ namespace devre::faults {
 enum class Kind { kOff, kStuck, kBias, kDrift, kNoise, kGarbage, kDelayed, kIntermittent, kWrong, kFailed, kDegraded };
 const char* to_string(Kind kind);
 
-// What a device's outputs are, for the kinds it takes.
-enum class Device { kReadings, kThrusters, kNone };
-// The device class of a component kind ("compass" -> kReadings, "thrusters" -> kThrusters).
+// What a device's outputs are, for the kinds it takes: readings (numbers), a switch's readings
+// (0 or 1: the leak detector; off, stuck, wrong, delayed, intermittent), the thrusters' commands.
+enum class Device { kReadings, kSwitch, kThrusters, kNone };
+// The device class of a component kind ("compass" -> kReadings, "leak" -> kSwitch, "thrusters"
+// -> kThrusters).
 Device device_of_kind(const std::string& component_kind);
+// The kind named `name` ("stuck"), nullopt if none is.
+std::optional<Kind> parse_kind(const std::string& name);
+// The kinds a device class takes, by name, for messages.
+std::vector<std::string> kinds_of(Device device);
+// The key of the kind's parameter on `device` ("offset"), "" if it has none.
+std::string param_of(Kind kind, Device device);
 
 inline constexpr std::int64_t kForever = std::numeric_limits<std::int64_t>::max();
 
@@ -58,7 +66,19 @@ struct Fault {
   double value = 0.0;              // offset, rate_per_s, sigma, delay_s, probability, value or gain
   int thruster = -1;               // thrusters: the index, or -1 for all
   bool active_at(std::int64_t t_ns) const { return t_ns >= start_ns && t_ns < end_ns; }
+  bool operator==(const Fault& o) const {
+    return device == o.device && kind == o.kind && start_ns == o.start_ns && end_ns == o.end_ns && value == o.value &&
+           thruster == o.thruster;
+  }
 };
+
+// Why `device` (of class `cls`, `thrusters` propellers if thrusters) cannot take `f`, "" if it
+// can: the kind is not one of the class's, its parameter is out of range, the thruster index is
+// not the vehicle's, the interval is empty. The same checks as read_faults, for a fault that
+// arrives at run time.
+std::string refusal(const Fault& f, Device cls, int thrusters = 0);
+// One line: "compass1 stuck from 60 s for 30 s", "thrusters failed (thruster 1) from 100 s".
+std::string describe(const Fault& f);
 
 // The scenario's faults section, checked: a known device of a class that takes the kind, the
 // kind's parameter, at_s >= 0, a positive for_s or an until_s after at_s, and no two faults of
@@ -75,6 +95,10 @@ class ReadingFaults {
   ReadingFaults() = default;
   ReadingFaults(std::vector<Fault> faults, std::uint64_t seed);
   bool empty() const { return faults_.empty(); }
+  // A new list of this device's faults (system/faults, at run time), keeping the clean history
+  // (what a stuck fault holds), the random stream and what a delay still holds.
+  void replace(std::vector<Fault> faults);
+  const std::vector<Fault>& faults() const { return faults_; }
   // The reading `value` measured at `stamp_ns`, at scenario time now_ns: appends to `out` what
   // goes to the topic now (nothing, it, an altered value, or readings a delay held until now).
   void apply(double value, std::int64_t stamp_ns, std::int64_t now_ns, std::vector<Out>& out);
@@ -101,6 +125,8 @@ class ThrusterFaults {
   ThrusterFaults() = default;
   explicit ThrusterFaults(std::vector<Fault> faults) : faults_(std::move(faults)) {}
   bool empty() const { return faults_.empty(); }
+  // A new list (system/faults, at run time), keeping the last clean command.
+  void replace(std::vector<Fault> faults);
   std::vector<double> apply(const std::vector<double>& omega_radps, std::int64_t now_ns);
   bool active(std::int64_t t_ns) const {
     for (const auto& f : faults_) {
@@ -114,7 +140,7 @@ class ThrusterFaults {
  private:
   std::vector<Fault> faults_;
   std::vector<double> last_clean_;
-  std::map<const Fault*, std::vector<double>> stuck_;  // what each stuck fault holds
+  std::map<std::size_t, std::vector<double>> stuck_;  // what each stuck fault (by index) holds
   std::uint64_t altered_ = 0;
 };
 

@@ -329,8 +329,24 @@ void ComponentHost::lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& a
     }
     if (!due_sites.empty()) publish(c);
 
-    // Local components that are due.
-    if (const std::string e = step_due(t); !e.empty()) return stop_all(e, true);
+    // Local components that are due. One that waited in vain for its inputs most often waited on
+    // a site that died with them in flight: the site of the writer it waited for is named, as is a
+    // due site that has not answered in that time.
+    if (const std::string e = step_due(t); !e.empty()) {
+      drain(true);
+      std::string who;
+      for (const auto& [n, site] : sites) {
+        const bool writer_here = std::any_of(site.components.begin(), site.components.end(), [&](const std::string& name) {
+          return e.find(" of " + name + " never arrived") != std::string::npos;
+        });
+        const bool late = std::find(due_sites.begin(), due_sites.end(), n) != due_sites.end() && site.acked < tick;
+        if (writer_here || late) who += (who.empty() ? "" : "; ") + n + " (" + join_names(site.components) + ")";
+      }
+      if (who.empty()) return stop_all(e, true);
+      return stop_all("site " + who + " did not finish tick " + std::to_string(tick) + " (t = " + std::to_string(ns_to_s(t)) +
+                          " s) within " + std::to_string(static_cast<int>(co.timeout_s)) + " s: it died or hangs (" + e + ")",
+                      true);
+    }
     // Remote sites that were due.
     const auto site_deadline = steady::now() + timeout;
     for (;;) {

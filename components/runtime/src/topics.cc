@@ -64,6 +64,16 @@ const Topic<system::LockstepAck, system::LockstepAckPubSubType> kLockstep{
      "each site's answer to the lockstep clock (tick done, ready, fault)"}};
 const Topic<system::RecorderCommand, system::RecorderCommandPubSubType> kRecorderCommand{
     {"system/recorder", "devre::system::RecorderCommand", qos::kLatched, "start or stop a recorder (the logging switch)"}};
+const Topic<system::FaultList, system::FaultListPubSubType> kFaults{
+    {"system/faults", "devre::system::FaultList", qos::kLatched,
+     "the run's faults, scheduled, in force and ended (the scenario's and devre fault's)"}};
+const Topic<sensors::Leak, sensors::LeakPubSubType> kLeak{
+    {"sensors/leak", "devre::sensors::Leak", qos::kSensor, "water-ingress detector inside the hull"}};
+const Topic<safety::SafetyStatus, safety::SafetyStatusPubSubType> kSafetyStatus{
+    {"safety/status", "devre::safety::SafetyStatus", qos::kLatched,
+     "the safety supervisor's level and the rules that tripped"}};
+const Topic<safety::SafetyRequest, safety::SafetyRequestPubSubType> kSafetyRequest{
+    {"safety/request", "devre::safety::SafetyRequest", qos::kCommand, "the operator's reset of the safety supervisor"}};
 // clang-format on
 
 const std::vector<TopicInfo>& all() {
@@ -74,7 +84,8 @@ const std::vector<TopicInfo>& all() {
       kBehaviors.info,     kBehaviorStatus.info, kMissionPlan.info,    kMissionStatus.info,
       kMissionEvents.info, kMissionRequest.info, kLocalMap.info,       kTeleop.info,
       kCalibrationCommand.info, kSources.info,   kHealth.info,         kLockstep.info,
-      kSimContact.info,    kRecorderCommand.info};
+      kSimContact.info,    kRecorderCommand.info, kFaults.info,       kLeak.info,
+      kSafetyStatus.info,  kSafetyRequest.info};
   return kAll;
 }
 

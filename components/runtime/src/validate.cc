@@ -211,7 +211,7 @@ Result invalid(const mission::MissionPlan& s) {
     if (auto r = task(s.tasks()[i], "tasks[" + std::to_string(i) + "].")) return r;
   }
   for (std::size_t i = 0; i < s.transitions().size(); ++i) {
-    if (auto r = known("on", s.transitions()[i].on(), mission::EVENT_REPLANNED)) {
+    if (auto r = known("on", s.transitions()[i].on(), mission::EVENT_SAFETY)) {
       r->field = "transitions[" + std::to_string(i) + "]." + r->field;
       return r;
     }
@@ -225,7 +225,7 @@ Result invalid(const mission::MissionStatus& s) {
                 in_range("task_progress", s.task_progress(), 0.0, 1.0, "[0, 1]")});
 }
 
-Result invalid(const mission::MissionEvent& s) { return known("kind", s.kind(), mission::EVENT_REPLANNED); }
+Result invalid(const mission::MissionEvent& s) { return known("kind", s.kind(), mission::EVENT_SAFETY); }
 
 Result invalid(const mission::MissionRequest& s) {
   auto r = known("kind", s.kind(), mission::REQUEST_REPLAN);
@@ -255,6 +255,32 @@ Result invalid(const system::SourceSelection& s) {
 Result invalid(const system::Health& s) {
   return first({known("state", s.state(), system::STATE_FINISHED), finite({{"uptime_s", s.uptime_s()}})});
 }
+
+Result invalid(const system::FaultList& s) {
+  for (std::size_t i = 0; i < s.faults().size(); ++i) {
+    const auto& f = s.faults()[i];
+    const std::string at = "faults[" + std::to_string(i) + "].";
+    if (f.device().empty()) return Invalid{at + "device", "empty"};
+    if (f.start_ns() < 0) return Invalid{at + "start_ns", "negative"};
+    if (f.end_ns() <= f.start_ns()) return Invalid{at + "end_ns", "not after start_ns"};
+    if (!std::isfinite(f.value())) return Invalid{at + "value", "not finite"};
+    if (f.thruster() < -1) return Invalid{at + "thruster", "below -1"};
+  }
+  return std::nullopt;
+}
+
+Result invalid(const safety::SafetyStatus& s) {
+  if (auto r = known("level", s.level(), safety::SAFETY_EMERGENCY)) return r;
+  for (std::size_t i = 0; i < s.trips().size(); ++i) {
+    if (auto r = known("level", s.trips()[i].level(), safety::SAFETY_EMERGENCY)) {
+      r->field = "trips[" + std::to_string(i) + "]." + r->field;
+      return r;
+    }
+  }
+  return std::nullopt;
+}
+
+Result invalid(const safety::SafetyRequest& s) { return known("kind", s.kind(), safety::SAFETY_RESET); }
 
 Result invalid(const system::RecorderCommand& s) {
   (void)s;  // strings and a boolean: nothing that can be out of range

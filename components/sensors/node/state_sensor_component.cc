@@ -4,7 +4,7 @@
 
 #include "devre/runtime/scenario.h"
 #include "dynamics/vehicle_params.h"
-#include "devre/runtime/scenario_faults.h"
+#include "devre/runtime/fault_list.h"
 #include "sensors/table1.h"
 
 namespace devre {
@@ -27,6 +27,7 @@ Defaults defaults_for(StateSensorComponent::Kind kind, const std::string& name) 
     case K::kSpeed: return {"mps", table1::kSpeedometer.mean, table1::kSpeedometer.sigma, 10.0};
     case K::kDepth: return {"m", table1::kDepthSensor.mean, table1::kDepthSensor.sigma, 10.0};
     case K::kBottle: return {"bar", table1::kPressureSensor.mean, table1::kPressureSensor.sigma, 1.0};
+    case K::kLeak: return {"", 0.0, 0.0, 1.0};  // a switch: no error model
   }
   return {"", 0, 0, 1};
 }
@@ -42,6 +43,7 @@ hardware::DeviceKind device_kind(StateSensorComponent::Kind kind) {
     case K::kSpeed: return hardware::DeviceKind::kSpeed;
     case K::kDepth: return hardware::DeviceKind::kDepth;
     case K::kBottle: return hardware::DeviceKind::kBottle;
+    case K::kLeak: return hardware::DeviceKind::kLeak;
   }
   return hardware::DeviceKind::kCompass;
 }
@@ -54,7 +56,8 @@ void StateSensorComponent::configure(const ComponentConfig& config) {
   const Defaults d = defaults_for(kind_, config.name);
   const std::string mean_key = std::string("error_mean_") + d.unit;
   const std::string sigma_key = std::string("error_sigma_") + d.unit;
-  std::vector<std::string> keys{"rate_hz", mean_key, sigma_key, "driver"};
+  std::vector<std::string> keys{"rate_hz", "driver"};
+  if (kind_ != Kind::kLeak) keys.insert(keys.end(), {mean_key, sigma_key});
   if (kind_ == Kind::kSpeed) keys.push_back("dead_zone_mps");
   if (kind_ == Kind::kDepth || kind_ == Kind::kBottle) {
     keys.insert(keys.end(), {"atmospheric_pressure_bar", "water_density_kgm3", "gravity_mps2"});
@@ -63,8 +66,8 @@ void StateSensorComponent::configure(const ComponentConfig& config) {
   s.allow_keys(keys);
 
   rate_hz_ = s.number_or("rate_hz", d.rate_hz, {0.0, 1000.0, true});
-  error_mean_ = s.number_or(mean_key, d.mean);
-  error_sigma_ = s.number_or(sigma_key, d.sigma, Range::at_least(0.0));
+  error_mean_ = kind_ == Kind::kLeak ? 0.0 : s.number_or(mean_key, d.mean);
+  error_sigma_ = kind_ == Kind::kLeak ? 0.0 : s.number_or(sigma_key, d.sigma, Range::at_least(0.0));
   dead_zone_mps_ = s.number_or("dead_zone_mps", 0.05, Range::at_least(0.0));
   // The vehicle file, parsed by its one parser (dynamics/vehicle_params.h): the water and the air
   // system, which the sensor's own section may override.
@@ -88,10 +91,11 @@ void StateSensorComponent::configure(const ComponentConfig& config) {
   }
   driver_config_ = driver_section(config, device_kind(kind_));
   seed_ = config.scenario != nullptr ? config.scenario->seed_for(config.name) : 1;
-  if (config.scenario != nullptr) {
-    faults_ = faults::ReadingFaults(faults::scenario_faults_of(*config.scenario, config.name),
-                                    config.scenario->seed_for(config.name + "/faults"));
-  }
+  fault_class_ = faults::device_of_kind(config.kind);
+  faults_ = faults::ReadingFaults(
+      config.scenario != nullptr ? faults::scenario_faults_of(*config.scenario, config.name) : std::vector<faults::Fault>{},
+      config.scenario != nullptr ? config.scenario->seed_for(config.name + "/faults") : 1);
+  faults_stamp_ns_ = std::numeric_limits<std::int64_t>::min();
   source_.emplace(config.name, config.source);
 }
 
@@ -100,6 +104,7 @@ void StateSensorComponent::activate(Context& ctx) {
   if (kind_ == Kind::kBottle) bottle_.emplace(hull_volume_m3_, bottle_volume_m3_, initial_bottle_bar_);
   state_ = ctx.bus().reader(topics::kSimState, 512);
   sources_ = ctx.bus().reader(topics::kSources, 16, &ctx.wakeup());
+  faults_in_ = ctx.bus().reader(topics::kFaults, 16, &ctx.wakeup());
   virtual_out_.open(ctx, kind_, common::SOURCE_VIRTUAL);
   if (driver_config_ && !ctx.lockstep()) {
     real_out_.open(ctx, kind_, common::SOURCE_REAL);  // the physical sensor: the same topic, marked real
@@ -110,6 +115,7 @@ void StateSensorComponent::activate(Context& ctx) {
     require_real_time(ctx, ctx.name() + " (source real)");
     driver_->ensure_started();
   }
+  faults_.replace(faults::on_clock(faults_.faults(), ctx.clock().epoch_ns()));  // onto the stamps
   period_ns_ = s_to_ns(1.0 / rate_hz_);
   activated_ns_ = ctx.now_ns();
   next_publish_ns_ = activated_ns_;
@@ -132,6 +138,12 @@ void StateSensorComponent::follow_sources(Context& ctx) {
   }
 }
 
+void StateSensorComponent::follow_faults(Context& ctx) {
+  if (faults::follow(ctx, faults_in_, faults_stamp_ns_, fault_class_, 0, faults_)) {
+    fault_in_force_ = nullptr;  // the log says again which one is in force
+  }
+}
+
 void StateSensorComponent::emit(Context& ctx, Output& out, double value, std::int64_t stamp_ns) {
   if (faults_.empty()) {
     out.write(value, stamp_ns);
@@ -143,8 +155,9 @@ void StateSensorComponent::emit(Context& ctx, Output& out, double value, std::in
   for (const auto& o : fault_out_) out.write(o.value, o.stamp_ns);
   const faults::Fault* f = faults_.active(stamp_ns);
   if (f != fault_in_force_) {
-    if (f != nullptr) spdlog::warn("{}: fault {} from {:.3f} s", ctx.name(), faults::to_string(f->kind), ns_to_s(f->start_ns));
-    else spdlog::info("{}: fault {} cleared at {:.3f} s", ctx.name(), faults::to_string(fault_in_force_->kind), ns_to_s(stamp_ns));
+    const std::int64_t epoch = ctx.clock().epoch_ns();
+    if (f != nullptr) spdlog::warn("{}: fault {} from {:.3f} s", ctx.name(), faults::to_string(f->kind), ns_to_s(f->start_ns - epoch));
+    else spdlog::info("{}: fault {} cleared at {:.3f} s", ctx.name(), faults::to_string(fault_in_force_->kind), ns_to_s(stamp_ns - epoch));
     fault_in_force_ = f;
   }
 }
@@ -174,6 +187,7 @@ void StateSensorComponent::publish_real(Context& ctx) {
 
 void StateSensorComponent::step(Context& ctx) {
   follow_sources(ctx);
+  follow_faults(ctx);
   publish_real(ctx);
   const auto states = state_.take();
   for (const auto& st : states) {
@@ -227,6 +241,7 @@ void StateSensorComponent::publish(Context& ctx, const sim::State& st) {
     }
     case Kind::kDepth: value = sensors_core::pressure_bar(hydro_, st.position_E_m().z() + error_->sample()); break;
     case Kind::kBottle: value = bottle_->bottle_bar() + error_->sample(); break;
+    case Kind::kLeak: value = 0.0; break;  // the simulated hull is dry
   }
   // At a swap to virtual the simulated instant may lag the device's last arrival stamp (by up to a
   // dynamics period): the first virtual samples are stamped just after it, keeping time order
@@ -247,6 +262,7 @@ void StateSensorComponent::Output::open(Context& ctx, Kind kind, common::Source 
     case Kind::kSpeed: speed_ = ctx.bus().writer(topics::kWaterSpeed, id); break;
     case Kind::kDepth: depth_ = ctx.bus().writer(topics::kDepthPressure, id); break;
     case Kind::kBottle: bottle_ = ctx.bus().writer(topics::kBottlePressure, id); break;
+    case Kind::kLeak: leak_ = ctx.bus().writer(topics::kLeak, id); break;
   }
 }
 
@@ -270,6 +286,7 @@ void StateSensorComponent::Output::write(double value, std::int64_t stamp_ns) {
     case Kind::kBottle:
       write_reading(bottle_, stamp_ns, [&](sensors::BottlePressure& m) { m.pressure_bar(value); });
       break;
+    case Kind::kLeak: write_reading(leak_, stamp_ns, [&](sensors::Leak& m) { m.water(value >= 0.5); }); break;
   }
 }
 

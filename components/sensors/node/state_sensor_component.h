@@ -6,8 +6,11 @@
 //   speed     sensors/water_speed  speed through water along x, dead zone      [m/s]
 //   depth     sensors/depth        absolute pressure of depth + error          [bar]
 //   bottle    sensors/bottle       servo-pressurised hull's bottle + error     [bar]
+//   leak      sensors/leak         water inside the hull: the simulated hull is dry (a fault
+//                                  `wrong` with value 1 makes it leak)            [0 dry, 1 wet]
 //
-//   reads   sim/state (the simulator's truth), system/sources (the selection in force)
+//   reads   sim/state (the simulator's truth), system/sources (the selection in force),
+//           system/faults (faults injected at run time, `devre fault`)
 //   params  rate_hz            publication rate [Hz] (compass, speed, depth 10; bottle 1)
 //           error_mean_<unit>  error mean (Table 1 defaults; unit deg, mps or bar as the kind)
 //           error_sigma_<unit> error standard deviation, >= 0
@@ -43,7 +46,7 @@ namespace devre {
 
 class StateSensorComponent final : public Component {
   DEVRE_NODE_HOOKS;
-  enum class Kind { kCompass, kSpeed, kDepth, kBottle };
+  enum class Kind { kCompass, kSpeed, kDepth, kBottle, kLeak };
   explicit StateSensorComponent(Kind kind) : kind_(kind) {}
   void shutdown() override;
 
@@ -82,9 +85,15 @@ class StateSensorComponent final : public Component {
     Writer<sensors::WaterSpeed> speed_;
     Writer<sensors::Pressure> depth_;
     Writer<sensors::BottlePressure> bottle_;
+    Writer<sensors::Leak> leak_;
   };
   // A reading to its topic through the scenario's faults of this sensor (faults/faults.h).
   void emit(Context& ctx, Output& out, double value, std::int64_t stamp_ns);
+  // Faults injected or cleared at run time: the newest system/faults list's entries of this sensor.
+  void follow_faults(Context& ctx);
+  faults::Device fault_class_ = faults::Device::kReadings;
+  Reader<system::FaultList> faults_in_;
+  std::int64_t faults_stamp_ns_ = std::numeric_limits<std::int64_t>::min();
   faults::ReadingFaults faults_;
   std::vector<faults::ReadingFaults::Out> fault_out_;
   const faults::Fault* fault_in_force_ = nullptr;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "devre/runtime/fault_list.h"
 #include "devre/runtime/scenario.h"
 
 namespace devre {
@@ -13,6 +14,7 @@ void SourcesComponent::configure(const ComponentConfig& config) {
   s.allow_keys({"rate_hz", "schedule"});
   rate_hz_ = s.number_or("rate_hz", 10.0, {0.0, 1000.0, true});
   if (config.scenario != nullptr) current_ = selection_of(*config.scenario);
+  faults_ = config.scenario != nullptr ? faults::fault_list_of(*config.scenario) : system::FaultList{};
   schedule_.clear();
   next_ = 0;
   if (!s.has("schedule")) return;
@@ -39,6 +41,10 @@ void SourcesComponent::activate(Context& ctx) {
   reader_ = ctx.bus().reader(topics::kSources, 16, &ctx.wakeup());
   writer_.write(current_);
   current_stamp_ns_ = current_.header().stamp_ns();
+  faults_writer_ = ctx.bus().writer(topics::kFaults, ctx.identity());
+  faults_reader_ = ctx.bus().reader(topics::kFaults, 16, &ctx.wakeup());
+  faults_writer_.write(faults_);
+  faults_stamp_ns_ = faults_.header().stamp_ns();
   start_ns_ = ctx.now_ns();
 }
 
@@ -66,6 +72,14 @@ void SourcesComponent::step(Context& ctx) {
     current_ = sel;
     writer_.write(current_);  // re-stamped now, newer than the one adopted
     current_stamp_ns_ = current_.header().stamp_ns();
+  }
+  // The faults likewise: a newer list (`devre fault`, the console) is adopted and kept latched here.
+  for (auto& list : faults_reader_.take()) {
+    if (list.header().source_id() == ctx.name() || list.header().stamp_ns() <= faults_stamp_ns_) continue;
+    spdlog::info("{}: faults from {}: {}", ctx.name(), list.header().source_id(), list.change());
+    faults_ = list;
+    faults_writer_.write(faults_);
+    faults_stamp_ns_ = faults_.header().stamp_ns();
   }
 }
 

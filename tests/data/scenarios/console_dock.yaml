@@ -32,6 +32,9 @@ components:
     output: out/console_dock/console.mcap
   console:
     port: 0
+  safety:                         # the Safety tab: a leak warns (no mission layer to abort to)
+    rules:
+      leak: {level: warn}
 sensors:
   compass1: {}
   compass2: {}
@@ -39,6 +42,7 @@ sensors:
   speed2: {}
   depth: {}
   bottle: {}
+  leak: {rate_hz: 5}
   sonar:
     rate_hz: 10
 actuators:

@@ -29,6 +29,10 @@ export const TOPICS = {
   health: "system/health",
   recorder: "system/recorder",
   lockstep: "system/lockstep",
+  faults: "system/faults",
+  leak: "sensors/leak",
+  safetyStatus: "safety/status",
+  safetyRequest: "safety/request",
 };
 
 // Header.source, by enumerator name, as the console shows it.
@@ -44,6 +48,7 @@ export const SENSOR_READOUTS = {
   [TOPICS.waterSpeed]: (s) => [s.speed_mps.toFixed(2), "m/s"],
   [TOPICS.depth]: (s) => [s.pressure_bar.toFixed(4), "bar"],
   [TOPICS.bottle]: (s) => [s.pressure_bar.toFixed(1), "bar"],
+  [TOPICS.leak]: (s) => [s.water ? "WET" : "dry", ""],
   [TOPICS.sonar]: (s, codec) => {
     const status = codec ? codec.enumName("RangeStatus", s.status) : String(s.status);
     if (status === "RANGE_ECHO") return [s.range_m.toFixed(2), "m"];

@@ -20,6 +20,7 @@ import { TeleopPanel } from "./panels/teleop.js";
 import { CalibrationPanel } from "./panels/calibration.js";
 import { SourcesPanel } from "./panels/sources.js";
 import { LoggingPanel } from "./panels/logging.js";
+import { SafetyPanel } from "./panels/safety.js";
 import { el, logLine, rad, setText } from "./util.js";
 
 const PANEL_PERIOD_MS = 200; // panels refresh at 5 Hz; views at the frame rate when something moved
@@ -146,6 +147,7 @@ async function main() {
     new CalibrationPanel(document.getElementById("tab-calibration"), ctx),
     new SourcesPanel(document.getElementById("tab-sources"), ctx),
     new LoggingPanel(document.getElementById("tab-logging"), ctx),
+    new SafetyPanel(document.getElementById("tab-safety"), ctx),
   ];
 
   // window.devre: read-only views of the console's state for tests and tools

@@ -94,7 +94,12 @@ void ExecutionComponent::step(Context& ctx) {
       case mission::REQUEST_START: apply(ctx, executor_->start(t)); break;
       case mission::REQUEST_PAUSE: apply(ctx, executor_->pause(t)); break;
       case mission::REQUEST_RESUME: apply(ctx, executor_->resume(t)); break;
-      case mission::REQUEST_ABORT: apply(ctx, executor_->abort(t, "abort requested by " + r.header().source_id())); break;
+      case mission::REQUEST_ABORT: {
+        const auto step = executor_->abort(t, r.reason().empty() ? "abort requested by " + r.header().source_id() : r.reason());
+        if (step.command) spdlog::warn("{}: {}", ctx.name(), executor_->history().back());  // the report's why
+        apply(ctx, step);
+        break;
+      }
       default: break;  // the deliberative layer's
     }
   }

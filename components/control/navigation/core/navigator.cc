@@ -1,6 +1,7 @@
 #include "navigation/navigator.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "sensors/sensor_models.h"
 
@@ -18,6 +19,7 @@ Navigator::Navigator(NavigatorConfig config)
 bool Navigator::compass(const std::string& id, std::int64_t stamp_ns, double heading_deg) {
   const auto it = config_.compasses.find(id);
   if (it == config_.compasses.end()) return false;
+  if (!watch(id, stamp_ns, heading_deg)) return true;  // stuck: known, left out
   if (model_heading_) {
     model_heading_->update(stamp_ns, heading_deg - it->second.bias, it->second.sigma);
   } else {
@@ -33,6 +35,9 @@ void Navigator::thrusters(std::int64_t stamp_ns, const std::vector<double>& omeg
 bool Navigator::speed(const std::string& id, std::int64_t stamp_ns, double speed_mps) {
   const auto it = config_.speeds.find(id);
   if (it == config_.speeds.end()) return false;
+  // A reading of exactly 0 is the dead zone, which a live sensor repeats: no sign of a stuck one.
+  if (speed_mps == 0.0) watch_[id] = Watch{0.0, stamp_ns, stamp_ns, true, false};
+  else if (!watch(id, stamp_ns, speed_mps)) return true;  // stuck: left out, goes stale
   auto& r = speed_readings_[id];
   // A reading of exactly 0 is the dead zone: no response, so no bias to remove.
   r.value = speed_mps == 0.0 ? 0.0 : speed_mps - it->second.bias;
@@ -62,11 +67,41 @@ Navigator::FusedSpeed Navigator::fused_speed(std::int64_t now_ns) const {
 
 bool Navigator::depth(const std::string& id, std::int64_t stamp_ns, double pressure_bar) {
   if (id != config_.depth_sensor) return false;
+  if (!watch(id, stamp_ns, pressure_bar)) return true;  // stuck: left out
   last_pressure_bar_ = pressure_bar;
   const double d = sensors_core::depth_from_pressure_m({0.0, config_.water_density_kgm3, config_.gravity_mps2},
                                                       pressure_bar, config_.zero_depth_pressure_bar);
   depth_.update(stamp_ns, d - config_.depth.bias, config_.depth.sigma);
   return true;
+}
+
+bool Navigator::watch(const std::string& id, std::int64_t stamp_ns, double value) {
+  Watch& w = watch_[id];
+  if (!w.seen || value != w.last) {
+    w.same_since_ns = stamp_ns;
+    w.frozen = false;
+  }
+  w.last = value;
+  w.last_ns = stamp_ns;
+  w.seen = true;
+  if (config_.frozen_after_ns > 0 && stamp_ns - w.same_since_ns >= config_.frozen_after_ns) w.frozen = true;
+  return !w.frozen;
+}
+
+std::vector<std::string> Navigator::faulted(std::int64_t now_ns) const {
+  std::vector<std::string> out;
+  char line[160];
+  for (const auto& [id, w] : watch_) {
+    if (w.frozen) {
+      std::snprintf(line, sizeof line, "%s: stuck (the same reading for %.1f s)", id.c_str(),
+                    static_cast<double>(w.last_ns - w.same_since_ns) / 1e9);
+      out.emplace_back(line);
+    } else if (now_ns - w.last_ns > config_.stale_after_ns) {
+      std::snprintf(line, sizeof line, "%s: silent for %.1f s", id.c_str(), static_cast<double>(now_ns - w.last_ns) / 1e9);
+      out.emplace_back(line);
+    }
+  }
+  return out;
 }
 
 bool Navigator::zero_depth_here() {
@@ -117,9 +152,10 @@ std::optional<NavEstimate> Navigator::estimate(std::int64_t now_ns) {
     e.depth_rate_mps = d.rate_mps;
     e.cov[2 * 6 + 2] = d.depth_var_m2;
   } else {
-    e.cov[2 * 6 + 2] = 1e6;  // unknown
+    e.cov[2 * 6 + 2] = kUnknownVariance;
   }
   e.depth_calibrated = config_.calibrated;
+  e.sensors_faulted = faulted(now_ns);
   return e;
 }
 

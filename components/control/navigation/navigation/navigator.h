@@ -4,7 +4,10 @@
 // and of the dead-reckoning origin. The navigation component is the DDS shell around it.
 //
 // Each physical sensor has a known bias (removed) and noise (its weight), Table 1 by default.
-// A speed sensor silent for longer than stale_after_ns drops out of the fusion.
+// A speed sensor silent for longer than stale_after_ns drops out of the fusion. Every physical
+// sensor is watched: one silent for longer than stale_after_ns, or repeating exactly the same
+// reading for frozen_after_ns (a live sensor's noise never does: it is stuck), is faulted: left out
+// of the fusion until it reads again (a new value) and listed, with why, in the estimate.
 
 #include <cstdint>
 #include <map>
@@ -39,7 +42,12 @@ struct NavigatorConfig {
   double heading_bias_noise_deg2ps5 = 0.05;    // drift of the yaw acceleration bias
   double depth_process_noise_m2ps3 = 0.05;
   std::int64_t stale_after_ns = 1'000'000'000;
+  std::int64_t frozen_after_ns = 0;  // 0: a repeated reading is never a fault
 };
+
+// The variance navigation gives a quantity it does not know yet (the depth before the first
+// pressure reading) [its unit squared]; readers of nav/state (the safety supervisor) tell it apart.
+inline constexpr double kUnknownVariance = 1e6;
 
 struct NavEstimate {
   double x_m, y_m, heading_deg, yaw_rate_degps, speed_mps;
@@ -47,6 +55,7 @@ struct NavEstimate {
   double depth_rate_mps = 0.0;
   double cov[36];                 // 6 x 6 row major: x, y, depth, heading, yaw rate, speed
   bool depth_calibrated;
+  std::vector<std::string> sensors_faulted;  // "compass1: stuck (the same reading for 2.0 s)"
 };
 
 class Navigator {
@@ -89,6 +98,17 @@ class Navigator {
     int n = 0;
   };
   FusedSpeed fused_speed(std::int64_t now_ns) const;
+  // One sensor's liveness: false if its reading at stamp_ns is to be left out (it is stuck).
+  struct Watch {
+    double last = 0.0;
+    std::int64_t last_ns = 0;
+    std::int64_t same_since_ns = 0;  // stamp of the first of the run of equal readings
+    bool seen = false;
+    bool frozen = false;
+  };
+  bool watch(const std::string& id, std::int64_t stamp_ns, double value);
+  std::vector<std::string> faulted(std::int64_t now_ns) const;
+  std::map<std::string, Watch> watch_;
 
   NavigatorConfig config_;
   HeadingFilter heading_;

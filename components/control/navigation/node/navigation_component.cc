@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "devre/runtime/scenario.h"
@@ -47,7 +48,7 @@ void NavigationComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
   s.allow_keys({"rate_hz", "compasses", "speed_sensors", "depth", "heading_process_noise_deg2ps3",
                 "heading_model", "heading_model_noise_deg2ps3", "heading_bias_noise_deg2ps5",
-                "depth_process_noise_m2ps3", "stale_after_s", "initial_position_m"});
+                "depth_process_noise_m2ps3", "stale_after_s", "frozen_after_s", "initial_position_m"});
   nav_core::NavigatorConfig& c = config_;
   c = nav_core::NavigatorConfig{};
   rate_hz_ = s.number_or("rate_hz", 20.0, {0.0, 1000.0, true});
@@ -60,6 +61,7 @@ void NavigationComponent::configure(const ComponentConfig& config) {
   c.heading_bias_noise_deg2ps5 = s.number_or("heading_bias_noise_deg2ps5", c.heading_bias_noise_deg2ps5, Range::positive());
   c.depth_process_noise_m2ps3 = s.number_or("depth_process_noise_m2ps3", 0.05, Range::positive());
   c.stale_after_ns = s_to_ns(s.number_or("stale_after_s", 1.0, Range::positive()));
+  c.frozen_after_ns = s_to_ns(s.number_or("frozen_after_s", 0.0, Range::at_least(0.0)));
   const auto water =
       sensors_core::hydrostatics_of(config.scenario != nullptr ? config.scenario->vehicle() : std::nullopt);
   c.water_density_kgm3 = water.water_density_kgm3;
@@ -190,6 +192,22 @@ void NavigationComponent::step(Context& ctx) {
   out.depth_m(e->depth_m.value_or(0.0));
   out.depth_rate_mps(e->depth_rate_mps);
   out.depth_calibrated(e->depth_calibrated);
+  out.sensors_faulted(e->sensors_faulted);
+  std::vector<std::string> ids;
+  for (const auto& f : e->sensors_faulted) ids.push_back(f.substr(0, f.find(':')));
+  if (ids != faulted_ids_) {
+    for (const auto& f : e->sensors_faulted) {
+      if (std::find(faulted_ids_.begin(), faulted_ids_.end(), f.substr(0, f.find(':'))) == faulted_ids_.end()) {
+        spdlog::warn("{}: {}: left out of the fusion", ctx.name(), f);
+      }
+    }
+    for (const auto& id : faulted_ids_) {
+      if (std::find(ids.begin(), ids.end(), id) == ids.end()) spdlog::info("{}: {} back in the fusion", ctx.name(), id);
+    }
+    faulted_ids_ = ids;
+  }
+  // Degraded, not stopped: the estimate goes on without the faulted sensors (health says which).
+  ctx.health().set_fault(!e->sensors_faulted.empty(), join(e->sensors_faulted, "; "));
   // The estimate is as virtual as the sensors it fuses.
   state_out_.set_source(derived_source({heading_source_, speed_source_, depth_source_}));
   state_out_.write_stamped(out, now);

@@ -17,6 +17,11 @@
 //           heading_model_noise_deg2ps3, heading_bias_noise_deg2ps5   its tuning (0.5, 0.05)
 //           heading_process_noise_deg2ps3 (constant-rate filter), depth_process_noise_m2ps3
 //           stale_after_s           a sensor silent this long is dropped from the fusion, 1.0
+//           frozen_after_s          a sensor repeating exactly one reading this long is stuck:
+//                                   left out until it reads anew; default 0 (off: a sensor of
+//                                   coarse resolution may repeat itself at rest)
+// A faulted sensor (silent or stuck) is listed with why in nav/state's sensors_faulted and in
+// health (FAULT: degraded, the estimate goes on with the others).
 //           initial_position_m      [x, y] in {E} where dead reckoning starts [m], default [0, 0]
 //                                   (where the vehicle is put in the water; hmi/calibration
 //                                   CALIBRATE_RESET_POSITION moves it at run time)
@@ -52,6 +57,7 @@ class NavigationComponent final : public Component {
   Reader<actuators::ThrusterCommand> thrusters_in_;
   Writer<nav::NavState> state_out_;
   Writer<nav::Calibration> calibration_out_;
+  std::vector<std::string> faulted_ids_;  // the sensors left out of the fusion, as last logged
 };
 
 }  // namespace devre

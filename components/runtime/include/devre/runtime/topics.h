@@ -15,6 +15,8 @@
 #include "missionPubSubTypes.h"
 #include "nav.h"
 #include "navPubSubTypes.h"
+#include "safety.h"
+#include "safetyPubSubTypes.h"
 #include "sensors.h"
 #include "sensorsPubSubTypes.h"
 #include "sim.h"
@@ -89,6 +91,10 @@ extern const Topic<system::SourceSelection, system::SourceSelectionPubSubType> k
 extern const Topic<system::Health, system::HealthPubSubType>                  kHealth;
 extern const Topic<system::LockstepAck, system::LockstepAckPubSubType>        kLockstep;
 extern const Topic<system::RecorderCommand, system::RecorderCommandPubSubType> kRecorderCommand;
+extern const Topic<system::FaultList, system::FaultListPubSubType>            kFaults;
+extern const Topic<sensors::Leak, sensors::LeakPubSubType>                    kLeak;
+extern const Topic<safety::SafetyStatus, safety::SafetyStatusPubSubType>      kSafetyStatus;
+extern const Topic<safety::SafetyRequest, safety::SafetyRequestPubSubType>    kSafetyRequest;
 // clang-format on
 
 // Every topic above, in declaration order.

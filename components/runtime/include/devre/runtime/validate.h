@@ -45,6 +45,9 @@ std::optional<Invalid> invalid(const system::SourceSelection& s);
 std::optional<Invalid> invalid(const system::Health& s);
 std::optional<Invalid> invalid(const system::LockstepAck& s);
 std::optional<Invalid> invalid(const system::RecorderCommand& s);
+std::optional<Invalid> invalid(const system::FaultList& s);
+std::optional<Invalid> invalid(const safety::SafetyStatus& s);
+std::optional<Invalid> invalid(const safety::SafetyRequest& s);
 // Samples of no declared type (raw bytes) are not checked here.
 template <typename T>
 std::optional<Invalid> invalid(const T&) {

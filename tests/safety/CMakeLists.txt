@@ -1,0 +1,3 @@
+devre_add_test(supervisor_test SOURCES supervisor_test.cc LIBS devre_safety_core)
+devre_add_test(safety_node_test DOMAIN 35 SOURCES safety_node_test.cc LIBS devre_components devre_test_support)
+devre_add_test(safety_process_test DOMAIN 36 TIMEOUT 180 SOURCES safety_process_test.cc LIBS devre_runtime devre_test_support)
