@@ -118,7 +118,8 @@ Action add_fault(CLI::App& app) {
       next.faults().clear();
       int ended = 0;
       for (auto e : list->faults()) {
-        const bool mine = e.device() == o->device && (o->thruster < 0 || e.thruster() < 0 || e.thruster() == o->thruster);
+        // --thruster N ends that thruster's faults only (a fault of every thruster stays).
+        const bool mine = e.device() == o->device && (o->thruster < 0 || e.thruster() == o->thruster);
         if (mine && e.end_ns() > now_ns) {
           ++ended;
           if (e.start_ns() >= now_ns) continue;  // not begun: dropped
@@ -211,9 +212,11 @@ Action add_safety(CLI::App& app) {
         if (h.kind() == "safety") health = std::move(h);
       }
     };
+    // The status is latched; the supervisor's heartbeat (its count of rejected requests, the
+    // baseline a refusal is told by) comes once a second: a reset waits for both.
     wait_for(wakeup, after(o->wait_s), [&] {
       drain();
-      return status.has_value();
+      return status.has_value() && (o->action == "status" || health.has_value());
     });
     if (!status) {
       std::cerr << "devre safety: no " << topics::kSafetyStatus.info.name << " within " << o->wait_s
@@ -232,8 +235,12 @@ Action add_safety(CLI::App& app) {
       print(*status);
       return 0;
     }
+    if (!health) {
+      std::cerr << "devre safety: no heartbeat of the supervisor within " << o->wait_s << " s\n";
+      return 1;
+    }
     const unsigned before = status->resets();
-    const std::uint64_t rejected_before = health ? health->rejected() : 0;
+    const std::uint64_t rejected_before = health->rejected();
     auto writer = p.writer(topics::kSafetyRequest, {common::SOURCE_REAL, "devre-safety"});
     safety::SafetyRequest r;
     r.kind(safety::SAFETY_RESET);
@@ -245,16 +252,21 @@ Action add_safety(CLI::App& app) {
     // Accepted: a status with one more reset. Refused: the supervisor counts the request rejected.
     const bool answered = wait_for(wakeup, after(o->wait_s), [&] {
       drain();
-      return status->resets() > before || (health && health->rejected() > rejected_before);
+      return status->resets() > before || health->rejected() > rejected_before;
     });
     if (answered && status->resets() > before) {
       std::cout << "reset: ";
       print(*status);
       return 0;
     }
-    std::cerr << "devre safety: reset "
-              << (answered && health ? health->last_reject() : std::string("not answered within ") + format_number(o->wait_s) + " s")
-              << '\n';
+    if (!answered) {
+      std::cerr << "devre safety: reset not answered within " << o->wait_s << " s\n";
+      return 1;
+    }
+    // The supervisor's reason, without the topic and field it counts the request under.
+    const std::string& why = health->last_reject();
+    const auto at = why.find("refused: ");
+    std::cerr << "devre safety: reset " << (at == std::string::npos ? why : why.substr(at)) << '\n';
     return 1;
   };
 }

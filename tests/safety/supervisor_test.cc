@@ -194,6 +194,8 @@ TEST(SafetyRules, BadRulesAreRefusedNamingTheFileLineAndKey) {
   EXPECT_NE(error_of("max_depth: {depth_m: -1}").find("depth_m"), std::string::npos);
   EXPECT_NE(error_of("leak: {levl: warn}").find("levl"), std::string::npos);
   EXPECT_EQ(error_of("leak: {level: emergency}", false), "");
+  EXPECT_EQ(rules("leak: {}", false)[0].level, Level::kEmergency) << "its default abort, with nothing to abort to";
+  EXPECT_EQ(rules("leak: {}", true)[0].level, Level::kAbort);
 }
 
 }  // namespace

@@ -94,6 +94,7 @@ void TrackLogComponent::activate(Context& ctx) {
     safety_in_ = ctx.bus().reader(topics::kSafetyStatus, 256);
   }
   start_ns_ = ctx.now_ns();
+  epoch_ns_ = ctx.clock().epoch_ns();
   rows_.clear();
 }
 
@@ -121,7 +122,9 @@ void TrackLogComponent::step(Context&) {
     }
     for (const auto& st : safety_in_.take()) {
       const int level = static_cast<int>(st.level());
-      if (levels_.empty() || levels_.back().level != level) levels_.push_back({ns_to_s(st.header().stamp_ns() - start_ns_), level});
+      if (levels_.empty() || levels_.back().level != level) {
+        levels_.push_back({ns_to_s(st.header().stamp_ns() - start_ns_), level});
+      }
     }
   }
   for (const auto& e : events_in_.take()) {
@@ -309,11 +312,13 @@ void TrackLogComponent::write_faults(const std::vector<Row>& rows) const {
   if (faults_) {
     for (const auto& f : faults_->faults()) {
       const auto c = colour_of.try_emplace(f.device(), palette[colour_of.size() % std::size(palette)]).first->second;
-      const double from = ns_to_s(f.start_ns());
-      const double to = f.end_ns() == std::numeric_limits<std::int64_t>::max() ? end_s : ns_to_s(f.end_ns());
+      // On the rows' time axis (from this log's start; fault times count from the clock's start).
+      const double from = ns_to_s(f.start_ns() + epoch_ns_ - start_ns_);
+      const double to =
+          f.end_ns() == std::numeric_limits<std::int64_t>::max() ? end_s : ns_to_s(f.end_ns() + epoch_ns_ - start_ns_);
       bands.push_back({from, to, f.device() + " " + f.kind(), c});
-      csv << f.device() << ',' << f.kind() << ',' << from << ',';
-      if (f.end_ns() != std::numeric_limits<std::int64_t>::max()) csv << to;
+      csv << f.device() << ',' << f.kind() << ',' << ns_to_s(f.start_ns()) << ',';  // scenario times
+      if (f.end_ns() != std::numeric_limits<std::int64_t>::max()) csv << ns_to_s(f.end_ns());
       csv << ',' << f.origin() << '\n';
     }
   }

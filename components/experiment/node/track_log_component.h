@@ -96,6 +96,7 @@ class TrackLogComponent final : public Component {
   // The faults figure: the newest fault list, and the supervisor's level at each change.
   void write_faults(const std::vector<Row>& rows) const;
   std::string faults_png_;
+  std::int64_t epoch_ns_ = 0;  // the clock's start: fault times are scenario times from it
   Reader<system::FaultList> faults_in_;
   Reader<safety::SafetyStatus> safety_in_;
   std::optional<system::FaultList> faults_;

@@ -95,7 +95,9 @@ std::vector<Rule> rules_from_config(const ConfigNode& rules, const std::set<std:
       std::vector<std::string> keys = spec->keys;
       keys.insert(keys.end(), {"level", "for_s"});
       node.allow_keys(keys);
-      const char* fallback = spec->level == Level::kWarn ? "warn" : spec->level == Level::kAbort ? "abort" : "emergency";
+      // A rule's default abort becomes an emergency where there is no mission layer to abort to.
+      const Level by_default = spec->level == Level::kAbort && !can_abort ? Level::kEmergency : spec->level;
+      const char* fallback = by_default == Level::kWarn ? "warn" : by_default == Level::kAbort ? "abort" : "emergency";
       const std::string level = node.choice_or("level", fallback, {"warn", "abort", "emergency"});
       r.level = level == "warn" ? Level::kWarn : level == "abort" ? Level::kAbort : Level::kEmergency;
       if (r.level == Level::kAbort && !can_abort) {

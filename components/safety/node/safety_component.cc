@@ -96,7 +96,15 @@ void SafetyComponent::step(Context& ctx) {
   in_.wall_ns = wall;
   in_.lockstep = ctx.lockstep();
 
-  bool changed = false;
+  // The rules on this step's inputs first, so that a reset is judged on what holds now.
+  const auto before = supervisor_->level();
+  for (const auto& t : supervisor_->step(in_)) {
+    spdlog::warn("{}: {} tripped ({}): {}", ctx.name(), t.rule, safety_core::to_string(t.level), t.detail);
+    mission::MissionEvent ev;
+    ev.kind(mission::EVENT_SAFETY);
+    ev.detail(t.rule + ": " + safety_core::to_string(t.level) + ": " + t.detail);
+    events_out_.write(ev);
+  }
   for (const auto& r : request_in_.take()) {
     std::string why;
     const std::string who = r.header().source_id().empty() ? "the operator" : r.header().source_id();
@@ -107,22 +115,12 @@ void SafetyComponent::step(Context& ctx) {
       ev.detail("reset by " + who + ": level OK");
       events_out_.write(ev);
       aborted_ = false;
-      changed = true;
     } else {
       spdlog::warn("{}: reset by {} {}", ctx.name(), who, why);
       ctx.reject(request_in_.topic(), "kind", "reset " + why);
     }
   }
 
-  const auto before = supervisor_->level();
-  for (const auto& t : supervisor_->step(in_)) {
-    spdlog::warn("{}: {} tripped ({}): {}", ctx.name(), t.rule, safety_core::to_string(t.level), t.detail);
-    mission::MissionEvent ev;
-    ev.kind(mission::EVENT_SAFETY);
-    ev.detail(t.rule + ": " + safety_core::to_string(t.level) + ": " + t.detail);
-    events_out_.write(ev);
-    changed = true;
-  }
   const auto level = supervisor_->level();
   if (level != before) spdlog::warn("{}: level {}", ctx.name(), safety_core::to_string(level));
   // ABORT and above take the vehicle from the mission: it aborts to its surface behaviour.
@@ -138,7 +136,6 @@ void SafetyComponent::step(Context& ctx) {
   }
   ctx.health().set_fault(level != safety_core::Level::kOk,
                          level == safety_core::Level::kOk ? "" : std::string("safety level ") + safety_core::to_string(level));
-  (void)changed;
   publish(ctx);
 }
 

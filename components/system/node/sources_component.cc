@@ -43,7 +43,9 @@ void SourcesComponent::activate(Context& ctx) {
   current_stamp_ns_ = current_.header().stamp_ns();
   faults_writer_ = ctx.bus().writer(topics::kFaults, ctx.identity());
   faults_reader_ = ctx.bus().reader(topics::kFaults, 16, &ctx.wakeup());
-  faults_writer_.write(faults_);
+  // Stamped at the run's start: a restarted keeper's scenario list never overrides one published
+  // at run time, which the devices keep.
+  faults_writer_.write_stamped(faults_, ctx.clock().epoch_ns());
   faults_stamp_ns_ = faults_.header().stamp_ns();
   start_ns_ = ctx.now_ns();
 }

@@ -5,7 +5,8 @@
 //
 // Each physical sensor has a known bias (removed) and noise (its weight), Table 1 by default.
 // A speed sensor silent for longer than stale_after_ns drops out of the fusion. Every physical
-// sensor is watched: one silent for longer than stale_after_ns, or repeating exactly the same
+// sensor that has read is watched (one never heard is not known to exist: the configured sets
+// default to Table 1's, which a scenario need not have): one silent for longer than stale_after_ns, or repeating exactly the same
 // reading for frozen_after_ns (a live sensor's noise never does: it is stuck), is faulted: left out
 // of the fusion until it reads again (a new value) and listed, with why, in the estimate.
 

@@ -89,11 +89,12 @@ bool follow(Context& ctx, Reader<system::FaultList>& in, std::int64_t& newest_st
     if (list.header().stamp_ns() <= newest_stamp_ns) continue;  // the newest list is in force
     newest_stamp_ns = list.header().stamp_ns();
     std::vector<std::string> refused;
-    auto mine = on_clock(faults_of(list, ctx.name(), cls, thrusters, refused), ctx.clock().epoch_ns());
+    const auto plain = faults_of(list, ctx.name(), cls, thrusters, refused);  // in scenario times
     for (const auto& why : refused) ctx.reject(in.topic(), "faults." + ctx.name(), "refused: " + why);
+    auto mine = on_clock(plain, ctx.clock().epoch_ns());
     if (mine == layer.faults()) continue;
     std::string now;
-    for (const auto& f : mine) now += (now.empty() ? "" : "; ") + describe(f);
+    for (const auto& f : plain) now += (now.empty() ? "" : "; ") + describe(f);
     spdlog::info("{}: faults now {} ({})", ctx.name(), now.empty() ? "none" : now,
                  list.change().empty() ? list.header().source_id() : list.change());
     layer.replace(std::move(mine));
