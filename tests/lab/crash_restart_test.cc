@@ -29,9 +29,16 @@ using Clock = std::chrono::steady_clock;
 const std::string kScenario = std::string(DEVRE_SOURCE_DIR) + "/scenarios/virtual_dock.yaml";
 const std::set<std::string> kCritical{"navigation", "lowlevel", "reactive", "execution", "thrusters"};
 
+// Every process on loopback UDP, without shared memory (DEVRE_SHM=0): a process killed while it
+// writes into a reader's shared-memory port can leave that port unusable to every later writer and
+// to the reader's restarted successor (Fast DDS 2.9, eProsima/Fast-DDS#5469; seen here as a
+// supervisor that never heard four components after the fifth kill). docs/SAFETY.md.
+const std::vector<std::string> kEnv{"DEVRE_SHM=0"};
+
 std::unique_ptr<test::Process> start(const std::string& component) {
   return std::make_unique<test::Process>(std::vector<std::string>{DEVRE_EXECUTABLE, "node", "--scenario", kScenario,
-                                                                  "--component", component, "--domain", test::domain()});
+                                                                  "--component", component, "--domain", test::domain()},
+                                         kEnv);
 }
 
 // What the test sees of the run: each component's last heartbeat (when heard, its state), the
@@ -46,6 +53,8 @@ struct Watch {
     const auto now = Clock::now();
     for (const auto& h : health.take()) {
       heard[h.header().source_id()] = now;
+      // When it became active: heartbeats come once a second, each with the time since.
+      active_since[h.header().source_id()] = now - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(h.uptime_s()));
       active[h.header().source_id()] = h.state() == system::STATE_ACTIVE || h.state() == system::STATE_FAULT;
     }
     for (const auto& s : safety.take()) {
@@ -69,6 +78,7 @@ struct Watch {
   Reader<sim::AppliedThrusters> applied;
   std::map<std::string, Clock::time_point> heard;
   std::map<std::string, bool> active;
+  std::map<std::string, Clock::time_point> active_since;
   int level = -1;
   std::string trips;  // the supervisor's, as last read
   Clock::time_point nav_seen{};
@@ -80,11 +90,7 @@ TEST(CrashRestart, EveryComponentOfExperiment2KilledAndRestartedRejoinsWithin3s)
   std::vector<std::string> names;
   for (const auto& c : scenario->instances()) names.push_back(c.name);
   ASSERT_GE(names.size(), 15u);
-  // The test's observer lives through every run and every kill. It takes no shared-memory
-  // transport (UDP on loopback only): a process killed (-9) while writing into a reader's
-  // shared-memory port can leave that port unusable to every later writer (seen here: a local
-  // observer heard nothing more after the 14th kill), which would blind the observer, not the
-  // system under test, whose processes are all new in each run.
+  // The test's observer lives through every run and every kill, on UDP too.
   Participant p(std::stoi(test::domain()), "test", Network::kProcess);
   for (const auto& victim : names) {
     SCOPED_TRACE(victim);
@@ -146,8 +152,11 @@ TEST(CrashRestart, EveryComponentOfExperiment2KilledAndRestartedRejoinsWithin3s)
           return w.heard_since(victim, restarted) && w.active[victim];
         },
         10s, 20ms);
-    const double took = std::chrono::duration<double>(Clock::now() - restarted).count();
-    std::printf("%-12s rejoined %.2f s after its restart%s\n", victim.c_str(), took, critical ? " (critical)" : "");
+    // Rejoined: active again (its participant, readers and writers up), as its first heartbeat
+    // says (arrival minus its uptime: the heartbeat's own period is not the component's delay).
+    const double took = std::chrono::duration<double>(w.active_since[victim] - restarted).count();
+    std::printf("%-12s rejoined %.2f s after its restart (its first heartbeat %.2f s)%s\n", victim.c_str(), took,
+                std::chrono::duration<double>(w.heard[victim] - restarted).count(), critical ? " (critical)" : "");
     EXPECT_TRUE(rejoined);
     EXPECT_LT(took, 3.0);
     // The level holds until the operator resets it (a critical component's absence is an
@@ -159,7 +168,7 @@ TEST(CrashRestart, EveryComponentOfExperiment2KilledAndRestartedRejoinsWithin3s)
     std::string refusal;
     EXPECT_TRUE(test::eventually(
         [&] {
-          const auto r = test::run({DEVRE_EXECUTABLE, "safety", "reset", "--domain", test::domain()}, 20s);
+          const auto r = test::run({DEVRE_EXECUTABLE, "safety", "reset", "--domain", test::domain()}, 20s, kEnv);
           refusal = r.err;
           return r.exit_code == 0;
         },

@@ -130,9 +130,16 @@ Participant::Participant(int domain_id, const std::string& name, Network network
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
     throw BusError(std::string("participant profile ") + profile + " missing from the QoS profiles");
   }
-  if (network == Network::kProcess) {
-    // The local profile without shared memory: within one process Fast DDS delivers from writer
-    // to reader directly, and each participant would zero a segment nobody uses.
+  // DEVRE_SHM=0: no shared memory on this machine either, loopback UDP only. A process killed
+  // (-9) while it writes into a reader's shared-memory port can leave that port unusable to every
+  // writer, even to the reader's restarted successor that opens the same port (Fast DDS 2.9;
+  // eProsima/Fast-DDS#5469, seen in crash_restart_test): where components are killed and
+  // restarted, UDP costs a copy and is never poisoned.
+  const char* shm = std::getenv("DEVRE_SHM");
+  const bool no_shm = network == Network::kProcess || (network == Network::kLocal && shm != nullptr && std::string(shm) == "0");
+  if (no_shm) {
+    // Within one process (kProcess) Fast DDS delivers from writer to reader directly, and each
+    // participant would zero a segment nobody uses.
     auto& transports = qos.transport().user_transports;
     transports.erase(std::remove_if(transports.begin(), transports.end(),
                                     [](const auto& t) {
