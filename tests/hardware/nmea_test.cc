@@ -128,6 +128,17 @@ TEST(Nmea, PressureOfTheNamedTransducerInBarOrPascal) {
   EXPECT_EQ(decode_pressure_bar(sentence("YXXDR,P,-1,B,DEPTH"), "DEPTH").status, LineStatus::kMalformed);
 }
 
+TEST(Nmea, TheLeakDetectorsSwitchOfTheNamedTransducer) {
+  const Reading dry = decode_switch(sentence("YXXDR,C,12.5,C,TEMP,S,0,,LEAK"), "LEAK");
+  ASSERT_EQ(dry.status, LineStatus::kGood) << dry.why;
+  EXPECT_EQ(dry.value, 0.0);
+  EXPECT_EQ(decode_switch(sentence("YXXDR,S,1,,LEAK"), "LEAK").value, 1.0);
+  EXPECT_EQ(decode_switch(sentence("YXXDR,S,1,,LEAK"), "BILGE").status, LineStatus::kDropped);
+  EXPECT_EQ(decode_switch(sentence("YXXDR,P,1,B,LEAK"), "LEAK").why, "XDR LEAK: not a switch (S)");
+  EXPECT_EQ(decode_switch(sentence("YXXDR,S,2,,LEAK"), "LEAK").why, "XDR LEAK: switch value not 0 or 1");
+  EXPECT_EQ(decode_switch(sentence("YXXDR,S,1,LEAK"), "LEAK").status, LineStatus::kMalformed) << "not in fours";
+}
+
 TEST(ThrusterFrames, CommandAndStatusRoundTrip) {
   ThrusterFrame f;
   f.seq = 65543;  // wraps to 7

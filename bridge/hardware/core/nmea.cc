@@ -234,37 +234,44 @@ Reading decode_water_speed_mps(const Sentence& s) {
   return {LineStatus::kGood, mps, ""};
 }
 
-Reading decode_pressure_bar(const Sentence& s, std::string_view name) {
+namespace {
+
+// An XDR sentence's measurement of the transducer named `name` (its type, value, unit), decoded by
+// `decode`; dropped for another sentence or no such transducer, malformed if not in fours.
+template <typename Decode>
+Reading decode_xdr(const Sentence& s, std::string_view name, Decode&& decode) {
   if (s.type != "XDR") return reading_fail(LineStatus::kDropped, "not XDR");
   const auto& f = s.fields;
   if (f.empty() || f.size() % 4 != 0) return reading_fail(LineStatus::kMalformed, "XDR: fields not in fours");
   for (std::size_t i = 0; i < f.size(); i += 4) {
-    if (f[i + 3] != name) continue;
-    if (f[i] != "P") return reading_fail(LineStatus::kMalformed, "XDR " + std::string(name) + ": not a pressure (P)");
-    const auto v = parse_number(f[i + 1]);
-    if (!v) return reading_fail(LineStatus::kMalformed, "XDR " + std::string(name) + ": value not a number");
-    double bar = 0.0;
-    if (f[i + 2] == "B") bar = *v;
-    else if (f[i + 2] == "P") bar = *v / 1e5;
-    else return reading_fail(LineStatus::kMalformed, "XDR " + std::string(name) + ": unit not B or P");
-    if (bar < 0.0 || bar > 1000.0) return reading_fail(LineStatus::kMalformed, "XDR pressure out of range");
-    return {LineStatus::kGood, bar, ""};
+    if (f[i + 3] == name) return decode(f[i], f[i + 1], f[i + 2], "XDR " + std::string(name) + ": ");
   }
   return reading_fail(LineStatus::kDropped, "no transducer " + std::string(name));
 }
 
+}  // namespace
+
+Reading decode_pressure_bar(const Sentence& s, std::string_view name) {
+  return decode_xdr(s, name, [](const std::string& type, const std::string& value, const std::string& unit, const std::string& at) {
+    if (type != "P") return reading_fail(LineStatus::kMalformed, at + "not a pressure (P)");
+    const auto v = parse_number(value);
+    if (!v) return reading_fail(LineStatus::kMalformed, at + "value not a number");
+    double bar = 0.0;
+    if (unit == "B") bar = *v;
+    else if (unit == "P") bar = *v / 1e5;
+    else return reading_fail(LineStatus::kMalformed, at + "unit not B or P");
+    if (bar < 0.0 || bar > 1000.0) return reading_fail(LineStatus::kMalformed, "XDR pressure out of range");
+    return Reading{LineStatus::kGood, bar, ""};
+  });
+}
+
 Reading decode_switch(const Sentence& s, std::string_view name) {
-  if (s.type != "XDR") return reading_fail(LineStatus::kDropped, "not XDR");
-  const auto& f = s.fields;
-  if (f.empty() || f.size() % 4 != 0) return reading_fail(LineStatus::kMalformed, "XDR: fields not in fours");
-  for (std::size_t i = 0; i < f.size(); i += 4) {
-    if (f[i + 3] != name) continue;
-    if (f[i] != "S") return reading_fail(LineStatus::kMalformed, "XDR " + std::string(name) + ": not a switch (S)");
-    if (f[i + 1] == "0") return {LineStatus::kGood, 0.0, ""};
-    if (f[i + 1] == "1") return {LineStatus::kGood, 1.0, ""};
-    return reading_fail(LineStatus::kMalformed, "XDR " + std::string(name) + ": switch value not 0 or 1");
-  }
-  return reading_fail(LineStatus::kDropped, "no transducer " + std::string(name));
+  return decode_xdr(s, name, [](const std::string& type, const std::string& value, const std::string&, const std::string& at) {
+    if (type != "S") return reading_fail(LineStatus::kMalformed, at + "not a switch (S)");
+    if (value == "0") return Reading{LineStatus::kGood, 0.0, ""};
+    if (value == "1") return Reading{LineStatus::kGood, 1.0, ""};
+    return reading_fail(LineStatus::kMalformed, at + "switch value not 0 or 1");
+  });
 }
 
 std::string make_thruster_command(const ThrusterFrame& frame) { return format_frame("PDVRTC", frame, ""); }
