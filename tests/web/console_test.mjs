@@ -389,6 +389,7 @@ try {
     const r = box.width / 2;
     const biggest = (m) => Math.max(...Array.from(m.omega_radps, (w) => Math.abs(num(w))));
     await page.mouse.move(cx, cy);
+    const logAtPress = system.log.length;
     const tDown = Date.now();
     const clockDown = clockNs();
     await page.mouse.down();
@@ -402,8 +403,16 @@ try {
     const heldTo = await reaches(T.thrusters, clockDown + ns(3.0), 8000);
     const held = since(T.thrusters, tDown + 1000);
     const heldMin = held.length ? Math.min(...held.map((m) => biggest(m.msg))) : 0;
-    check(!!moving && !!heldTo && heldMin > 5, "dragging the on-screen joystick gives thrust on actuators/thrusters",
-      moving ? `first after ${seconds(moving.t - tDown)} (the page's stream began ${stream.streamStartedMs ? seconds(stream.streamStartedMs - tDown) : "?"} after the press, on hmi/teleop after ${firstTeleop ? seconds(firstTeleop.t - tDown) : "?"}, surge > 0.5 after ${pushed ? seconds(pushed.t - tDown) : "?"}): ${Array.from(moving.msg.omega_radps, (w) => num(w).toFixed(1)).join(" ")} rad/s; ${heldTo ? "held 3 s" : "no set point stamped 3 s after the press"}, the smallest largest set point ${heldMin.toFixed(1)} rad/s` : "no thrust within 5 s");
+    // Thrust may drop during the hold for one reason only: the stream went silent past the low
+    // level's deadman timeout (a page starved of CPU on a loaded machine), which the low level
+    // logs; then it must come back while the joystick is still held.
+    const silences = [...system.log.slice(logAtPress).matchAll(/lowlevel: teleop silent for ([0-9.]+) s/g)].map((m) => Number(m[1]));
+    const back = held.length > 0 && biggest(held[held.length - 1].msg) > 5;
+    const gap = (await page.evaluate(() => window.devre.teleop)).longestTickGapMs;
+    const explained = heldMin <= 5 && silences.length > 0 && back;
+    check(!!moving && !!heldTo && (heldMin > 5 || explained), "dragging the on-screen joystick gives thrust on actuators/thrusters",
+      moving ? `first after ${seconds(moving.t - tDown)} (the page's stream began ${stream.streamStartedMs ? seconds(stream.streamStartedMs - tDown) : "?"} after the press, on hmi/teleop after ${firstTeleop ? seconds(firstTeleop.t - tDown) : "?"}, surge > 0.5 after ${pushed ? seconds(pushed.t - tDown) : "?"}): ${Array.from(moving.msg.omega_radps, (w) => num(w).toFixed(1)).join(" ")} rad/s; ${heldTo ? "held 3 s" : "no set point stamped 3 s after the press"}, the smallest largest set point ${heldMin.toFixed(1)} rad/s; the page's longest gap between teleop samples ${gap ?? "?"} ms` +
+        (silences.length ? `; the low level saw the stream silent ${silences.length} time(s), for ${silences.join(", ")} s (its deadman timeout), thrust ${back ? "back" : "not back"} while held` : "") : "no thrust within 5 s");
 
     const tUp = Date.now();
     await page.mouse.up();

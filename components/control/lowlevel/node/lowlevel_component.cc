@@ -72,6 +72,17 @@ void LowLevelComponent::step(Context& ctx) {
     else spdlog::info("{}: controlling", ctx.name());
   }
   why_zero_ = out.why_zero;
+  // The hand-over between the operator and the set points, with the silence that ended a teleop
+  // (a stalled console or link shows here as the reason the propellers changed).
+  if (out.authority != authority_) {
+    if (out.authority == lowlevel_core::Authority::kTeleop) {
+      spdlog::info("{}: teleop in command", ctx.name());
+    } else if (authority_ == lowlevel_core::Authority::kTeleop && teleop_ && teleop_->deadman()) {
+      spdlog::warn("{}: teleop silent for {:.2f} s (teleop_timeout_s {}): out of command", ctx.name(),
+                   ns_to_s(now - teleop_seen_ns_), format_number(ns_to_s(core_->params().timeouts.teleop_ns)));
+    }
+  }
+  authority_ = out.authority;
   ctx.health().set_fault(out.fault, out.why_zero);
   // The command is as virtual as the navigation and set point it follows.
   out_.set_source(derived_source({nav_ ? nav_->header().source() : common::SOURCE_REAL,

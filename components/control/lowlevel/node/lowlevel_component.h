@@ -51,6 +51,7 @@ class LowLevelComponent final : public Component {
   std::int64_t nav_seen_ns_ = 0;
   std::int64_t last_ns_ = 0;
   std::string why_zero_;
+  lowlevel_core::Authority authority_ = lowlevel_core::Authority::kZero;
 
   Reader<control::Setpoint> setpoint_in_;
   Reader<nav::NavState> nav_in_;

@@ -168,6 +168,8 @@ export class TeleopPanel {
     if (this.held() && !this.sending) {
       this.sending = true;
       this.streamStartedMs = Date.now();
+      this.lastTickMs = null;
+      this.longestTickGapMs = 0;
       this.tick();
       this.timer = setInterval(() => this.tick(), 1000 / RATE_HZ);
     } else if (!this.held() && this.sending) {
@@ -180,6 +182,11 @@ export class TeleopPanel {
   }
 
   tick() {
+    // The page's own timer can stall (a busy machine, a background tab): the longest gap between
+    // two samples of this stream says so, the vehicle's deadman timeout acts on it.
+    const t = Date.now();
+    if (this.lastTickMs !== null) this.longestTickGapMs = Math.max(this.longestTickGapMs, t - this.lastTickMs);
+    this.lastTickMs = t;
     if (!this.ctx.canPublish()) {
       this.releaseAll();
       return;
@@ -238,7 +245,7 @@ export class TeleopPanel {
 
   // For tests: what the panel is doing; times in ms of the Unix epoch (Date.now()).
   exposed() {
-    return { sending: this.sending, sent: this.sent, streamStartedMs: this.streamStartedMs ?? null, releasedMs: this.releasedMs ?? null, last: this.last ?? null };
+    return { sending: this.sending, sent: this.sent, streamStartedMs: this.streamStartedMs ?? null, releasedMs: this.releasedMs ?? null, longestTickGapMs: this.longestTickGapMs ?? null, last: this.last ?? null };
   }
 
   onPublishState(can) {
