@@ -56,7 +56,7 @@ TEST(ControlNodes, CalibrationShiftsDepthByTheZeroPressure) {
         depth.write(p);
         last = last_of(nav);
       });
-  ASSERT_TRUE(run.run(5.2));
+  ASSERT_TRUE(run.run(5.2, test::LockstepRun::After::kKeep));
 
   ASSERT_TRUE(before.has_value());
   EXPECT_NEAR(before->depth_m(), 2.0 - 0.06767, 0.01);  // Table 1 depth bias removed
@@ -75,7 +75,15 @@ TEST(ControlNodes, CalibrationShiftsDepthByTheZeroPressure) {
   Participant late(kDomain, "late");
   auto cal = late.reader(topics::kNavCalibration, 4);
   std::optional<nav::Calibration> got;
-  test::eventually([&] { return (got = last_of(cal)).has_value(); }, 5s);
+  // In lockstep the latched writer keeps its whole history (keep all): the late joiner gets the
+  // calibration at the start, then the one in force, in order; the newest is what counts.
+  test::eventually(
+      [&] {
+        if (auto c = last_of(cal)) got = c;
+        return got && std::abs(got->zero_depth_pressure_bar() - p2m) < 1e-9;
+      },
+      5s);
+  run.stop();
   ASSERT_TRUE(got.has_value());
   EXPECT_NEAR(got->zero_depth_pressure_bar(), p2m, 1e-9);
 }

@@ -71,9 +71,11 @@ class LockstepRun {
   }
 
   // Runs the scenario's components and the probe for duration_s of scenario time; success, or
-  // why the run failed. The components stay up, their steps over, until stop() (or the end of
-  // the test): what they latched can still be read by a participant of the test's own.
-  ::testing::AssertionResult run(double duration_s) {
+  // why the run failed. Then every component is stopped, unless After::kKeep: they stay up, their
+  // steps over, so that what they latched can still be read by a participant of the test's own;
+  // the test then calls stop() itself before its handles go.
+  enum class After { kStop, kKeep };
+  ::testing::AssertionResult run(double duration_s, After after = After::kStop) {
     ComponentHost::Instances instances = instantiate(*scenario_, builtin_registry());
     HostOptions options{std::stoi(domain()), Network::kLocal, heartbeat_period_s_};
     options.clock.mode = ClockOptions::Mode::kLockstep;
@@ -85,13 +87,19 @@ class LockstepRun {
       instances.emplace_back(&probe_config_, std::move(probe_));
     }
     host_ = std::make_unique<ComponentHost>(std::move(instances), options);
+    stopped_ = false;
     host_->start();
     if (host_->failed()) return ::testing::AssertionFailure() << "the run did not start: " << host_->reason();
     const bool finished = eventually([&] { return host_->finished(); }, std::chrono::seconds(300), std::chrono::milliseconds(2));
     const bool failed = host_->failed();
     const std::string why = host_->reason();
     const std::int64_t reached_ns = host_->scenario_ns();
-    if (!finished || failed) stop();
+    // The run is over: every component torn down (one at a time, the host's teardown lock) and
+    // the probe's endpoints released before the test goes on. Otherwise the test's own handles
+    // (a Reader the probe made) would delete their DDS entities at the end of the test body while
+    // the host still deleted the components' participants: Fast DDS 2.9 crashed there, in the
+    // intra-process discovery of a reader being removed (1 run in about 40 of control_node_test).
+    if (after == After::kStop || !finished || failed) stop();
     if (!finished) return ::testing::AssertionFailure() << "the run did not finish in 300 s of wall time";
     if (failed) return ::testing::AssertionFailure() << "the run failed: " << why;
     if (reached_ns < s_to_ns(duration_s)) {
