@@ -5,6 +5,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "commands.h"
@@ -55,10 +56,12 @@ Action add_fault(CLI::App& app) {
     BusOptions bus;
   };
   auto o = std::make_shared<Options>();
-  app.add_option("device", o->device, "the device: a state sensor (compass1, depth, ...), leak or thrusters")->required();
+  app.add_option("device", o->device,
+                 "the device: a state sensor (compass1, depth, ...), leak, thrusters, or a lab's site (its link)")
+      ->required();
   app.add_option("kind", o->kind,
                  "off, stuck, bias, drift, noise, garbage, delayed, intermittent, wrong (sensors); failed, degraded, "
-                 "stuck (thrusters); or clear")
+                 "stuck (thrusters); lost, delayed (a site's link); or clear")
       ->required();
   app.add_option("value", o->value, "the kind's parameter: offset, rate_per_s, sigma, delay_s, probability, value or gain");
   app.add_option("--for", o->for_s, "how long [s] (default: to the end of the run)")->check(CLI::PositiveNumber);
@@ -69,8 +72,10 @@ Action add_fault(CLI::App& app) {
   app.footer(
       "Reads the run's faults (system/faults), its devices (system/health) and its clock (sim/clock), adds the fault\n"
       "from now (or --at) or, with `clear`, ends the device's faults now, and publishes the new list; the device\n"
-      "applies it to its next reading or command. Every list is recorded with the run. Faults and their\n"
-      "parameters: docs/SAFETY.md. Exit 2: unknown device or kind, a bad parameter, an overlap.");
+      "applies it to its next reading or command. Every list is recorded with the run. In a lab (two sites or\n"
+      "more) a site's name is its link: `devre fault console lost --for 10` drops every sample between the\n"
+      "console site and the others. Faults and their parameters: docs/SAFETY.md. Exit 2: unknown device or\n"
+      "kind, a bad parameter, an overlap.");
   return [o] {
     Participant p(o->bus.resolve_domain(nullptr), "devre-fault", o->bus.resolve_network(nullptr));
     Wakeup wakeup;
@@ -80,18 +85,27 @@ Action add_fault(CLI::App& app) {
     std::optional<system::FaultList> list;
     std::optional<system::Clock> clock;
     std::map<std::string, std::string> kinds;  // running component -> its kind
+    std::set<std::string> sites;               // the lab's sites its heartbeats name
     const auto drain = [&] {
       for (auto& f : faults_in.take()) {
         if (!list || f.header().stamp_ns() > list->header().stamp_ns()) list = std::move(f);
       }
-      for (const auto& h : health_in.take()) kinds[h.header().source_id()] = h.kind();
+      for (const auto& h : health_in.take()) {
+        kinds[h.header().source_id()] = h.kind();
+        if (!h.site().empty()) sites.insert(h.site());
+      }
       for (auto& c : clock_in.take()) clock = std::move(c);
     };
     // Heartbeats come once a second: wait for the device's, or for the whole wait.
     wait_for(wakeup, after(o->wait_s), [&] {
       drain();
-      return list && clock && kinds.count(o->device) > 0;
+      return list && clock && (kinds.count(o->device) > 0 || sites.count(o->device) > 0);
     });
+    // A site's link is a device too (of a lab: two sites or more), unless a device has its name.
+    if (sites.size() >= 2 && sites.count(o->device) > 0 &&
+        (kinds.count(o->device) == 0 || faults::device_of_kind(kinds[o->device]) == faults::Device::kNone)) {
+      kinds[o->device] = faults::kSiteKind;
+    }
     if (!list || !clock) {
       std::cerr << "devre fault: no " << (!list ? topics::kFaults.info.name : topics::kSimClock.info.name) << " within "
                 << o->wait_s << " s (is a scenario with sensors running on domain " << p.domain_id() << "?)\n";
@@ -103,13 +117,17 @@ Action add_fault(CLI::App& app) {
       for (const auto& [name, kind] : kinds) {
         if (faults::device_of_kind(kind) != faults::Device::kNone) devices.push_back(name);
       }
+      if (sites.size() >= 2) {
+        for (const auto& s : sites) devices.push_back(s + " (site)");
+      }
       std::cerr << "devre fault: unknown device '" << o->device << "' (running devices: " << join(devices) << ")\n";
       return 2;
     }
     const faults::Device cls = faults::device_of_kind(kind_of->second);
     if (cls == faults::Device::kNone) {
       std::cerr << "devre fault: '" << o->device << "' (" << kind_of->second
-                << ") has no fault layer: faults act on the state sensors, the leak detector and the thrusters\n";
+                << ") has no fault layer: faults act on the state sensors, the leak detector, the thrusters and a lab "
+                   "site's link\n";
       return 2;
     }
     const std::int64_t now_ns = clock->scenario_time_ns();

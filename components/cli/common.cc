@@ -86,6 +86,7 @@ int run_instances(Scenario& scenario, const std::vector<std::string>& names, dou
   try {
     options.domain_id = bus.resolve_domain(&scenario);
     options.network = bus.resolve_network(&scenario);
+    options.links = LinkFilter::of(scenario);
   } catch (const std::invalid_argument& e) {
     std::cerr << "devre: " << e.what() << '\n';
     return 2;

@@ -28,6 +28,7 @@ add_library(devre_runtime STATIC
   src/host.cc
   src/host_follower.cc
   src/host_lockstep.cc
+  src/links.cc
   src/raw.cc
   src/shm.cc
   src/sources.cc

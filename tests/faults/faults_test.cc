@@ -12,7 +12,8 @@ namespace devre::faults {
 namespace {
 
 const std::map<std::string, std::string> kDevices{
-    {"compass1", "compass"}, {"depth", "depth"}, {"thrusters", "thrusters"}, {"sonar", "sonar"}};
+    {"compass1", "compass"}, {"depth", "depth"}, {"thrusters", "thrusters"}, {"sonar", "sonar"},
+    {"onboard", kSiteKind},  {"console", kSiteKind}};
 
 std::vector<Fault> parse(const std::string& text) {
   return read_faults(ConfigNode::load_string(text, "/s/faults.yaml"), kDevices);
@@ -46,7 +47,7 @@ TEST(FaultsSection, ReadsEachFaultWithItsInterval) {
 
 TEST(FaultsSection, BadFaultsAreRefusedNamingTheLineAndKey) {
   EXPECT_NE(error_of("- {device: compas1, kind: stuck, at_s: 1}\n").find("/s/faults.yaml:1:"), std::string::npos);
-  EXPECT_NE(error_of("- {device: compas1, kind: stuck, at_s: 1}\n").find("unknown device 'compas1' (allowed: compass1, depth, sonar, thrusters)"),
+  EXPECT_NE(error_of("- {device: compas1, kind: stuck, at_s: 1}\n").find("unknown device 'compas1' (allowed: compass1, console, depth, onboard, sonar, thrusters)"),
             std::string::npos);
   EXPECT_NE(error_of("- {device: compass1, kind: frozen, at_s: 1}\n").find("unknown fault kind 'frozen'"), std::string::npos);
   EXPECT_NE(error_of("- {device: compass1, kind: failed, at_s: 1}\n").find("'failed' is not a fault of a sensor's readings"),
@@ -235,6 +236,44 @@ TEST(RunTimeFaults, ANewListKeepsWhatAStuckFaultHoldsAndTheCleanHistory) {
   t.replace({Fault{"thrusters", Kind::kStuck, s_to_ns(2.0), kForever, 0, 0},
              Fault{"thrusters", Kind::kFailed, s_to_ns(3.0), kForever, 0, 1}});
   EXPECT_EQ(t.apply({50.0, 60.0}, s_to_ns(3.0)), (std::vector<double>{10.0, 0.0})) << "the stuck speed kept across lists";
+}
+
+
+TEST(LinkFaults, ASitesLinkIsLostOrDelayedBothWaysByTheSamplesStampAndNothingElse) {
+  const auto f = parse(
+      "- {device: onboard, kind: delayed, delay_s: 0.5, at_s: 10, until_s: 20}\n"
+      "- {device: console, kind: lost, at_s: 30, for_s: 10}\n");
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(describe(f[0]), "onboard delayed delay_s 0.5 from 10 s to 20 s");
+  EXPECT_NE(error_of("- {device: console, kind: stuck, at_s: 1}\n").find("'stuck' is not a fault of a site's link (allowed: delayed, lost)"),
+            std::string::npos);
+  EXPECT_NE(error_of("- {device: console, kind: lost, at_s: 1, delay_s: 2}\n").find("delay_s"), std::string::npos);
+  EXPECT_NE(error_of("- {device: compass1, kind: lost, at_s: 1}\n").find("'lost' is not a fault of a sensor's readings"),
+            std::string::npos);
+  EXPECT_NE(error_of("- {device: console, kind: delayed, delay_s: -1, at_s: 1}\n").find("delay_s"), std::string::npos);
+
+  const LinkFaults links(f);
+  auto at = [](double s) { return s_to_ns(s); };
+  // Within the delayed window, both ways across the onboard site's link, due at stamp + 0.5 s.
+  EXPECT_EQ(links.judge("onboard", "simulator", at(12.0)).due_ns, at(12.5));
+  EXPECT_EQ(links.judge("simulator", "onboard", at(12.0)).due_ns, at(12.5));
+  EXPECT_FALSE(links.judge("simulator", "onboard", at(12.0)).drop);
+  // Outside it, within a site, between two other sites, or from outside the lab: at once.
+  EXPECT_EQ(links.judge("onboard", "simulator", at(9.99)).due_ns, 0);
+  EXPECT_EQ(links.judge("onboard", "simulator", at(20.0)).due_ns, 0) << "until_s is exclusive";
+  EXPECT_EQ(links.judge("onboard", "onboard", at(12.0)).fault, nullptr);
+  EXPECT_EQ(links.judge("simulator", "console", at(12.0)).fault, nullptr);
+  EXPECT_EQ(links.judge("", "onboard", at(12.0)).fault, nullptr);
+  // Lost: dropped both ways, by the stamp.
+  EXPECT_TRUE(links.judge("simulator", "console", at(30.0)).drop);
+  EXPECT_TRUE(links.judge("console", "onboard", at(39.9)).drop);
+  EXPECT_FALSE(links.judge("console", "onboard", at(40.0)).drop);
+  // A sample from onboard to console while both hold: lost wins over delayed.
+  const LinkFaults both({Fault{"onboard", Kind::kDelayed, 0, kForever, 1.0, -1}, Fault{"console", Kind::kLost, 0, kForever, 0, -1}});
+  EXPECT_TRUE(both.judge("onboard", "console", at(1.0)).drop);
+  EXPECT_EQ(both.judge("onboard", "simulator", at(1.0)).due_ns, at(2.0));
+  EXPECT_EQ(refusal(Fault{"console", Kind::kLost, 0, kForever, 0, -1}, Device::kLink), "");
+  EXPECT_NE(refusal(Fault{"console", Kind::kLost, 0, kForever, 0, 2}, Device::kLink).find("thruster"), std::string::npos);
 }
 
 }  // namespace

@@ -28,7 +28,9 @@ const std::map<std::string, std::vector<KindInfo>>& kind_table() {
       {"garbage", {{Kind::kGarbage, Device::kReadings, nullptr, {}}}},
       {"delayed",
        {{Kind::kDelayed, Device::kReadings, "delay_s", {0.0, 3600.0, true}},
-        {Kind::kDelayed, Device::kSwitch, "delay_s", {0.0, 3600.0, true}}}},
+        {Kind::kDelayed, Device::kSwitch, "delay_s", {0.0, 3600.0, true}},
+        {Kind::kDelayed, Device::kLink, "delay_s", {0.0, 3600.0, true}}}},
+      {"lost", {{Kind::kLost, Device::kLink, nullptr, {}}}},
       {"intermittent",
        {{Kind::kIntermittent, Device::kReadings, "probability", {0.0, 1.0, true}},
         {Kind::kIntermittent, Device::kSwitch, "probability", {0.0, 1.0, true}}}},
@@ -46,6 +48,7 @@ const char* device_text(Device d) {
     case Device::kReadings: return "a sensor's readings";
     case Device::kSwitch: return "a switch (the leak detector)";
     case Device::kThrusters: return "the thrusters";
+    case Device::kLink: return "a site's link";
     case Device::kNone: break;
   }
   return "this device";
@@ -75,6 +78,7 @@ const char* to_string(Kind kind) {
     case Kind::kWrong: return "wrong";
     case Kind::kFailed: return "failed";
     case Kind::kDegraded: return "degraded";
+    case Kind::kLost: return "lost";
   }
   return "?";
 }
@@ -85,6 +89,7 @@ Device device_of_kind(const std::string& component_kind) {
   }
   if (component_kind == "leak") return Device::kSwitch;
   if (component_kind == "thrusters") return Device::kThrusters;
+  if (component_kind == kSiteKind) return Device::kLink;
   return Device::kNone;
 }
 
@@ -110,7 +115,7 @@ std::string param_of(Kind kind, Device device) {
 std::string refusal(const Fault& f, Device cls, int thrusters) {
   if (cls == Device::kNone) {
     return "'" + f.device + "' has no fault layer: faults act on the state sensors (compass, speed, depth, bottle), "
-           "the leak detector and the thrusters";
+           "the leak detector, the thrusters and a lab site's link";
   }
   const KindInfo* i = info_of(f.kind, cls);
   if (i == nullptr) {
@@ -159,7 +164,7 @@ std::vector<Fault> read_faults(const ConfigNode& list, const std::map<std::strin
     if (device == Device::kNone) {
       item.fail("device", "'" + f.device + "' (" + dev->second +
                               ") has no fault layer: faults act on the state sensors (compass, speed, depth, "
-                              "bottle), the leak detector and the thrusters");
+                              "bottle), the leak detector, the thrusters and a lab site's link");
     }
     const std::string kind = item.string("kind");
     const auto k = kind_table().find(kind);
@@ -301,6 +306,21 @@ std::vector<double> ThrusterFaults::apply(const std::vector<double>& omega_radps
   if (any) ++altered_;
   else last_clean_ = omega_radps;
   return out;
+}
+
+LinkFaults::Verdict LinkFaults::judge(std::string_view from, std::string_view to, std::int64_t stamp_ns) const {
+  Verdict v;
+  if (from.empty() || to.empty() || from == to) return v;
+  for (const auto& f : faults_) {
+    if ((f.device != from && f.device != to) || !f.active_at(stamp_ns)) continue;
+    v.fault = &f;
+    if (f.kind == Kind::kLost) {
+      v.drop = true;
+      return v;  // lost wins over a delay on the other end
+    }
+    if (f.kind == Kind::kDelayed) v.due_ns = std::max(v.due_ns, stamp_ns + s_to_ns(f.value));
+  }
+  return v;
 }
 
 }  // namespace devre::faults

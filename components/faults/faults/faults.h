@@ -25,7 +25,11 @@
 //   failed         zero speed
 //   degraded       speed x gain (gain in [0, 1])
 //   stuck          the last commanded speed before the fault
-// A fault on a device this layer does not sit on (the sonar, a site's link) is refused with the
+// Kinds on a lab site's link (the device is the site's name, of a scenario with two sites or
+// more; every sample between that site and another, both ways, decided by the sample's stamp):
+//   lost           the sample is never delivered
+//   delayed        the sample is delivered delay_s after its stamp
+// A fault on a device this layer does not sit on (the sonar, the navigation) is refused with the
 // reason, never accepted and ignored.
 
 #include <cstdint>
@@ -34,20 +38,24 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "devre/runtime/config.h"
 
 namespace devre::faults {
 
-enum class Kind { kOff, kStuck, kBias, kDrift, kNoise, kGarbage, kDelayed, kIntermittent, kWrong, kFailed, kDegraded };
+enum class Kind { kOff, kStuck, kBias, kDrift, kNoise, kGarbage, kDelayed, kIntermittent, kWrong, kFailed, kDegraded, kLost };
 const char* to_string(Kind kind);
 
 // What a device's outputs are, for the kinds it takes: readings (numbers), a switch's readings
-// (0 or 1: the leak detector; off, stuck, wrong, delayed, intermittent), the thrusters' commands.
-enum class Device { kReadings, kSwitch, kThrusters, kNone };
+// (0 or 1: the leak detector; off, stuck, wrong, delayed, intermittent), the thrusters' commands,
+// a lab site's link (lost, delayed).
+enum class Device { kReadings, kSwitch, kThrusters, kLink, kNone };
+// The component kind a scenario's sites stand for among its devices (scenario_devices).
+inline constexpr const char* kSiteKind = "site";
 // The device class of a component kind ("compass" -> kReadings, "leak" -> kSwitch, "thrusters"
-// -> kThrusters).
+// -> kThrusters, kSiteKind -> kLink).
 Device device_of_kind(const std::string& component_kind);
 // The kind named `name` ("stuck"), nullopt if none is.
 std::optional<Kind> parse_kind(const std::string& name);
@@ -142,6 +150,27 @@ class ThrusterFaults {
   std::vector<double> last_clean_;
   std::map<std::size_t, std::vector<double>> stuck_;  // what each stuck fault (by index) holds
   std::uint64_t altered_ = 0;
+};
+
+// A lab's links: the faults of its sites' links, each acting on every sample between its site and
+// another one (both ways). Sites are names; "" is outside the lab (a tool such as `devre fault`),
+// whose samples no link fault touches.
+class LinkFaults {
+ public:
+  struct Verdict {
+    bool drop = false;                 // lost
+    std::int64_t due_ns = 0;           // delayed: not delivered before this stamp (0: at once)
+    const Fault* fault = nullptr;      // the fault that decided, nullptr: none
+  };
+  LinkFaults() = default;
+  explicit LinkFaults(std::vector<Fault> faults) : faults_(std::move(faults)) {}
+  bool empty() const { return faults_.empty(); }
+  const std::vector<Fault>& faults() const { return faults_; }
+  // A sample stamped `stamp_ns` (on the faults' clock), written on site `from`, read on site `to`.
+  Verdict judge(std::string_view from, std::string_view to, std::int64_t stamp_ns) const;
+
+ private:
+  std::vector<Fault> faults_;
 };
 
 }  // namespace devre::faults

@@ -231,6 +231,7 @@ Reader<RawSample> Participant::raw_reader(const TopicInfo& info, std::size_t cap
   auto* t = topic(info, eprosima::fastdds::dds::TypeSupport(new RawPubSubType(std::string(info.type_name))));
   auto inbox = std::make_unique<detail::Inbox<RawSample>>(std::string(info.name), capacity, counters_, wakeup);
   if (lockstep_) inbox->set_tick_clock(clock_);
+  if (links_) inbox->set_links(links_.get(), site_, clock_);
   auto* r = subscriber_->create_datareader(t, reader_qos(info, best_effort), inbox.get(),
                                            eprosima::fastdds::dds::StatusMask::all());
   if (r == nullptr) throw BusError("cannot create raw reader for " + std::string(info.name));

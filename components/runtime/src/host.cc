@@ -42,6 +42,21 @@ ComponentHost::~ComponentHost() {
 }
 
 void ComponentHost::start() {
+  if (options_.links) {
+    // One reader of the run's faults per process, for the links of every component it hosts.
+    try {
+      links_bus_ = std::make_unique<Participant>(options_.domain_id, "links@" + options_.clock.site, participant_network(),
+                                                 clock_.get());
+      const auto& info = topics::kFaults.info;
+      auto* t = links_bus_->topic(info, eprosima::fastdds::dds::TypeSupport(new system::FaultListPubSubType()));
+      if (links_bus_->subscriber()->create_datareader(t, links_bus_->reader_qos(info), options_.links.get(),
+                                                      eprosima::fastdds::dds::StatusMask::data_available()) == nullptr) {
+        throw BusError("cannot create the reader of " + std::string(info.name));
+      }
+    } catch (const std::exception& e) {
+      spdlog::error("links: {}: run-time link faults will not be followed", e.what());
+    }
+  }
   for (auto& slot : slots_) {
     Slot* s = slot.get();
     s->thread = std::thread([this, s] { run(*s); });
@@ -138,6 +153,9 @@ void publish_health(Writer<system::Health>* writer, const ComponentConfig& confi
   }
   h.skipped_s(ns_to_s(book.skipped_ns()));
   h.links(book.links());
+  h.site(bus.site());
+  h.link_dropped(bus.counters().link_dropped.load());
+  h.link_delayed(bus.counters().link_delayed.load());
   writer->write(h);
 }
 
@@ -154,6 +172,7 @@ void ComponentHost::run(Slot& slot) {
   const bool lockstep = lockstep_clock_ != nullptr;
   try {
     slot.bus = std::make_unique<Participant>(options_.domain_id, config.name, participant_network(), clock_.get());
+    if (options_.links) slot.bus->set_links(options_.links, std::string(options_.links->site_of(config.name)));
     if (lockstep) {
       slot.bus->enable_lockstep(in_process_);
       slot.bus->set_marks(&marks_);

@@ -175,6 +175,11 @@ void Scenario::load_deploy(const ConfigNode& deploy) {
     node.allow_keys({"host", "components"});
     Site site;
     site.name = site_name;
+    if (const ComponentConfig* same = instance(site_name);
+        same != nullptr && (same->role == Role::kSensor || same->role == Role::kActuator)) {
+      deploy.child("sites").fail(site_name, "site '" + site_name + "' has the name of a device: a fault on '" + site_name +
+                                                "' would mean either (rename the site)");
+    }
     site.host = node.string("host");
     if (site.host.empty()) node.fail("host", "must not be empty");
     const ConfigNode list = node.child("components");

@@ -41,6 +41,7 @@ Reader<T> Participant::reader(const Topic<T, P>& topic_decl, std::size_t capacit
   // In lockstep nothing may be dropped while a tick's samples wait to be taken.
   if (lockstep_) capacity = std::max<std::size_t>(capacity, 1 << 16);
   auto inbox = std::make_unique<detail::Inbox<T>>(std::string(topic_decl.info.name), capacity, counters_, wakeup);
+  if (links_) inbox->set_links(links_.get(), site_, clock_);
   auto* r = subscriber_->create_datareader(t, reader_qos(topic_decl.info), inbox.get(),
                                            eprosima::fastdds::dds::StatusMask::all());
   if (r == nullptr) {

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "devre/runtime/component.h"
+#include "devre/runtime/links.h"
 #include "devre/runtime/scenario.h"
 
 namespace devre {
@@ -47,6 +48,8 @@ struct HostOptions {
   Network network = Network::kLocal;
   double heartbeat_period_s = 1.0;
   ClockOptions clock{};
+  // A lab scenario's sites and their link faults (LinkFilter::of); nullptr: no links.
+  std::shared_ptr<LinkFilter> links;
 };
 
 class ComponentHost {
@@ -114,6 +117,7 @@ class ComponentHost {
 
   HostOptions options_;
   std::unique_ptr<Clock> clock_;
+  std::unique_ptr<Participant> links_bus_;  // follows system/faults for options_.links
   LockstepClock* lockstep_clock_ = nullptr;
   bool in_process_ = false;  // lockstep: every participant of the run is in this process
   std::vector<std::unique_ptr<Slot>> slots_;

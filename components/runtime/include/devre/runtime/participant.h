@@ -54,6 +54,8 @@ struct BusCounters {
   std::atomic<std::uint64_t> deadline_missed{0};
   std::atomic<std::uint64_t> inbox_overflow{0};
   std::atomic<std::uint64_t> rejected{0};
+  std::atomic<std::uint64_t> link_dropped{0};  // lost on a faulted link of a lab (links.h)
+  std::atomic<std::uint64_t> link_delayed{0};  // held by a delayed link
 };
 
 // Lockstep marks: per topic, per writer (header.source_id), the sequence number of the last
@@ -109,6 +111,7 @@ template <typename T>
 class Writer;
 template <typename T>
 class Reader;
+class LinkFilter;
 
 // What a writer puts in the header of each sample it writes.
 struct WriterIdentity {
@@ -158,6 +161,16 @@ class Participant {
   // Finds or creates the DDS topic for `info`, registering `type` on first use. Throws BusError
   // when its type is already registered the other way (raw / typed) by this participant.
   eprosima::fastdds::dds::Topic* topic(const TopicInfo& info, eprosima::fastdds::dds::TypeSupport type);
+
+  // --- a lab's links ---
+  // This participant's component is hosted on `site` of the run's sites, whose links `links`
+  // knows (faults on them drop or delay what its readers get); call before creating readers.
+  void set_links(std::shared_ptr<LinkFilter> links, std::string site) {
+    links_ = std::move(links);
+    site_ = std::move(site);
+  }
+  LinkFilter* links() const { return links_.get(); }
+  const std::string& site() const { return site_; }
 
   // --- validation ---
   // Where rejected samples are reported (the host's health book); without one they are counted
@@ -225,6 +238,8 @@ class Participant {
   std::map<std::string, bool, std::less<>> type_raw_;  // type name -> registered raw
   BusCounters counters_;
   RejectSink reject_sink_;
+  std::shared_ptr<LinkFilter> links_;
+  std::string site_;
   std::int64_t stamp_tolerance_ns_ = 500'000'000;
   bool lockstep_ = false;
   bool lockstep_in_process_ = false;

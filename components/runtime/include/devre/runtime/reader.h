@@ -2,6 +2,9 @@
 // A typed reader and its inbox (bus.h has the whole picture): the middleware's thread only moves
 // samples into the inbox; take() hands the component the valid ones.
 
+#include <limits>
+
+#include "devre/runtime/links.h"
 #include "devre/runtime/participant.h"
 
 namespace devre {
@@ -20,6 +23,14 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
   Inbox(std::string topic, std::size_t capacity, BusCounters& counters, Wakeup* wakeup)
       : topic_(std::move(topic)), capacity_(capacity), counters_(counters), wakeup_(wakeup) {}
 
+  // A reader on site `site` of a lab: each sample crossing a faulted link is dropped or held
+  // (links.h); `clock` is the participant's (its epoch places the faults' scenario times).
+  void set_links(LinkFilter* links, std::string site, const Clock* clock) {
+    links_ = links;
+    site_ = std::move(site);
+    links_clock_ = clock;
+  }
+
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
@@ -27,7 +38,28 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       std::lock_guard<std::mutex> lock(mutex_);
+      std::int64_t due_ns = kAtOnce;
+      if constexpr (HasHeader<T>::value) {
+        if (links_ != nullptr) {
+          const auto& h = sample.header();
+          const auto verdict = links_->judge(topic_, h.source_id(), site_, h.stamp_ns(), links_clock_->epoch_ns());
+          if (verdict.drop) {
+            // Lost on the link, yet arrived as far as the lockstep is concerned: nobody waits for it.
+            auto& top = max_seq_[h.source_id()];
+            top = std::max<std::uint64_t>(top, h.seq());
+            counters_.link_dropped.fetch_add(1, std::memory_order_relaxed);
+            any = true;
+            continue;
+          }
+          if (verdict.due_ns != 0) {
+            due_ns = verdict.due_ns;
+            ++held_;
+            counters_.link_delayed.fetch_add(1, std::memory_order_relaxed);
+          }
+        }
+      }
       if (queue_.size() >= capacity_) {
+        if (queue_.front().due_ns != kAtOnce) --held_;
         queue_.pop_front();
         counters_.inbox_overflow.fetch_add(1, std::memory_order_relaxed);
       }
@@ -40,7 +72,7 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
         auto& top = max_seq_[sample.header().source_id()];
         top = std::max<std::uint64_t>(top, sample.header().seq());
       }
-      queue_.push_back(std::move(sample));
+      queue_.push_back({std::move(sample), due_ns});
       ++received_;
       any = true;
     }
@@ -71,27 +103,37 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
 
   // Everything received, or with `marks` only what the marks cover (samples of writers the marks
   // do not name are handed over at once), oldest first; typed samples in (stamp, source, seq)
-  // order, so that samples from several writers come in the same order on every run.
-  std::vector<T> take_all(const Marks* marks) {
+  // order, so that samples from several writers come in the same order on every run. A sample a
+  // delayed link holds waits until `now_ns` reaches its due time.
+  std::vector<T> take_all(const Marks* marks, std::int64_t now_ns) {
     std::vector<T> out;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (marks == nullptr || !HasHeader<T>::value) {
-        out.assign(std::make_move_iterator(queue_.begin()), std::make_move_iterator(queue_.end()));
+      const std::map<std::string, std::uint64_t, std::less<>>* topic_marks = nullptr;
+      if (marks != nullptr && HasHeader<T>::value) {
+        const auto it = marks->find(topic_);
+        if (it != marks->end()) topic_marks = &it->second;
+      }
+      if (topic_marks == nullptr && held_ == 0) {
+        out.reserve(queue_.size());
+        for (auto& entry : queue_) out.push_back(std::move(entry.sample));
         queue_.clear();
-      } else if constexpr (HasHeader<T>::value) {
-        const auto topic_marks = marks->find(topic_);
-        std::deque<T> keep;
-        for (auto& sample : queue_) {
-          bool later = false;
-          if (topic_marks != marks->end()) {
-            const auto m = topic_marks->second.find(sample.header().source_id());
-            later = m != topic_marks->second.end() && sample.header().seq() > m->second;
+      } else {
+        std::deque<Entry> keep;
+        for (auto& entry : queue_) {
+          bool later = entry.due_ns > now_ns;
+          if constexpr (HasHeader<T>::value) {
+            if (!later && topic_marks != nullptr) {
+              const auto m = topic_marks->find(entry.sample.header().source_id());
+              later = m != topic_marks->end() && entry.sample.header().seq() > m->second;
+            }
           }
-          if (later) keep.push_back(std::move(sample));
-          else out.push_back(std::move(sample));
+          if (later) keep.push_back(std::move(entry));
+          else out.push_back(std::move(entry.sample));
         }
         queue_.swap(keep);
+        held_ = static_cast<std::size_t>(
+            std::count_if(queue_.begin(), queue_.end(), [](const Entry& e) { return e.due_ns != kAtOnce; }));
       }
     }
     if constexpr (HasHeader<T>::value) {
@@ -154,8 +196,17 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
   Wakeup* wakeup_;
   mutable std::mutex mutex_;
   std::condition_variable arrived_;
-  std::deque<T> queue_;
+  static constexpr std::int64_t kAtOnce = std::numeric_limits<std::int64_t>::min();
+  struct Entry {
+    T sample;
+    std::int64_t due_ns;  // kAtOnce, or held by a delayed link until then
+  };
+  std::deque<Entry> queue_;
+  std::size_t held_ = 0;  // entries a delayed link holds (the rest go at once)
   const Clock* tick_clock_ = nullptr;
+  LinkFilter* links_ = nullptr;
+  std::string site_;
+  const Clock* links_clock_ = nullptr;
   std::map<std::string, std::uint64_t, std::less<>> max_seq_;  // per writer (source_id)
   std::uint64_t received_ = 0;
   std::atomic<std::size_t> matched_{0};
@@ -191,7 +242,7 @@ class Reader {
   // Valid samples received since the last take(), oldest first (in lockstep: those written
   // before the tick being stepped). Invalid ones are reported to the participant's reject sink.
   std::vector<T> take() {
-    std::vector<T> samples = inbox_->take_all(participant_->marks());
+    std::vector<T> samples = inbox_->take_all(participant_->marks(), participant_->clock().now_ns());
     if (samples.empty()) return samples;
     participant_->counters().samples_in.fetch_add(samples.size(), std::memory_order_relaxed);
     // Raw samples are handed over as they came (the recorder keeps even what others reject).

@@ -8,11 +8,16 @@
 
 namespace devre::faults {
 
-// Instance name -> component kind, of the scenario's sensors and actuators.
+// Instance name -> component kind, of the scenario's sensors and actuators; and, in a scenario
+// of two sites or more, each site's name -> kSiteKind (its link). A site may not share a device's
+// name (the scenario refuses it).
 inline std::map<std::string, std::string> scenario_devices(const Scenario& scenario) {
   std::map<std::string, std::string> devices;
   for (const auto& c : scenario.instances()) {
     if (c.role == Role::kSensor || c.role == Role::kActuator) devices[c.name] = c.kind;
+  }
+  if (scenario.sites().size() >= 2) {
+    for (const auto& s : scenario.sites()) devices.emplace(s.name, kSiteKind);
   }
   return devices;
 }
