@@ -1,6 +1,10 @@
 # Test suite. Each test executable is one CTest test and runs its cases one after another; tests
 # that open DDS participants get a domain id of their own (DEVRE_TEST_DOMAIN), so `ctest -j2`
-# never mixes their traffic.
+# never mixes their traffic. The long real-time tests whose figures are bounds on the wall clock
+# (real_mode_test, hybrid_test, crash_restart_test, console_test) hold one RESOURCE_LOCK,
+# devre_realtime: on two cores, two of them at once starved each other (a sensor swap's gap of
+# 195 ms against its 150, a page's teleop stream silent past the deadman timeout); each still
+# runs beside the lockstep tests, which do not care how fast they go.
 find_package(GTest REQUIRED)
 
 # devre_add_test(NAME DOMAIN id SOURCES ... LIBS ...)
