@@ -10,5 +10,6 @@ set -euo pipefail
 usage() { sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; }
 case "${1:-}" in -h|--help) usage; exit 0 ;; esac
 if [ $# -lt 2 ] || [ $# -gt 3 ]; then usage >&2; exit 2; fi
-command -v fastdds >/dev/null || { echo "run-discovery: fastdds not found (apt install fastdds-tools)" >&2; exit 1; }
-exec fastdds discovery -i "$1" -l "$2" -p "${3:-11811}"
+command -v fast-discovery-server >/dev/null || { echo "run-discovery: fast-discovery-server not found (apt install fastdds-tools)" >&2; exit 1; }
+# The server itself (what `fastdds discovery` starts), so that stopping this process stops it.
+exec fast-discovery-server -i "$1" -l "$2" -p "${3:-11811}"

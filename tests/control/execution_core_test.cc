@@ -43,11 +43,10 @@ class MissionFile : public ::testing::Test {
 };
 
 TEST_F(MissionFile, TheDockMissionIsThePapersWaypointsWithTheirBehaviours) {
-  const Mission m = load_mission(kSource / "scenarios/missions/dock.yaml",
-                                 {std::map<std::string, std::string>{{"goto", "go_to_point"}, {"depth", "keep_depth"},
-                                                                     {"wall", "follow_wall"}, {"avoid", "avoid_obstacle"},
-                                                                     {"up", "surface"}},
-                                  {}});
+  MissionChecks checks;
+  checks.known_behaviors = std::map<std::string, std::string>{
+      {"goto", "go_to_point"}, {"depth", "keep_depth"}, {"wall", "follow_wall"}, {"avoid", "avoid_obstacle"}, {"up", "surface"}};
+  const Mission m = load_mission(kSource / "scenarios/missions/dock.yaml", checks);
   ASSERT_EQ(m.tasks.size(), 4u);
   EXPECT_EQ(m.start, "approach");
   EXPECT_EQ(m.tasks[0].kind, TaskKind::kGoto);

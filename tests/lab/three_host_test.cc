@@ -112,11 +112,13 @@ class Lab {
         std::move(env));
   }
 
-  // A Fast DDS discovery server (fastdds-tools) in `site`'s host.
+  // A Fast DDS discovery server (fastdds-tools) in `site`'s host: its binary itself, not the
+  // `fastdds discovery` wrapper, a Python script whose server child outlived the wrapper's kill
+  // (three servers left running after every run of this test).
   std::unique_ptr<test::Process> discovery_server(const std::string& site, int id, const std::string& address) {
-    return std::make_unique<test::Process>(std::vector<std::string>{"/usr/sbin/ip", "netns", "exec", ns(site), "fastdds",
-                                                                    "discovery", "-i", std::to_string(id), "-l", address,
-                                                                    "-p", "11811"});
+    return std::make_unique<test::Process>(std::vector<std::string>{"/usr/sbin/ip", "netns", "exec", ns(site),
+                                                                    "/usr/bin/fast-discovery-server", "-i",
+                                                                    std::to_string(id), "-l", address, "-p", "11811"});
   }
 
   std::string ns(const std::string& site) const { return prefix_ + "-" + site; }
@@ -214,7 +216,7 @@ TEST(ThreeHosts, LockstepExperimentOneGivesTheOneProcessResult) {
 TEST(ThreeHosts, WithoutMulticastThroughADiscoveryServerAndItsBackup) {
   Lab lab;
   if (const auto why = lab.up(/*multicast=*/false); !why.empty()) GTEST_SKIP() << "three-host lab: " << why;
-  if (test::run({"/usr/bin/fastdds", "discovery", "-h"}).exit_code != 0) GTEST_SKIP() << "fastdds-tools missing";
+  if (!std::filesystem::exists("/usr/bin/fast-discovery-server")) GTEST_SKIP() << "fastdds-tools missing";
   const std::vector<std::string> env{"ROS_DISCOVERY_SERVER=10.213.0.2:11811;10.213.0.3:11811"};
   const std::string here = lockstep_here();
   ASSERT_GT(here.size(), 20000u);
@@ -402,7 +404,7 @@ TEST(ThreeHosts, ACutSurfaceLinkAndAKilledOnboardComputer) {
 TEST(ThreeHosts, ACutSurfaceLinkAndAKilledOnboardComputerThroughADiscoveryServer) {
   Lab lab;
   if (const auto why = lab.up(/*multicast=*/false); !why.empty()) GTEST_SKIP() << "three-host lab: " << why;
-  if (test::run({"/usr/bin/fastdds", "discovery", "-h"}).exit_code != 0) GTEST_SKIP() << "fastdds-tools missing";
+  if (!std::filesystem::exists("/usr/bin/fast-discovery-server")) GTEST_SKIP() << "fastdds-tools missing";
   auto server = lab.discovery_server("simulator", 0, "10.213.0.2");
   std::this_thread::sleep_for(1s);
   ASSERT_TRUE(server->running()) << server->err();

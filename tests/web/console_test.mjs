@@ -492,6 +492,19 @@ try {
     if (!(await eventually(() => since(T.behaviorStatus, 0).length > 0, 5000))) {
       throw new Error("no control/behavior_status within 5 s of subscribing: the bus client's subscriptions are not known to be in force");
     }
+    // The behaviour forms follow the contract the bridge serves (devre/behaviors.h): go_to_point's
+    // card has exactly that kind's parameters and those every kind takes, with their defaults.
+    {
+      const contract = scenario.behaviors;
+      const want = { ...contract.kinds.go_to_point, ...contract.common };
+      const shown = await page.$$eval("[data-testid^=behavior-goto-param-]", (inputs) =>
+        Object.fromEntries(inputs.map((i) => [i.dataset.testid.replace("behavior-goto-param-", ""), i.placeholder])));
+      const keysOk = JSON.stringify(Object.keys(shown).sort()) === JSON.stringify(Object.keys(want).sort());
+      const defaultsOk = Object.entries(want).every(([k, d]) => (d === null ? shown[k] === "unset" : shown[k] === String(d)));
+      check(keysOk && defaultsOk && want.radius_m === 1 && shown.radius_m === "1",
+        "behaviours: a card's parameters and defaults are the contract's (api/scenario behaviors)",
+        `go_to_point on the page ${JSON.stringify(shown)}; the contract ${JSON.stringify(want)}`);
+    }
     await page.locator("[data-testid=behavior-depth-enabled]").check();
     await page.locator("[data-testid=behavior-depth-param-depth_m]").fill("1.5");
     const tSend = Date.now();

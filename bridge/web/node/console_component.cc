@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <random>
 
+#include "devre/behaviors.h"
 #include "devre/runtime/scenario.h"
 #include "world/world_file.h"
 
@@ -145,6 +146,17 @@ void ConsoleComponent::configure(const ComponentConfig& config) {
   json scenario = {{"name", ""}, {"description", ""}, {"mode", ""}, {"lockstep", false},
                    {"instances", json::array()}, {"reactive", nullptr}, {"world", nullptr}};
   world_bytes_.clear();
+  // The mission-to-behaviour contract (devre/behaviors.h), for the page's behaviour forms: each
+  // kind's parameters with their defaults (null: none), those every kind takes, each key's unit.
+  json contract = {{"kinds", json::object()}, {"common", json::object()}, {"params", json::object()}};
+  for (const auto& [kind, spec] : behaviors::kinds()) {
+    json params = json::object();
+    for (const auto& [key, def] : spec.params) params[key] = def && std::isfinite(*def) ? json(*def) : json(nullptr);
+    contract["kinds"][kind] = params;
+  }
+  for (const auto& [key, def] : behaviors::common_params()) contract["common"][key] = def;
+  for (const auto& [key, p] : behaviors::params()) contract["params"][key] = {{"unit", p.unit}, {"meaning", p.meaning}};
+  scenario["behaviors"] = contract;
   if (const Scenario* sc = config.scenario) {
     scenario["name"] = sc->name();
     scenario["description"] = sc->description();

@@ -72,4 +72,9 @@ const std::map<std::string, KindSpec, std::less<>>& kinds() {
   return table;
 }
 
+const std::map<std::string, double, std::less<>>& common_params() {
+  static const std::map<std::string, double, std::less<>> common{{key::kTimeout, 0.0}};
+  return common;
+}
+
 }  // namespace devre::behaviors

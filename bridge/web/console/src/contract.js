@@ -56,21 +56,9 @@ export const SENSOR_READOUTS = {
   },
 };
 
-// The parameters of each behaviour kind with their defaults (components/control/reactive/
-// reactive/behaviors.h); null = no default. The scenario's values come first; these let the
-// operator set the others.
-export const BEHAVIOR_KIND_PARAMS = {
-  keep_heading: { heading_deg: null },
-  keep_depth: { depth_m: null, tolerance_m: 0.3 },
-  go_to_point: { x_m: null, y_m: null, depth_m: null, speed_mps: 1.0, radius_m: 1.0 },
-  surface: { tolerance_m: 0.2, floating_depth_m: 0 },
-  avoid_obstacle: { distance_m: 3.0 },
-  follow_wall: { standoff_m: 3.0, side: 1, speed_mps: 0.8, window_s: 3.0, acquire_m: null },
-  teleop: {},
-};
-// keys of a behaviour's scenario section that are not parameters
-export const BEHAVIOR_NON_PARAMS = new Set(["kind", "rules", "priority", "dominant", "enabled"]);
-export const COMMON_BEHAVIOR_PARAMS = { timeout_s: 0 };
+// The behaviour kinds' parameters and their defaults are the contract's (devre/behaviors.h),
+// served by the bridge in /api/scenario as `behaviors`: {kinds: {kind: {key: default or null}},
+// common: {key: default}, params: {key: {unit, meaning}}}.
 
 // header.stamp_ns seconds of a sample, or null.
 export const stampS = (s) => (Number.isFinite(s?.header?.stamp_ns) ? s.header.stamp_ns / 1e9 : null);

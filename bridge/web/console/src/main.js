@@ -1,7 +1,7 @@
 // DEVRE operator console: wires the connection to the store, the views and the panels, runs the
 // render loop and exposes window.devre for tests and tools.
 //
-//   GET api/scenario   the scenario (instances, reactive section, world, publish)
+//   GET api/scenario   the scenario (instances, reactive section, behaviour contract, world, publish)
 //   GET api/world      the world's depths (world.js)
 //   WS  /              Foxglove WebSocket protocol v1 (connection.js); ?token= passed on
 //

@@ -78,8 +78,8 @@ const char* to_string(Event event) {
   return "?";
 }
 
-const Task* Mission::find(const std::string& id) const {
-  const auto it = std::find_if(tasks.begin(), tasks.end(), [&](const Task& t) { return t.id == id; });
+const Task* Mission::find(const std::string& task_id) const {
+  const auto it = std::find_if(tasks.begin(), tasks.end(), [&](const Task& t) { return t.id == task_id; });
   return it == tasks.end() ? nullptr : &*it;
 }
 

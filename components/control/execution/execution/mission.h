@@ -83,7 +83,7 @@ struct Mission {
   std::set<Event> fail_on{Event::kSensorStale, Event::kBottleLow};
   unsigned revision = 0;
   std::string depth_behavior = "depth", surface_behavior = "up";  // for pause (hold) and abort
-  const Task* find(const std::string& id) const;
+  const Task* find(const std::string& task_id) const;
 };
 
 // Reads a mission file. `known_behaviors`, when given, are the reactive layer's behaviour

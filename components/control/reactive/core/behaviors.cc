@@ -23,14 +23,15 @@ BehaviorConfig read_behavior(const std::string& name, const ConfigNode& s, const
     s.fail(s.has("kind") ? "kind" : "", "unknown behaviour kind '" + c.kind + "' (allowed: " + join(kind_names) + ")");
   }
   const KindSpec& spec = behavior_kinds().at(c.kind);
-  std::vector<std::string> keys{"kind", "rules", "priority", "dominant", "enabled", "timeout_s"};
+  std::vector<std::string> keys{"kind", "rules", "priority", "dominant", "enabled"};
+  for (const auto& [p, def] : behaviors::common_params()) keys.push_back(p);
   for (const auto& [p, def] : spec.params) keys.push_back(p);
   s.allow_keys(keys);
   c.rules = rules_dir / s.string_or("rules", c.kind + ".fll");
   c.priority = s.number_or("priority", 1.0, Range::positive());
   c.dominant = s.boolean_or("dominant", false);
   c.enabled = s.boolean_or("enabled", true);
-  c.params[behaviors::key::kTimeout] = s.number_or(behaviors::key::kTimeout, 0.0, range_of(behaviors::key::kTimeout));
+  for (const auto& [p, def] : behaviors::common_params()) c.params[p] = s.number_or(p, def, range_of(p));
   for (const auto& [p, def] : spec.params) {
     if (p == "side") {  // port | starboard in a file; -1 | 1 in a command
       c.params[p] = s.choice_or("side", "starboard", {"port", "starboard"}) == "port" ? -1.0 : 1.0;

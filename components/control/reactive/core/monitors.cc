@@ -1,14 +1,18 @@
 #include "reactive/monitors.h"
 
+#include <cstdarg>
 #include <cstdio>
 
 namespace devre::reactive_core {
 namespace {
 
-template <typename... Args>
-std::string format(const char* f, Args... args) {
+// One line of figures; the format is a literal at every call (checked through the attribute).
+__attribute__((format(printf, 1, 2))) std::string format(const char* f, ...) {
   char buf[160];
-  std::snprintf(buf, sizeof buf, f, args...);
+  va_list args;
+  va_start(args, f);
+  std::vsnprintf(buf, sizeof buf, f, args);
+  va_end(args);
   return buf;
 }
 

@@ -3,8 +3,8 @@
 // and range, and every behaviour kind's parameters with their defaults and the inputs it feeds
 // its rules. Declared once here and used by the mission loader (execution/mission.h), the
 // executor, the deliberative layer, the reactive layer's behaviours (reactive/behaviors.h), the
-// validated read of control/behaviors (devre/runtime/validate.h) and `devre check`; the console
-// and docs/CONTROL.md list the same table (`devre behaviors`).
+// validated read of control/behaviors (devre/runtime/validate.h), `devre check` and the console
+// (the web bridge serves it in /api/scenario); docs/CONTROL.md lists the same table (`devre behaviors`).
 //
 // A parameter's key means one quantity in one frame everywhere: depth_m is an absolute depth
 // below the surface (never a change of depth), heading_deg a heading from north, x_m / y_m a
@@ -72,5 +72,7 @@ struct KindSpec {
 
 // Every behaviour kind, by name.
 const std::map<std::string, KindSpec, std::less<>>& kinds();
+// The parameters every kind takes besides its own, with their defaults (timeout_s: 0, never).
+const std::map<std::string, double, std::less<>>& common_params();
 
 }  // namespace devre::behaviors

@@ -4,7 +4,7 @@
 // control/behavior_status, mission/status and the plan.
 
 import { el, fmt, logLine, setText } from "../util.js";
-import { BEHAVIOR_KIND_PARAMS, BEHAVIOR_NON_PARAMS, COMMON_BEHAVIOR_PARAMS, TOPICS } from "../contract.js";
+import { TOPICS } from "../contract.js";
 import { zeroHeader } from "../codec.js";
 
 const TASK_ID = "console"; // task_id of the console's behaviour commands
@@ -102,6 +102,7 @@ export class CommandsPanel {
   }
 
   onScenario(scenario) {
+    if (scenario?.behaviors) this.contract = scenario.behaviors;
     const section = scenario?.reactive?.behaviors;
     if (section && typeof section === "object") {
       for (const [name, config] of Object.entries(section)) this.addBehavior(name, config || {});
@@ -118,10 +119,13 @@ export class CommandsPanel {
     );
     const params = new Map();
     const keys = new Map(); // key -> [scenario value, default]
+    // The contract's parameters (devre/behaviors.h, from /api/scenario): a key of the section that
+    // no behaviour takes (kind, rules, priority, ...) is not a parameter.
+    const contract = this.contract ?? { kinds: {}, common: {}, params: {} };
     for (const [key, value] of Object.entries(config)) {
-      if (!BEHAVIOR_NON_PARAMS.has(key)) keys.set(key, [paramNumber(key, value), null]);
+      if (key in contract.params) keys.set(key, [paramNumber(key, value), null]);
     }
-    for (const [key, def] of Object.entries({ ...(BEHAVIOR_KIND_PARAMS[kind] || {}), ...COMMON_BEHAVIOR_PARAMS })) {
+    for (const [key, def] of Object.entries({ ...(contract.kinds[kind] || {}), ...contract.common })) {
       if (!keys.has(key)) keys.set(key, [NaN, def]);
       else keys.get(key)[1] = def;
     }
@@ -133,7 +137,9 @@ export class CommandsPanel {
           step: "any",
           value: Number.isFinite(value) ? String(value) : "",
           placeholder: def === null || def === undefined ? "unset" : String(def),
-          title: key === "side" ? "1 starboard, -1 port" : def === null ? "no default" : `default ${def}`,
+          title:
+            `${contract.params[key]?.meaning ?? key}${contract.params[key]?.unit ? ` [${contract.params[key].unit}]` : ""}` +
+            (key === "side" ? "; 1 starboard, -1 port" : def === null || def === undefined ? "; no default" : `; default ${def}`),
           testid: `behavior-${name}-param-${key}`,
         }),
       );
