@@ -111,6 +111,12 @@ Action add_fault(CLI::App& app) {
                 << o->wait_s << " s (is a scenario with sensors running on domain " << p.domain_id() << "?)\n";
       return 1;
     }
+    if (kinds.empty()) {
+      // Not one heartbeat yet (discovery on a busy machine): nothing to tell an unknown device by.
+      std::cerr << "devre fault: no heartbeat on " << topics::kHealth.info.name << " within " << o->wait_s
+                << " s: the running devices are not known yet (a longer --wait?)\n";
+      return 1;
+    }
     const auto kind_of = kinds.find(o->device);
     if (kind_of == kinds.end()) {
       std::vector<std::string> devices;

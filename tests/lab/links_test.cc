@@ -213,10 +213,12 @@ TEST(Links, InALockstepLabADelayedLinkChangesTheControlAndALostOneLeavesAHoleDet
   EXPECT_EQ(count(faulted, 40.0, 60.0), count(clean, 40.0, 60.0));
 }
 
+// `devre fault` waits up to 10 s for the run's heartbeats (its default 3 s is short for a
+// discovery on a machine as busy as the test suite makes it).
 test::Result devre(std::vector<std::string> args) {
   args.insert(args.begin(), DEVRE_EXECUTABLE);
-  args.insert(args.end(), {"--domain", test::domain()});
-  return test::run(args, 20s);
+  args.insert(args.end(), {"--domain", test::domain(), "--wait", "10"});
+  return test::run(args, 30s);
 }
 
 // Real time: `devre fault console lost --for 5` cuts the console site off; the supervisor onboard

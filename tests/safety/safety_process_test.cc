@@ -21,10 +21,12 @@ namespace {
 using namespace std::chrono_literals;
 const std::string kScenario = std::string(DEVRE_SOURCE_DIR) + "/tests/data/scenarios/faults_cli.yaml";
 
+// `devre fault` and `devre safety` wait up to 10 s for the run's state (their default 3 s is short
+// for a discovery on a machine as busy as the test suite makes it).
 test::Result devre(std::vector<std::string> args) {
   args.insert(args.begin(), DEVRE_EXECUTABLE);
-  args.insert(args.end(), {"--domain", test::domain()});
-  return test::run(args, 20s);
+  args.insert(args.end(), {"--domain", test::domain(), "--wait", "10"});
+  return test::run(args, 30s);
 }
 
 TEST(SafetyProcesses, DevreFaultInjectsAndClearsAFaultAndDevreSafetyResetsOnlyWhenClear) {
