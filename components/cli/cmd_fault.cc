@@ -99,7 +99,8 @@ Action add_fault(CLI::App& app) {
     // Heartbeats come once a second: wait for the device's, or for the whole wait.
     wait_for(wakeup, after(o->wait_s), [&] {
       drain();
-      return list && clock && (kinds.count(o->device) > 0 || sites.count(o->device) > 0);
+      // A site is a device once a second site is heard of (its link joins it to another).
+      return list && clock && (kinds.count(o->device) > 0 || (sites.count(o->device) > 0 && sites.size() >= 2));
     });
     // A site's link is a device too (of a lab: two sites or more), unless a device has its name.
     if (sites.size() >= 2 && sites.count(o->device) > 0 &&
