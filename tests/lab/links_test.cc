@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "devre/runtime/bus.h"
@@ -255,7 +256,7 @@ TEST(Links, AtRunTimeALostSurfaceLinkTripsTheSupervisorsLinkLostRule) {
   r = devre({"fault", "console", "lost", "--for", "5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("console lost from"), std::string::npos) << r.out;
-  const auto cut = std::chrono::steady_clock::now();
+  const auto cut = std::chrono::steady_clock::now();  // after the CLI returned
   // The supervisor warns, naming the silent component, 2 s (after_s) into the silence.
   std::optional<safety::SafetyStatus> warned;
   std::uint64_t heard_during = 0;
@@ -274,12 +275,21 @@ TEST(Links, AtRunTimeALostSurfaceLinkTripsTheSupervisorsLinkLostRule) {
       },
       15s))
       << run.err();
-  const double after_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - cut).count();
-  EXPECT_GE(after_s, 1.5) << "2 s of silence first (after_s), less the heartbeat's own period of up to 1 s";
-  EXPECT_LT(after_s, 6.0);
+  // On the run's clock: the fault from the time `devre fault` printed, the trip 2 s (after_s) after
+  // the last heartbeat that got through, which came up to 1 s (the heartbeat period) before the fault.
+  std::smatch from;
+  ASSERT_TRUE(std::regex_search(r.out, from, std::regex(R"(from ([0-9.]+) s)"))) << r.out;
+  const double fault_s = std::stod(from[1]);
   std::string tripped;
-  for (const auto& t : warned->tripped()) tripped += t + ";";
+  double trip_s = -1.0;
+  for (const auto& t : warned->trips()) {
+    tripped += t.rule() + ";";
+    if (t.rule() == "link_lost") trip_s = ns_to_s(t.since_ns());
+  }
   EXPECT_NE(tripped.find("link_lost"), std::string::npos) << tripped;
+  EXPECT_GE(trip_s - fault_s, 2.0 - 1.0 - 0.1) << "after_s of silence, less a heartbeat period";
+  EXPECT_LE(trip_s - fault_s, 2.0 + 0.1 + 1.0) << "after_s, the supervisor's period, and slack for a busy machine";
+  std::cout << "measured: link_lost tripped " << trip_s - fault_s << " s after the cut\n";
   EXPECT_GE(heard_during, 1u) << "outside the lab, the test still hears the depth log";
   // The link returns after 5 s: the depth log hears the depth sensor again, and counts what it lost.
   ASSERT_TRUE(test::eventually(
