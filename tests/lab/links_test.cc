@@ -214,13 +214,7 @@ TEST(Links, InALockstepLabADelayedLinkChangesTheControlAndALostOneLeavesAHoleDet
   EXPECT_EQ(count(faulted, 40.0, 60.0), count(clean, 40.0, 60.0));
 }
 
-// `devre fault` waits up to 10 s for the run's heartbeats (its default 3 s is short for a
-// discovery on a machine as busy as the test suite makes it).
-test::Result devre(std::vector<std::string> args) {
-  args.insert(args.begin(), DEVRE_EXECUTABLE);
-  args.insert(args.end(), {"--domain", test::domain(), "--wait", "10"});
-  return test::run(args, 30s);
-}
+test::Result devre(std::vector<std::string> args) { return test::devre_on_run(std::move(args)); }
 
 // Real time: `devre fault console lost --for 5` cuts the console site off; the supervisor onboard
 // misses the depth log's heartbeat and warns (link_lost, 2 s), while the test, outside the lab,

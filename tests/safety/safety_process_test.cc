@@ -21,13 +21,7 @@ namespace {
 using namespace std::chrono_literals;
 const std::string kScenario = std::string(DEVRE_SOURCE_DIR) + "/tests/data/scenarios/faults_cli.yaml";
 
-// `devre fault` and `devre safety` wait up to 10 s for the run's state (their default 3 s is short
-// for a discovery on a machine as busy as the test suite makes it).
-test::Result devre(std::vector<std::string> args) {
-  args.insert(args.begin(), DEVRE_EXECUTABLE);
-  args.insert(args.end(), {"--domain", test::domain(), "--wait", "10"});
-  return test::run(args, 30s);
-}
+test::Result devre(std::vector<std::string> args) { return test::devre_on_run(std::move(args)); }
 
 TEST(SafetyProcesses, DevreFaultInjectsAndClearsAFaultAndDevreSafetyResetsOnlyWhenClear) {
   test::Process run({DEVRE_EXECUTABLE, "run", kScenario, "--domain", test::domain(), "--duration", "60"});

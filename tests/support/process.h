@@ -47,4 +47,15 @@ Result run(std::vector<std::string> argv, std::chrono::milliseconds timeout = st
 // The test's own DDS domain id (DEVRE_TEST_DOMAIN set by CTest), as a string.
 std::string domain();
 
+#ifdef DEVRE_EXECUTABLE
+// `devre ARGS --domain <the test's> --wait 10`: a command that waits for a running scenario's
+// state (`devre fault`, `devre safety`), given 10 s rather than its default 3 for discovery on a
+// machine as busy as the test suite makes it.
+inline Result devre_on_run(std::vector<std::string> args) {
+  args.insert(args.begin(), DEVRE_EXECUTABLE);
+  args.insert(args.end(), {"--domain", domain(), "--wait", "10"});
+  return run(args, std::chrono::seconds(30));
+}
+#endif
+
 }  // namespace devre::test

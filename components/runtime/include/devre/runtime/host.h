@@ -49,7 +49,7 @@ struct HostOptions {
   double heartbeat_period_s = 1.0;
   ClockOptions clock{};
   // A lab scenario's sites and their link faults (LinkFilter::of); nullptr: no links.
-  std::shared_ptr<LinkFilter> links;
+  std::shared_ptr<LinkFilter> links{};
 };
 
 class ComponentHost {
