@@ -5,7 +5,9 @@ devre_add_test(recorder_test DOMAIN 27 TIMEOUT 300 SOURCES recorder_test.cc LIBS
 set_tests_properties(recorder_test PROPERTIES ENVIRONMENT "DEVRE_TEST_DOMAIN=27;GTEST_FILTER=-*RealTime*")
 add_test(NAME recorder_realtime_test COMMAND recorder_test)
 set_tests_properties(recorder_realtime_test PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE
-  ENVIRONMENT "DEVRE_TEST_DOMAIN=28;GTEST_FILTER=*RealTime*")
+  ENVIRONMENT "DEVRE_TEST_DOMAIN=28;GTEST_FILTER=*RealTime*"
+  # Skipped, not passed, when the machine stalls through most of the replay (tests/support/stall_witness.h).
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 set(DEVRE_TEST_DOMAINS ${DEVRE_TEST_DOMAINS} 28 CACHE INTERNAL "")
 # The independent reader of the recorder's files is Node.js with npm packages (tests/mcap_js).
 # Not REQUIRED: `deploy/setup.sh main` configures without Node.js; `setup.sh test` installs it,
