@@ -9,6 +9,7 @@ namespace devre::cli {
 Action add_run(CLI::App& app) {
   struct Options {
     std::string scenario;
+    std::string overrides;
     double duration_s = -1.0;
     BusOptions bus;
     ClockFlags clock;
@@ -18,6 +19,10 @@ Action add_run(CLI::App& app) {
   app.add_option("--duration", o->duration_s,
                  "stop after this many seconds of scenario time (default: the scenario's duration_s; 0 = until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--overrides", o->overrides,
+                 "apply this file's values to the scenario's keys and add its faults first (a campaign's run: "
+                 "docs/CAMPAIGNS.md)")
+      ->check(CLI::ExistingFile);
   o->bus.add_to(app);
   o->clock.add_to(app);
   app.footer("Every component of the scenario runs in this process, each its own DDS participant\n"
@@ -25,7 +30,7 @@ Action add_run(CLI::App& app) {
              "With --clock lockstep the run is deterministic and as fast as the machine allows:\n"
              "  devre run scenarios/virtual_depth.yaml --clock lockstep --speed max");
   return [o] {
-    auto scenario = load_scenario(o->scenario);
+    auto scenario = load_scenario(o->scenario, o->overrides);
     if (!scenario) return 2;
     const double duration = o->duration_s >= 0 ? o->duration_s : scenario->duration_s();
     return run_instances(*scenario, {}, duration, o->bus, o->clock, "run");

@@ -54,9 +54,10 @@ void ClockFlags::add_to(CLI::App& sub) {
       });
 }
 
-std::shared_ptr<Scenario> load_scenario(const std::string& path) {
+std::shared_ptr<Scenario> load_scenario(const std::string& path, const std::string& overrides_file) {
   try {
-    return Scenario::load(path, builtin_registry());
+    const Overrides overrides = overrides_file.empty() ? Overrides{} : Overrides::load_file(overrides_file);
+    return Scenario::load(path, builtin_registry(), overrides);
   } catch (const ConfigError& e) {
     std::cerr << e.what() << '\n';
     return nullptr;

@@ -10,7 +10,7 @@ add_library(devre_behaviors STATIC src/behaviors.cc)
 target_include_directories(devre_behaviors PUBLIC include)
 target_link_libraries(devre_behaviors PUBLIC devre_config PRIVATE devre_warnings)
 
-add_library(devre_scenario STATIC src/scenario.cc src/component_config.cc)
+add_library(devre_scenario STATIC src/scenario.cc src/component_config.cc src/overrides.cc)
 target_include_directories(devre_scenario PUBLIC include)
 target_link_libraries(devre_scenario PUBLIC devre_config devre_faults_core yaml-cpp PRIVATE devre_warnings)
 

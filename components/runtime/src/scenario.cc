@@ -46,13 +46,14 @@ std::uint64_t mix64(std::uint64_t x) {
 
 }  // namespace
 
-std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file,
-                                         const ComponentKinds& kinds) {
+std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file, const ComponentKinds& kinds,
+                                         const Overrides& overrides) {
   auto s = std::make_shared<Scenario>();
   s->file_ = file;
   s->root_ = ConfigNode::load_file(file);
   const ConfigNode& root = s->root_;
   if (!root.is_map()) root.fail("", "a scenario must be a map of keys");
+  overrides.apply(root);
   root.allow_keys({"name", "description", "domain_id", "network", "seed", "clock", "duration_s", "mode",
                    "world", "vehicle", "mission", "sensors", "actuators", "components", "deploy", "faults"});
 

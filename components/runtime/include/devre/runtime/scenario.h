@@ -30,6 +30,7 @@
 
 #include "devre/runtime/component_config.h"
 #include "devre/runtime/config.h"
+#include "devre/runtime/overrides.h"
 
 namespace devre {
 
@@ -45,10 +46,10 @@ inline constexpr const char* kSourcesKind = "sources";
 
 class Scenario {
  public:
-  // Loads and validates the scenario's own keys and the structure of its sections.
-  // Throws ConfigError.
-  static std::shared_ptr<Scenario> load(const std::filesystem::path& file,
-                                        const ComponentKinds& kinds);
+  // Loads and validates the scenario's own keys and the structure of its sections, with
+  // `overrides` (a campaign's run) applied first. Throws ConfigError.
+  static std::shared_ptr<Scenario> load(const std::filesystem::path& file, const ComponentKinds& kinds,
+                                        const Overrides& overrides = {});
 
   const std::filesystem::path& file() const { return file_; }
   const std::string& name() const { return name_; }
