@@ -15,6 +15,8 @@ vehicle: vehicles/garbi.yaml
 components:
   dynamics:
     publish_rate_hz: 50
+    initial_position_m: [0, 0, 0]      # at the surface (a campaign varies the start depth)
+    disturbance: {force_sd_n: [0, 0, 0]}   # a calm sea (the campaigns vary it: exp1_robustness.yaml)
   navigation:
     rate_hz: 20
   lowlevel:

@@ -35,6 +35,7 @@ Action add_plot(CLI::App& app);
 Action add_diff(CLI::App& app);
 Action add_emulate(CLI::App& app);
 Action add_console(CLI::App& app);
+Action add_batch(CLI::App& app);
 
 // After a writer has matched a reader, how long the reader's side of the same match may take
 // [ms]: a volatile reader drops samples from a writer it has not matched yet (pub, replay).
@@ -57,7 +58,8 @@ struct ClockFlags {
 };
 
 // Loads a scenario, printing a configuration error as one line on stderr. nullptr on error.
-std::shared_ptr<Scenario> load_scenario(const std::string& path);
+// With `overrides_file` (a campaign's run, devre/runtime/overrides.h) applied first.
+std::shared_ptr<Scenario> load_scenario(const std::string& path, const std::string& overrides_file = "");
 // The contract's topic of that name, or nullptr after saying on stderr, as `command`, that there
 // is none and which there are.
 const TopicInfo* find_topic(const std::string& command, const std::string& name);

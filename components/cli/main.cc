@@ -70,6 +70,8 @@ int main(int argc, char** argv) {
   add("export", "a topic of a recording as CSV or JSON lines, decoded with the file's own schema", devre::cli::add_export);
   add("plot", "fields of a topic of a recording against time, as a PNG", devre::cli::add_plot);
   add("diff", "compare two recordings topic by topic; exit 1 when they differ beyond tolerance", devre::cli::add_diff);
+  add("batch", "a test campaign: many lockstep runs with drawn values and faults, judged, with a report",
+      devre::cli::add_batch);
   add("world", "world files: `devre world render WORLD -o map.png` draws the map view", devre::cli::add_world);
   try {
     app.parse(argc, argv);

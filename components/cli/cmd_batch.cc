@@ -1,0 +1,420 @@
+// devre batch: a test campaign (components/campaign, docs/CAMPAIGNS.md). Every run is one
+// `devre run SCENARIO --overrides runs/K/overrides.yaml --clock lockstep` in its own directory,
+// on a domain of its own, --jobs at a time; when a run ends its recording of the criteria's
+// topics is judged here and its result.json written; the summary is made from the results.
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "campaign/campaign.h"
+#include "campaign/summary.h"
+#include "commands.h"
+#include "devre/runtime/host.h"
+#include "devre/runtime/topics.h"
+#include "recorder/decoded.h"
+#include "registry.h"
+
+namespace devre::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// The instance a campaign adds to each run: it records what the criteria read.
+constexpr const char* kRecorderName = "campaign_recorder";
+
+campaign::Contract contract() {
+  campaign::Contract c;
+  c.type_of = [](const std::string& topic) -> const introspect::Type* {
+    const TopicInfo* info = topics::find(topic);
+    return info == nullptr ? nullptr : introspect::TypeLibrary::embedded().find(info->type_name);
+  };
+  for (const auto& t : topics::all()) c.topics.emplace_back(t.name);
+  return c;
+}
+
+std::string regex_of(const std::vector<std::string>& topics) {
+  std::string r = "^(";
+  for (std::size_t i = 0; i < topics.size(); ++i) r += (i ? "|" : "") + topics[i];
+  return r + ")$";
+}
+
+// The run's scenario, as `devre run` will read it: the campaign's draws and the recorder.
+campaign::Run resolve(const campaign::Campaign& c, std::uint64_t k, const std::string& record_topics) {
+  campaign::Run run = c.draw(k);
+  YAML::Node rec(YAML::NodeType::Map);
+  rec["kind"] = "recorder";
+  rec["output"] = "run.mcap";
+  rec["topics"] = record_topics;
+  run.overrides.set.emplace_back(std::string("components.") + kRecorderName, rec);
+  return run;
+}
+
+// A run's scenario checked as `devre run` will check it, an error about a drawn value or fault
+// told at the campaign's line for it. Throws ConfigError.
+void check_run(const campaign::Campaign& c, const campaign::Run& run, std::size_t scenario_faults) {
+  try {
+    auto s = Scenario::load(c.scenario(), builtin_registry(), run.overrides);
+    if (s->instance(kRecorderName) == nullptr) throw ConfigError(c.file().string(), 1, 1, "", "no recorder");
+    instantiate(*s, builtin_registry(), {});
+  } catch (const ConfigError& e) {
+    const std::string& key = e.key();
+    // The scenario's problem without its position: the campaign's line is the one to fix.
+    std::string problem = e.what();
+    if (const auto at = problem.find(key + ": "); !key.empty() && at != std::string::npos) {
+      problem = key + ": " + problem.substr(at + key.size() + 2);
+    }
+    for (std::size_t i = 0; i < c.varied().size(); ++i) {
+      const auto& v = c.varied()[i];
+      if (key == v.key || key.rfind(v.key + ".", 0) == 0) {
+        v.at.fail("", "run " + std::to_string(run.index) + " draws " + campaign::to_string(run.values[i].second) +
+                          ", which the scenario refuses: " + problem);
+      }
+    }
+    if (key.rfind("faults[", 0) == 0 || key.rfind("faults.", 0) == 0) {
+      const std::size_t n = std::strtoul(key.c_str() + 7, nullptr, 10);
+      if (n >= scenario_faults && n - scenario_faults < run.faults.size()) {
+        c.faults()[run.faults[n - scenario_faults]].at.fail(
+            "", "run " + std::to_string(run.index) + " draws a fault the scenario refuses: " + problem);
+      }
+    }
+    throw;
+  }
+}
+
+struct Child {
+  pid_t pid = -1;
+  std::uint64_t run = 0;
+  int slot = 0;
+  Clock::time_point started;
+};
+
+// Starts `devre run` for one run in `dir`, its output in dir/run.log.
+pid_t spawn(const std::vector<std::string>& args, const fs::path& dir) {
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  if (::chdir(dir.c_str()) != 0) ::_exit(127);
+  const int log = ::open("run.log", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (log >= 0) {
+    ::dup2(log, 1);
+    ::dup2(log, 2);
+    ::close(log);
+  }
+  const int null = ::open("/dev/null", O_RDONLY);
+  if (null >= 0) ::dup2(null, 0);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  ::execv(argv[0], argv.data());
+  ::_exit(127);
+}
+
+std::string last_line(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+  }
+  return last;
+}
+
+// Judges one finished run from its recording.
+campaign::RunResult judge(const campaign::Campaign& c, const campaign::Run& run, const fs::path& dir, int exit_code,
+                          double wall_s) {
+  campaign::RunResult r;
+  r.index = run.index;
+  r.seed = run.seed;
+  for (const auto& [k, v] : run.values) r.values.emplace_back(k, campaign::to_string(v));
+  for (const auto& f : run.overrides.faults) {
+    YAML::Emitter e;
+    e << YAML::Flow << f;
+    r.faults.emplace_back(e.c_str());
+  }
+  r.exit_code = exit_code;
+  r.wall_s = wall_s;
+  if (exit_code != 0) r.error = "devre run exited " + std::to_string(exit_code) + ": " + last_line(dir / "run.log");
+  campaign::Judge judge(c.criteria());
+  const auto wanted = c.topics();
+  const std::set<std::string> topics(wanted.begin(), wanted.end());
+  const fs::path file = dir / "run.mcap";
+  double last_t = 0;
+  double next_track = 0;
+  if (fs::exists(file)) {
+    try {
+      mcap::Decoders d(file.string());
+      mcap::Reader::scan(file.string(), mcap::callbacks(d, [&](const mcap::Message& m) {
+        const std::string& topic = d.channel_of(m.channel_id).topic;
+        const double t = static_cast<double>(m.log_time_ns) * 1e-9;  // lockstep: the scenario clock
+        last_t = std::max(last_t, t);
+        const bool nav = topic == topics::kNavState.info.name;
+        if (topics.count(topic) == 0 && !(nav && t >= next_track)) return;
+        const auto decoded = d.decode(m);
+        if (topics.count(topic) != 0) judge.sample(topic, t, decoded);
+        if (nav && t >= next_track) {
+          r.track.push_back({t, decoded.value("x_m", 0.0), decoded.value("y_m", 0.0), decoded.value("depth_m", 0.0)});
+          next_track = t + 1.0;
+        }
+      }));
+    } catch (const std::exception& e) {
+      if (r.error.empty()) r.error = "its recording: " + std::string(e.what());
+    }
+  } else if (r.error.empty()) {
+    r.error = "no recording (" + file.string() + ")";
+  }
+  r.scenario_s = last_t;
+  r.outcomes = judge.judge(last_t);
+  return r;
+}
+
+std::string duration(double s) {
+  const long t = std::lround(s);
+  std::ostringstream o;
+  o << t / 60 << ':' << std::setw(2) << std::setfill('0') << t % 60;
+  return o.str();
+}
+
+}  // namespace
+
+Action add_batch(CLI::App& app) {
+  struct Options {
+    std::string campaign;
+    int jobs = 0;
+    std::string out;
+    long long runs = -1;
+    std::vector<long long> only;
+    std::string record = "none";
+    std::string merge;
+    int domain = 150;
+  };
+  auto o = std::make_shared<Options>();
+  app.add_option("campaign", o->campaign, "campaign file (scenarios/campaigns/*.yaml)")->check(CLI::ExistingFile);
+  app.add_option("--jobs,-j", o->jobs, "runs at a time (default: the cores)")->check(CLI::Range(1, 64));
+  app.add_option("--out,-o", o->out, "output directory (default: out/campaigns/NAME)");
+  app.add_option("--runs", o->runs, "only the first N runs of the campaign")->check(CLI::PositiveNumber);
+  app.add_option("--only", o->only, "only run K (0-based; repeatable): exactly as inside the campaign")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--record", o->record, "keep each run's recording of every topic (run.mcap): none (default: only what the criteria read, judged and deleted), failed, all")
+      ->check(CLI::IsMember({"none", "failed", "all"}));
+  app.add_option("--merge", o->merge, "make the summary of DIR from its runs' results (an interrupted campaign, a "
+                                      "cluster's slices) and exit");
+  app.add_option("--domain", o->domain, "first DDS domain id of the runs: job slot j runs on DOMAIN + j (default 150)")
+      ->check(CLI::Range(0, 232));
+  app.footer("Exit 0 when every run passed every criterion, 1 when any failed (or the campaign was\n"
+             "stopped), 2 on bad input. The summary: DIR/summary.csv, summary.json, junit.xml, report.html.\n"
+             "  devre batch scenarios/campaigns/exp1_robustness.yaml --jobs 2\n"
+             "  devre batch scenarios/campaigns/exp1_robustness.yaml --only 17     # one run, exactly\n"
+             "docs/CAMPAIGNS.md");
+  return [o] {
+    if (o->campaign.empty()) {
+      std::cerr << "devre batch: name a campaign file (devre batch --help)\n";
+      return 2;
+    }
+    std::optional<campaign::Campaign> c;
+    try {
+      c = campaign::Campaign::load(o->campaign, contract());
+    } catch (const ConfigError& e) {
+      std::cerr << e.what() << '\n';
+      return 2;
+    }
+    const fs::path out = fs::absolute(o->out.empty() ? fs::path("out/campaigns") / c->name() : fs::path(o->out));
+    const std::string rerun = "devre batch " + o->campaign + (o->out.empty() ? "" : " --out " + o->out) + " --only";
+    auto summarize = [&]() -> int {
+      try {
+        const auto s = campaign::Summary::collect(out, *c);
+        s.write(out, rerun);
+        std::cerr << "devre batch: " << s.results.size() << " of " << s.runs << " runs judged, " << s.failed()
+                  << " failed; summary in " << (out / "report.html").string() << '\n';
+        return s.failed() == 0 ? 0 : 1;
+      } catch (const std::exception& e) {
+        std::cerr << "devre batch: " << e.what() << '\n';
+        return 2;
+      }
+    };
+    if (!o->merge.empty()) {
+      if (fs::absolute(o->merge) != out && !o->out.empty()) {
+        std::cerr << "devre batch: --merge DIR names the directory; --out is not needed with it\n";
+        return 2;
+      }
+      const fs::path dir = fs::absolute(o->merge);
+      if (!fs::is_directory(dir / "runs")) {
+        std::cerr << "devre batch: --merge " << o->merge << ": no runs/ directory (not a campaign's output)\n";
+        return 2;
+      }
+      const auto s = [&] {
+        try {
+          return std::optional(campaign::Summary::collect(dir, *c));
+        } catch (const std::exception& e) {
+          std::cerr << "devre batch: " << e.what() << '\n';
+          return std::optional<campaign::Summary>();
+        }
+      }();
+      if (!s) return 2;
+      s->write(dir, rerun);
+      std::cerr << "devre batch: merged " << s->results.size() << " of " << s->runs << " runs, " << s->failed()
+                << " failed: " << (dir / "report.html").string() << '\n';
+      return s->failed() == 0 && s->results.size() == s->runs ? 0 : 1;
+    }
+    // Which runs.
+    std::vector<std::uint64_t> todo;
+    if (!o->only.empty()) {
+      for (long long k : o->only) {
+        if (static_cast<std::uint64_t>(k) >= c->runs()) {
+          std::cerr << "devre batch: --only " << k << ": the campaign has runs 0 to " << c->runs() - 1 << '\n';
+          return 2;
+        }
+        todo.push_back(static_cast<std::uint64_t>(k));
+      }
+    } else {
+      const std::uint64_t n = o->runs > 0 ? std::min<std::uint64_t>(c->runs(), static_cast<std::uint64_t>(o->runs)) : c->runs();
+      for (std::uint64_t k = 0; k < n; ++k) todo.push_back(k);
+    }
+    std::vector<std::string> record = c->topics();
+    if (o->record != "none") record = {".*"};
+    else if (std::find(record.begin(), record.end(), std::string(topics::kNavState.info.name)) == record.end()) {
+      record.emplace_back(topics::kNavState.info.name);  // the report's tracks
+    }
+    const std::string record_topics = o->record != "none" ? ".*" : regex_of(record);
+    // Every run's scenario checked before the first starts: a bad draw is bad input.
+    std::size_t scenario_faults = 0;
+    std::map<std::uint64_t, campaign::Run> runs;
+    try {
+      const ConfigNode root = ConfigNode::load_file(c->scenario());
+      if (auto f = root.find("faults"); f && f->is_sequence()) scenario_faults = f->items().size();
+      for (std::uint64_t k : todo) {
+        campaign::Run run = resolve(*c, k, record_topics);
+        check_run(*c, run, scenario_faults);
+        runs.emplace(k, std::move(run));
+      }
+    } catch (const ConfigError& e) {
+      std::cerr << e.what() << '\n';
+      return 2;
+    }
+    const int jobs = o->jobs > 0 ? o->jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (o->domain + jobs - 1 > 232) {
+      std::cerr << "devre batch: --domain " << o->domain << " with " << jobs << " jobs passes domain 232\n";
+      return 2;
+    }
+    fs::create_directories(out / "runs");
+    char self[4096];
+    const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0) {
+      std::cerr << "devre batch: cannot find this executable (/proc/self/exe)\n";
+      return 1;
+    }
+    const std::string exe(self, static_cast<std::size_t>(n));
+    const std::string scenario = fs::absolute(c->scenario()).string();
+    std::cerr << "devre batch: " << c->name() << ": " << todo.size() << " runs of " << c->scenario().filename().string()
+              << ", " << jobs << " at a time, in " << out.string() << '\n';
+
+    std::vector<bool> slot_busy(static_cast<std::size_t>(jobs), false);
+    std::vector<Child> running;
+    std::size_t next = 0, done = 0, failed = 0;
+    const auto start = Clock::now();
+    double scenario_total = 0;
+    bool stopped = false;
+    const bool tty = ::isatty(2) == 1;
+    auto progress = [&] {
+      const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+      const double eta = done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(todo.size() - done) : 0;
+      const int w = 30;
+      const int filled = static_cast<int>(w * static_cast<double>(done) / static_cast<double>(todo.size()));
+      std::ostringstream s;
+      s << "[" << std::string(filled, '#') << std::string(w - filled, ' ') << "] " << done << "/" << todo.size()
+        << " runs, " << done - failed << " passed, " << failed << " failed, " << duration(elapsed) << " elapsed";
+      if (done > 0 && done < todo.size()) s << ", ETA " << duration(eta);
+      if (elapsed > 0 && scenario_total > 0) s << ", " << std::lround(scenario_total / elapsed) << "x real time";
+      if (tty) std::cerr << "\r\033[K" << s.str() << std::flush;
+      else std::cerr << s.str() << '\n';
+    };
+    while (done < todo.size()) {
+      while (!stopped && next < todo.size() && running.size() < static_cast<std::size_t>(jobs)) {
+        const std::uint64_t k = todo[next++];
+        const campaign::Run& run = runs.at(k);
+        const fs::path dir = out / "runs" / std::to_string(k);
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        std::ostringstream comment;
+        comment << "run " << k << " of campaign " << c->name() << " (" << c->file().string() << "), seed " << run.seed
+                << "\nits scenario: " << scenario << " with these values; again, exactly:\n  " << rerun << ' ' << k;
+        {
+          std::ofstream f(dir / "overrides.yaml");
+          f << run.overrides.to_yaml(comment.str());
+        }
+        const int slot = static_cast<int>(std::find(slot_busy.begin(), slot_busy.end(), false) - slot_busy.begin());
+        slot_busy[static_cast<std::size_t>(slot)] = true;
+        const std::vector<std::string> args{exe, "run", scenario, "--overrides", (dir / "overrides.yaml").string(),
+                                            "--clock", "lockstep", "--domain", std::to_string(o->domain + slot)};
+        Child ch;
+        ch.pid = spawn(args, dir);
+        ch.run = k;
+        ch.slot = slot;
+        ch.started = Clock::now();
+        if (ch.pid < 0) {
+          std::cerr << "devre batch: cannot start a run: " << std::strerror(errno) << '\n';
+          return 1;
+        }
+        running.push_back(ch);
+      }
+      if (running.empty()) break;  // stopped
+      int status = 0;
+      const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+      if (pid <= 0) {
+        if (const int sig = StopSignal::wait_for(std::chrono::milliseconds(10)); sig != 0 && !stopped) {
+          stopped = true;
+          if (tty) std::cerr << '\n';
+          std::cerr << "devre batch: signal " << sig << ": stopping the " << running.size()
+                    << " runs under way; the finished ones are kept\n";
+          for (const auto& ch : running) ::kill(ch.pid, SIGTERM);
+        }
+        continue;
+      }
+      const auto it = std::find_if(running.begin(), running.end(), [&](const Child& ch) { return ch.pid == pid; });
+      if (it == running.end()) continue;
+      const Child ch = *it;
+      running.erase(it);
+      slot_busy[static_cast<std::size_t>(ch.slot)] = false;
+      if (stopped) continue;  // an interrupted run is no result
+      const fs::path dir = out / "runs" / std::to_string(ch.run);
+      const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      const double wall = std::chrono::duration<double>(Clock::now() - ch.started).count();
+      const auto result = judge(*c, runs.at(ch.run), dir, code, wall);
+      scenario_total += result.scenario_s;
+      {
+        std::ofstream f(dir / "result.json.tmp");
+        f << result.to_json().dump(1) << '\n';
+      }
+      fs::rename(dir / "result.json.tmp", dir / "result.json");
+      if (o->record == "none" || (o->record == "failed" && result.passed())) fs::remove(dir / "run.mcap");
+      ++done;
+      if (!result.passed()) ++failed;
+      progress();
+    }
+    if (tty) std::cerr << '\n';
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    std::cerr << "devre batch: " << done << " runs, " << std::fixed << std::setprecision(1) << scenario_total
+              << " s of scenario time in " << elapsed << " s (" << std::setprecision(0) << scenario_total / std::max(elapsed, 1e-9)
+              << "x real time)\n";
+    const int verdict = summarize();
+    if (stopped) {
+      std::cerr << "devre batch: stopped after " << done << " of " << todo.size() << " runs\n";
+      return verdict == 2 ? 2 : 1;
+    }
+    return verdict;
+  };
+}
+
+}  // namespace devre::cli
