@@ -19,6 +19,10 @@ namespace {
 
 namespace fs = std::filesystem;
 const fs::path kData = fs::path(DEVRE_SOURCE_DIR) / "tests/data/campaigns";
+const std::string kNav(topics::kNavState.info.name);
+const std::string kSetpoint(topics::kSetpoint.info.name);
+const std::string kSafety(topics::kSafetyStatus.info.name);
+const std::string kMission(topics::kMissionStatus.info.name);
 
 Contract contract() {
   Contract c;
@@ -112,17 +116,17 @@ TEST(Criteria, AnErrorAgainstAReferenceSkipsTheSettlingAfterEachChange) {
       contract());
   std::vector<Criterion> all{c};
   Judge j(all);
-  j.sample("control/setpoint", 0.0, setpoint(1.0));
-  j.sample("nav/state", 5.0, nav(0.0));    // settling: 1.0 off, not counted
-  j.sample("nav/state", 12.0, nav(1.2));   // 0.2
-  j.sample("control/setpoint", 20.0, setpoint(3.0));
-  j.sample("nav/state", 25.0, nav(1.5));   // settling after the change
-  j.sample("nav/state", 31.0, nav(2.75));  // 0.25
+  j.sample(kSetpoint, 0.0, setpoint(1.0));
+  j.sample(kNav, 5.0, nav(0.0));    // settling: 1.0 off, not counted
+  j.sample(kNav, 12.0, nav(1.2));   // 0.2
+  j.sample(kSetpoint, 20.0, setpoint(3.0));
+  j.sample(kNav, 25.0, nav(1.5));   // settling after the change
+  j.sample(kNav, 31.0, nav(2.75));  // 0.25
   auto o = j.judge(40.0);
   ASSERT_EQ(o.size(), 1u);
   EXPECT_NEAR(o[0].value, 0.25, 1e-12);
   EXPECT_TRUE(o[0].pass);
-  j.sample("nav/state", 35.0, nav(3.4));  // 0.4: over
+  j.sample(kNav, 35.0, nav(3.4));  // 0.4: over
   o = j.judge(40.0);
   EXPECT_NEAR(o[0].value, 0.4, 1e-12);
   EXPECT_FALSE(o[0].pass);
@@ -136,16 +140,16 @@ TEST(Criteria, EnumsCompareByTheirOrderAndShowTheirNames) {
       "done", criterion_node("{topic: mission/status, field: state, take: last, one_of: [DONE, ABORTED]}"), contract());
   std::vector<Criterion> all{calm, done};
   Judge j(all);
-  j.sample("safety/status", 1, {{"level", "SAFETY_OK"}});
-  j.sample("safety/status", 2, {{"level", "SAFETY_WARN"}});
-  j.sample("mission/status", 3, {{"state", "MISSION_RUNNING"}});
+  j.sample(kSafety, 1, {{"level", "SAFETY_OK"}});
+  j.sample(kSafety, 2, {{"level", "SAFETY_WARN"}});
+  j.sample(kMission, 3, {{"state", "MISSION_RUNNING"}});
   auto o = j.judge(10);
   EXPECT_TRUE(o[0].pass);
   EXPECT_EQ(o[0].shown, "SAFETY_WARN");
   EXPECT_FALSE(o[1].pass);
   EXPECT_EQ(o[1].shown, "MISSION_RUNNING");
-  j.sample("safety/status", 4, {{"level", "SAFETY_ABORT"}});
-  j.sample("mission/status", 5, {{"state", "MISSION_ABORTED"}});
+  j.sample(kSafety, 4, {{"level", "SAFETY_ABORT"}});
+  j.sample(kMission, 5, {{"state", "MISSION_ABORTED"}});
   o = j.judge(10);
   EXPECT_FALSE(o[0].pass);
   EXPECT_EQ(o[0].shown, "SAFETY_ABORT");
@@ -157,12 +161,12 @@ TEST(Criteria, AWindowAndNoSamplesInIt) {
       "late", criterion_node("{topic: nav/state, field: depth_m, take: min, after_s: 50, before_s: 60, above: 1}"), contract());
   std::vector<Criterion> all{c};
   Judge j(all);
-  j.sample("nav/state", 10, nav(0.5));
+  j.sample(kNav, 10, nav(0.5));
   auto o = j.judge(100);
   EXPECT_FALSE(o[0].pass);
   EXPECT_NE(o[0].why.find("no sample"), std::string::npos);
-  j.sample("nav/state", 55, nav(2.0));
-  j.sample("nav/state", 65, nav(0.1));  // after the window
+  j.sample(kNav, 55, nav(2.0));
+  j.sample(kNav, 65, nav(0.1));  // after the window
   o = j.judge(100);
   EXPECT_TRUE(o[0].pass);
   EXPECT_DOUBLE_EQ(o[0].value, 2.0);
