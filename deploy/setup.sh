@@ -26,6 +26,7 @@ PACKAGES=(
   chromium                            # the console's browser tests (Playwright drives it headless)
   iproute2 util-linux                 # the three-host test: ip netns, unshare, nsenter
   clang libclang-rt-14-dev            # the parsers' libFuzzer targets (tests/fuzz)
+  slurmctld slurmd slurm-client munge # devre batch --slurm against a one-node Slurm (tests/campaign/slurm_test)
 )
 
 # Node.js and npm: the console's page and its bundler (bridge/web/console), the independent

@@ -9,7 +9,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
@@ -187,6 +189,113 @@ std::string duration(double s) {
   return o.str();
 }
 
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+// Runs `args` and gives its standard output; nullopt if it could not run or failed.
+std::optional<std::string> capture(const std::vector<std::string>& args, std::string& err) {
+  int out_pipe[2], err_pipe[2];
+  if (::pipe(out_pipe) != 0 || ::pipe(err_pipe) != 0) return std::nullopt;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(out_pipe[1], 1);
+    ::dup2(err_pipe[1], 2);
+    ::close(out_pipe[0]);
+    ::close(err_pipe[0]);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execvp(argv[0], argv.data());
+    std::fprintf(stderr, "cannot run %s: %s\n", argv[0], std::strerror(errno));
+    ::_exit(127);
+  }
+  ::close(out_pipe[1]);
+  ::close(err_pipe[1]);
+  std::string out;
+  char buf[4096];
+  for (ssize_t n; (n = ::read(out_pipe[0], buf, sizeof buf)) > 0;) out.append(buf, static_cast<std::size_t>(n));
+  for (ssize_t n; (n = ::read(err_pipe[0], buf, sizeof buf)) > 0;) err.append(buf, static_cast<std::size_t>(n));
+  ::close(out_pipe[0]);
+  ::close(err_pipe[0]);
+  int status = 0;
+  if (pid < 0 || ::waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return std::nullopt;
+  return out;
+}
+
+// Writes the campaign's job array and merge job into DIR/slurm/ and submits them: task I runs the
+// runs K with K mod SLICES = I into DIR/runs/K/; the merge job, after every task has ended
+// whatever their verdicts, makes the summary.
+int submit_slurm(const campaign::Campaign& c, const fs::path& campaign_file, const fs::path& out, const std::string& exe,
+                 int slices, long long runs, int domain, const std::vector<std::string>& sbatch) {
+  const fs::path dir = out / "slurm";
+  fs::create_directories(dir);
+  fs::create_directories(out / "runs");
+  // Tasks that share a node need domains of their own: task I takes DOMAIN + 2 (I mod 40), two
+  // job slots each (a task's --jobs is its CPUs, two by default).
+  std::ostringstream array;
+  array << "#!/bin/bash\n"
+        << "# Campaign " << c.name() << " (" << campaign_file.string() << "): task I of the array runs the runs K\n"
+        << "# with K mod " << slices << " = I into " << out.string() << "/runs/K/. Written by devre batch --slurm.\n"
+        << "#SBATCH --job-name=devre-" << c.name() << "\n"
+        << "#SBATCH --array=0-" << slices - 1 << "\n"
+        << "#SBATCH --cpus-per-task=2\n"
+        << "#SBATCH --output=" << (dir / "task-%a.log").string() << "\n"
+        << "set -eu\n"
+        << "i=${SLURM_ARRAY_TASK_ID}\n"
+        << "exec " << shell_quote(exe) << " batch " << shell_quote(campaign_file.string()) << " --out "
+        << shell_quote(out.string()) << " --slice \"$i/" << slices << "\" --jobs \"${SLURM_CPUS_PER_TASK:-2}\""
+        << (runs > 0 ? " --runs " + std::to_string(runs) : std::string()) << " --domain $((" << domain
+        << " + 2 * (i % 40)))\n";
+  std::ostringstream merge;
+  merge << "#!/bin/bash\n"
+        << "# The summary of campaign " << c.name() << " once every task of its array has ended.\n"
+        << "#SBATCH --job-name=devre-" << c.name() << "-merge\n"
+        << "#SBATCH --output=" << (dir / "merge.log").string() << "\n"
+        << "exec " << shell_quote(exe) << " batch " << shell_quote(campaign_file.string()) << " --merge "
+        << shell_quote(out.string()) << "\n";
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"array.sh", array.str()}, {"merge.sh", merge.str()}}) {
+    std::ofstream f(dir / name);
+    f << text;
+    if (!f) {
+      std::cerr << "devre batch: cannot write " << (dir / name).string() << '\n';
+      return 1;
+    }
+  }
+  if (domain + 2 * std::min(slices - 1, 39) + 1 > 232) {
+    std::cerr << "devre batch: --domain " << domain << " with " << slices << " slices passes domain 232\n";
+    return 2;
+  }
+  std::vector<std::string> first{"sbatch", "--parsable"};
+  first.insert(first.end(), sbatch.begin(), sbatch.end());
+  first.push_back((dir / "array.sh").string());
+  std::string err;
+  const auto id = capture(first, err);
+  if (!id) {
+    std::cerr << "devre batch: sbatch refused the job array: " << (err.empty() ? "no output" : err.substr(0, err.find('\n')))
+              << '\n';
+    return 1;
+  }
+  const std::string array_id = id->substr(0, id->find_first_of(";\n"));
+  std::vector<std::string> second{"sbatch", "--parsable", "--dependency=afterany:" + array_id};
+  second.insert(second.end(), sbatch.begin(), sbatch.end());
+  second.push_back((dir / "merge.sh").string());
+  err.clear();
+  const auto merge_id = capture(second, err);
+  if (!merge_id) {
+    std::cerr << "devre batch: sbatch refused the merge job: " << err.substr(0, err.find('\n')) << '\n';
+    return 1;
+  }
+  const std::string mid = merge_id->substr(0, merge_id->find_first_of(";\n"));
+  std::cerr << "devre batch: " << c.name() << ": job array " << array_id << " (" << slices << " tasks) and merge job " << mid
+            << " submitted; watch them with `squeue -j " << array_id << "," << mid << "`; the summary: "
+            << (out / "report.html").string() << " once " << mid << " has ended\n";
+  std::cout << array_id << ' ' << mid << '\n';
+  return 0;
+}
+
 }  // namespace
 
 Action add_batch(CLI::App& app) {
@@ -199,6 +308,10 @@ Action add_batch(CLI::App& app) {
     std::string record = "none";
     std::string merge;
     int domain = 150;
+    std::string slice;                 // "I/S": the runs K with K mod S = I
+    bool slurm = false;
+    int slices = 0;
+    std::vector<std::string> sbatch;   // after --
   };
   auto o = std::make_shared<Options>();
   app.add_option("campaign", o->campaign, "campaign file (scenarios/campaigns/*.yaml)")->check(CLI::ExistingFile);
@@ -213,10 +326,23 @@ Action add_batch(CLI::App& app) {
                                       "cluster's slices) and exit");
   app.add_option("--domain", o->domain, "first DDS domain id of the runs: job slot j runs on DOMAIN + j (default 150)")
       ->check(CLI::Range(0, 232));
+  app.add_option("--slice", o->slice, "only the runs K with K mod S = I (I/S: a cluster's array task); writes no summary")
+      ->check([](const std::string& v) -> std::string {
+        unsigned i = 0, n = 0;
+        char rest = 0;
+        if (std::sscanf(v.c_str(), "%u/%u%c", &i, &n, &rest) == 2 && n > 0 && i < n) return "";
+        return "--slice '" + v + "' is not I/S with 0 <= I < S";
+      });
+  app.add_flag("--slurm", o->slurm, "submit the campaign to Slurm as a job array of --slices tasks and a merge job "
+                                    "that depends on it (the output directory must be shared by the nodes)");
+  app.add_option("--slices", o->slices, "with --slurm: array tasks (default: one per 10 runs, at most 100)")
+      ->check(CLI::Range(1, 10000));
+  app.add_option("sbatch", o->sbatch, "with --slurm, after --: options for sbatch (--partition, --time, ...)");
   app.footer("Exit 0 when every run passed every criterion, 1 when any failed (or the campaign was\n"
              "stopped), 2 on bad input. The summary: DIR/summary.csv, summary.json, junit.xml, report.html.\n"
              "  devre batch scenarios/campaigns/exp1_robustness.yaml --jobs 2\n"
              "  devre batch scenarios/campaigns/exp1_robustness.yaml --only 17     # one run, exactly\n"
+             "  devre batch scenarios/campaigns/exp1_robustness.yaml --slurm --out /shared/exp1 -- --partition=sim\n"
              "docs/CAMPAIGNS.md");
   return [o] {
     if (o->campaign.empty()) {
@@ -230,8 +356,22 @@ Action add_batch(CLI::App& app) {
       std::cerr << e.what() << '\n';
       return 2;
     }
-    const fs::path out = fs::absolute(o->out.empty() ? fs::path("out/campaigns") / c->name() : fs::path(o->out));
-    const std::string rerun = "devre batch " + o->campaign + (o->out.empty() ? "" : " --out " + o->out) + " --only";
+    if (!o->merge.empty() && !o->out.empty()) {
+      std::cerr << "devre batch: --merge DIR names the directory: give it without --out\n";
+      return 2;
+    }
+    if (o->slurm && (!o->only.empty() || !o->slice.empty() || !o->merge.empty())) {
+      std::cerr << "devre batch: --slurm submits the whole campaign (or its first --runs): not with --only, --slice or --merge\n";
+      return 2;
+    }
+    if (!o->sbatch.empty() && !o->slurm) {
+      std::cerr << "devre batch: unexpected argument '" << o->sbatch.front() << "' (sbatch options go after --slurm --)\n";
+      return 2;
+    }
+    const fs::path default_out = fs::absolute(fs::path("out/campaigns") / c->name());
+    const fs::path out = !o->merge.empty() ? fs::absolute(o->merge) : o->out.empty() ? default_out : fs::absolute(o->out);
+    const std::string rerun =
+        "devre batch " + o->campaign + (out == default_out ? std::string() : " --out " + out.string()) + " --only";
     auto summarize = [&]() -> int {
       try {
         const auto s = campaign::Summary::collect(out, *c);
@@ -245,11 +385,7 @@ Action add_batch(CLI::App& app) {
       }
     };
     if (!o->merge.empty()) {
-      if (fs::absolute(o->merge) != out && !o->out.empty()) {
-        std::cerr << "devre batch: --merge DIR names the directory; --out is not needed with it\n";
-        return 2;
-      }
-      const fs::path dir = fs::absolute(o->merge);
+      const fs::path& dir = out;
       if (!fs::is_directory(dir / "runs")) {
         std::cerr << "devre batch: --merge " << o->merge << ": no runs/ directory (not a campaign's output)\n";
         return 2;
@@ -280,7 +416,9 @@ Action add_batch(CLI::App& app) {
       }
     } else {
       const std::uint64_t n = o->runs > 0 ? std::min<std::uint64_t>(c->runs(), static_cast<std::uint64_t>(o->runs)) : c->runs();
-      for (std::uint64_t k = 0; k < n; ++k) todo.push_back(k);
+      unsigned slice = 0, slices = 1;
+      if (!o->slice.empty()) std::sscanf(o->slice.c_str(), "%u/%u", &slice, &slices);
+      for (std::uint64_t k = slice; k < n; k += slices) todo.push_back(k);
     }
     std::vector<std::string> record = c->topics();
     if (o->record != "none") record = {".*"};
@@ -303,12 +441,6 @@ Action add_batch(CLI::App& app) {
       std::cerr << e.what() << '\n';
       return 2;
     }
-    const int jobs = o->jobs > 0 ? o->jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    if (o->domain + jobs - 1 > 232) {
-      std::cerr << "devre batch: --domain " << o->domain << " with " << jobs << " jobs passes domain 232\n";
-      return 2;
-    }
-    fs::create_directories(out / "runs");
     char self[4096];
     const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
     if (n <= 0) {
@@ -316,6 +448,17 @@ Action add_batch(CLI::App& app) {
       return 1;
     }
     const std::string exe(self, static_cast<std::size_t>(n));
+    if (o->slurm) {
+      const std::uint64_t total = todo.size();
+      const int slices = o->slices > 0 ? o->slices : static_cast<int>(std::clamp<std::uint64_t>((total + 9) / 10, 1, 100));
+      return submit_slurm(*c, fs::absolute(o->campaign), out, exe, slices, o->runs, o->domain, o->sbatch);
+    }
+    const int jobs = o->jobs > 0 ? o->jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (o->domain + jobs - 1 > 232) {
+      std::cerr << "devre batch: --domain " << o->domain << " with " << jobs << " jobs passes domain 232\n";
+      return 2;
+    }
+    fs::create_directories(out / "runs");
     const std::string scenario = fs::absolute(c->scenario()).string();
     std::cerr << "devre batch: " << c->name() << ": " << todo.size() << " runs of " << c->scenario().filename().string()
               << ", " << jobs << " at a time, in " << out.string() << '\n';
@@ -408,6 +551,11 @@ Action add_batch(CLI::App& app) {
     std::cerr << "devre batch: " << done << " runs, " << std::fixed << std::setprecision(1) << scenario_total
               << " s of scenario time in " << elapsed << " s (" << std::setprecision(0) << scenario_total / std::max(elapsed, 1e-9)
               << "x real time)\n";
+    if (!o->slice.empty()) {
+      // A slice of a cluster's campaign: the merge job makes the summary of them all.
+      std::cerr << "devre batch: slice " << o->slice << ": " << done << " runs, " << failed << " failed\n";
+      return stopped || failed > 0 ? 1 : 0;
+    }
     const int verdict = summarize();
     if (stopped) {
       std::cerr << "devre batch: stopped after " << done << " of " << todo.size() << " runs\n";
