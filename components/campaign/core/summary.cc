@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -216,7 +217,7 @@ std::string to_html(const Summary& s, const std::string& rerun) {
     << (failed ? "fail" : "pass") << "\">" << failed << " failed</b>.</p>\n";
   // Failures first: what a reader came for.
   if (failed > 0) {
-    h << "<h2>Failed runs</h2>\n<table><tr><th>run</th><th>what did not hold</th><th>re-run it exactly</th></tr>\n";
+    h << "<h2 id=\"failed\">Failed runs</h2>\n<table><tr><th>run</th><th>what did not hold</th><th>re-run it exactly</th></tr>\n";
     for (const auto& r : s.results) {
       if (r.passed()) continue;
       std::string why = r.error.empty() && r.exit_code != 0 ? "devre run exited " + std::to_string(r.exit_code) : r.error;
@@ -228,8 +229,8 @@ std::string to_html(const Summary& s, const std::string& rerun) {
     }
     h << "</table>\n";
   }
-  // Each criterion's distribution: a histogram of its value over the runs, the bound marked.
-  h << "<h2>Criteria</h2>\n<div class=\"plots\">\n";
+  // Each criterion's distribution: a histogram of its value over the runs.
+  h << "<h2 id=\"criteria\">Criteria</h2>\n<div class=\"plots\">\n";
   for (std::size_t i = 0; i < s.criteria.size(); ++i) {
     std::vector<double> v;
     std::size_t pass = 0;
@@ -259,6 +260,65 @@ std::string to_html(const Summary& s, const std::string& rerun) {
       << " of " << s.results.size() << " passed</figcaption></figure>\n";
   }
   h << "</div>\n";
+  // Each criterion whose value varies against each drawn number: where a criterion stops holding.
+  std::vector<std::size_t> varying;
+  for (std::size_t i = 0; i < s.criteria.size(); ++i) {
+    double lo = 1e300, hi = -1e300;
+    for (const auto& r : s.results) {
+      if (i < r.outcomes.size() && std::isfinite(r.outcomes[i].value)) {
+        lo = std::min(lo, r.outcomes[i].value);
+        hi = std::max(hi, r.outcomes[i].value);
+      }
+    }
+    if (hi > lo) varying.push_back(i);
+  }
+  auto number = [](const std::string& v, double& x) {
+    char* end = nullptr;
+    x = std::strtod(v.c_str(), &end);
+    return !v.empty() && *end == '\0' && std::isfinite(x);
+  };
+  if (!varying.empty() && !s.results.empty() && s.results.size() > 1) {
+    h << "<h2 id=\"against\">Against the drawn values</h2>\n<div class=\"plots\">\n";
+    const auto& keys = s.results.front().values;
+    for (std::size_t c : varying) {
+      for (std::size_t k = 0; k < keys.size(); ++k) {
+        double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+        bool all_numbers = true;
+        for (const auto& r : s.results) {
+          double x = 0;
+          if (k >= r.values.size() || !number(r.values[k].second, x)) {
+            all_numbers = false;
+            break;
+          }
+          x0 = std::min(x0, x);
+          x1 = std::max(x1, x);
+          const double y = r.outcomes[c].value;
+          if (std::isfinite(y)) {
+            y0 = std::min(y0, y);
+            y1 = std::max(y1, y);
+          }
+        }
+        if (!all_numbers || !(x1 > x0) || !(y1 >= y0)) continue;
+        const double w = 320, ht = 200, m = 30;
+        const double ys = y1 > y0 ? y1 - y0 : 1.0;
+        h << "<figure><svg width=\"" << w << "\" height=\"" << ht << "\"><rect width=\"100%\" height=\"100%\" fill=\"#fafafa\"/>";
+        for (const auto& r : s.results) {
+          double x = 0;
+          number(r.values[k].second, x);
+          const double y = r.outcomes[c].value;
+          if (!std::isfinite(y)) continue;
+          h << "<circle r=\"3\" cx=\"" << m + (x - x0) / (x1 - x0) * (w - m - 10) << "\" cy=\""
+            << ht - m - (y - y0) / ys * (ht - m - 10) << "\" fill=\"" << (r.outcomes[c].pass ? "#4a7ab5" : "#d00") << "\"/>";
+        }
+        h << "<text x=\"" << m << "\" y=\"" << ht - 8 << "\" font-size=\"11\">" << num(x0) << "</text><text x=\"" << w - 10
+          << "\" y=\"" << ht - 8 << "\" font-size=\"11\" text-anchor=\"end\">" << num(x1) << "</text><text x=\"2\" y=\"12\" "
+          << "font-size=\"11\">" << num(y1) << "</text><text x=\"2\" y=\"" << ht - m << "\" font-size=\"11\">" << num(y0)
+          << "</text></svg><figcaption><b>" << xml_escape(s.criteria[c]) << "</b> against " << xml_escape(keys[k].first)
+          << " (failed runs in red)</figcaption></figure>\n";
+      }
+    }
+    h << "</div>\n";
+  }
   // Every run's track (x, y as navigated) and depth against time; failed runs in red.
   bool any_track = std::any_of(s.results.begin(), s.results.end(), [](const RunResult& r) { return r.track.size() > 1; });
   if (any_track) {
@@ -272,7 +332,7 @@ std::string to_html(const Summary& s, const std::string& rerun) {
     }
     const double span = std::max({x1 - x0, y1 - y0, 1.0});
     const double W = 480, H = 300;
-    h << "<h2>Runs</h2>\n<div class=\"plots\"><figure><svg width=\"" << W << "\" height=\"" << W << "\">"
+    h << "<h2 id=\"runs\">Runs</h2>\n<div class=\"plots\"><figure><svg width=\"" << W << "\" height=\"" << W << "\">"
       << "<rect width=\"100%\" height=\"100%\" fill=\"#fafafa\"/>";
     for (const auto& r : s.results) {
       h << "<polyline fill=\"none\" stroke-width=\"1\" stroke=\"" << (r.passed() ? "#4a7ab580" : "#d00") << "\" points=\"";
@@ -292,7 +352,7 @@ std::string to_html(const Summary& s, const std::string& rerun) {
       << " s)</figcaption></figure></div>\n";
   }
   // Every run.
-  h << "<h2>Every run</h2>\n<table><tr><th>run</th><th>seed</th>";
+  h << "<h2 id=\"every\">Every run</h2>\n<table><tr><th>run</th><th>seed</th>";
   if (!s.results.empty()) {
     for (const auto& [k, v] : s.results.front().values) h << "<th>" << xml_escape(k) << "</th>";
   }
