@@ -11,16 +11,17 @@ description: experiment 2 x 50 with drawn faults - the mission done or safely ab
 scenario: ../virtual_dock.yaml
 runs: 50
 seed: 2002
+duration_s: 120          # the mission takes about 100 s; an abort has time to bring the vehicle up
 
-faults:
-  - {device: {choice: [compass1, compass2]}, kind: stuck, at_s: {uniform: [30, 150]}, for_s: {uniform: [5, 40]},
+faults:                  # each within the mission's 100 s
+  - {device: {choice: [compass1, compass2]}, kind: stuck, at_s: {uniform: [20, 90]}, for_s: {uniform: [5, 30]},
      probability: 0.5}
-  - {device: depth, kind: "off", at_s: {uniform: [30, 150]}, for_s: {uniform: [2, 10]}, probability: 0.3}
-  - {device: {choice: [speed1, speed2]}, kind: bias, offset: {uniform: [-0.1, 0.1]}, at_s: {uniform: [20, 100]},
+  - {device: depth, kind: "off", at_s: {uniform: [20, 90]}, for_s: {uniform: [2, 10]}, probability: 0.3}
+  - {device: {choice: [speed1, speed2]}, kind: bias, offset: {uniform: [-0.1, 0.1]}, at_s: {uniform: [10, 80]},
      probability: 0.4}
   - {device: thrusters, kind: degraded, thruster: {choice: [0, 1, 2]}, gain: {uniform: [0.5, 0.9]},
-     at_s: {uniform: [30, 120]}, probability: 0.3}
-  - {device: leak, kind: wrong, value: 1, at_s: {uniform: [60, 180]}, probability: 0.2}
+     at_s: {uniform: [20, 80]}, probability: 0.3}
+  - {device: leak, kind: wrong, value: 1, at_s: {uniform: [30, 100]}, probability: 0.2}
 
 criteria:
   # The mission's last word: done, or aborted by the supervisor to the surface (not failed, not
