@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdarg>
-#include <cstdio>
 
+#include "devre/text.h"
 #include "devre/units.h"
 #include "navigation/navigator.h"
 
@@ -32,16 +31,6 @@ const std::vector<RuleSpec>& specs() {
   return kSpecs;
 }
 
-// One line of figures ("depth 12.30 m below the limit 10.00 m"): the format is a literal at every
-// call (checked by the compiler through the attribute).
-__attribute__((format(printf, 1, 2))) std::string fmt(const char* format, ...) {
-  char line[160];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(line, sizeof line, format, args);
-  va_end(args);
-  return line;
-}
 
 }  // namespace
 
@@ -169,26 +158,26 @@ Supervisor::Supervisor(std::vector<Rule> rules, std::int64_t started_ns, std::in
 std::string Supervisor::holds(const Rule& r, const Inputs& in) const {
   const auto& nav = in.nav;
   if (r.name == "max_depth") {
-    if (nav && nav->depth_m > r.limit) return fmt("depth %.2f m below the limit %.2f m", nav->depth_m, r.limit);
+    if (nav && nav->depth_m > r.limit) return line_format("depth %.2f m below the limit %.2f m", nav->depth_m, r.limit);
   } else if (r.name == "min_altitude") {
-    if (in.altitude_m && *in.altitude_m < r.limit) return fmt("altitude %.2f m above the bottom, under %.2f m", *in.altitude_m, r.limit);
+    if (in.altitude_m && *in.altitude_m < r.limit) return line_format("altitude %.2f m above the bottom, under %.2f m", *in.altitude_m, r.limit);
   } else if (r.name == "cage") {
-    if (nav && !inside(r.polygon, {nav->x_m, nav->y_m})) return fmt("position (%.1f, %.1f) m outside the cage", nav->x_m, nav->y_m);
+    if (nav && !inside(r.polygon, {nav->x_m, nav->y_m})) return line_format("position (%.1f, %.1f) m outside the cage", nav->x_m, nav->y_m);
   } else if (r.name == "nav_stale") {
     if (!nav) {  // none yet: the grace of the start-up
-      if (in.now_ns - started_ns_ > r.startup_ns) return fmt("no nav/state in the %.1f s since the start", ns_to_s(in.now_ns - started_ns_));
+      if (in.now_ns - started_ns_ > r.startup_ns) return line_format("no nav/state in the %.1f s since the start", ns_to_s(in.now_ns - started_ns_));
     } else if (in.now_ns - nav->seen_ns > r.after_ns) {
-      return fmt("no nav/state for %.1f s", ns_to_s(in.now_ns - nav->seen_ns));
+      return line_format("no nav/state for %.1f s", ns_to_s(in.now_ns - nav->seen_ns));
     }
     const bool depth_known = nav && nav->depth_var_m2 < nav_core::kUnknownVariance;
     if (nav && !depth_known && in.now_ns - started_ns_ > r.startup_ns) {
-      return fmt("no depth in the %.1f s since the start", ns_to_s(in.now_ns - started_ns_));
+      return line_format("no depth in the %.1f s since the start", ns_to_s(in.now_ns - started_ns_));
     }
     if (depth_known && r.max_depth_sigma_m > 0 && nav->depth_var_m2 > r.max_depth_sigma_m * r.max_depth_sigma_m) {
-      return fmt("depth uncertainty %.2f m above %.2f m", std::sqrt(nav->depth_var_m2), r.max_depth_sigma_m);
+      return line_format("depth uncertainty %.2f m above %.2f m", std::sqrt(nav->depth_var_m2), r.max_depth_sigma_m);
     }
     if (nav && r.max_position_sigma_m > 0 && nav->position_var_m2 > r.max_position_sigma_m * r.max_position_sigma_m) {
-      return fmt("position uncertainty %.1f m above %.1f m", std::sqrt(nav->position_var_m2), r.max_position_sigma_m);
+      return line_format("position uncertainty %.1f m above %.1f m", std::sqrt(nav->position_var_m2), r.max_position_sigma_m);
     }
   } else if (r.name == "sensor_faulted") {
     if (!nav) return "";
@@ -199,7 +188,7 @@ std::string Supervisor::holds(const Rule& r, const Inputs& in) const {
     }
     if (!hit.empty()) return "navigation left out " + join(hit, "; ");
   } else if (r.name == "bottle_low") {
-    if (in.bottle_bar && *in.bottle_bar < r.limit) return fmt("bottle %.1f bar under %.1f bar", *in.bottle_bar, r.limit);
+    if (in.bottle_bar && *in.bottle_bar < r.limit) return line_format("bottle %.1f bar under %.1f bar", *in.bottle_bar, r.limit);
   } else if (r.name == "leak") {
     if (in.leak && *in.leak) return "water in the hull";
   } else if (r.name == "component_missing" || r.name == "link_lost") {
@@ -208,9 +197,9 @@ std::string Supervisor::holds(const Rule& r, const Inputs& in) const {
     for (const auto& c : r.names) {
       const auto it = in.heartbeat_wall_ns.find(c);
       if (it == in.heartbeat_wall_ns.end()) {  // never heard: its grace runs from the supervisor's start
-        if (in.wall_ns - started_wall_ns_ > r.startup_ns) gone.push_back(c + fmt(" (never heard in %.1f s)", ns_to_s(in.wall_ns - started_wall_ns_)));
+        if (in.wall_ns - started_wall_ns_ > r.startup_ns) gone.push_back(c + line_format(" (never heard in %.1f s)", ns_to_s(in.wall_ns - started_wall_ns_)));
       } else if (in.wall_ns - it->second > r.after_ns) {
-        gone.push_back(c + fmt(" (silent %.1f s)", ns_to_s(in.wall_ns - it->second)));
+        gone.push_back(c + line_format(" (silent %.1f s)", ns_to_s(in.wall_ns - it->second)));
       }
     }
     if (!gone.empty()) return (r.name == "link_lost" ? "surface link lost: " : "missing: ") + join(gone);

@@ -1,28 +1,14 @@
 #include "reactive/monitors.h"
 
-#include <cstdarg>
-#include <cstdio>
+#include "devre/text.h"
 
 namespace devre::reactive_core {
-namespace {
-
-// One line of figures; the format is a literal at every call (checked through the attribute).
-__attribute__((format(printf, 1, 2))) std::string format(const char* f, ...) {
-  char buf[160];
-  va_list args;
-  va_start(args, f);
-  std::vsnprintf(buf, sizeof buf, f, args);
-  va_end(args);
-  return buf;
-}
-
-}  // namespace
 
 std::vector<Raised> Monitors::update(const MonitorInputs& in) {
   std::vector<Raised> raised;
   // Navigation stale: once when it falls silent, re-armed when it comes back.
   const bool nav_stale = in.nav_age_s && *in.nav_age_s > config_.nav_stale_s;
-  if (nav_stale && !nav_stale_) raised.push_back({Situation::kNavStale, format("nav/state silent for %.1f s", *in.nav_age_s)});
+  if (nav_stale && !nav_stale_) raised.push_back({Situation::kNavStale, line_format("nav/state silent for %.1f s", *in.nav_age_s)});
   nav_stale_ = nav_stale;
   // Sonar stale: a horizontal transducer heard before and silent now.
   const Echo* echoes[3] = {in.forward, in.port, in.starboard};
@@ -39,7 +25,7 @@ std::vector<Raised> Monitors::update(const MonitorInputs& in) {
     if (range < *config_.obstacle_m && !obstacle_) {
       obstacle_ = true;
       raised.push_back({Situation::kObstacle,
-                        format("forward sonar: echo at %.2f m (closer than %.2f m)", range, *config_.obstacle_m)});
+                        line_format("forward sonar: echo at %.2f m (closer than %.2f m)", range, *config_.obstacle_m)});
     } else if (range >= *config_.obstacle_m + 1.0) {
       obstacle_ = false;
     }
@@ -49,7 +35,7 @@ std::vector<Raised> Monitors::update(const MonitorInputs& in) {
     if (*in.bottle_bar < *config_.bottle_low_bar && !bottle_low_) {
       bottle_low_ = true;
       raised.push_back({Situation::kBottleLow,
-                        format("air bottle at %.2f bar (below %.2f bar)", *in.bottle_bar, *config_.bottle_low_bar)});
+                        line_format("air bottle at %.2f bar (below %.2f bar)", *in.bottle_bar, *config_.bottle_low_bar)});
     } else if (*in.bottle_bar > *config_.bottle_low_bar + 1.0) {
       bottle_low_ = false;
     }
