@@ -110,6 +110,10 @@ struct Child {
 pid_t spawn(const std::vector<std::string>& args, const fs::path& dir) {
   const pid_t pid = ::fork();
   if (pid != 0) return pid;
+  // A group of its own: a terminal's Ctrl-C reaches the campaign alone, which stops its runs and
+  // keeps none of them as a result; a run that got the signal itself would end early with exit 0
+  // and be judged as if it had run to its end.
+  ::setpgid(0, 0);
   if (::chdir(dir.c_str()) != 0) ::_exit(127);
   const int log = ::open("run.log", O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (log >= 0) {

@@ -129,11 +129,13 @@ TEST(Batch, ACriterionThatCannotHoldExitsOneWithItsFailuresInJunit) {
 
 TEST(Batch, CtrlCLeavesASummaryOfTheFinishedRunsThatMergeAccepts) {
   const fs::path d = scratch("stopped");
-  // 500 runs: Ctrl-C comes long before the end, however fast the machine.
-  test::Process p({kDevre, "batch", (kData / "long_campaign.yaml").string(), "--jobs", "1", "--out", d.string(), "--domain",
-                   test::domain()});
-  ASSERT_TRUE(test::eventually([&] { return fs::exists(d / "runs/1/result.json"); }, 120s)) << p.err();
-  p.signal(SIGINT);
+  // 500 runs: Ctrl-C comes long before the end, however fast the machine. As from a terminal: to
+  // the campaign's whole process group (setsid makes it one of its own); the runs, in groups of
+  // their own, are stopped by the campaign, and every result it keeps is of a run that ended.
+  test::Process p({"/usr/bin/setsid", kDevre, "batch", (kData / "long_campaign.yaml").string(), "--jobs", "2", "--out",
+                   d.string(), "--domain", test::domain()});
+  ASSERT_TRUE(test::eventually([&] { return fs::exists(d / "runs/2/result.json"); }, 120s)) << p.err();
+  ::kill(-p.pid(), SIGINT);
   ASSERT_TRUE(p.wait(30s));
   EXPECT_EQ(p.exit_code(), 1) << p.err();
   const auto j = nlohmann::json::parse(slurp(d / "summary.json"));
@@ -141,11 +143,15 @@ TEST(Batch, CtrlCLeavesASummaryOfTheFinishedRunsThatMergeAccepts) {
   EXPECT_GE(finished, 2);
   EXPECT_LT(finished, 500);
   EXPECT_NE(p.err().find("stopped after"), std::string::npos) << p.err();
+  // Every run kept ran its 45 s: none cut short by the signal is a result.
+  for (const auto& r : j["results"]) EXPECT_TRUE(r["criteria"][2]["pass"].get<bool>()) << r.dump();
   const auto m = test::run({kDevre, "batch", (kData / "long_campaign.yaml").string(), "--merge", d.string()});
   EXPECT_EQ(m.exit_code, 1) << m.err;  // not every run has run
   EXPECT_EQ(nlohmann::json::parse(slurp(d / "summary.json"))["finished"], finished);
-  // The finished runs are the first ones, whole; the interrupted one left no result.
-  for (int k = 0; k < finished; ++k) EXPECT_TRUE(fs::exists(d / "runs" / std::to_string(k) / "result.json")) << k;
+  // The runs that finished have their results; the interrupted ones left none.
+  int results = 0;
+  for (const auto& e : fs::directory_iterator(d / "runs")) results += fs::exists(e.path() / "result.json") ? 1 : 0;
+  EXPECT_EQ(results, finished);
 }
 
 TEST(Batch, MalformedCampaignsNameTheFileLineAndKey) {
