@@ -208,6 +208,7 @@ Action add_batch(CLI::App& app) {
     int domain = 150;
     std::string slice;                 // "I/S": the runs K with K mod S = I
     bool slurm = false;
+    bool check = false;
     int slices = 0;
     std::vector<std::string> sbatch;   // after --
   };
@@ -231,6 +232,7 @@ Action add_batch(CLI::App& app) {
         if (std::sscanf(v.c_str(), "%u/%u%c", &i, &n, &rest) == 2 && n > 0 && i < n) return "";
         return "--slice '" + v + "' is not I/S with 0 <= I < S";
       });
+  app.add_flag("--check", o->check, "check the campaign and every run's scenario as drawn, run nothing (exit 0 or 2)");
   app.add_flag("--slurm", o->slurm, "submit the campaign to Slurm as a job array of --slices tasks and a merge job "
                                     "that depends on it (the output directory must be shared by the nodes)");
   app.add_option("--slices", o->slices, "with --slurm: array tasks (default: one per 10 runs, at most 100)")
@@ -338,6 +340,14 @@ Action add_batch(CLI::App& app) {
     } catch (const ConfigError& e) {
       std::cerr << e.what() << '\n';
       return 2;
+    }
+    if (o->check) {
+      std::cout << o->campaign << ": campaign " << c->name() << ", " << todo.size() << " runs of "
+                << c->scenario().filename().string() << " checked as drawn, " << c->varied().size() << " values varied, "
+                << c->faults().size() << (c->faults().size() == 1 ? " fault, " : " faults, ") << c->criteria().size()
+                << (c->criteria().size() == 1 ? " criterion\n" : " criteria\n");
+      for (const auto& cr : c->criteria()) std::cout << "  " << cr.name << ": " << cr.describe() << '\n';
+      return 0;
     }
     char self[4096];
     const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);

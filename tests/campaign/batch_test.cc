@@ -154,6 +154,21 @@ TEST(Batch, CtrlCLeavesASummaryOfTheFinishedRunsThatMergeAccepts) {
   EXPECT_EQ(results, finished);
 }
 
+TEST(Batch, CheckDrawsEveryRunAndRunsNone) {
+  const fs::path d = scratch("checked");
+  const auto r = batch({(kData / "short_exp1.yaml").string(), "--check", "--out", d.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("6 runs of virtual_depth.yaml checked as drawn, 5 values varied, 1 fault, 3 criteria"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("plateau_error: max_abs(nav/state.depth_m - control/setpoint.depth_m) < 1.5"), std::string::npos)
+      << r.out;
+  EXPECT_FALSE(fs::exists(d)) << "--check runs nothing";
+  // A drawn value the scenario refuses is bad input for --check too.
+  const auto bad = batch({(kData / "malformed/refused_draw.yaml").string(), "--check"});
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+}
+
 TEST(Batch, MalformedCampaignsNameTheFileLineAndKey) {
   int cases = 0;
   for (const auto& e : fs::directory_iterator(kData / "malformed")) {
