@@ -26,6 +26,7 @@
 #include "campaign/campaign.h"
 #include "campaign/summary.h"
 #include "commands.h"
+#include "contract.h"
 #include "devre/runtime/host.h"
 #include "devre/runtime/topics.h"
 #include "recorder/decoded.h"
@@ -39,16 +40,6 @@ using Clock = std::chrono::steady_clock;
 
 // The instance a campaign adds to each run: it records what the criteria read.
 constexpr const char* kRecorderName = "campaign_recorder";
-
-campaign::Contract contract() {
-  campaign::Contract c;
-  c.type_of = [](const std::string& topic) -> const introspect::Type* {
-    const TopicInfo* info = topics::find(topic);
-    return info == nullptr ? nullptr : introspect::TypeLibrary::embedded().find(info->type_name);
-  };
-  for (const auto& t : topics::all()) c.topics.emplace_back(t.name);
-  return c;
-}
 
 std::string regex_of(const std::vector<std::string>& topics) {
   std::string r = "^(";
@@ -251,7 +242,7 @@ Action add_batch(CLI::App& app) {
     }
     std::optional<campaign::Campaign> c;
     try {
-      c = campaign::Campaign::load(o->campaign, contract());
+      c = campaign::Campaign::load(o->campaign, campaign::registry_contract());
     } catch (const ConfigError& e) {
       std::cerr << e.what() << '\n';
       return 2;
@@ -320,12 +311,15 @@ Action add_batch(CLI::App& app) {
       if (!o->slice.empty()) std::sscanf(o->slice.c_str(), "%u/%u", &slice, &slices);
       for (std::uint64_t k = slice; k < n; k += slices) todo.push_back(k);
     }
-    std::vector<std::string> record = c->topics();
-    if (o->record != "none") record = {".*"};
-    else if (std::find(record.begin(), record.end(), std::string(topics::kNavState.info.name)) == record.end()) {
-      record.emplace_back(topics::kNavState.info.name);  // the report's tracks
+    // What each run's recorder keeps: every topic, or what the criteria and the report's tracks read.
+    std::string record_topics = ".*";
+    if (o->record == "none") {
+      std::vector<std::string> read = c->topics();
+      if (std::find(read.begin(), read.end(), std::string(topics::kNavState.info.name)) == read.end()) {
+        read.emplace_back(topics::kNavState.info.name);
+      }
+      record_topics = regex_of(read);
     }
-    const std::string record_topics = o->record != "none" ? ".*" : regex_of(record);
     // Every run's scenario checked before the first starts: a bad draw is bad input.
     std::size_t scenario_faults = 0;
     std::map<std::uint64_t, campaign::Run> runs;

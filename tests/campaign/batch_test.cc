@@ -15,6 +15,7 @@
 
 #include "eventually.h"
 #include "process.h"
+#include "run_files.h"
 
 namespace devre {
 namespace {
@@ -29,11 +30,6 @@ fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("devre-batch-" + std::to_string(::getpid())) / name;
   fs::remove_all(d);
   return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
 }
 
 test::Result batch(std::vector<std::string> args) {
@@ -56,7 +52,7 @@ const fs::path& two_jobs() {
 TEST(Batch, ACampaignJudgesEveryRunAndWritesItsSummary) {
   const fs::path& d = two_jobs();
   for (const char* f : {"summary.csv", "summary.json", "junit.xml", "report.html"}) EXPECT_TRUE(fs::exists(d / f)) << f;
-  const auto j = nlohmann::json::parse(slurp(d / "summary.json"));
+  const auto j = nlohmann::json::parse(test::read_file(d / "summary.json"));
   EXPECT_EQ(j["runs"], 6);
   EXPECT_EQ(j["finished"], 6);
   ASSERT_EQ(j["results"].size(), 6u);
@@ -80,17 +76,17 @@ TEST(Batch, ACampaignJudgesEveryRunAndWritesItsSummary) {
   }
   EXPECT_GT(with_fault, 0);  // p = 0.5 over six runs: the seed's draw has some
   EXPECT_LT(with_fault, 6);
-  const std::string csv = slurp(d / "summary.csv");
+  const std::string csv = test::read_file(d / "summary.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);
-  EXPECT_NE(slurp(d / "report.html").find("<svg"), std::string::npos);
+  EXPECT_NE(test::read_file(d / "report.html").find("<svg"), std::string::npos);
 }
 
 TEST(Batch, OneJobOrTwoGiveTheSameSummary) {
   const fs::path one = scratch("one-job");
   const auto r = batch({(kData / "short_exp1.yaml").string(), "--jobs", "1", "--out", one.string()});
   ASSERT_LE(r.exit_code, 1) << r.err;
-  EXPECT_EQ(slurp(one / "summary.csv"), slurp(two_jobs() / "summary.csv"));
-  EXPECT_EQ(slurp(one / "summary.json"), slurp(two_jobs() / "summary.json"));
+  EXPECT_EQ(test::read_file(one / "summary.csv"), test::read_file(two_jobs() / "summary.csv"));
+  EXPECT_EQ(test::read_file(one / "summary.json"), test::read_file(two_jobs() / "summary.json"));
 }
 
 TEST(Batch, RunKAloneIsRunKInsideTheCampaign) {
@@ -99,32 +95,32 @@ TEST(Batch, RunKAloneIsRunKInsideTheCampaign) {
   ASSERT_LE(r.exit_code, 1) << r.err;
   const fs::path a = alone / "runs/4", b = two_jobs() / "runs/4";
   // The run's scenario as run: the same values (its first lines name the directory it ran in).
-  auto values = [](const fs::path& p) { return std::regex_replace(slurp(p), std::regex("^#.*\n", std::regex::multiline), ""); };
+  auto values = [](const fs::path& p) { return std::regex_replace(test::read_file(p), std::regex("^#.*\n", std::regex::multiline), ""); };
   EXPECT_EQ(values(a / "overrides.yaml"), values(b / "overrides.yaml"));
   EXPECT_NE(values(a / "overrides.yaml").find("seed: "), std::string::npos);
   for (const char* f : {"out/virtual_depth/depth.csv", "out/virtual_depth/experiment1.mcap"}) {
     ASSERT_TRUE(fs::exists(a / f)) << f;
-    EXPECT_EQ(slurp(a / f), slurp(b / f)) << f << " differs";
+    EXPECT_EQ(test::read_file(a / f), test::read_file(b / f)) << f << " differs";
   }
-  auto ra = nlohmann::json::parse(slurp(a / "result.json")), rb = nlohmann::json::parse(slurp(b / "result.json"));
+  auto ra = nlohmann::json::parse(test::read_file(a / "result.json")), rb = nlohmann::json::parse(test::read_file(b / "result.json"));
   ra.erase("wall_s");
   rb.erase("wall_s");
   EXPECT_EQ(ra, rb);
   // Only that run is in the directory.
-  EXPECT_EQ(nlohmann::json::parse(slurp(alone / "summary.json"))["finished"], 1);
+  EXPECT_EQ(nlohmann::json::parse(test::read_file(alone / "summary.json"))["finished"], 1);
 }
 
 TEST(Batch, ACriterionThatCannotHoldExitsOneWithItsFailuresInJunit) {
   const fs::path d = scratch("impossible");
   const auto r = batch({(kData / "impossible.yaml").string(), "--out", d.string(), "--record", "failed"});
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  const std::string junit = slurp(d / "junit.xml");
+  const std::string junit = test::read_file(d / "junit.xml");
   EXPECT_NE(junit.find("tests=\"6\" failures=\"2\""), std::string::npos) << junit;
   const std::regex failure(R"(name="exact_depth" time="0"><failure message="[0-9.e-]+ against max_abs\(nav/state\.depth_m - control/setpoint\.depth_m\) &lt; 1e-06)");
   EXPECT_TRUE(std::regex_search(junit, failure)) << junit;
   // A failed run keeps its recording of every topic (--record failed), for a look at what happened.
   EXPECT_TRUE(fs::exists(d / "runs/0/run.mcap"));
-  EXPECT_NE(slurp(d / "report.html").find("--only 1"), std::string::npos) << "the command that re-runs a failure";
+  EXPECT_NE(test::read_file(d / "report.html").find("--only 1"), std::string::npos) << "the command that re-runs a failure";
 }
 
 TEST(Batch, CtrlCLeavesASummaryOfTheFinishedRunsThatMergeAccepts) {
@@ -138,7 +134,7 @@ TEST(Batch, CtrlCLeavesASummaryOfTheFinishedRunsThatMergeAccepts) {
   ::kill(-p.pid(), SIGINT);
   ASSERT_TRUE(p.wait(30s));
   EXPECT_EQ(p.exit_code(), 1) << p.err();
-  const auto j = nlohmann::json::parse(slurp(d / "summary.json"));
+  const auto j = nlohmann::json::parse(test::read_file(d / "summary.json"));
   const int finished = j["finished"].get<int>();
   EXPECT_GE(finished, 2);
   EXPECT_LT(finished, 500);
@@ -147,7 +143,7 @@ TEST(Batch, CtrlCLeavesASummaryOfTheFinishedRunsThatMergeAccepts) {
   for (const auto& r : j["results"]) EXPECT_TRUE(r["criteria"][2]["pass"].get<bool>()) << r.dump();
   const auto m = test::run({kDevre, "batch", (kData / "long_campaign.yaml").string(), "--merge", d.string()});
   EXPECT_EQ(m.exit_code, 1) << m.err;  // not every run has run
-  EXPECT_EQ(nlohmann::json::parse(slurp(d / "summary.json"))["finished"], finished);
+  EXPECT_EQ(nlohmann::json::parse(test::read_file(d / "summary.json"))["finished"], finished);
   // The runs that finished have their results; the interrupted ones left none.
   int results = 0;
   for (const auto& e : fs::directory_iterator(d / "runs")) results += fs::exists(e.path() / "result.json") ? 1 : 0;

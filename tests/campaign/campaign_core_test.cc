@@ -12,6 +12,7 @@
 
 #include "campaign/campaign.h"
 #include "campaign/summary.h"
+#include "contract.h"
 #include "devre/runtime/topics.h"
 
 namespace devre::campaign {
@@ -24,18 +25,8 @@ const std::string kSetpoint(topics::kSetpoint.info.name);
 const std::string kSafety(topics::kSafetyStatus.info.name);
 const std::string kMission(topics::kMissionStatus.info.name);
 
-Contract contract() {
-  Contract c;
-  c.type_of = [](const std::string& topic) -> const introspect::Type* {
-    const TopicInfo* info = topics::find(topic);
-    return info == nullptr ? nullptr : introspect::TypeLibrary::embedded().find(info->type_name);
-  };
-  for (const auto& t : topics::all()) c.topics.emplace_back(t.name);
-  return c;
-}
-
 TEST(Campaign, ARunsDrawsDependOnTheSeedAndItsIndexOnly) {
-  const Campaign c = Campaign::load(kData / "short_exp1.yaml", contract());
+  const Campaign c = Campaign::load(kData / "short_exp1.yaml", registry_contract());
   ASSERT_EQ(c.runs(), 6u);
   ASSERT_EQ(c.varied().size(), 5u);
   const campaign::Run a = c.draw(3), b = c.draw(3), other = c.draw(4);
@@ -87,7 +78,7 @@ TEST(Campaign, DistributionsFollowTheirLaw) {
 }
 
 TEST(Campaign, AFaultsProbabilityDecidesHowManyRunsHaveIt) {
-  const Campaign c = Campaign::load(kData / "short_exp1.yaml", contract());
+  const Campaign c = Campaign::load(kData / "short_exp1.yaml", registry_contract());
   // Over 2000 draws of the p = 0.5 fault: sd of the count sqrt(2000 / 4) = 22.4.
   int with = 0;
   for (std::uint64_t k = 0; k < 2000; ++k) {
@@ -113,7 +104,7 @@ TEST(Criteria, AnErrorAgainstAReferenceSkipsTheSettlingAfterEachChange) {
   const auto c = Criterion::read(
       "err", criterion_node("{topic: nav/state, field: depth_m, minus: {topic: control/setpoint, field: depth_m}, "
                             "settle_s: 10, take: max_abs, below: 0.3}"),
-      contract());
+      registry_contract());
   std::vector<Criterion> all{c};
   Judge j(all);
   j.sample(kSetpoint, 0.0, setpoint(1.0));
@@ -135,9 +126,9 @@ TEST(Criteria, AnErrorAgainstAReferenceSkipsTheSettlingAfterEachChange) {
 
 TEST(Criteria, EnumsCompareByTheirOrderAndShowTheirNames) {
   const auto calm = Criterion::read("calm", criterion_node("{topic: safety/status, field: level, take: max, at_most: WARN}"),
-                                    contract());
+                                    registry_contract());
   const auto done = Criterion::read(
-      "done", criterion_node("{topic: mission/status, field: state, take: last, one_of: [DONE, ABORTED]}"), contract());
+      "done", criterion_node("{topic: mission/status, field: state, take: last, one_of: [DONE, ABORTED]}"), registry_contract());
   std::vector<Criterion> all{calm, done};
   Judge j(all);
   j.sample(kSafety, 1, {{"level", "SAFETY_OK"}});
@@ -158,7 +149,7 @@ TEST(Criteria, EnumsCompareByTheirOrderAndShowTheirNames) {
 
 TEST(Criteria, AWindowAndNoSamplesInIt) {
   const auto c = Criterion::read(
-      "late", criterion_node("{topic: nav/state, field: depth_m, take: min, after_s: 50, before_s: 60, above: 1}"), contract());
+      "late", criterion_node("{topic: nav/state, field: depth_m, take: min, after_s: 50, before_s: 60, above: 1}"), registry_contract());
   std::vector<Criterion> all{c};
   Judge j(all);
   j.sample(kNav, 10, nav(0.5));

@@ -16,6 +16,7 @@
 
 #include "eventually.h"
 #include "process.h"
+#include "run_files.h"
 
 namespace devre {
 namespace {
@@ -32,11 +33,6 @@ std::optional<std::string> program(const std::string& name) {
     if (fs::exists(p)) return p.string();
   }
   return std::nullopt;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
 }
 
 std::string hostname() {
@@ -67,7 +63,7 @@ TEST(Slurm, ACampaignAsAJobArrayGivesTheSummaryItGivesHere) {
                         "--socket=" + socket, "--pid-file=" + (t / "munged.pid").string(),
                         "--log-file=" + (t / "munged.log").string(), "--seed-file=" + (t / "munged.seed").string()});
   ASSERT_TRUE(test::eventually([&] { return fs::exists(socket) || !munged.running(); }, 10s));
-  if (!fs::exists(socket)) GTEST_SKIP() << "munged did not start: " << munged.err() << slurp(t / "munged.log");
+  if (!fs::exists(socket)) GTEST_SKIP() << "munged did not start: " << munged.err() << test::read_file(t / "munged.log");
 
   const std::string host = hostname();
   const fs::path conf = t / "slurm.conf";
@@ -95,8 +91,8 @@ TEST(Slurm, ACampaignAsAJobArrayGivesTheSummaryItGivesHere) {
       },
       60s);
   if (!idle) {
-    GTEST_SKIP() << "Slurm's node did not come up: slurmctld: " << ctld.err() << slurp(t / "slurmctld.log")
-                 << " slurmd: " << slurmd.err() << slurp(t / "slurmd.log");
+    GTEST_SKIP() << "Slurm's node did not come up: slurmctld: " << ctld.err() << test::read_file(t / "slurmctld.log")
+                 << " slurmd: " << slurmd.err() << test::read_file(t / "slurmd.log");
   }
 
   const fs::path out = t / "campaign";
@@ -112,12 +108,12 @@ TEST(Slurm, ACampaignAsAJobArrayGivesTheSummaryItGivesHere) {
   // The merge job writes the summary once every task has ended.
   const bool merged = test::eventually([&] { return fs::exists(out / "report.html"); }, 180s);
   if (!merged) test::run({*program("scancel"), array_id, merge_id}, 10s, env);
-  ASSERT_TRUE(merged) << slurp(out / "slurm/task-0.log") << slurp(out / "slurm/merge.log") << slurp(t / "slurmctld.log");
-  const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+  ASSERT_TRUE(merged) << test::read_file(out / "slurm/task-0.log") << test::read_file(out / "slurm/merge.log") << test::read_file(t / "slurmctld.log");
+  const auto j = nlohmann::json::parse(test::read_file(out / "summary.json"));
   EXPECT_EQ(j["finished"], 6);
   // Each task ran its slice (K mod 3), in its own log.
   for (int i = 0; i < 3; ++i) {
-    const std::string log = slurp(out / ("slurm/task-" + std::to_string(i) + ".log"));
+    const std::string log = test::read_file(out / ("slurm/task-" + std::to_string(i) + ".log"));
     EXPECT_NE(log.find("slice " + std::to_string(i) + "/3: 2 runs"), std::string::npos) << log;
   }
   // The same campaign on this machine gives the same summary.
@@ -126,7 +122,7 @@ TEST(Slurm, ACampaignAsAJobArrayGivesTheSummaryItGivesHere) {
                                 test::domain()},
                                240s);
   ASSERT_LE(local.exit_code, 1) << local.err;
-  EXPECT_EQ(slurp(out / "summary.csv"), slurp(here / "summary.csv"));
+  EXPECT_EQ(test::read_file(out / "summary.csv"), test::read_file(here / "summary.csv"));
   ctld.signal(SIGTERM);
   slurmd.signal(SIGTERM);
   munged.signal(SIGTERM);

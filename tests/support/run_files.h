@@ -4,11 +4,18 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
 
 namespace devre::test {
+
+// A file's bytes, whole ("" if it cannot be read).
+inline std::string read_file(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
 
 // The first `columns` numbers of every data row of a CSV file (an empty field is NaN); rows with
 // fewer are skipped. The header row is skipped.
