@@ -17,7 +17,7 @@ JOBS=${JOBS:-$(nproc)}
 
 # Debian 12 packages the build, the tools and the tests need.
 PACKAGES=(
-  build-essential cmake pkg-config git bc
+  build-essential cmake pkg-config git bc time   # bc, time: the benchmark scripts (tests/bench)
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
   libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libpng-dev libzstd-dev liblz4-dev zlib1g-dev
   libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev libfuzzylite-dev
