@@ -19,6 +19,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(DevreWarnings)
 include(DevreIdl)
 include(DevreEmbed)
+include(DevreVersion)
 
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
@@ -46,6 +47,7 @@ devre_embed_files(devre_embedded
 
 add_subdirectory(components)
 add_subdirectory(bridge)
+include(DevreInstall)  # cmake --install and the Debian package (deploy/package.sh)
 
 if(DEVRE_BUILD_TESTS)
   enable_testing()

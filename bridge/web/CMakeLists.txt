@@ -9,12 +9,13 @@ set_source_files_properties(core/server.cc PROPERTIES COMPILE_OPTIONS -Wno-null-
 target_include_directories(devre_web_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(devre_web_core PUBLIC Boost::boost Threads::Threads PRIVATE nlohmann_json::nlohmann_json devre_warnings)
 
-set(DEVRE_CONSOLE_WWW ${CMAKE_BINARY_DIR}/share/console CACHE PATH "where the console's page is built and served from")
+# The page is built where an installed devre finds it: share/devre/console beside bin/devre
+# (devre/runtime/install.h), in the build tree as under the install prefix.
+set(DEVRE_CONSOLE_WWW ${CMAKE_BINARY_DIR}/share/devre/console)
 add_library(devre_web STATIC node/console_component.cc)
 target_include_directories(devre_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
 target_link_libraries(devre_web PUBLIC devre_runtime devre_web_core devre_world_core
   PRIVATE spdlog::spdlog yaml-cpp nlohmann_json::nlohmann_json devre_warnings)
-target_compile_definitions(devre_web PRIVATE DEVRE_CONSOLE_WWW="${DEVRE_CONSOLE_WWW}")
 
 # The page: bundled at every build (esbuild takes well under a second); skipped with a warning
 # when the npm packages are not installed (deploy/setup.sh deps installs them).

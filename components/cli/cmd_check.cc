@@ -8,7 +8,7 @@ namespace devre::cli {
 Action add_check(CLI::App& app) {
   auto files = std::make_shared<std::vector<std::string>>();
   auto quiet = std::make_shared<bool>(false);
-  app.add_option("scenario", *files, "scenario files")->required()->check(CLI::ExistingFile);
+  app.add_option("scenario", *files, "scenario files")->required()->check(scenario_file());
   app.add_flag("-q,--quiet", *quiet, "print only errors");
   app.footer("Loads each scenario and the files it includes, and has every component validate its own\n"
              "section. Errors are one line each, FILE:LINE:COL: KEY: problem. Exit code 2 if any fails.");

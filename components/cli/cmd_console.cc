@@ -32,7 +32,7 @@ Action add_console(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--token", o->token, "the token clients need to publish (default $DEVRE_CONSOLE_TOKEN; made up and "
                                       "logged when listening beyond this machine without one)");
-  app.add_option("--www", o->www, "serve the page from this directory (default: the build's share/console)");
+  app.add_option("--www", o->www, "serve the page from this directory (default: share/devre/console beside bin/devre)");
   app.add_option("--scenario", o->scenario,
                  "the scenario being run elsewhere: the page then draws its world and lists its instances");
   app.add_option("--duration", o->duration_s, "stop after this many seconds (0 = until Ctrl-C)")->check(CLI::NonNegativeNumber);

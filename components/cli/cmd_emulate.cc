@@ -49,7 +49,7 @@ Action add_emulate(CLI::App& app) {
   auto o = std::make_shared<Options>();
   app.add_option("scenario", o->scenario, "scenario whose devices with a driver: section are emulated")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(scenario_file());
   app.add_option("--duration", o->duration_s, "stop after this many seconds (0: until SIGINT/SIGTERM)")
       ->capture_default_str();
   app.add_flag("!--no-truth", o->truth,

@@ -15,7 +15,7 @@ Action add_run(CLI::App& app) {
     ClockFlags clock;
   };
   auto o = std::make_shared<Options>();
-  app.add_option("scenario", o->scenario, "scenario file")->required()->check(CLI::ExistingFile);
+  app.add_option("scenario", o->scenario, "scenario file")->required()->check(scenario_file());
   app.add_option("--duration", o->duration_s,
                  "stop after this many seconds of scenario time (default: the scenario's duration_s; 0 = until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
@@ -47,7 +47,7 @@ Action add_node(CLI::App& app) {
     ClockFlags clock;
   };
   auto o = std::make_shared<Options>();
-  app.add_option("--scenario", o->scenario, "scenario file")->required()->check(CLI::ExistingFile);
+  app.add_option("--scenario", o->scenario, "scenario file")->required()->check(scenario_file());
   auto* comp = app.add_option("--component", o->components, "component instance to host (repeatable)");
   auto* site = app.add_option("--site", o->site, "host every component the scenario deploys on this site");
   comp->excludes(site);

@@ -36,6 +36,7 @@ Action add_diff(CLI::App& app);
 Action add_emulate(CLI::App& app);
 Action add_console(CLI::App& app);
 Action add_batch(CLI::App& app);
+Action add_doctor(CLI::App& app);
 
 // After a writer has matched a reader, how long the reader's side of the same match may take
 // [ms]: a volatile reader drops samples from a writer it has not matched yet (pub, replay).
@@ -56,6 +57,10 @@ struct ClockFlags {
   std::string speed;  // "": the scenario's clock.speed; "max" or a number
   void add_to(CLI::App& sub);
 };
+
+// A scenario argument: an existing file, or the name of a scenario devre ships
+// (share/devre/scenarios: `devre run virtual_depth`).
+CLI::Validator scenario_file();
 
 // Loads a scenario, printing a configuration error as one line on stderr. nullptr on error.
 // With `overrides_file` (a campaign's run, devre/runtime/overrides.h) applied first.

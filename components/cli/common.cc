@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "devre/runtime/host.h"
+#include "devre/runtime/install.h"
 #include "registry.h"
 
 namespace devre::cli {
@@ -54,10 +55,21 @@ void ClockFlags::add_to(CLI::App& sub) {
       });
 }
 
+CLI::Validator scenario_file() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        if (install::find_scenario(v)) return "";
+        return "no scenario file '" + v + "' here, nor a shipped one in " + (install::data_dir() / "scenarios").string();
+      },
+      "SCENARIO", "scenario file");
+}
+
 std::shared_ptr<Scenario> load_scenario(const std::string& path, const std::string& overrides_file) {
   try {
     const Overrides overrides = overrides_file.empty() ? Overrides{} : Overrides::load_file(overrides_file);
-    return Scenario::load(path, builtin_registry(), overrides);
+    // A bare name ("virtual_depth") that is no file here is a shipped scenario (share/devre).
+    const auto found = install::find_scenario(path);
+    return Scenario::load(found ? found->string() : path, builtin_registry(), overrides);
   } catch (const ConfigError& e) {
     std::cerr << e.what() << '\n';
     return nullptr;

@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "devre/runtime/host.h"
+#include "devre/runtime/version.h"
 
 namespace {
 
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "log debug messages");
+  app.set_version_flag("--version", devre::version::describe(), "the version and the git commit devre was built from");
   std::map<CLI::App*, devre::cli::Action> actions;
   auto add = [&](const char* name, const char* help, devre::cli::Action (*make)(CLI::App&)) {
     CLI::App* sub = app.add_subcommand(name, help);
@@ -72,12 +74,16 @@ int main(int argc, char** argv) {
   add("diff", "compare two recordings topic by topic; exit 1 when they differ beyond tolerance", devre::cli::add_diff);
   add("batch", "a test campaign: many lockstep runs with drawn values and faults, judged, with a report",
       devre::cli::add_batch);
+  add("doctor", "check this machine for a run or a lab: network, multicast, domain, shared memory, clock, serial ports",
+      devre::cli::add_doctor);
   add("world", "world files: `devre world render WORLD -o map.png` draws the map view", devre::cli::add_world);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

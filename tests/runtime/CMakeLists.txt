@@ -9,3 +9,4 @@ devre_add_test(cli_test DOMAIN 12 SOURCES cli_test.cc LIBS devre_runtime devre_t
 devre_add_test(lockstep_test DOMAIN 21 SOURCES lockstep_test.cc LIBS devre_runtime devre_test_support)
 devre_add_test(bad_input_test DOMAIN 22 SOURCES bad_input_test.cc LIBS devre_components devre_test_support)
 devre_add_test(behaviors_test SOURCES behaviors_test.cc LIBS devre_runtime devre_execution_core)
+devre_add_test(doctor_test DOMAIN 40 SOURCES doctor_test.cc LIBS devre_runtime devre_test_support)

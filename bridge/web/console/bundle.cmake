@@ -2,7 +2,7 @@
 # copies the page's own static files (*.html, *.css, assets/) beside it. The one definition of
 # the bundle: the build runs it, and so does `npm run build` / `npm run dev` (WATCH=ON: esbuild
 # rebuilds on every change of the sources until stopped).
-# cmake -DSOURCE=bridge/web/console -DOUT=build/share/console [-DWATCH=ON] -P bundle.cmake
+# cmake -DSOURCE=bridge/web/console -DOUT=build/share/devre/console [-DWATCH=ON] -P bundle.cmake
 set(ESBUILD ${SOURCE}/node_modules/.bin/esbuild)
 if(NOT EXISTS ${ESBUILD})
   message(WARNING "the console page is not bundled: its npm packages are missing (deploy/setup.sh deps, or npm ci in ${SOURCE})")

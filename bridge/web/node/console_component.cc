@@ -9,12 +9,9 @@
 #include <random>
 
 #include "devre/behaviors.h"
+#include "devre/runtime/install.h"
 #include "devre/runtime/scenario.h"
 #include "world/world_file.h"
-
-#ifndef DEVRE_CONSOLE_WWW
-#define DEVRE_CONSOLE_WWW ""
-#endif
 
 namespace devre {
 namespace {
@@ -118,7 +115,7 @@ void ConsoleComponent::configure(const ComponentConfig& config) {
   rate_hz_ = s.number_or("rate_hz", 100.0, Range::between(1.0, 1000.0));
   server_options_.port = static_cast<std::uint16_t>(s.integer_or("port", 8765, Range::between(0, 65535)));
   server_options_.address = s.string_or("listen", "127.0.0.1");
-  server_options_.www = s.string_or("www", DEVRE_CONSOLE_WWW);
+  server_options_.www = s.string_or("www", (install::data_dir() / "console").string());
   server_options_.max_frame_bytes =
       static_cast<std::size_t>(s.integer_or("max_frame_kb", 1024, Range::between(1, 64 * 1024))) << 10;
   const char* env = std::getenv("DEVRE_CONSOLE_TOKEN");

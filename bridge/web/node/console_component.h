@@ -15,7 +15,7 @@
 //           publish       regular expression of the topics clients may publish, default the
 //                         operator's: hmi/*, control/behaviors, mission/request, system/sources,
 //                         system/recorder, safety/request
-//           www           directory of the page, default the build's share/console
+//           www           directory of the page, default share/devre/console beside bin/devre
 //           max_frame_kb  largest message a client may send [KiB], default 1024
 //           rate_hz       forwarding loop [Hz], default 100 (a reader's sample wakes it sooner)
 //
