@@ -1,4 +1,9 @@
 cmake_minimum_required(VERSION 3.22)
+# RelWithDebInfo with line tables only (-g1): backtraces and profiles name functions, files and
+# lines, and the compile takes 25% less than with full debug information (-g; 15.5 s against
+# 11.7 s for a node's source file). A debugging session: -DCMAKE_BUILD_TYPE=Debug, or
+# -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g -DNDEBUG" on a new build tree.
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO_INIT "-O2 -g1 -DNDEBUG")
 project(devre VERSION 0.1.0 LANGUAGES CXX)
 
 # DEVRE: Distributed Environment for Virtual and/or Real Experiments for underwater robots.
@@ -10,6 +15,14 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# Unity builds: each library's sources compiled as batches of 8 in one translation unit, so the
+# Fast DDS, Eigen, CLI11, nlohmann-json and spdlog headers and their templates are compiled once
+# per batch rather than once per file: the devre executable from scratch in 3.5 min instead of
+# 9 on two cores (docs/BENCHMARKS.md, "Build"). Off with -DCMAKE_UNITY_BUILD=OFF.
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
 endif()
 
 option(DEVRE_BUILD_TESTS "Build the test suite" ON)

@@ -137,7 +137,8 @@ void check_multicast(Report& r, int domain) {
   if (rx < 0 || tx < 0 || ::bind(rx, reinterpret_cast<sockaddr*>(&any), sizeof any) != 0 ||
       ::setsockopt(rx, IPPROTO_IP, IP_ADD_MEMBERSHIP, &join, sizeof join) != 0) {
     r.add(Verdict::kFail, "multicast", "cannot join " + group + ": " + std::strerror(errno),
-          "add a route for 224.0.0.0/4 (ip route add 224.0.0.0/4 dev IFACE), or use discovery servers (docs/LAB.md)");
+          "add a route for 224.0.0.0/4 (ip route add 224.0.0.0/4 dev IFACE), or use discovery servers "
+          "(docs/LAB.md)");
     close_both();
     return;
   }
@@ -145,7 +146,8 @@ void check_multicast(Report& r, int domain) {
   to.sin_addr = join.imr_multiaddr;
   const char probe[] = "devre-doctor";
   // Connected, so that the route picks the source address before anything is sent.
-  if (::connect(tx, reinterpret_cast<sockaddr*>(&to), sizeof to) != 0 || ::send(tx, probe, sizeof probe, 0) < 0) {
+  if (::connect(tx, reinterpret_cast<sockaddr*>(&to), sizeof to) != 0 ||
+      ::send(tx, probe, sizeof probe, 0) < 0) {
     r.add(Verdict::kFail, "multicast", "no route to " + group + ": " + std::strerror(errno),
           "add a route for 224.0.0.0/4, or use discovery servers or DEVRE_PEERS (docs/LAB.md)");
     close_both();
@@ -158,7 +160,8 @@ void check_multicast(Report& r, int domain) {
   ::inet_ntop(AF_INET, &local.sin_addr, via, sizeof via);
   pollfd p{rx, POLLIN, 0};
   char buf[64];
-  const bool got = ::poll(&p, 1, 500) == 1 && ::recv(rx, buf, sizeof buf, 0) == static_cast<ssize_t>(sizeof probe);
+  const bool got =
+      ::poll(&p, 1, 500) == 1 && ::recv(rx, buf, sizeof buf, 0) == static_cast<ssize_t>(sizeof probe);
   if (got) {
     r.add(Verdict::kOk, "multicast", group + " looped back on this machine (sent from " + via + ")");
   } else {
@@ -184,12 +187,15 @@ void check_domain(Report& r, int domain) {
     a.sin_family = AF_INET;
     a.sin_port = htons(static_cast<std::uint16_t>(port));
     a.sin_addr.s_addr = htonl(INADDR_ANY);
-    if (s >= 0 && ::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 && errno == EADDRINUSE) taken.push_back(p);
+    if (s >= 0 && ::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 && errno == EADDRINUSE)
+      taken.push_back(p);
     if (s >= 0) ::close(s);
   }
-  const std::string range = std::to_string(7400 + 250 * domain) + "-" + std::to_string(7400 + 250 * domain + 75);
+  const std::string range =
+      std::to_string(7400 + 250 * domain) + "-" + std::to_string(7400 + 250 * domain + 75);
   if (taken.empty()) {
-    r.add(Verdict::kOk, "domain", "domain " + std::to_string(domain) + " is free on this machine (UDP " + range + ")");
+    r.add(Verdict::kOk, "domain",
+          "domain " + std::to_string(domain) + " is free on this machine (UDP " + range + ")");
   } else {
     r.add(Verdict::kWarn, "domain",
           "domain " + std::to_string(domain) + " has " + std::to_string(taken.size()) +
@@ -234,7 +240,8 @@ void check_shm(Report& r) {
     if (e.path().filename().string().rfind("fastrtps_", 0) == 0) ++segments;
   }
   std::ostringstream what;
-  what << "/dev/shm writable, " << static_cast<long>(free_mib) << " MiB free, " << segments << " Fast DDS file(s)";
+  what << "/dev/shm writable, " << static_cast<long>(free_mib) << " MiB free, " << segments
+       << " Fast DDS file(s)";
   if (free_mib < 64) {
     r.add(Verdict::kWarn, "shared memory", what.str() + ": too little room for the transport's segments",
           "free /dev/shm (fastdds shm clean removes what dead processes left)");
@@ -248,7 +255,8 @@ void check_clock(Report& r) {
   timex tx{};
   const int state = ::adjtimex(&tx);
   if (state == TIME_ERROR || (tx.status & STA_UNSYNC) != 0) {
-    r.add(Verdict::kWarn, "clock", "not synchronised (no NTP/PTP discipline): stamps of different machines disagree",
+    r.add(Verdict::kWarn, "clock",
+          "not synchronised (no NTP/PTP discipline): stamps of different machines disagree",
           "on every machine of a lab: apt install chrony (lockstep runs on one machine do not need it)");
   } else {
     r.add(Verdict::kOk, "clock", "synchronised, estimated error " + std::to_string(tx.esterror) + " us");
@@ -291,15 +299,18 @@ void check_serial(Report& r, const Scenario* scenario) {
     const std::string port = driver.string_or("port", "");
     if (::access(port.c_str(), F_OK) != 0) {
       r.add(Verdict::kFail, "serial " + c.name, port + " does not exist",
-            "plug the device in, or point " + c.name + ".driver.port at it (docs/HARDWARE.md; `devre emulate` on a desk)");
+            "plug the device in, or point " + c.name +
+                ".driver.port at it (docs/HARDWARE.md; `devre emulate` on a desk)");
     } else if (::access(port.c_str(), R_OK | W_OK) != 0) {
       r.add(Verdict::kFail, "serial " + c.name, port + " exists but this user cannot open it",
-            dialout ? "check the device's permissions (ls -l " + port + ")" : "usermod -aG dialout $USER, then log in again");
+            dialout ? "check the device's permissions (ls -l " + port + ")"
+                    : "usermod -aG dialout $USER, then log in again");
     } else {
       r.add(Verdict::kOk, "serial " + c.name, port + " can be opened");
     }
   }
-  if (drivers == 0) r.add(Verdict::kInfo, "serial ports", "the scenario has no real device with a serial port");
+  if (drivers == 0)
+    r.add(Verdict::kInfo, "serial ports", "the scenario has no real device with a serial port");
 }
 
 void check_data(Report& r) {
@@ -326,11 +337,13 @@ Action add_doctor(CLI::App& app) {
     BusOptions bus;
   };
   auto o = std::make_shared<Options>();
-  app.add_option("--scenario", o->scenario, "also check what this scenario needs: its domain, its real devices' serial ports")
+  app.add_option("--scenario", o->scenario,
+                 "also check what this scenario needs: its domain, its real devices' serial ports")
       ->check(scenario_file());
   o->bus.add_to(app);
-  app.footer("Each check is one line: ok, warn (works, with a limit) or FAIL, and after -> what to do.\n"
-             "Exit 0 when nothing failed, 1 otherwise. docs/LAB.md explains each check.");
+  app.footer(
+      "Each check is one line: ok, warn (works, with a limit) or FAIL, and after -> what to do.\n"
+      "Exit 0 when nothing failed, 1 otherwise. docs/LAB.md explains each check.");
   return [o] {
     std::shared_ptr<Scenario> scenario;
     if (!o->scenario.empty()) {

@@ -9,10 +9,10 @@
 #include <cmath>
 #include <random>
 
+#include "devre/units.h"
+
 namespace devre::dynamics {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Eigen::Vector3d vee(const Eigen::Matrix3d& s) {
   return {s(2, 1), s(0, 2), s(1, 0)};

@@ -23,6 +23,7 @@
 #include "devre/runtime/topics.h"
 #include "eventually.h"
 #include "process.h"
+#include "run_files.h"
 #include "recorder/mcap.h"
 #include "stall_witness.h"
 
@@ -162,8 +163,7 @@ TEST(Recorder, ExperimentOneRunsOnAReplayedDepthSensor) {
   auto changed = experiment1("replay_depth_changed", "{output: '" + d.string() + "'}",
                              "{source: replay, file: '" + a.string() + "'}");
   {
-    std::ifstream in(changed);
-    std::string text((std::istreambuf_iterator<char>(in)), {});
+    std::string text = test::read_file(changed);
     text = std::regex_replace(text, std::regex("kp: 200"), "kp: 150");
     std::ofstream(changed) << text;
   }

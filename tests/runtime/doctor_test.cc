@@ -40,7 +40,8 @@ TEST(Doctor, EveryLineIsOneCheckAndTheExitCodeFollowsTheFailures) {
   const Doctor d = doctor({"--domain", test::domain()});
   ASSERT_GE(d.lines.size(), 8u) << d.all;
   const std::regex check(R"(^(ok  |warn|FAIL|    )  [A-Za-z][A-Za-z0-9_. ]*: .+$)");
-  for (std::size_t i = 0; i + 1 < d.lines.size(); ++i) EXPECT_TRUE(std::regex_match(d.lines[i], check)) << d.lines[i];
+  for (std::size_t i = 0; i + 1 < d.lines.size(); ++i)
+    EXPECT_TRUE(std::regex_match(d.lines[i], check)) << d.lines[i];
   std::smatch m;
   const std::regex summary(R"(^(\d+) failed, (\d+) warning\(s\)$)");
   ASSERT_TRUE(std::regex_match(d.lines.back(), m, summary)) << d.lines.back();
@@ -55,7 +56,8 @@ TEST(Doctor, EveryLineIsOneCheckAndTheExitCodeFollowsTheFailures) {
 TEST(Doctor, AnInterfaceThatIsNotHereFailsAndSaysWhatToSet) {
   const Doctor d = doctor({"--domain", test::domain()}, {"DEVRE_INTERFACE=203.0.113.77"});
   EXPECT_EQ(d.exit_code, 1);
-  EXPECT_TRUE(d.has("FAIL  DEVRE_INTERFACE: 203.0.113.77 is no address of an interface that is up -> set DEVRE_INTERFACE"))
+  EXPECT_TRUE(d.has(
+      "FAIL  DEVRE_INTERFACE: 203.0.113.77 is no address of an interface that is up -> set DEVRE_INTERFACE"))
       << d.all;
 }
 
@@ -67,7 +69,8 @@ TEST(Doctor, ADomainIdOutOfRangeFails) {
 
 TEST(Doctor, ADomainThatRealParticipantsUseIsAWarning) {
   // A real participant on the test's domain: `devre echo` waits for samples that never come.
-  test::Process echo({DEVRE_EXECUTABLE, "echo", std::string(topics::kSetpoint.info.name), "--domain", test::domain()});
+  test::Process echo(
+      {DEVRE_EXECUTABLE, "echo", std::string(topics::kSetpoint.info.name), "--domain", test::domain()});
   Doctor d{};
   ASSERT_TRUE(test::eventually(
       [&] {
@@ -87,15 +90,18 @@ TEST(Doctor, ARealDeviceWhosePortIsMissingFailsNamingTheDevice) {
   // working directory.
   const fs::path cwd = fs::temp_directory_path() / ("devre-doctor-" + std::to_string(::getpid()));
   fs::create_directories(cwd);
-  const auto r = test::run({"/bin/sh", "-c", "cd '" + cwd.string() + "' && exec '" DEVRE_EXECUTABLE "' doctor --scenario '" +
-                                                 std::string(DEVRE_SOURCE_DIR) + "/scenarios/real_depth.yaml' --domain " +
-                                                 test::domain()},
-                           30s);
+  const auto r = test::run(
+      {"/bin/sh", "-c",
+       "cd '" + cwd.string() + "' && exec '" DEVRE_EXECUTABLE "' doctor --scenario '" +
+           std::string(DEVRE_SOURCE_DIR) + "/scenarios/real_depth.yaml' --domain " + test::domain()},
+      30s);
   fs::remove_all(cwd);
   EXPECT_EQ(r.exit_code, 1) << r.out;
-  EXPECT_NE(r.out.find("FAIL  serial compass1: out/emulator/compass1 does not exist -> plug the device in"), std::string::npos)
+  EXPECT_NE(r.out.find("FAIL  serial compass1: out/emulator/compass1 does not exist -> plug the device in"),
+            std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("FAIL  serial thrusters: out/emulator/thrusters does not exist"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FAIL  serial thrusters: out/emulator/thrusters does not exist"), std::string::npos)
+      << r.out;
 }
 
 TEST(Doctor, DataThatAreNotInstalledFail) {
@@ -103,7 +109,8 @@ TEST(Doctor, DataThatAreNotInstalledFail) {
   EXPECT_EQ(d.exit_code, 1);
   EXPECT_TRUE(d.has("FAIL  data: /nonexistent/devre has no scenarios/ -> reinstall devre")) << d.all;
   // And the build tree's own data are found beside its executable.
-  EXPECT_TRUE(doctor({"--domain", test::domain()}).has("ok    data: " + std::string(DEVRE_BINARY_DIR) + "/share/devre ("));
+  EXPECT_TRUE(doctor({"--domain", test::domain()})
+                  .has("ok    data: " + std::string(DEVRE_BINARY_DIR) + "/share/devre ("));
 }
 
 }  // namespace

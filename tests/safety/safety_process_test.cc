@@ -71,7 +71,14 @@ TEST(SafetyProcesses, DevreFaultInjectsAndClearsAFaultAndDevreSafetyResetsOnlyWh
   r = devre({"fault", "leak", "stuck"});
   EXPECT_EQ(r.exit_code, 2) << "one fault per device at a time";
   EXPECT_NE(r.err.find("overlaps leak wrong from"), std::string::npos) << r.err;
-  ASSERT_TRUE(test::eventually([&] { return devre({"safety"}).out.rfind("level WARN", 0) == 0; }, 10s, 200ms));
+  test::Result status{};
+  ASSERT_TRUE(test::eventually(
+      [&] {
+        status = devre({"safety"});
+        return status.out.rfind("level WARN", 0) == 0;
+      },
+      30s, 200ms))  // a behaviour, not a deadline: each `devre safety` may wait up to 10 s for discovery
+      << "last `devre safety`: exit " << status.exit_code << "\n" << status.out << status.err;
   EXPECT_NE(devre({"safety"}).out.find("leak (WARN) at "), std::string::npos);
   r = devre({"safety", "reset", "--reason", "test"});
   EXPECT_EQ(r.exit_code, 1);

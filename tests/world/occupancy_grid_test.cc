@@ -8,13 +8,12 @@
 
 #include <cmath>
 
+#include "devre/units.h"
 #include "world/ray_tracer.h"
 #include "world/sonar.h"
 
 namespace devre::world {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // A basin 10 m deep, x in [-10, 20], y in [-15, 15] at 0.1 m, dry where `solid(x, y)`.
 template <typename Solid>

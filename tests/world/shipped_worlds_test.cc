@@ -10,6 +10,7 @@
 #include <string>
 
 #include "devre/image/png.h"
+#include "devre/units.h"
 #include "world/ray_tracer.h"
 #include "world/sonar.h"
 #include "world/world_file.h"
@@ -20,7 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 
 const fs::path kWorlds = fs::path(DEVRE_SOURCE_DIR) / "worlds";
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(ShippedWorlds, DockLoadsAsSixteenBit) {
   const World world = load_world(kWorlds / "dock.yaml");

@@ -8,10 +8,11 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "devre/units.h"
+
 namespace devre::world {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
 TEST(SonarBeam, RayFanCoversTheConeUpToItsEdge) {

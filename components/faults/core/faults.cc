@@ -275,7 +275,8 @@ void ReadingFaults::apply(double value, std::int64_t stamp_ns, std::int64_t now_
       return;
     case Kind::kWrong: out.push_back({f->value, stamp_ns}); return;
     case Kind::kFailed:
-    case Kind::kDegraded: return;  // not reading faults (read_faults refuses them)
+    case Kind::kDegraded:
+    case Kind::kLost: return;  // not reading faults (read_faults refuses them)
   }
 }
 

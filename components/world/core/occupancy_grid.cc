@@ -6,28 +6,20 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "core/figure.h"
 #include "devre/units.h"
 
 namespace devre::world {
 namespace {
 
-const cv::Scalar kInk(40, 40, 40);
 const cv::Scalar kTrack(30, 30, 220);  // BGR red
 const cv::Scalar kStart(40, 170, 40);
 const cv::Scalar kLast(200, 110, 20);
 constexpr int kUnknownGrey = 165;
 
-void require(bool ok, const std::string& field, const std::string& problem) {
-  if (!ok) throw std::invalid_argument(field + ": " + problem);
-}
-
-// 1, 2 or 5 times a power of ten, close to span / target.
-double nice_step(double span, double target) {
-  const double raw = std::max(span, 1e-9) / target;
-  const double power = std::pow(10.0, std::floor(std::log10(raw)));
-  const double f = raw / power;
-  return (f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0) * power;
-}
+using figure::kInk;
+using figure::nice_step;
+using figure::require;
 
 std::string format_m(double v) {
   char text[32];

@@ -7,24 +7,18 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "core/figure.h"
+
 namespace devre::world {
 namespace {
 
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 constexpr double kFontScale = 0.45;
-const cv::Scalar kInk(40, 40, 40);
+using figure::kInk;
+using figure::nice_step;
 const cv::Scalar kWhite(255, 255, 255);
 const cv::Scalar kTrajectory(30, 30, 220);
 const cv::Scalar kMarker(0, 215, 255);
-
-// 1, 2 or 5 times a power of ten, close to span / target.
-double nice_step(double span, double target) {
-  const double raw = std::max(span, 1e-9) / target;
-  const double power = std::pow(10.0, std::floor(std::log10(raw)));
-  const double f = raw / power;
-  const double nice = f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0;
-  return nice * power;
-}
 
 std::string format_number(double v) {
   char text[32];

@@ -3,25 +3,28 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/figure.h"
+
 namespace devre::world {
 namespace {
 
-void require(bool ok, const std::string& field, const std::string& problem) {
-  if (!ok) throw std::invalid_argument("SonarNoiseParams." + field + ": " + problem);
+void require_noise(bool ok, const std::string& field, const std::string& problem) {
+  figure::require(ok, "SonarNoiseParams." + field, problem);
 }
 
 }  // namespace
 
 void SonarNoiseParams::validate() const {
-  require(std::isfinite(mean_m), "mean_m", "not finite");
-  require(std::isfinite(sigma_m) && sigma_m >= 0.0, "sigma_m", "must be >= 0");
-  require(glitch_probability >= 0.0 && glitch_probability <= 1.0, "glitch_probability", "must be in [0, 1]");
-  require(glitch_period >= 0, "glitch_period", "must be >= 0");
-  require(glitch_period == 0 || glitch_probability == 0.0, "glitch_period",
-          "give either glitch_period or glitch_probability, not both");
-  require(std::isfinite(glitch_mean_m) && glitch_mean_m > 0.0, "glitch_mean_m",
-          "must be > 0 (multipath makes readings longer)");
-  require(std::isfinite(glitch_sigma_m) && glitch_sigma_m >= 0.0, "glitch_sigma_m", "must be >= 0");
+  require_noise(std::isfinite(mean_m), "mean_m", "not finite");
+  require_noise(std::isfinite(sigma_m) && sigma_m >= 0.0, "sigma_m", "must be >= 0");
+  require_noise(glitch_probability >= 0.0 && glitch_probability <= 1.0, "glitch_probability",
+                "must be in [0, 1]");
+  require_noise(glitch_period >= 0, "glitch_period", "must be >= 0");
+  require_noise(glitch_period == 0 || glitch_probability == 0.0, "glitch_period",
+                "give either glitch_period or glitch_probability, not both");
+  require_noise(std::isfinite(glitch_mean_m) && glitch_mean_m > 0.0, "glitch_mean_m",
+                "must be > 0 (multipath makes readings longer)");
+  require_noise(std::isfinite(glitch_sigma_m) && glitch_sigma_m >= 0.0, "glitch_sigma_m", "must be >= 0");
 }
 
 SonarNoiseParams SonarNoiseParams::from_config(const ConfigNode& node) {
