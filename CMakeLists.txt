@@ -3,7 +3,8 @@ cmake_minimum_required(VERSION 3.22)
 # lines, and the compile takes 25% less than with full debug information (-g; 15.5 s against
 # 11.7 s for a node's source file). A debugging session: -DCMAKE_BUILD_TYPE=Debug, or
 # -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g -DNDEBUG" on a new build tree.
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO_INIT "-O2 -g1 -DNDEBUG")
+# (A cache entry set before project(): the compiler's defaults then leave it alone.)
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG" CACHE STRING "Flags of the RelWithDebInfo build type")
 project(devre VERSION 0.1.0 LANGUAGES CXX)
 
 # DEVRE: Distributed Environment for Virtual and/or Real Experiments for underwater robots.
