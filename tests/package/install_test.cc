@@ -157,6 +157,20 @@ TEST(Package, TheDebianPackageHasRuntimeDependsOnlyAndRunsFromAThrowAwayRoot) {
   ASSERT_EQ(tool({"dpkg-deb", "--control", deb.string(), control.dir.string()}, 10s).exit_code, 0);
   EXPECT_EQ(trim(test::read_file(control.dir / "conffiles")), "/etc/devre/devre.env");
 
+  // The units parse as systemd reads them (an instance of each template), with nothing to say.
+  if (tool({"sh", "-c", "command -v systemd-analyze"}, 5s).exit_code == 0) {
+    Scratch units("units");
+    Scratch unpacked("unpacked");
+    ASSERT_EQ(tool({"dpkg-deb", "--extract", deb.string(), unpacked.dir.string()}, 60s).exit_code, 0);
+    for (const auto& [unit, instance] : {std::pair{"devre-site@.service", "devre-site@onboard.service"},
+                                         std::pair{"devre-discovery@.service", "devre-discovery@0.service"}}) {
+      fs::copy_file(unpacked.dir / "usr/lib/systemd/system" / unit, units.dir / instance);
+      const auto v = tool({"systemd-analyze", "verify", (units.dir / instance).string()}, 30s);
+      EXPECT_EQ(v.exit_code, 0) << unit << ": " << v.out << v.err;
+      EXPECT_EQ(v.out + v.err, "") << unit;
+    }
+  }
+
   // apt resolves every Depends from Debian's archive (or what is installed).
   const auto apt = tool({"apt-get", "install", "--simulate", "--no-install-recommends", deb.string()}, 120s);
   EXPECT_EQ(apt.exit_code, 0) << apt.out << apt.err;
