@@ -114,6 +114,17 @@ configure() {  # ON|OFF: the tests and benchmarks
   cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDEVRE_BUILD_TESTS="$1" >/dev/null
 }
 
+# The main job does not need the console's page: where Node.js and npm are not installed, `main`
+# builds devre without it rather than install Debian's npm (387 packages, a minute on a bare
+# Debian 12); `build`, `test` and `deps` install them.
+page_if_node() {
+  if command -v node >/dev/null && command -v npm >/dev/null; then
+    install_node "${MAIN_NPM_DIRS[@]}"
+  else
+    echo "setup: no Node.js and npm here: devre is built without the console's page (deploy/setup.sh build installs them and builds it)"
+  fi
+}
+
 build_main() {
   # Only what the main job runs: the devre executable, its libraries and the console's page. A
   # build configured with the tests keeps them (its packages are there); a new one goes without.
@@ -159,7 +170,7 @@ run_tests() {
 }
 
 case "${1:-}" in
-  main) install_packages "${MAIN_PACKAGES[@]}"; raise_socket_buffers; install_node "${MAIN_NPM_DIRS[@]}"
+  main) install_packages "${MAIN_PACKAGES[@]}"; raise_socket_buffers; page_if_node
         build_main; install_devre; main_job ;;
   test) install_packages "${MAIN_PACKAGES[@]}" "${TEST_PACKAGES[@]}"; raise_socket_buffers
         install_node "${MAIN_NPM_DIRS[@]}" "${TEST_NPM_DIRS[@]}"; build_all; install_devre; run_tests ;;
