@@ -36,6 +36,7 @@ TEST_PACKAGES=(
   clang libclang-rt-14-dev            # the parsers' libFuzzer targets (tests/fuzz)
   slurmctld slurmd slurm-client munge # devre batch --slurm against a one-node Slurm (tests/campaign/slurm_test)
   dpkg-dev                            # deploy/package.sh: dpkg-shlibdeps (tests/package)
+  systemd                             # systemd-analyze verify of the package's units (tests/package)
 )
 
 # Node.js and npm: the console's page and its bundler (bridge/web/console, for every build), the

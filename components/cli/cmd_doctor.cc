@@ -9,7 +9,6 @@
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/statvfs.h>
-#include <sys/sysinfo.h>
 #include <sys/timex.h>
 #include <sys/types.h>
 #include <unistd.h>
@@ -20,7 +19,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <vector>

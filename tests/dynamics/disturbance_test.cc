@@ -41,8 +41,7 @@ struct Series {
   }
 };
 
-Series run(double sigma, double time_constant_s, double dt_s, double duration_s, int axis,
-           std::uint64_t seed) {
+Series run(double sigma, double time_constant_s, double dt_s, double duration_s, int axis, std::uint64_t seed) {
   DisturbanceParams p;
   p.sigma(axis) = sigma;
   p.time_constant_s = time_constant_s;
@@ -66,8 +65,7 @@ void expect_statistics(const Series& s, double sigma, double time_constant_s, do
   const auto k = static_cast<std::size_t>(std::lround(time_constant_s / dt_s));
   const double a = std::exp(-dt_s / time_constant_s), a2k = std::pow(a, 2.0 * static_cast<double>(k));
   const double var_r = ((1 + a * a) * (1 - a2k) / (1 - a * a) - 2.0 * static_cast<double>(k) * a2k) / n;
-  EXPECT_NEAR(s.autocorrelation(k), std::exp(-1.0), 4.0 * std::sqrt(var_r))
-      << "at a lag of one time constant";
+  EXPECT_NEAR(s.autocorrelation(k), std::exp(-1.0), 4.0 * std::sqrt(var_r)) << "at a lag of one time constant";
 }
 
 TEST(Disturbance, IsStationaryWithItsStandardDeviationAndTimeConstant) {
@@ -82,8 +80,7 @@ TEST(Disturbance, ItsStatisticsDoNotDependOnTheStep) {
 TEST(Disturbance, IsStationaryFromTheFirstStep) {
   // The first value of many independent processes has the stationary spread (no warm-up).
   std::vector<double> first;
-  for (std::uint64_t seed = 1; seed <= 4000; ++seed)
-    first.push_back(run(1.5, 10.0, 0.01, 0.01, 2, seed).x[0]);
+  for (std::uint64_t seed = 1; seed <= 4000; ++seed) first.push_back(run(1.5, 10.0, 0.01, 0.01, 2, seed).x[0]);
   Series s{first};
   EXPECT_NEAR(s.sd(), 1.5, 4.0 * 1.5 / std::sqrt(2.0 * 4000.0));
   EXPECT_NEAR(s.mean(), 0.0, 4.0 * 1.5 / std::sqrt(4000.0));
@@ -145,8 +142,7 @@ TEST(Disturbance, AConstantYawMomentAtRestTurnsAtTheDampingBalance) {
   Vector6d deep = Vector6d::Zero();
   deep(2) = 100.0;
   DynamicsState s = model.make_state(deep);
-  for (int i = 0; i < 20000; ++i)
-    ASSERT_EQ(model.step(s, ThrusterVector::Zero(), 0.01, env), StepStatus::kOk);
+  for (int i = 0; i < 20000; ++i) ASSERT_EQ(model.step(s, ThrusterVector::Zero(), 0.01, env), StepStatus::kOk);
   const double nr = p.damping_linear(5), nrr = p.damping_quadratic(5);
   const double r = (-nr + std::sqrt(nr * nr + 4.0 * nrr * env(5))) / (2.0 * nrr);
   EXPECT_NEAR(s.nu(5), r, 1e-6 * r);

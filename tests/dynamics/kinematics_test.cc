@@ -14,6 +14,7 @@
 namespace devre::dynamics {
 namespace {
 
+
 Eigen::Vector3d vee(const Eigen::Matrix3d& s) {
   return {s(2, 1), s(0, 2), s(1, 0)};
 }

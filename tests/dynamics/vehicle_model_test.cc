@@ -295,8 +295,7 @@ TEST(VehicleModel, ShippedVehicleCruisesAtThreeKnotsAndStaysNearlyLevel) {
   // with Y_v(U) = Y_v + Y_uv U and N_r(U) = N_r + N_ur U (linear plus lift), are stable when
   // Y_v(U) N_r(U) > (m + X_udot)(Y_vdot - X_udot) U^2 (the Munk moment; garbi.yaml).
   const double u = f.nu(0);
-  const double y_v = p.damping_linear(1) + p.damping_lift(1) * u,
-               n_r = p.damping_linear(5) + p.damping_lift(5) * u;
+  const double y_v = p.damping_linear(1) + p.damping_lift(1) * u, n_r = p.damping_linear(5) + p.damping_lift(5) * u;
   const double munk = (p.mass_kg + p.added_mass(0)) * (p.added_mass(1) - p.added_mass(0));
   EXPECT_GT(y_v * n_r, munk * u * u);
   // The lift alone keeps it stable at every speed: both sides grow as U^2.
@@ -428,8 +427,8 @@ TEST(VehicleModel, TurningRatesAtSpeedAreTheCoupledSwayYawFigures) {
   for (const Case c : {Case{0.0, 76.4}, Case{1.2, 27.5}, Case{1.543, 22.8}}) {
     const double coupled = coupled_turn_rate(p, c.u_mps, n_thrust) / kDeg;
     const double full = full_model_turn_rate(model, c.u_mps) / kDeg;
-    std::printf("U %.3f m/s: coupled sway-yaw %.2f deg/s, full model %.2f deg/s, file %.1f\n", c.u_mps,
-                coupled, full, c.file_deg_s);
+    std::printf("U %.3f m/s: coupled sway-yaw %.2f deg/s, full model %.2f deg/s, file %.1f\n", c.u_mps, coupled,
+                full, c.file_deg_s);
     EXPECT_NEAR(coupled, c.file_deg_s, 0.05) << "garbi.yaml's figure at " << c.u_mps << " m/s";
     // The turn's heel, which the two equations leave out, adds 0.02 deg/s.
     EXPECT_NEAR(full, coupled, 0.05) << "at " << c.u_mps << " m/s";

@@ -15,6 +15,7 @@
 namespace devre::world {
 namespace {
 
+
 // A basin 10 m deep, x in [-10, 20], y in [-15, 15] at 0.1 m, dry where `solid(x, y)`.
 template <typename Solid>
 HeightMap basin(Solid solid) {

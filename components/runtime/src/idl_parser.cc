@@ -1,12 +1,13 @@
 // The IDL parser of the introspection (devre/runtime/introspect.h): tokens, the parser of the
 // IDL subset idl/ uses, and the type library, with the embedded contract's files.
+#include "devre/runtime/introspect.h"
+
 #include <algorithm>
 #include <cctype>
 #include <set>
 #include <sstream>
 
 #include "devre/runtime/embedded.h"
-#include "devre/runtime/introspect.h"
 
 namespace devre::introspect {
 
@@ -136,8 +137,7 @@ class Parser {
   }
   std::string identifier() {
     const std::string& t = peek();
-    if (pos_ >= tokens_.size() || tokens_[pos_].number ||
-        !(std::isalpha(static_cast<unsigned char>(t[0])) || t[0] == '_')) {
+    if (pos_ >= tokens_.size() || tokens_[pos_].number || !(std::isalpha(static_cast<unsigned char>(t[0])) || t[0] == '_')) {
       fail("expected an identifier, got '" + t + "'");
     }
     return tokens_[pos_++].text;
@@ -173,80 +173,37 @@ class Parser {
 
   const Type* type_spec() {
     const std::string t = peek();
-    auto prim = [&](Kind k, const char* n) { return lib_.primitive(k, n); };
+    auto prim = [&](Kind k, const char* n) {
+      return lib_.primitive(k, n);
+    };
     if (t == "unsigned") {
       ++pos_;
-      if (peek() == "short") {
-        ++pos_;
-        return prim(Kind::kUInt16, "unsigned short");
-      }
+      if (peek() == "short") { ++pos_; return prim(Kind::kUInt16, "unsigned short"); }
       if (peek() == "long") {
         ++pos_;
-        if (peek() == "long") {
-          ++pos_;
-          return prim(Kind::kUInt64, "unsigned long long");
-        }
+        if (peek() == "long") { ++pos_; return prim(Kind::kUInt64, "unsigned long long"); }
         return prim(Kind::kUInt32, "unsigned long");
       }
       fail("expected 'short' or 'long' after 'unsigned'");
     }
     if (t == "long") {
       ++pos_;
-      if (peek() == "long") {
-        ++pos_;
-        return prim(Kind::kInt64, "long long");
-      }
+      if (peek() == "long") { ++pos_; return prim(Kind::kInt64, "long long"); }
       if (peek() == "double") fail("long double is not supported");
       return prim(Kind::kInt32, "long");
     }
-    if (t == "short") {
-      ++pos_;
-      return prim(Kind::kInt16, "short");
-    }
-    if (t == "int16") {
-      ++pos_;
-      return prim(Kind::kInt16, "int16");
-    }
-    if (t == "uint16") {
-      ++pos_;
-      return prim(Kind::kUInt16, "uint16");
-    }
-    if (t == "int32") {
-      ++pos_;
-      return prim(Kind::kInt32, "int32");
-    }
-    if (t == "uint32") {
-      ++pos_;
-      return prim(Kind::kUInt32, "uint32");
-    }
-    if (t == "int64") {
-      ++pos_;
-      return prim(Kind::kInt64, "int64");
-    }
-    if (t == "uint64") {
-      ++pos_;
-      return prim(Kind::kUInt64, "uint64");
-    }
-    if (t == "boolean") {
-      ++pos_;
-      return prim(Kind::kBool, "boolean");
-    }
-    if (t == "octet" || t == "uint8") {
-      ++pos_;
-      return prim(Kind::kOctet, "octet");
-    }
-    if (t == "char") {
-      ++pos_;
-      return prim(Kind::kChar, "char");
-    }
-    if (t == "float") {
-      ++pos_;
-      return prim(Kind::kFloat, "float");
-    }
-    if (t == "double") {
-      ++pos_;
-      return prim(Kind::kDouble, "double");
-    }
+    if (t == "short") { ++pos_; return prim(Kind::kInt16, "short"); }
+    if (t == "int16") { ++pos_; return prim(Kind::kInt16, "int16"); }
+    if (t == "uint16") { ++pos_; return prim(Kind::kUInt16, "uint16"); }
+    if (t == "int32") { ++pos_; return prim(Kind::kInt32, "int32"); }
+    if (t == "uint32") { ++pos_; return prim(Kind::kUInt32, "uint32"); }
+    if (t == "int64") { ++pos_; return prim(Kind::kInt64, "int64"); }
+    if (t == "uint64") { ++pos_; return prim(Kind::kUInt64, "uint64"); }
+    if (t == "boolean") { ++pos_; return prim(Kind::kBool, "boolean"); }
+    if (t == "octet" || t == "uint8") { ++pos_; return prim(Kind::kOctet, "octet"); }
+    if (t == "char") { ++pos_; return prim(Kind::kChar, "char"); }
+    if (t == "float") { ++pos_; return prim(Kind::kFloat, "float"); }
+    if (t == "double") { ++pos_; return prim(Kind::kDouble, "double"); }
     if (t == "string") {
       ++pos_;
       std::size_t bound = 0;
@@ -268,8 +225,7 @@ class Parser {
         bound = number();
       }
       expect(">");
-      lib_.storage_.push_back(
-          Type{Kind::kSequence, "sequence<" + element->name + ">", {}, {}, element, bound});
+      lib_.storage_.push_back(Type{Kind::kSequence, "sequence<" + element->name + ">", {}, {}, element, bound});
       return &lib_.storage_.back();
     }
     std::string name;
@@ -307,8 +263,7 @@ class Parser {
         }
         const Type* type = base;
         for (std::size_t d = dims.size(); d-- > 0;) {
-          lib_.storage_.push_back(
-              Type{Kind::kArray, type->name + "[" + std::to_string(dims[d]) + "]", {}, {}, type, dims[d]});
+          lib_.storage_.push_back(Type{Kind::kArray, type->name + "[" + std::to_string(dims[d]) + "]", {}, {}, type, dims[d]});
           type = &lib_.storage_.back();
         }
         for (const auto& m : st.members) {

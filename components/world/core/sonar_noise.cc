@@ -17,8 +17,7 @@ void require_noise(bool ok, const std::string& field, const std::string& problem
 void SonarNoiseParams::validate() const {
   require_noise(std::isfinite(mean_m), "mean_m", "not finite");
   require_noise(std::isfinite(sigma_m) && sigma_m >= 0.0, "sigma_m", "must be >= 0");
-  require_noise(glitch_probability >= 0.0 && glitch_probability <= 1.0, "glitch_probability",
-                "must be in [0, 1]");
+  require_noise(glitch_probability >= 0.0 && glitch_probability <= 1.0, "glitch_probability", "must be in [0, 1]");
   require_noise(glitch_period >= 0, "glitch_period", "must be >= 0");
   require_noise(glitch_period == 0 || glitch_probability == 0.0, "glitch_period",
                 "give either glitch_period or glitch_probability, not both");

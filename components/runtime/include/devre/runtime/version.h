@@ -12,7 +12,8 @@ std::string_view commit();       // the full commit hash, or "unknown" outside a
 std::string_view commit_date();  // the commit's date, YYYY-MM-DD, or empty
 bool dirty();                    // tracked files differed from the commit when it was built
 
-// "devre 0.1.0 (commit 0123456789ab..., 2026-12-23)", "+ local changes" when dirty().
+// "devre 0.1.0 (commit 0123456789ab..., 2026-12-23)", ", with local changes" before the ")"
+// when dirty().
 inline std::string describe() {
   std::string s = "devre " + std::string(project()) + " (commit " + std::string(commit());
   if (!commit_date().empty()) s += ", " + std::string(commit_date());
