@@ -1,5 +1,7 @@
 # Experiment 1 of the paper (section 6, Fig. 7a), in real mode: the same file as
-# virtual_depth.yaml (Fig. 7b) but for its mode line, its name and its output directory. Every
+# virtual_depth.yaml (Fig. 7b) but for its mode line, its name, its output directory and the
+# reaction chain stepping on its data (`step: data`: navigation on each sensor sample, the low
+# level on each estimate, the thrusters on each command; `devre latency` measures it). Every
 # sensor and the thrusters are the physical devices of their driver: sections; the simulator's
 # dynamics idles. On a desk the vehicle emulator stands in for GARBI:
 #   devre emulate scenarios/real_depth.yaml &      # opens out/emulator/* (pseudo-terminals)
@@ -18,8 +20,10 @@ components:
     publish_rate_hz: 50
   navigation:
     rate_hz: 20
+    step: data                         # and at least every 0.1 s (two periods) without data
   lowlevel:
     rate_hz: 20
+    step: data
     depth: {kp: 200, ki: 1, kd: 0}     # the paper's PI
   setpoints:
     heading_deg: 0
@@ -44,4 +48,4 @@ sensors:
   bottle: {driver: {port: out/emulator/bottle}}
 
 actuators:
-  thrusters: {driver: {port: out/emulator/thrusters}}
+  thrusters: {step: data, driver: {port: out/emulator/thrusters}}

@@ -107,6 +107,7 @@ Action add_pub(CLI::App& app) {
       h["seq"] = seq;
       if (!h.contains("source")) h["source"] = "SOURCE_REAL";
       if (!h.contains("source_id")) h["source_id"] = o->source_id;
+      if (!h.contains("origin_ns")) h["origin_ns"] = h["stamp_ns"];  // a published sample starts its chain
       return introspect::encode(*type, s);
     };
     try {

@@ -293,6 +293,12 @@ Action add_replay(CLI::App& app) {
       return 1;
     }
     for (const auto& t : data.unknown_topics) std::cerr << "devre replay: skipping " << t << " (not a topic of this build)\n";
+    for (const auto& [t, n] : data.reencoded) {
+      std::cerr << "devre replay: " << t << ": " << n << " samples recorded with an older contract, encoded again with this build's\n";
+    }
+    for (const auto& [t, n] : data.undecodable) {
+      std::cerr << "devre replay: " << t << ": " << n << " samples of an older contract that do not convert: skipped\n";
+    }
     if (data.messages.empty()) {
       std::cerr << "devre replay: nothing to play in " << o->file << " (topics '" << o->topics << "')\n";
       return 1;

@@ -37,6 +37,7 @@ Action add_emulate(CLI::App& app);
 Action add_console(CLI::App& app);
 Action add_batch(CLI::App& app);
 Action add_doctor(CLI::App& app);
+Action add_latency(CLI::App& app);
 
 // After a writer has matched a reader, how long the reader's side of the same match may take
 // [ms]: a volatile reader drops samples from a writer it has not matched yet (pub, replay).

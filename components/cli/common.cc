@@ -187,6 +187,9 @@ int run_instances(Scenario& scenario, const std::vector<std::string>& names, dou
     } else {
       spdlog::info("lockstep: {:.2f} s of scenario time in {} ticks, {:.2f} s of wall time", t, host.ticks(), w);
     }
+    if (host.rounds() > 0) {
+      spdlog::info("lockstep: {} rounds of data-triggered steps within the ticks (step: data)", host.rounds());
+    }
     if (host.failed() && !host.reason().empty()) std::cerr << "devre: " << host.reason() << '\n';
     auto prof = host.profile();
     std::sort(prof.begin(), prof.end(), [](const auto& a, const auto& b) { return a.wall_s > b.wall_s; });

@@ -74,6 +74,8 @@ int main(int argc, char** argv) {
   add("diff", "compare two recordings topic by topic; exit 1 when they differ beyond tolerance", devre::cli::add_diff);
   add("batch", "a test campaign: many lockstep runs with drawn values and faults, judged, with a report",
       devre::cli::add_batch);
+  add("latency", "the reaction time of a running system: sensor sample to propellers, p50/p99/max live",
+      devre::cli::add_latency);
   add("doctor", "check this machine for a run or a lab: network, multicast, domain, shared memory, clock, serial ports",
       devre::cli::add_doctor);
   add("world", "world files: `devre world render WORLD -o map.png` draws the map view", devre::cli::add_world);

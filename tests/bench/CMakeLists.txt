@@ -20,3 +20,10 @@ add_executable(bench_web_bridge bench_web_bridge.cc)
 target_link_libraries(bench_web_bridge PRIVATE devre_runtime Boost::boost nlohmann_json::nlohmann_json devre_warnings)
 target_compile_definitions(bench_web_bridge PRIVATE DEVRE_EXECUTABLE="$<TARGET_FILE:devre>")
 set_source_files_properties(bench_web_bridge.cc PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+
+# The reaction chain sensor -> navigation -> lowlevel -> thrusters against a bare Fast DDS chain
+# in the same run (docs/BENCHMARKS.md, "Latency").
+add_executable(bench_latency bench_latency.cc)
+target_link_libraries(bench_latency PRIVATE devre_components benchmark::benchmark devre_warnings)
+target_compile_definitions(bench_latency PRIVATE DEVRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                 DEVRE_EXECUTABLE="$<TARGET_FILE:devre>")

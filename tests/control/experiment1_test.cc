@@ -45,13 +45,15 @@ std::vector<Row> read_csv(const std::filesystem::path& path) {
   return rows;
 }
 
-TEST(Experiment1, ReachesAndHoldsEachDepth) {
+// Runs the shortened experiment (with `more` arguments) and checks each depth is reached and held.
+void reaches_and_holds_each_depth(const std::vector<std::string>& more) {
   const auto out = std::filesystem::current_path() / "out/virtual_depth_short";
   std::filesystem::remove_all(out);
-  const auto r = test::run({DEVRE_EXECUTABLE, "run",
-                            std::string(DEVRE_SOURCE_DIR) + "/tests/data/scenarios/virtual_depth_short.yaml", "--domain",
-                            test::domain(), "--clock", "lockstep"},
-                           std::chrono::seconds(60));
+  std::vector<std::string> argv{DEVRE_EXECUTABLE, "run",
+                                std::string(DEVRE_SOURCE_DIR) + "/tests/data/scenarios/virtual_depth_short.yaml", "--domain",
+                                test::domain(), "--clock", "lockstep"};
+  argv.insert(argv.end(), more.begin(), more.end());
+  const auto r = test::run(argv, std::chrono::seconds(60));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_TRUE(std::filesystem::exists(out / "depth.png"));
   std::ifstream png(out / "depth.png", std::ios::binary);
@@ -79,6 +81,17 @@ TEST(Experiment1, ReachesAndHoldsEachDepth) {
     EXPECT_LT(worst, 0.2) << "navigation depth left the 0.2 m band after settling";
     EXPECT_LT(std::abs(sum / n - seg.depth), 0.2) << "mean raw reading";
   }
+}
+
+TEST(Experiment1, ReachesAndHoldsEachDepth) { reaches_and_holds_each_depth({}); }
+
+// The reaction chain stepping on its data (navigation on each sensor sample, the low level on each
+// estimate, the propellers on each command) keeps the experiment's figures.
+TEST(Experiment1, ReachesAndHoldsEachDepthWithDataTriggeredSteps) {
+  const auto file = std::filesystem::current_path() / "data_steps.overrides.yaml";
+  std::ofstream(file) << "set:\n  components.navigation.step: data\n  components.lowlevel.step: data\n"
+                         "  actuators.thrusters.step: data\n";
+  reaches_and_holds_each_depth({"--overrides", file.string()});
 }
 
 std::string slurp(const std::filesystem::path& path) {
@@ -136,6 +149,25 @@ TEST(Experiment1, AnEmptyFaultsSectionChangesNothing) {
   EXPECT_EQ(slurp(out / "depth.csv"), plain);
 }
 
+// The console, onboard and simulator sites of `scenario`, each a `devre node` process in lockstep,
+// run to their end (each exits 0); empty when one did not end within 120 s.
+std::vector<std::unique_ptr<test::Process>> run_three_sites(const std::string& scenario) {
+  std::vector<std::unique_ptr<test::Process>> sites;
+  for (const char* site : {"console", "onboard", "simulator"}) {
+    sites.push_back(std::make_unique<test::Process>(std::vector<std::string>{
+        DEVRE_EXECUTABLE, "node", "--scenario", scenario, "--site", site, "--domain", test::domain(), "--clock",
+        "lockstep"}));
+  }
+  for (auto& p : sites) {
+    if (!p->wait(std::chrono::seconds(120))) {
+      ADD_FAILURE() << "a site did not end";
+      return {};
+    }
+    EXPECT_EQ(p->exit_code(), 0) << p->err();
+  }
+  return sites;
+}
+
 // The same control loop spread over the paper's three sites (scenarios/lab_depth.yaml), each a
 // separate `devre node` process in lockstep: the onboard site's controller drives the simulator
 // site's vehicle, and the console site records it. Over 160 s of scenario time the console's
@@ -146,16 +178,8 @@ TEST(Experiment1, ThreeSiteProcessesInLockstepGiveTheOneProcessResult) {
   const std::string scenario = std::string(DEVRE_SOURCE_DIR) + "/scenarios/lab_depth.yaml";
   const auto out = std::filesystem::current_path() / "out/lab_depth";
   std::filesystem::remove_all(out);
-  std::vector<std::unique_ptr<test::Process>> sites;
-  for (const char* site : {"console", "onboard", "simulator"}) {
-    sites.push_back(std::make_unique<test::Process>(std::vector<std::string>{
-        DEVRE_EXECUTABLE, "node", "--scenario", scenario, "--site", site, "--domain", test::domain(), "--clock",
-        "lockstep"}));
-  }
-  for (auto& p : sites) {
-    ASSERT_TRUE(p->wait(std::chrono::seconds(90)));
-    EXPECT_EQ(p->exit_code(), 0) << p->err();
-  }
+  const auto sites = run_three_sites(scenario);
+  ASSERT_EQ(sites.size(), 3u);
   EXPECT_EQ(sites[0]->err().find("dynamics (dynamics) active"), std::string::npos) << "the console hosted the simulator";
   EXPECT_NE(sites[2]->err().find("lockstep master"), std::string::npos) << "the simulator site is the master";
   const std::string lab = slurp(out / "depth.csv");
@@ -169,6 +193,31 @@ TEST(Experiment1, ThreeSiteProcessesInLockstepGiveTheOneProcessResult) {
     ++n;
   }
   EXPECT_GT(n, 100);
+}
+
+// Data-triggered steps over the three sites: a sensor sample of the simulator site drives the
+// onboard site's navigation and low level and the simulator's propellers in rounds within its tick,
+// each round across the processes; the depth.csv is the one-process run's, byte for byte.
+TEST(Experiment1, DataTriggeredStepsOverThreeSitesGiveTheOneProcessResult) {
+  const std::string scenario = std::string(DEVRE_SOURCE_DIR) + "/tests/data/scenarios/lab_depth_data.yaml";
+  const auto out = std::filesystem::current_path() / "out/lab_depth_data";
+  std::filesystem::remove_all(out);
+  const auto one = test::run({DEVRE_EXECUTABLE, "run", scenario, "--domain", test::domain(), "--clock", "lockstep"},
+                             std::chrono::seconds(60));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const std::string single = slurp(out / "depth.csv");
+  ASSERT_GT(single.size(), 10000u);
+  std::filesystem::remove_all(out);
+  const auto sites = run_three_sites(scenario);
+  ASSERT_EQ(sites.size(), 3u);
+  // The master (the simulator site) ran rounds across the sites: 600 sensor ticks in 60 s, each
+  // with navigation, the low level and the propellers in rounds 1 to 3.
+  const std::string master = sites[2]->err();
+  const auto at = master.find("rounds of data-triggered steps");
+  ASSERT_NE(at, std::string::npos) << master;
+  const auto begin = master.rfind(' ', master.rfind(' ', at - 1) - 1) + 1;
+  EXPECT_GE(std::stoul(master.substr(begin)), 3u * 600u) << master.substr(begin, at - begin);
+  EXPECT_EQ(slurp(out / "depth.csv"), single);
 }
 
 // A site killed mid-run: the master waits `clock.timeout_s` (2 s here) for its answer, then

@@ -16,6 +16,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include "devre/runtime/bus.h"
@@ -24,6 +25,8 @@
 #include "eventually.h"
 #include "process.h"
 #include "run_files.h"
+#include "devre/runtime/introspect.h"
+#include "recorder/decoded.h"
 #include "recorder/mcap.h"
 #include "stall_witness.h"
 
@@ -200,6 +203,57 @@ TEST(Recorder, ReplayPlaysAPartOnOtherTopicsAndRefusesAWrongRemap) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_TRUE(one_line(bad.err)) << bad.err;
   EXPECT_NE(bad.err.find("devre::nav::NavState"), std::string::npos) << bad.err;
+}
+
+// A recording made with an older contract (here: before header.origin_ns) replays: each sample
+// is decoded with the file's own schema and encoded again with this build's, absent fields zero,
+// and says so; typed readers then take it like any other.
+TEST(Recorder, ARecordingOfAnOlderContractIsEncodedAgainOnReplay) {
+  const introspect::Type* now = introspect::TypeLibrary::embedded().find(topics::kDepthPressure.info.type_name);
+  ASSERT_NE(now, nullptr);
+  std::string old_idl;
+  std::istringstream lines(introspect::to_idl(*now));
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("origin_ns") == std::string::npos) old_idl += line + "\n";
+  }
+  ASSERT_LT(old_idl.size(), introspect::to_idl(*now).size()) << "the header no longer has origin_ns to leave out";
+  introspect::TypeLibrary old;
+  old.parse(old_idl, "old.idl");
+  const introspect::Type* then = old.find(topics::kDepthPressure.info.type_name);
+  ASSERT_NE(then, nullptr);
+  const fs::path file = dir() / "older-contract.mcap";
+  {
+    mcap::Writer w(file.string(), {});
+    const auto schema = w.add_schema(std::string(topics::kDepthPressure.info.type_name), "omgidl",
+                                     std::vector<std::uint8_t>(old_idl.begin(), old_idl.end()));
+    const auto channel = w.add_channel(schema, kDepth, "cdr", {});
+    for (int i = 1; i <= 20; ++i) {
+      nlohmann::ordered_json j;
+      j["header"] = {{"stamp_ns", i * 100'000'000LL}, {"seq", i}, {"source", "SOURCE_VIRTUAL"}, {"source_id", "depth"}};
+      j["pressure_bar"] = 1.0 + 0.01 * i;
+      const auto bytes = introspect::encode(*then, j);
+      mcap::Message m{channel, static_cast<std::uint32_t>(i), static_cast<std::uint64_t>(i) * 100'000'000ULL,
+                      static_cast<std::uint64_t>(i) * 100'000'000ULL, bytes.data(), bytes.size()};
+      w.write(m);
+    }
+    w.close();
+  }
+  const fs::path again = dir() / "older-contract-replayed.mcap";
+  const auto r = test::run({kDevre, "replay", file.string(), "--clock", "lockstep", "--record", again.string(), "--domain",
+                            test::domain()}, 60s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find(kDepth + ": 20 samples recorded with an older contract, encoded again"), std::string::npos) << r.err;
+  // The new recording holds them in this build's contract, values kept, origin not known (0).
+  std::vector<double> pressures;
+  mcap::Decoders d(again.string());
+  mcap::Reader::scan(again.string(), mcap::callbacks(d, [&](const mcap::Message& m) {
+    if (d.channel_of(m.channel_id).topic != kDepth) return;
+    const auto j = d.decode(m);
+    EXPECT_EQ(j["header"]["origin_ns"], 0);
+    pressures.push_back(j["pressure_bar"].get<double>());
+  }));
+  ASSERT_EQ(pressures.size(), 20u);
+  for (int i = 1; i <= 20; ++i) EXPECT_DOUBLE_EQ(pressures[static_cast<std::size_t>(i - 1)], 1.0 + 0.01 * i);
 }
 
 TEST(Recorder, PlotDrawsAFieldAndNamesAMissingOne) {

@@ -2,6 +2,7 @@ add_library(devre_test_support STATIC ${CMAKE_SOURCE_DIR}/tests/support/process.
 target_include_directories(devre_test_support PUBLIC ${CMAKE_SOURCE_DIR}/tests/support)
 
 devre_add_test(config_test SOURCES config_test.cc LIBS devre_runtime)
+devre_add_test(latency_test SOURCES latency_test.cc LIBS devre_config)
 devre_add_test(scenario_test SOURCES scenario_test.cc LIBS devre_components devre_test_support)
 devre_add_test(contract_test DOMAIN 13 SOURCES contract_test.cc LIBS devre_runtime devre_test_support)
 devre_add_test(bus_test DOMAIN 11 SOURCES bus_test.cc LIBS devre_components devre_test_support)
@@ -10,3 +11,4 @@ devre_add_test(lockstep_test DOMAIN 21 SOURCES lockstep_test.cc LIBS devre_runti
 devre_add_test(bad_input_test DOMAIN 22 SOURCES bad_input_test.cc LIBS devre_components devre_test_support)
 devre_add_test(behaviors_test SOURCES behaviors_test.cc LIBS devre_runtime devre_execution_core)
 devre_add_test(doctor_test DOMAIN 40 SOURCES doctor_test.cc LIBS devre_runtime devre_test_support)
+devre_add_test(trigger_test DOMAIN 41 TIMEOUT 120 SOURCES trigger_test.cc LIBS devre_components devre_test_support)

@@ -6,6 +6,7 @@
 #include <signal.h>
 
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -122,6 +123,36 @@ TEST(Cli, EchoAndTopicsShowTheSmokeTraffic) {
   run.signal(SIGTERM);
   EXPECT_TRUE(run.wait(3s));
   EXPECT_EQ(run.exit_code(), 0);
+}
+
+// `devre latency` on a running closed loop (experiment 1's components in real time): the chain from
+// each sensor sample to the propellers' applied speeds, and the components' own reactions from
+// their heartbeats; one line for a topic that is not one, exit 1 when no chain runs.
+TEST(Cli, LatencyMeasuresTheRunningChain) {
+  const auto bad = test::run({DEVRE_EXECUTABLE, "latency", "--to", "no/such", "--domain", test::domain()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  const std::string nav(topics::kNavState.info.name);
+  const auto same = test::run({DEVRE_EXECUTABLE, "latency", "--topic", nav, "--to", nav, "--domain", test::domain()});
+  EXPECT_EQ(same.exit_code, 2);
+  const auto quiet = test::run({DEVRE_EXECUTABLE, "latency", "--duration", "1", "--domain", test::domain()}, 15s);
+  EXPECT_EQ(quiet.exit_code, 1);
+  EXPECT_NE(quiet.err.find("is a chain running on domain " + test::domain()), std::string::npos) << quiet.err;
+
+  test::Process run({DEVRE_EXECUTABLE, "run", std::string(DEVRE_SOURCE_DIR) + "/tests/data/scenarios/virtual_depth_short.yaml",
+                     "--domain", test::domain()});
+  const auto r = test::run({DEVRE_EXECUTABLE, "latency", "--duration", "6", "--domain", test::domain()}, 30s);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex(R"(whole run +sensor -> sim/thrusters +n +(\d+) +p50 +([0-9.]+) us)"))) << r.out;
+  EXPECT_GE(std::stoi(m[1]), 20) << "10 Hz sensors for seconds";
+  // On their periods (20 Hz navigation and low level, 50 Hz propellers) a sample waits for them:
+  // more than a millisecond, less than the 0.2 s the three periods and the truth's age add up to.
+  EXPECT_GT(std::stod(m[2]), 1000.0);
+  EXPECT_LT(std::stod(m[2]), 200000.0);
+  EXPECT_NE(r.out.find("navigation (own)"), std::string::npos) << r.out;
+  run.signal(SIGTERM);
+  EXPECT_TRUE(run.wait(5s));
 }
 
 // A lockstep run in one process has no shared memory (its participants' data stays inside the

@@ -24,6 +24,7 @@
 #include <string>
 
 #include "devre/runtime/host.h"
+#include "devre/runtime/overrides.h"
 #include "devre/units.h"
 #include "eventually.h"
 #include "process.h"
@@ -53,9 +54,10 @@ class Probe final : public Component {
 
 class LockstepRun {
  public:
-  // `scenario` relative to the source tree; the run is on the test's private domain.
-  explicit LockstepRun(const std::filesystem::path& scenario, double heartbeat_period_s = 1.0)
-      : scenario_(Scenario::load(std::filesystem::path(DEVRE_SOURCE_DIR) / scenario, builtin_registry())),
+  // `scenario` relative to the source tree, with `overrides` (key paths set in place) applied; the
+  // run is on the test's private domain.
+  explicit LockstepRun(const std::filesystem::path& scenario, double heartbeat_period_s = 1.0, const Overrides& overrides = {})
+      : scenario_(Scenario::load(std::filesystem::path(DEVRE_SOURCE_DIR) / scenario, builtin_registry(), overrides)),
         heartbeat_period_s_(heartbeat_period_s) {
     probe_config_.name = "probe";
     probe_config_.kind = "probe";

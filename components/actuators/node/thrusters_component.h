@@ -35,6 +35,8 @@ namespace devre {
 
 class ThrustersComponent final : public Component {
   DEVRE_NODE_HOOKS;
+  // The low level's command: data-triggered propellers apply each at once.
+  std::vector<std::string> driving_inputs() const override { return {std::string(topics::kThrusterCommand.info.name)}; }
   void shutdown() override;
 
  private:

@@ -4,17 +4,19 @@
 #include <limits>
 #include <regex>
 
+#include "recorder/decoded.h"
 #include "recorder/mcap.h"
 
 namespace devre::recorder {
 
-void mark_replayed(std::vector<std::uint8_t>& bytes, std::int64_t stamp_ns) {
+void mark_replayed(std::vector<std::uint8_t>& bytes, std::int64_t stamp_ns, std::int64_t origin_ns) {
   if (bytes.size() < kRawSourceOffset + 4 + 4 || bytes[0] != 0 || bytes[1] != 1) return;  // not a little-endian header
   auto put = [&](std::size_t at, std::uint64_t v, int n) {
     for (int i = 0; i < n; ++i) bytes[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
   };
   put(4, static_cast<std::uint64_t>(stamp_ns), 8);
   put(kRawSourceOffset, static_cast<std::uint64_t>(common::SOURCE_REPLAY), 4);
+  if (const std::size_t at = raw_origin_offset(bytes); at != 0) put(at, static_cast<std::uint64_t>(origin_ns), 8);
 }
 
 ReplayData ReplayData::load(const std::string& path, const ReplayOptions& options) {
@@ -34,8 +36,16 @@ ReplayData ReplayData::load(const std::string& path, const ReplayOptions& option
   std::map<std::uint16_t, std::string> channel_topic;
   bool first = true;
   std::uint64_t first_ns = 0;
+  mcap::Decoders decoders(path);
+  std::map<std::uint16_t, const introspect::Type*> reencode;  // channel -> this build's type
   mcap::Reader::Callbacks cb;
+  std::map<std::uint16_t, std::string> schema_texts;
+  cb.on_schema = [&](const mcap::Schema& schema) {
+    decoders.schema(schema);
+    schema_texts[schema.id].assign(schema.data.begin(), schema.data.end());
+  };
   cb.on_channel = [&](const mcap::Channel& c) {
+    decoders.channel(c);
     channel_topic[c.id] = c.topic;
     if (!std::regex_match(c.topic, include)) return;
     const auto remapped = options.remap.find(c.topic);
@@ -52,6 +62,18 @@ ReplayData ReplayData::load(const std::string& path, const ReplayOptions& option
                                   ", " + name + " needs " + std::string(info->type_name));
     }
     routes[c.id] = info;
+    // A schema that is not this build's IDL of the type: an older (or newer) contract.
+    const introspect::Type* now = introspect::TypeLibrary::embedded().find(info->type_name);
+    if (now == nullptr || c.schema_id == 0) return;
+    if (schema_texts.count(c.schema_id) == 0) return;
+    if (schema_texts.at(c.schema_id) == introspect::to_idl(*now)) return;
+    // Only a schema that parses can convert; the samples of one that does not are played as they
+    // are (what a reader of this build makes of them is its own check).
+    try {
+      decoders.type(c.id);
+      reencode[c.id] = now;
+    } catch (const std::exception&) {
+    }
   };
   cb.on_message = [&](const mcap::Message& m) {
     if (first) {
@@ -66,7 +88,17 @@ ReplayData ReplayData::load(const std::string& path, const ReplayOptions& option
     ReplayMessage rm;
     rm.topic = route->second;
     rm.log_ns = m.log_time_ns;
-    rm.bytes.assign(m.data, m.data + m.size);
+    if (const auto again = reencode.find(m.channel_id); again != reencode.end()) {
+      try {
+        rm.bytes = introspect::encode(*again->second, decoders.decode(m));
+        ++data.reencoded[std::string(rm.topic->name)];
+      } catch (const std::exception&) {
+        ++data.undecodable[std::string(rm.topic->name)];
+        return;
+      }
+    } else {
+      rm.bytes.assign(m.data, m.data + m.size);
+    }
     rm.header.parse(rm.bytes);
     if (!options.source_ids.empty() && options.source_ids.count(rm.header.source_id()) == 0) return;
     ++data.per_topic[std::string(rm.topic->name)];
@@ -120,7 +152,10 @@ std::size_t Replayer::publish_due(std::int64_t now_ns) {
     raw.bytes = m.bytes;
     // A stamp before the recording's start (a sample taken earlier than it was logged) keeps
     // its distance from the start.
-    mark_replayed(raw.bytes, play_time(static_cast<std::uint64_t>(m.header.stamp_ns())));
+    // The chain's origin moves with the stamp (0, not known, stays 0).
+    const std::int64_t origin = m.header.origin_ns();
+    mark_replayed(raw.bytes, play_time(static_cast<std::uint64_t>(m.header.stamp_ns())),
+                  origin > 0 ? play_time(static_cast<std::uint64_t>(origin)) : 0);
     auto* dds = out.seq->dds.load(std::memory_order_acquire);
     if (dds->write(&raw)) {
       out.seq->seq.store(std::max(out.seq->seq.load(), m.header.seq()), std::memory_order_release);

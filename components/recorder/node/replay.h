@@ -44,6 +44,11 @@ struct ReplayData {
   std::vector<ReplayMessage> messages;  // by log time (file order among equals)
   std::map<std::string, std::uint64_t> per_topic;  // messages kept per topic (published name)
   std::set<std::string> unknown_topics;            // recorded topics not in the registry: skipped
+  // Recorded with an older contract (the channel's schema is not this build's IDL of its type):
+  // decoded with the file's own schema and encoded again with this build's, absent fields zero
+  // (a recording from before header.origin_ns replays with origin 0, "not known"). Per topic.
+  std::map<std::string, std::uint64_t> reencoded;
+  std::map<std::string, std::uint64_t> undecodable;  // such samples that would not convert: skipped
 
   // Reads `path` (strictly: a damaged file is refused; `devre recover` it first). Throws
   // mcap::McapError for the file, std::invalid_argument for bad options.
@@ -97,7 +102,8 @@ inline std::string replay_topics(const std::string& include, const std::string& 
   return "(?!(" + (exclude.empty() ? std::string("$^") : exclude) + ")$)(" + (include.empty() ? std::string(".*") : include) + ")";
 }
 
-// Publishes one sample as a replay: header.source = SOURCE_REPLAY, stamp moved to `stamp_ns`.
-void mark_replayed(std::vector<std::uint8_t>& bytes, std::int64_t stamp_ns);
+// Publishes one sample as a replay: header.source = SOURCE_REPLAY, stamp moved to `stamp_ns`, and
+// the chain's origin (header.origin_ns) to `origin_ns`.
+void mark_replayed(std::vector<std::uint8_t>& bytes, std::int64_t stamp_ns, std::int64_t origin_ns);
 
 }  // namespace devre::recorder

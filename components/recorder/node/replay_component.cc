@@ -31,6 +31,12 @@ void ReplayComponent::configure(const ComponentConfig& config) {
     const std::string why = e.what();
     s.fail(why.rfind("--remap", 0) == 0 ? "remap" : "topics", why);
   }
+  for (const auto& [topic, n] : data_.reencoded) {
+    spdlog::info("{}: {}: {} samples recorded with an older contract, encoded again with this build's", config.name, topic, n);
+  }
+  for (const auto& [topic, n] : data_.undecodable) {
+    spdlog::warn("{}: {}: {} samples of an older contract that do not convert: skipped", config.name, topic, n);
+  }
   if (data_.messages.empty()) {
     s.fail("file", file + " holds no sample " + (device ? "of " + config.name + " " : std::string()) + "on topics matching '" +
                        o.topics + "'");

@@ -32,6 +32,30 @@ void load_qos_profiles() {
   });
 }
 
+void Drive::taken(std::int64_t origin_ns, steady::time_point arrival) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  origin_ns_ = std::max(origin_ns_, origin_ns);
+  if (!pending_ || arrival > *pending_) pending_ = arrival;
+}
+
+std::int64_t Drive::on_write(std::int64_t stamp_ns) {
+  if (!active()) return stamp_ns;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (pending_) {
+    if (latencies_us_.size() >= 4096) latencies_us_.erase(latencies_us_.begin(), latencies_us_.begin() + 2048);
+    latencies_us_.push_back(std::chrono::duration<double, std::micro>(steady::now() - *pending_).count());
+    pending_.reset();
+  }
+  return origin_ns_;
+}
+
+std::vector<double> Drive::drain_latencies_us() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<double> out;
+  out.swap(latencies_us_);
+  return out;
+}
+
 void Wakeup::notify() {
   {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -152,6 +152,10 @@ std::vector<std::pair<const ComponentConfig*, std::unique_ptr<Component>>> insta
       // Not a bad key but a failure of the component's own: still one line naming the section.
       c->section.fail("", std::string("configure failed: ") + e.what());
     }
+    if (c->step.data() && component->driving_inputs().empty()) {
+      c->section.fail("step", "a " + c->kind + " has no driving inputs to step on (step: data is for navigation, "
+                              "lowlevel and thrusters; allowed here: period)");
+    }
     out.emplace_back(c, std::move(component));
   }
   return out;

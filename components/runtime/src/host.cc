@@ -8,12 +8,14 @@
 #include <set>
 #include <stdexcept>
 
+#include "devre/latency.h"
 #include "host_internal.h"
 
 namespace devre {
 
 using host_detail::steady;
 using host_detail::wall;
+using host_detail::kNever;
 
 
 ComponentHost::ComponentHost(Instances instances, HostOptions options) : options_(std::move(options)) {
@@ -156,6 +158,12 @@ void publish_health(Writer<system::Health>* writer, const ComponentConfig& confi
   h.site(bus.site());
   h.link_dropped(bus.counters().link_dropped.load());
   h.link_delayed(bus.counters().link_delayed.load());
+  std::vector<double> lat = bus.drive().drain_latencies_us();
+  const LatencySummary l = summarize(lat);
+  h.latency_samples(static_cast<std::uint32_t>(l.n));
+  h.latency_p50_us(l.p50);
+  h.latency_p99_us(l.p99);
+  h.latency_max_us(l.max);
   writer->write(h);
 }
 
@@ -177,6 +185,11 @@ void ComponentHost::run(Slot& slot) {
       slot.bus->enable_lockstep(in_process_);
       slot.bus->set_marks(&marks_);
     }
+    const auto driving = slot.component->driving_inputs();
+    slot.bus->drive().set_topics({driving.begin(), driving.end()});
+    slot.data = config.step.data();
+    // In real time a driving sample steps the component at once, in the thread that delivered it.
+    if (slot.data && !lockstep) slot.bus->drive().set_trigger([this, &slot] { trigger(slot); });
   } catch (const std::exception& e) {
     spdlog::error("{}: {}", config.name, e.what());
     failed_.store(true);
@@ -232,19 +245,46 @@ void ComponentHost::run(Slot& slot) {
   slot.period_ns = 1e9 / slot.component->rate_hz();
   slot.k = 0;
   slot.next_due_ns = 0;
+  slot.watchdog_ns = config.step.watchdog_s > 0 ? s_to_ns(config.step.watchdog_s)
+                                                 : static_cast<std::int64_t>(std::llround(2 * slot.period_ns));
+  if (slot.data) {
+    // Data-triggered: no periodic steps; the first step comes with data, or the watchdog at its time.
+    slot.next_due_ns = kNever;
+    slot.next_watchdog_ns = slot.watchdog_ns;
+  }
+  slot.last_step.store(steady::now().time_since_epoch().count());
+  slot.live.store(true, std::memory_order_release);
   mark_activated(true);
 
   const auto heartbeat = wall(options_.heartbeat_period_s);
   auto next_heartbeat = steady::now() + heartbeat;
   auto step_once = [&] {
-    try {
-      slot.component->step(ctx);
-    } catch (const std::exception& e) {
-      ctx.error(std::string("step failed: ") + e.what());
-    }
+    std::lock_guard<std::mutex> stepping(slot.step_mutex);
+    step_slot(slot);
   };
 
-  if (!lockstep) {
+  if (!lockstep && slot.data) {
+    // Data-triggered in real time: driving samples step the component in the thread that delivers
+    // them (trigger()); this thread steps it when that thread could not (it was stepping already),
+    // on any other wake-up, and when the watchdog finds no step for watchdog_ns.
+    const auto watchdog = std::chrono::nanoseconds(slot.watchdog_ns);
+    bool fault_seen = book.fault();
+    while (!stop_.load()) {
+      bool due = false;
+      while (!stop_.load() && !due) {
+        const auto last = steady::time_point(steady::duration(slot.last_step.load()));
+        const bool notified = slot.wakeup.wait_until(std::min(last + watchdog, next_heartbeat));
+        const auto now = steady::now();
+        if (now >= next_heartbeat || book.fault() != fault_seen) {
+          fault_seen = book.fault();
+          publish_health(hw, config, bus, book, system::STATE_ACTIVE, overruns, uptime());
+          next_heartbeat = now + heartbeat;
+        }
+        due = notified || now >= steady::time_point(steady::duration(slot.last_step.load())) + watchdog;
+      }
+      if (!stop_.load()) step_once();
+    }
+  } else if (!lockstep) {
     const auto period = wall(1.0 / slot.component->rate_hz());
     auto next = steady::now();
     bool periodic = true;
@@ -306,6 +346,10 @@ void ComponentHost::run(Slot& slot) {
     }
   }
 
+  {
+    std::lock_guard<std::mutex> stepping(slot.step_mutex);  // no delivered sample steps it from now on
+    slot.live.store(false, std::memory_order_release);
+  }
   guarded("deactivate", [&] { slot.component->deactivate(ctx); });
   publish_health(hw, config, bus, book, system::STATE_FINISHED, overruns, uptime());
   // The last heartbeat must reach the monitors before its writer goes.
@@ -321,6 +365,27 @@ void ComponentHost::run(Slot& slot) {
   slot.bus->release_endpoints();  // the component's readers and writers: it need not reset them
   slot.bus.reset();
   spdlog::info("{} stopped", config.name);
+}
+
+void ComponentHost::step_slot(Slot& slot) {
+  try {
+    slot.component->step(*slot.ctx);
+  } catch (const std::exception& e) {
+    slot.ctx->error(std::string("step failed: ") + e.what());
+  }
+  slot.last_step.store(steady::now().time_since_epoch().count(), std::memory_order_relaxed);
+}
+
+void ComponentHost::trigger(Slot& slot) {
+  if (!slot.live.load(std::memory_order_acquire)) return;
+  std::unique_lock<std::mutex> stepping(slot.step_mutex, std::try_to_lock);
+  // Stepping already (its own thread, or another delivering thread): that step may have taken its
+  // inputs before this sample came, so its thread steps once more.
+  if (!stepping.owns_lock()) return slot.wakeup.notify();
+  if (!slot.live.load(std::memory_order_acquire)) return;
+  const bool fault = slot.book.fault();
+  step_slot(slot);
+  if (slot.book.fault() != fault) slot.wakeup.notify();  // its thread says so at once
 }
 
 void ComponentHost::arrive_deactivated() {

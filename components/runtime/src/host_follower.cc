@@ -30,13 +30,20 @@ void ComponentHost::lockstep_follower(Wakeup& wake, Reader<system::Clock>& ticks
     for (const auto& slot : slots_) t = std::min(t, slot->next_due_ns);
     return t;
   };
-  auto send = [&](system::LockstepPhase phase, std::uint64_t tick, const std::string& error = "") {
+  auto send = [&](system::LockstepPhase phase, std::uint64_t tick, const std::string& error = "", std::uint32_t round = 0) {
     system::LockstepAck a;
     a.phase(phase);
     a.tick(tick);
+    a.round(round);
     a.next_due_ns(next_due());
+    a.next_watchdog_ns(next_watchdog_ns());
     if (phase == system::LOCKSTEP_READY) {
       for (const auto& slot : slots_) a.components().push_back(slot->config->name);
+      std::set<std::string, std::less<>> triggers;
+      for (const auto& slot : slots_) {
+        if (slot->data) triggers.insert(slot->bus->drive().topics().begin(), slot->bus->drive().topics().end());
+      }
+      a.triggers({triggers.begin(), triggers.end()});
       Totals t;
       for (const auto& slot : slots_) add_counts(t, slot->bus->endpoint_counts());
       a.endpoints(to_idl(t));
@@ -116,6 +123,12 @@ void ComponentHost::lockstep_follower(Wakeup& wake, Reader<system::Clock>& ticks
       marks_.clear();
       for (const auto& m : c.marks()) marks_[m.topic()][m.source_id()] = m.seq();
       lockstep_clock_->set_ns(t);
+      if (c.round() > 0) {
+        // A round of data-triggered steps within the tick (the site may have nothing to do in it).
+        if (const std::string e = step_triggered(t, c.tick(), c.watchdog()); !e.empty()) return fail(e);
+        send(system::LOCKSTEP_DONE, c.tick(), "", c.round());
+        continue;
+      }
       bool any = false;
       for (const auto& slot : slots_) any = any || slot->next_due_ns == t;
       if (!any) return fail("tick " + std::to_string(c.tick()) + " at t = " + std::to_string(ns_to_s(t)) +

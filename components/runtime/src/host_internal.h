@@ -3,12 +3,14 @@
 // master, its view of a site. Private to the runtime.
 
 #include <chrono>
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <utility>
@@ -85,6 +87,18 @@ struct ComponentHost::Slot {
   std::int64_t next_due_ns = 0;
   std::uint64_t steps = 0;              // lockstep: steps taken and their wall time
   host_detail::steady::duration step_time{};
+  // Data-triggered steps (`step: data`): the watchdog without data, and in real time the step
+  // run by the thread that delivers a driving sample, serialised with the component's own by
+  // step_mutex; `live` while the component may step (after activation, before deactivation).
+  bool data = false;
+  std::int64_t watchdog_ns = 0;
+  std::mutex step_mutex;
+  std::atomic<bool> live{false};
+  std::atomic<host_detail::steady::rep> last_step{0};  // real time: steady ticks of the last step
+  // Lockstep: the tick in which it last stepped, and its next step without data.
+  std::uint64_t stepped_tick = 0;
+  std::int64_t next_watchdog_ns = host_detail::kNever;
+  Marks seen;  // lockstep: the marks of its driving topics when it last stepped
 };
 
 // A site of a lockstep run, as the master sees it.
@@ -95,6 +109,41 @@ struct ComponentHost::Site {
   std::uint64_t acked = 0;
   std::int64_t next_due_ns = 0;
   std::vector<system::WriterMark> marks;
+  std::set<std::string, std::less<>> triggers;  // the driving topics of its data-triggered components
+  std::uint32_t acked_round = 0;
+  std::int64_t next_watchdog_ns = host_detail::kNever;
+  Marks seen;  // the marks of its triggers when it was last asked to step on them
 };
+
+namespace host_detail {
+
+// True if a mark of `topics` in `marks` is past the one in `seen`.
+inline bool advanced(const Marks& marks, const Marks& seen, const std::set<std::string, std::less<>>& topics) {
+  for (const auto& topic : topics) {
+    const auto now = marks.find(topic);
+    if (now == marks.end()) continue;
+    const auto before = seen.find(topic);
+    for (const auto& [writer, seq] : now->second) {
+      if (before == seen.end()) {
+        if (seq > 0) return true;
+        continue;
+      }
+      const auto b = before->second.find(writer);
+      if (seq > (b == before->second.end() ? 0 : b->second)) return true;
+    }
+  }
+  return false;
+}
+
+// The marks of `topics` only.
+inline Marks restrict(const Marks& marks, const std::set<std::string, std::less<>>& topics) {
+  Marks out;
+  for (const auto& topic : topics) {
+    if (const auto it = marks.find(topic); it != marks.end()) out.insert(*it);
+  }
+  return out;
+}
+
+}  // namespace host_detail
 
 }  // namespace devre

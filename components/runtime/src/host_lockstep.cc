@@ -130,6 +130,24 @@ void ComponentHost::relax_local_topics(const Totals& totals) {
   for (const auto& slot : slots_) slot->bus->relax(writers, Participant::Endpoints::kWriters);
 }
 
+namespace {
+
+// Waits for a component's inputs up to the marks and steps it; returns why it could not.
+template <typename Slot, typename Step>
+std::string step_one(Slot* s, const Marks& marks, steady::duration timeout, double timeout_s, Step&& step) {
+  std::string missing;
+  const auto t0 = steady::now();
+  if (!s->bus->wait_marks(marks, t0 + timeout, &missing)) {
+    return s->config->name + " waited " + std::to_string(static_cast<int>(timeout_s)) + " s for its inputs: " + missing;
+  }
+  step(s);
+  s->step_time += steady::now() - t0;
+  ++s->steps;
+  return "";
+}
+
+}  // namespace
+
 std::string ComponentHost::step_due(std::int64_t t) {
   const auto timeout = wall(options_.clock.timeout_s);
   std::vector<Slot*> due;
@@ -138,27 +156,60 @@ std::string ComponentHost::step_due(std::int64_t t) {
   }
   // One after another in this thread: a step sees only samples written before the tick, so the
   // order does not change what any component computes, and no thread hand-off is paid.
+  auto step = [this](Slot* s) { step_watched(*s); };
   for (Slot* s : due) {
-    std::string missing;
-    const auto t0 = steady::now();
-    if (!s->bus->wait_marks(marks_, t0 + timeout, &missing)) {
-      return s->config->name + " waited " + std::to_string(static_cast<int>(options_.clock.timeout_s)) +
-             " s for its inputs: " + missing;
-    }
-    stepping_.store(s, std::memory_order_release);
-    try {
-      s->component->step(*s->ctx);
-    } catch (const std::exception& e) {
-      s->ctx->error(std::string("step failed: ") + e.what());
-    }
-    stepping_.store(nullptr, std::memory_order_release);
-    progress_.fetch_add(1, std::memory_order_relaxed);
-    s->step_time += steady::now() - t0;
-    ++s->steps;
+    if (std::string e = step_one(s, marks_, timeout, options_.clock.timeout_s, step); !e.empty()) return e;
   }
   for (Slot* s : due) {
     ++s->k;
     s->next_due_ns = static_cast<std::int64_t>(std::llround(static_cast<double>(s->k) * s->period_ns));
+  }
+  return "";
+}
+
+void ComponentHost::step_watched(Slot& s) {
+  stepping_.store(&s, std::memory_order_release);
+  step_slot(s);
+  stepping_.store(nullptr, std::memory_order_release);
+  progress_.fetch_add(1, std::memory_order_relaxed);
+}
+
+bool ComponentHost::triggered_pending(std::uint64_t tick) const {
+  return std::any_of(slots_.begin(), slots_.end(), [&](const auto& s) {
+    return s->data && s->stepped_tick != tick && advanced(marks_, s->seen, s->bus->drive().topics());
+  });
+}
+
+bool ComponentHost::watchdog_pending(std::int64_t t, std::uint64_t tick) const {
+  return std::any_of(slots_.begin(), slots_.end(),
+                     [&](const auto& s) { return s->data && s->stepped_tick != tick && s->next_watchdog_ns <= t; });
+}
+
+std::int64_t ComponentHost::next_watchdog_ns() const {
+  std::int64_t t = kNever;
+  for (const auto& s : slots_) {
+    if (s->data) t = std::min(t, s->next_watchdog_ns);
+  }
+  return t;
+}
+
+std::string ComponentHost::step_triggered(std::int64_t t, std::uint64_t tick, bool watchdog) {
+  const auto timeout = wall(options_.clock.timeout_s);
+  // Decided on the round's marks before any steps, so that the order of the slots changes nothing:
+  // an output of this round drives the next round's steps.
+  std::vector<Slot*> go;
+  for (auto& slot : slots_) {
+    Slot* s = slot.get();
+    if (!s->data || s->stepped_tick == tick) continue;
+    const bool fed = advanced(marks_, s->seen, s->bus->drive().topics());
+    if (fed || (watchdog && s->next_watchdog_ns <= t)) go.push_back(s);
+  }
+  auto step = [this](Slot* s) { step_watched(*s); };
+  for (Slot* s : go) {
+    if (std::string e = step_one(s, marks_, timeout, options_.clock.timeout_s, step); !e.empty()) return e;
+    s->stepped_tick = tick;
+    s->next_watchdog_ns = t + s->watchdog_ns;
+    s->seen = restrict(marks_, s->bus->drive().topics());
   }
   return "";
 }
@@ -181,6 +232,8 @@ void ComponentHost::lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& a
         Site& s = sites[name];
         s.components = a.components();
         s.endpoints = from_idl(a.endpoints());
+        s.triggers = {a.triggers().begin(), a.triggers().end()};
+        s.next_watchdog_ns = a.next_watchdog_ns();
         break;
       }
       case system::LOCKSTEP_MATCHED:
@@ -189,7 +242,9 @@ void ComponentHost::lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& a
         if (it == sites.end()) return;
         it->second.matched = true;
         it->second.acked = a.tick();
+        it->second.acked_round = a.round();
         it->second.next_due_ns = a.next_due_ns();
+        it->second.next_watchdog_ns = a.next_watchdog_ns();
         it->second.marks = a.marks();
         break;
       }
@@ -293,14 +348,74 @@ void ComponentHost::lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& a
                co.speed > 0 ? " at " + std::to_string(co.speed) + "x real time" : " (as fast as possible)");
 
   // 3. Ticks.
+  const auto timeout = wall(co.timeout_s);
+  // Waits for the DONE of `round` of `tick` from every site in `due`; returns why not ("" if all).
+  auto await_sites = [&](std::uint64_t tick, std::uint32_t round, const std::vector<std::string>& due) -> std::string {
+    const auto site_deadline = steady::now() + timeout;
+    const std::int64_t t = lockstep_clock_->now_ns();
+    for (;;) {
+      drain(true);
+      if (!fault.empty()) return fault;
+      std::vector<std::string> late;
+      for (const auto& n : due) {
+        const Site& s = sites[n];
+        if (s.acked < tick || (s.acked == tick && s.acked_round < round)) late.push_back(n);
+      }
+      if (late.empty()) return "";
+      if (stop_.load()) return "stopped at t = " + std::to_string(ns_to_s(t)) + " s";
+      if (steady::now() > site_deadline) {
+        std::string who;
+        for (const auto& n : late) who += (who.empty() ? "" : "; ") + n + " (" + join_names(sites[n].components) + ")";
+        return "site " + who + " did not finish tick " + std::to_string(tick) + (round > 0 ? " round " + std::to_string(round) : "") +
+               " (t = " + std::to_string(ns_to_s(t)) + " s) within " + std::to_string(static_cast<int>(co.timeout_s)) +
+               " s: it died or hangs";
+      }
+      wake.wait_until(std::min(site_deadline, steady::now() + std::chrono::milliseconds(50)));
+    }
+  };
+  // A local step that waited in vain for its inputs most often waited on a site that died with them
+  // in flight: the site of the writer it waited for is named, as is a due site that has not
+  // answered in that time.
+  auto local_failure = [&](const std::string& e, std::uint64_t tick, std::uint32_t round, std::int64_t t,
+                           const std::vector<std::string>& due) {
+    drain(true);
+    std::string who;
+    for (const auto& [n, site] : sites) {
+      const bool writer_here = std::any_of(site.components.begin(), site.components.end(), [&](const std::string& name) {
+        return e.find(" of " + name + " never arrived") != std::string::npos;
+      });
+      const bool late = std::find(due.begin(), due.end(), n) != due.end() &&
+                        (site.acked < tick || (site.acked == tick && site.acked_round < round));
+      if (writer_here || late) who += (who.empty() ? "" : "; ") + n + " (" + join_names(site.components) + ")";
+    }
+    if (who.empty()) return e;
+    return "site " + who + " did not finish tick " + std::to_string(tick) + " (t = " + std::to_string(ns_to_s(t)) +
+           " s) within " + std::to_string(static_cast<int>(co.timeout_s)) + " s: it died or hangs (" + e + ")";
+  };
+  auto marks_idl = [&] {
+    std::vector<system::WriterMark> out;
+    for (const auto& [topic, writers] : marks_) {
+      for (const auto& [source, seq] : writers) {
+        system::WriterMark m;
+        m.topic(topic);
+        m.source_id(source);
+        m.seq(seq);
+        out.push_back(std::move(m));
+      }
+    }
+    return out;
+  };
+  // Data-triggered steps anywhere (else a tick has its periodic round only).
+  const bool any_data = std::any_of(slots_.begin(), slots_.end(), [](const auto& s) { return s->data; }) ||
+                        std::any_of(sites.begin(), sites.end(), [](const auto& s) { return !s.second.triggers.empty(); });
   const std::int64_t end_ns = co.duration_s > 0 ? s_to_ns(co.duration_s) : kNever;
   const auto wall_start = steady::now();
   ticking_since = wall_start;
-  const auto timeout = wall(co.timeout_s);
   for (std::uint64_t tick = 1;; ++tick) {
     std::int64_t t = kNever;
     for (const auto& slot : slots_) t = std::min(t, slot->next_due_ns);
-    for (const auto& [name, s] : sites) t = std::min(t, s.next_due_ns);
+    t = std::min(t, next_watchdog_ns());
+    for (const auto& [name, s] : sites) t = std::min({t, s.next_due_ns, s.next_watchdog_ns});
     if (t > end_ns) return stop_all("duration reached (" + std::to_string(co.duration_s) + " s of scenario time)", false);
     if (stop_.load()) return stop_all("stopped at t = " + std::to_string(ns_to_s(clock_->now_ns())) + " s", false);
     if (co.speed > 0) std::this_thread::sleep_until(wall_start + wall(ns_to_s(t) / co.speed));
@@ -318,55 +433,49 @@ void ComponentHost::lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& a
     c.tick(tick);
     c.scenario_time_ns(t);
     c.due(due_sites);
-    for (const auto& [topic, writers] : marks_) {
-      for (const auto& [source, seq] : writers) {
-        system::WriterMark m;
-        m.topic(topic);
-        m.source_id(source);
-        m.seq(seq);
-        c.marks().push_back(std::move(m));
-      }
-    }
+    c.marks(marks_idl());
     if (!due_sites.empty()) publish(c);
 
-    // Local components that are due. One that waited in vain for its inputs most often waited on
-    // a site that died with them in flight: the site of the writer it waited for is named, as is a
-    // due site that has not answered in that time.
-    if (const std::string e = step_due(t); !e.empty()) {
-      drain(true);
-      std::string who;
-      for (const auto& [n, site] : sites) {
-        const bool writer_here = std::any_of(site.components.begin(), site.components.end(), [&](const std::string& name) {
-          return e.find(" of " + name + " never arrived") != std::string::npos;
-        });
-        const bool late = std::find(due_sites.begin(), due_sites.end(), n) != due_sites.end() && site.acked < tick;
-        if (writer_here || late) who += (who.empty() ? "" : "; ") + n + " (" + join_names(site.components) + ")";
-      }
-      if (who.empty()) return stop_all(e, true);
-      return stop_all("site " + who + " did not finish tick " + std::to_string(tick) + " (t = " + std::to_string(ns_to_s(t)) +
-                          " s) within " + std::to_string(static_cast<int>(co.timeout_s)) + " s: it died or hangs (" + e + ")",
-                      true);
-    }
+    // Local components that are due.
+    if (const std::string e = step_due(t); !e.empty()) return stop_all(local_failure(e, tick, 0, t, due_sites), true);
     // Remote sites that were due.
-    const auto site_deadline = steady::now() + timeout;
-    for (;;) {
-      drain(true);
-      if (!fault.empty()) return stop_all(fault, true);
-      std::vector<std::string> late;
-      for (const auto& n : due_sites) {
-        if (sites[n].acked < tick) late.push_back(n);
+    if (const std::string e = await_sites(tick, 0, due_sites); !e.empty()) return stop_all(e, e.rfind("stopped", 0) != 0);
+
+    // Rounds of data-triggered steps within the tick: each on the marks of everything written so
+    // far in it, until no driving topic has moved and no watchdog is due.
+    for (std::uint32_t round = 1; any_data; ++round) {
+      marks_.clear();
+      for (const auto& slot : slots_) add_marks(marks_, slot->bus->writer_marks());
+      for (const auto& [name, s] : sites) add_marks(marks_, s.marks);
+      bool watchdog = false;
+      std::vector<std::string> ask;
+      for (auto& [name, s] : sites) {
+        if (!s.triggers.empty() && advanced(marks_, s.seen, s.triggers)) ask.push_back(name);
       }
-      if (late.empty()) break;
-      if (stop_.load()) return stop_all("stopped at t = " + std::to_string(ns_to_s(t)) + " s", false);
-      if (steady::now() > site_deadline) {
-        std::string who;
-        for (const auto& n : late) who += (who.empty() ? "" : "; ") + n + " (" + join_names(sites[n].components) + ")";
-        return stop_all("site " + who + " did not finish tick " + std::to_string(tick) + " (t = " +
-                            std::to_string(ns_to_s(t)) + " s) within " + std::to_string(static_cast<int>(co.timeout_s)) +
-                            " s: it died or hangs",
-                        true);
+      if (ask.empty() && !triggered_pending(tick)) {
+        watchdog = true;
+        for (const auto& [name, s] : sites) {
+          if (s.next_watchdog_ns <= t) ask.push_back(name);
+        }
+        if (ask.empty() && !watchdog_pending(t, tick)) break;
       }
-      wake.wait_until(std::min(site_deadline, steady::now() + std::chrono::milliseconds(50)));
+      for (const auto& name : ask) sites[name].seen = restrict(marks_, sites[name].triggers);
+      rounds_.fetch_add(1, std::memory_order_relaxed);
+      if (!ask.empty()) {
+        system::Clock r;
+        r.phase(system::CLOCK_TICK);
+        r.tick(tick);
+        r.round(round);
+        r.watchdog(watchdog);
+        r.scenario_time_ns(t);
+        r.due(ask);
+        r.marks(marks_idl());
+        publish(r);
+      }
+      if (const std::string e = step_triggered(t, tick, watchdog); !e.empty()) {
+        return stop_all(local_failure(e, tick, round, t, ask), true);
+      }
+      if (const std::string e = await_sites(tick, round, ask); !e.empty()) return stop_all(e, e.rfind("stopped", 0) != 0);
     }
     ticks_.store(tick);
   }

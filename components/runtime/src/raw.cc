@@ -27,10 +27,21 @@ bool RawPubSubType::deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* p
   return true;
 }
 
+std::size_t raw_origin_offset(const std::vector<std::uint8_t>& bytes) {
+  constexpr std::size_t kBody = 4;
+  if (bytes.size() < kBody + 24 || bytes[0] != 0 || bytes[1] != 1) return 0;
+  std::uint64_t len = 0;
+  for (int i = 0; i < 4; ++i) len |= static_cast<std::uint64_t>(bytes[kBody + 20 + i]) << (8 * i);
+  // origin_ns (int64) follows the string, aligned to 8 from the body's start.
+  const std::size_t at = kBody + (24 + len + 7) / 8 * 8;
+  return len > 0 && at + 8 <= bytes.size() ? at : 0;
+}
+
 bool RawHeader::parse(const std::vector<std::uint8_t>& bytes) {
   *this = RawHeader{};
   // Encapsulation CDR_LE (00 01), then stamp (int64 at 0), seq (uint64 at 8), source (enum, 32
-  // bits at 16), source_id (uint32 length at 20 counting its terminating NUL, characters at 24).
+  // bits at 16), source_id (uint32 length at 20 counting its terminating NUL, characters at 24),
+  // origin_ns (int64, aligned).
   constexpr std::size_t kBody = 4;
   if (bytes.size() < kBody + 24 || bytes[0] != 0 || bytes[1] != 1) return false;
   auto le = [&](std::size_t at, int n) {
@@ -44,6 +55,7 @@ bool RawHeader::parse(const std::vector<std::uint8_t>& bytes) {
   seq_ = le(8, 8);
   source_ = static_cast<std::int32_t>(le(16, 4));
   source_id_.assign(reinterpret_cast<const char*>(bytes.data() + kBody + 24), len - 1);
+  if (const std::size_t at = raw_origin_offset(bytes); at != 0) origin_ns_ = static_cast<std::int64_t>(le(at - kBody, 8));
   return true;
 }
 

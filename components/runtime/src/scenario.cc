@@ -46,6 +46,29 @@ std::uint64_t mix64(std::uint64_t x) {
 
 }  // namespace
 
+namespace {
+
+// A section's `step:` key.
+StepPolicy parse_step(const ConfigNode& step) {
+  StepPolicy p;
+  std::string on;
+  if (step.is_map()) {
+    step.allow_keys({"on", "watchdog_s"});
+    on = step.choice("on", {"period", "data"});
+    p.watchdog_s = step.number_or("watchdog_s", 0.0, Range::positive());
+    if (on == "period" && step.has("watchdog_s")) step.fail("watchdog_s", "only for step on data (a periodic step needs no watchdog)");
+  } else if (step.is_scalar()) {
+    on = step.as_string();
+    if (on != "period" && on != "data") step.fail("", "unknown value '" + on + "' (allowed: period, data)");
+  } else {
+    step.fail("", "expected period, data or {on: data, watchdog_s: S}");
+  }
+  p.on = on == "data" ? StepPolicy::On::kData : StepPolicy::On::kPeriod;
+  return p;
+}
+
+}  // namespace
+
 std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file, const ComponentKinds& kinds,
                                          const Overrides& overrides) {
   auto s = std::make_shared<Scenario>();
@@ -148,7 +171,8 @@ void Scenario::load_instances(const ConfigNode& section, Role section_role,
                                                      " kind '" + cfg.kind + "' (allowed: " + join(allowed) + ")");
     }
     cfg.role = entry->role;
-    std::vector<std::string> reserved{"kind"};
+    std::vector<std::string> reserved{"kind", "step"};
+    if (const auto step = node.find("step")) cfg.step = parse_step(*step);
     if (sourced) {
       reserved.push_back("source");
       std::string source = node.choice_or("source", "", {"real", "virtual", "off", "replay"});

@@ -36,6 +36,8 @@ namespace devre {
 
 class LowLevelComponent final : public Component {
   DEVRE_NODE_HOOKS;
+  // The navigation's estimate: a data-triggered low level commands anew on each.
+  std::vector<std::string> driving_inputs() const override { return {std::string(topics::kNavState.info.name)}; }
   void deactivate(Context& ctx) override;
 
  private:

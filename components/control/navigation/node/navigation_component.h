@@ -40,6 +40,10 @@ namespace devre {
 
 class NavigationComponent final : public Component {
   DEVRE_NODE_HOOKS;
+  // The state sensors: a data-triggered navigation steps on each of their samples.
+  std::vector<std::string> driving_inputs() const override {
+    return {std::string(topics::kCompass.info.name), std::string(topics::kWaterSpeed.info.name), std::string(topics::kDepthPressure.info.name)};
+  }
 
  private:
   void publish_calibration(Context& ctx);

@@ -2,8 +2,10 @@
 // The DDS side of a component: one Participant per component, typed writers and readers created
 // from the QoS profiles named by the topic declarations (topics.h).
 //
-// Readers never run component code in the middleware's threads: the listener only moves samples
-// into a bounded inbox, and the component takes them in its own loop. take() hands over only
+// A reader's listener only moves samples into a bounded inbox, and the component takes them in its
+// own step. The one exception is a data-triggered component in real time (`step: data`): a
+// driving sample steps it at once in the thread that delivered it, when it is not stepping already
+// (host.h). take() hands over only
 // samples that pass validation (validate.h, and a stamp not ahead of the scenario clock); the
 // others are counted per topic and reason and go nowhere.
 //
@@ -42,6 +44,7 @@ Reader<T> Participant::reader(const Topic<T, P>& topic_decl, std::size_t capacit
   if (lockstep_) capacity = std::max<std::size_t>(capacity, 1 << 16);
   auto inbox = std::make_unique<detail::Inbox<T>>(std::string(topic_decl.info.name), capacity, counters_, wakeup);
   if (links_) inbox->set_links(links_.get(), site_, clock_);
+  if (drive_.drives(topic_decl.info.name)) inbox->set_drive(&drive_);
   auto* r = subscriber_->create_datareader(t, reader_qos(topic_decl.info), inbox.get(),
                                            eprosima::fastdds::dds::StatusMask::all());
   if (r == nullptr) {

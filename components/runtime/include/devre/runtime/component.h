@@ -5,7 +5,8 @@
 //   configure(section)  read and validate the component's own scenario section; no DDS.
 //                       Throws ConfigError naming the file, line and key.
 //   activate(ctx)       create readers and writers on ctx.bus(); start publishing.
-//   step(ctx)           one iteration of the loop, at rate_hz(); reads inputs with take(),
+//   step(ctx)           one iteration of the loop, at rate_hz() (or, with `step: data`, on each
+//                       sample of its driving_inputs()); reads inputs with take(),
 //                       rejects and counts bad samples (never throws for them), writes outputs.
 //   deactivate(ctx)     stop acting (e.g. command zero thrust); entities still exist.
 //   shutdown()          release readers and writers; the host then deletes the participant.
@@ -42,6 +43,10 @@ class Component {
   virtual void shutdown() {}
   // Loop rate [Hz]; fixed after configure(), which sets rate_hz_ (or overrides this).
   virtual double rate_hz() const { return rate_hz_; }
+  // The inputs that drive this component (known after configure()): the topics on whose samples
+  // it steps with `step: data`, and whose samples' origin what it writes carries
+  // (header.origin_ns). None: it starts chains (a sensor, a model, an operator's tool).
+  virtual std::vector<std::string> driving_inputs() const { return {}; }
 
  protected:
   double rate_hz_ = 10.0;

@@ -41,12 +41,24 @@ enum class Network {
 // Parses "local" / "lab" (a scenario's `network:`); throws std::invalid_argument otherwise.
 Network parse_network(const std::string& name);
 
+// When an instance steps: the reserved `step:` key of its section (docs/ARCHITECTURE.md, "Data-
+// triggered steps"). `step: period` (the default) steps at rate_hz; `step: data` steps on every
+// sample of the component's driving inputs (Component::driving_inputs) and, when none has come
+// for `watchdog_s`, once without one (so a lost sensor is still noticed).
+struct StepPolicy {
+  enum class On { kPeriod, kData };
+  On on = On::kPeriod;
+  double watchdog_s = 0.0;  // kData: 0 = two periods of the component's rate_hz
+  bool data() const { return on == On::kData; }
+};
+
 // Everything a component gets to configure itself.
 struct ComponentConfig {
   std::string name;          // instance name, unique in the scenario ("compass1")
   std::string kind;          // registered kind ("compass")
   Role role = Role::kControl;
   SourceMode source = SourceMode::kVirtual;  // sensors and actuators only
+  StepPolicy step{};         // its `step:` key
   ConfigNode section;        // the instance's own section (reserved keys already accepted)
   const Scenario* scenario = nullptr;
 };

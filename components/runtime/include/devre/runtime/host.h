@@ -6,13 +6,18 @@
 //
 // Two clocks (ClockOptions):
 //   real time  each component steps at its own rate on the wall clock (monotonic), or sooner when
-//              a reader wakes it; the scenario clock is the process's RealTimeClock.
+//              a reader wakes it; the scenario clock is the process's RealTimeClock. A data-
+//              triggered component (`step: data`) steps on each driving sample, in the thread that
+//              delivered it unless it is stepping already (then its own thread steps it once more),
+//              and on its own thread when its watchdog finds no step for watchdog_s.
 //   lockstep   the scenario clock moves in ticks: at each tick every component that is due
 //              (period k / rate_hz from scenario time 0) steps, seeing exactly the samples written
 //              before the tick, and the next tick starts when all have finished, in this process
 //              and in every other site of the run. One host is the master (it publishes the ticks
 //              on sim/clock); the others follow and answer on system/lockstep. The protocol and
-//              its guarantees are in docs/ARCHITECTURE.md ("The scenario clock").
+//              its guarantees are in docs/ARCHITECTURE.md ("The scenario clock"). Data-triggered
+//              components step in rounds within a tick, each round on the marks of what the rounds
+//              before wrote, at most once per tick each.
 
 #include <atomic>
 #include <chrono>
@@ -78,6 +83,8 @@ class ComponentHost {
   // Lockstep: the scenario time reached [ns] and the ticks stepped.
   std::int64_t scenario_ns() const;
   std::uint64_t ticks() const { return ticks_.load(); }
+  // Lockstep master: rounds of data-triggered steps after the ticks' periodic ones.
+  std::uint64_t rounds() const { return rounds_.load(); }
   // Lockstep master: wall time from the first tick to the stop [s] (start-up and shutdown excluded).
   double tick_wall_s() const { return tick_wall_s_.load(); }
   const Clock& clock() const { return *clock_; }
@@ -97,6 +104,12 @@ class ComponentHost {
   struct Slot;
   struct Site;
   void run(Slot& slot);
+  // One step of a component (its exceptions counted as errors), under the slot's step_mutex.
+  void step_slot(Slot& slot);
+  // Lockstep: step_slot on the scheduler's thread, watched by the watchdog (stepping_, progress_).
+  void step_watched(Slot& slot);
+  // Real time, `step: data`: a driving sample arrived (in the middleware's thread).
+  void trigger(Slot& slot);
   void run_lockstep();
   void lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& acks, Writer<system::Clock>& ticks_out);
   void lockstep_follower(Wakeup& wake, Reader<system::Clock>& ticks_in, Writer<system::LockstepAck>& ack_out);
@@ -104,6 +117,15 @@ class ComponentHost {
   void relax_local_topics(const std::map<std::string, std::pair<std::uint32_t, std::uint32_t>, std::less<>>& totals);
   // Steps the local components due at `t`; returns why it could not ("" when done).
   std::string step_due(std::int64_t t);
+  // Round > 0 of tick `tick` at `t`: steps the local data-triggered components whose driving
+  // topics' marks moved since they last stepped (or, in a watchdog round, whose watchdog is due),
+  // each at most once per tick; returns why it could not ("" when done).
+  std::string step_triggered(std::int64_t t, std::uint64_t tick, bool watchdog);
+  // Lockstep: local data-triggered components that step_triggered would step now.
+  bool triggered_pending(std::uint64_t tick) const;
+  bool watchdog_pending(std::int64_t t, std::uint64_t tick) const;
+  // Lockstep: the earliest watchdog of the local data-triggered components.
+  std::int64_t next_watchdog_ns() const;
   void finish(bool failed, const std::string& why);
   // Every component thread arrives here after deactivating (or failing); waits for the others.
   void arrive_deactivated();
@@ -126,6 +148,7 @@ class ComponentHost {
   std::atomic<bool> failed_{false};
   std::atomic<bool> finished_{false};
   std::atomic<std::uint64_t> ticks_{0};
+  std::atomic<std::uint64_t> rounds_{0};
   std::atomic<double> tick_wall_s_{0.0};
   mutable std::mutex reason_mutex_;
   std::string reason_;

@@ -107,6 +107,41 @@ class Wakeup {
   bool pending_ = false;
 };
 
+// A component's driving inputs (Component::driving_inputs) as its participant sees them: the
+// origin its outputs carry (header.origin_ns: the newest origin among the driving samples taken),
+// its own reaction latency (from the arrival of a driving sample to the first output written after
+// taking it, wall time: Health.latency_*), and what runs when a driving sample arrives (the host's
+// data-triggered step in real time). A participant without driving inputs starts chains: what it
+// writes is its own origin.
+class Drive {
+ public:
+  using steady = std::chrono::steady_clock;
+  // The driving topics; set before the readers are created.
+  void set_topics(std::set<std::string, std::less<>> topics) { topics_ = std::move(topics); }
+  bool drives(std::string_view topic) const { return topics_.find(topic) != topics_.end(); }
+  bool active() const { return !topics_.empty(); }
+  const std::set<std::string, std::less<>>& topics() const { return topics_; }
+  // Runs in the middleware's thread when a driving sample has been queued; set before the readers.
+  void set_trigger(std::function<void()> trigger) { trigger_ = std::move(trigger); }
+  bool triggers() const { return static_cast<bool>(trigger_); }
+  void arrived() { trigger_(); }
+  // take() handed over driving samples: the newest origin among them and when the newest arrived.
+  void taken(std::int64_t origin_ns, steady::time_point arrival);
+  // A tracked write at `stamp_ns`: the origin to put in its header; notes the latency of the first
+  // write after a take.
+  std::int64_t on_write(std::int64_t stamp_ns);
+  // The latencies noted since the last call [us] (at most the last 4096).
+  std::vector<double> drain_latencies_us();
+
+ private:
+  std::set<std::string, std::less<>> topics_;
+  std::function<void()> trigger_;
+  std::mutex mutex_;
+  std::int64_t origin_ns_ = 0;
+  std::optional<steady::time_point> pending_;
+  std::vector<double> latencies_us_;
+};
+
 template <typename T>
 class Writer;
 template <typename T>
@@ -161,6 +196,9 @@ class Participant {
   // Finds or creates the DDS topic for `info`, registering `type` on first use. Throws BusError
   // when its type is already registered the other way (raw / typed) by this participant.
   eprosima::fastdds::dds::Topic* topic(const TopicInfo& info, eprosima::fastdds::dds::TypeSupport type);
+
+  // --- tracing and data-triggered steps ---
+  Drive& drive() { return drive_; }
 
   // --- a lab's links ---
   // This participant's component is hosted on `site` of the run's sites, whose links `links`
@@ -237,6 +275,7 @@ class Participant {
   std::map<std::string, eprosima::fastdds::dds::Topic*, std::less<>> topics_;
   std::map<std::string, bool, std::less<>> type_raw_;  // type name -> registered raw
   BusCounters counters_;
+  Drive drive_;
   RejectSink reject_sink_;
   std::shared_ptr<LinkFilter> links_;
   std::string site_;

@@ -21,7 +21,9 @@ struct RawHeader {
   std::uint64_t seq_ = 0;
   std::int32_t source_ = 0;
   std::string source_id_;
+  std::int64_t origin_ns_ = 0;
   std::int64_t stamp_ns() const { return stamp_ns_; }
+  std::int64_t origin_ns() const { return origin_ns_; }
   std::uint64_t seq() const { return seq_; }
   std::int32_t source() const { return source_; }
   const std::string& source_id() const { return source_id_; }
@@ -31,6 +33,9 @@ struct RawHeader {
 
 // Byte offset of header.source in a little-endian serialized sample (encapsulation included).
 inline constexpr std::size_t kRawSourceOffset = 4 + 8 + 8;
+// Byte offset of header.origin_ns in a little-endian serialized sample (encapsulation included),
+// after header.source_id's characters; 0 when the bytes do not hold it (too short, big endian).
+std::size_t raw_origin_offset(const std::vector<std::uint8_t>& bytes);
 
 struct RawSample {
   std::vector<std::uint8_t> bytes;  // serialized payload, 4-byte encapsulation header first

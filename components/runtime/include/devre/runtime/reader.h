@@ -30,11 +30,15 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
     site_ = std::move(site);
     links_clock_ = clock;
   }
+  // A driving input of its component (participant.h, Drive): arrivals are noted and reported.
+  void set_drive(Drive* drive) { drive_ = drive; }
+  Drive* drive() const { return drive_; }
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
     bool any = false;
+    bool queued = false;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       std::lock_guard<std::mutex> lock(mutex_);
@@ -72,13 +76,17 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
         auto& top = max_seq_[sample.header().source_id()];
         top = std::max<std::uint64_t>(top, sample.header().seq());
       }
-      queue_.push_back({std::move(sample), due_ns});
+      queue_.push_back({std::move(sample), due_ns, std::chrono::steady_clock::now()});
       ++received_;
       any = true;
+      queued = true;
     }
     if (any) {
       arrived_.notify_all();
-      if (wakeup_ != nullptr) wakeup_->notify();
+      // A driving sample of a data-triggered component steps it here (Drive::arrived), not its thread.
+      const bool steps_here = queued && drive_ != nullptr && drive_->triggers();
+      if (wakeup_ != nullptr && !steps_here) wakeup_->notify();
+      if (steps_here) drive_->arrived();
     }
   }
 
@@ -105,8 +113,11 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
   // do not name are handed over at once), oldest first; typed samples in (stamp, source, seq)
   // order, so that samples from several writers come in the same order on every run. A sample a
   // delayed link holds waits until `now_ns` reaches its due time.
-  std::vector<T> take_all(const Marks* marks, std::int64_t now_ns) {
+  // `newest` (if given) gets the arrival time of the newest sample handed over.
+  std::vector<T> take_all(const Marks* marks, std::int64_t now_ns,
+                          std::chrono::steady_clock::time_point* newest = nullptr) {
     std::vector<T> out;
+    std::chrono::steady_clock::time_point last{};
     {
       std::lock_guard<std::mutex> lock(mutex_);
       const std::map<std::string, std::uint64_t, std::less<>>* topic_marks = nullptr;
@@ -116,7 +127,10 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
       }
       if (topic_marks == nullptr && held_ == 0) {
         out.reserve(queue_.size());
-        for (auto& entry : queue_) out.push_back(std::move(entry.sample));
+        for (auto& entry : queue_) {
+          last = std::max(last, entry.arrived);
+          out.push_back(std::move(entry.sample));
+        }
         queue_.clear();
       } else {
         std::deque<Entry> keep;
@@ -128,8 +142,12 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
               later = m != topic_marks->end() && entry.sample.header().seq() > m->second;
             }
           }
-          if (later) keep.push_back(std::move(entry));
-          else out.push_back(std::move(entry.sample));
+          if (later) {
+            keep.push_back(std::move(entry));
+          } else {
+            last = std::max(last, entry.arrived);
+            out.push_back(std::move(entry.sample));
+          }
         }
         queue_.swap(keep);
         held_ = static_cast<std::size_t>(
@@ -145,6 +163,7 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
         return ha.seq() < hb.seq();
       });
     }
+    if (newest != nullptr) *newest = last;
     return out;
   }
 
@@ -200,11 +219,13 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
   struct Entry {
     T sample;
     std::int64_t due_ns;  // kAtOnce, or held by a delayed link until then
+    std::chrono::steady_clock::time_point arrived;
   };
   std::deque<Entry> queue_;
   std::size_t held_ = 0;  // entries a delayed link holds (the rest go at once)
   const Clock* tick_clock_ = nullptr;
   LinkFilter* links_ = nullptr;
+  Drive* drive_ = nullptr;
   std::string site_;
   const Clock* links_clock_ = nullptr;
   std::map<std::string, std::uint64_t, std::less<>> max_seq_;  // per writer (source_id)
@@ -242,7 +263,8 @@ class Reader {
   // Valid samples received since the last take(), oldest first (in lockstep: those written
   // before the tick being stepped). Invalid ones are reported to the participant's reject sink.
   std::vector<T> take() {
-    std::vector<T> samples = inbox_->take_all(participant_->marks(), participant_->clock().now_ns());
+    std::chrono::steady_clock::time_point arrival{};
+    std::vector<T> samples = inbox_->take_all(participant_->marks(), participant_->clock().now_ns(), &arrival);
     if (samples.empty()) return samples;
     participant_->counters().samples_in.fetch_add(samples.size(), std::memory_order_relaxed);
     // Raw samples are handed over as they came (the recorder keeps even what others reject).
@@ -252,6 +274,10 @@ class Reader {
         const common::Header& h = sample.header();
         if (static_cast<int>(h.source()) < 0 || static_cast<int>(h.source()) > static_cast<int>(common::SOURCE_REPLAY)) {
           participant_->reject(topic(), "header.source", "unknown value " + std::to_string(static_cast<int>(h.source())));
+          return true;
+        }
+        if (h.origin_ns() < 0) {
+          participant_->reject(topic(), "header.origin_ns", "negative");
           return true;
         }
         if (h.stamp_ns() > limit) {
@@ -269,6 +295,14 @@ class Reader {
       samples.erase(std::remove_if(samples.begin(), samples.end(), bad), samples.end());
     }
     if (!samples.empty()) latest_ = samples.back();
+    if constexpr (detail::HasHeader<T>::value) {
+      if (Drive* drive = inbox_->drive(); drive != nullptr && !samples.empty()) {
+        // An origin of 0 is not known yet (its writer has taken no driving sample): it starts nothing.
+        std::int64_t origin = 0;
+        for (const auto& sample : samples) origin = std::max<std::int64_t>(origin, sample.header().origin_ns());
+        drive->taken(origin, arrival);
+      }
+    }
     return samples;
   }
   const std::string& topic() const { return inbox_->topic(); }

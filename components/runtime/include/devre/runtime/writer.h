@@ -35,6 +35,7 @@ class Writer {
     h.seq(seq);
     h.source(identity_.source);
     h.source_id(identity_.source_id);
+    h.origin_ns(seq_->tracked ? participant_->drive().on_write(stamp_ns) : stamp_ns);
     const bool ok = seq_->dds.load(std::memory_order_acquire)->write(&sample);
     if (ok) {
       seq_->seq.store(seq, std::memory_order_release);  // the mark moves only past a written sample
