@@ -34,12 +34,14 @@ double to_pier_walls(double x, double y) {
   return std::min({x - 39.0, 44.0 - x, y - 12.0, 31.0 - y});
 }
 
-TEST(Experiment2, TheDockMissionPassesItsWaypointsKeepsOffThePierAndMapsIt) {
+// Runs the dock mission (with `more` arguments) and checks its waypoints, standoff, map and figure.
+void dock_mission_passes_its_waypoints(const std::vector<std::string>& more) {
   const auto out = std::filesystem::current_path() / "out/virtual_dock";
   std::filesystem::remove_all(out);
-  const auto r = test::run({DEVRE_EXECUTABLE, "run", std::string(DEVRE_SOURCE_DIR) + "/scenarios/virtual_dock.yaml", "--domain",
-                            test::domain(), "--clock", "lockstep"},
-                           std::chrono::seconds(120));
+  std::vector<std::string> argv{DEVRE_EXECUTABLE, "run", std::string(DEVRE_SOURCE_DIR) + "/scenarios/virtual_dock.yaml",
+                                "--domain", test::domain(), "--clock", "lockstep"};
+  argv.insert(argv.end(), more.begin(), more.end());
+  const auto r = test::run(argv, std::chrono::seconds(120));
   ASSERT_EQ(r.exit_code, 0) << r.err;
 
   // The sonar's multipath glitches are on (scenario: one reading in 20) and both readers of the
@@ -137,6 +139,17 @@ TEST(Experiment2, TheDockMissionPassesItsWaypointsKeepsOffThePierAndMapsIt) {
 
   // And the figure.
   EXPECT_GT(image::read_png(out / "fig7c.png").cols, 500);
+}
+
+TEST(Experiment2, TheDockMissionPassesItsWaypointsKeepsOffThePierAndMapsIt) { dock_mission_passes_its_waypoints({}); }
+
+// The reaction chain stepping on its data (navigation on each sensor sample, the low level on each
+// estimate, the propellers on each command) keeps the experiment's figures.
+TEST(Experiment2, TheDockMissionKeepsItsFiguresWithDataTriggeredSteps) {
+  const auto file = std::filesystem::current_path() / "data_steps.overrides.yaml";
+  std::ofstream(file) << "set:\n  components.navigation.step: data\n  components.lowlevel.step: data\n"
+                         "  actuators.thrusters.step: data\n";
+  dock_mission_passes_its_waypoints({"--overrides", file.string()});
 }
 
 // The deliberative layer end to end, in lockstep (tests/data/scenarios/survey.yaml): four free

@@ -34,6 +34,10 @@ Topics load(const std::string& path, const std::regex& include) {
                  flatten(v, "", s.fields);
                  for (auto& [k, val] : s.fields) {
                    if (k == "header.stamp_ns" && val.is_number()) val = val.get<std::int64_t>() - first;
+                   // A chain's origin is a time as well (0: not known, kept).
+                   if (k == "header.origin_ns" && val.is_number() && val.get<std::int64_t>() != 0) {
+                     val = val.get<std::int64_t>() - first;
+                   }
                    if (k == "header.source_id" && val.is_string()) s.source_id = val.get<std::string>();
                  }
                  out[topic].push_back(std::move(s));
@@ -67,7 +71,8 @@ std::vector<std::string> compare(const Sample& x, const Sample& y, const DiffOpt
     const nlohmann::ordered_json& w = *it->second;
     if (v.is_number() && w.is_number()) {
       const double d = std::fabs(v.get<double>() - w.get<double>());
-      const double tol = k == "header.stamp_ns" ? static_cast<double>(time_tol) : o.tolerance;
+      const bool time = k == "header.stamp_ns" || k == "header.origin_ns";
+      const double tol = time ? static_cast<double>(time_tol) : o.tolerance;
       if (!(d <= tol)) {
         if (d > t.max_abs || std::isnan(d)) {
           t.max_abs = d;

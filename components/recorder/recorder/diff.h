@@ -2,10 +2,10 @@
 // Two recordings compared sample by sample, topic by topic (devre diff). No DDS.
 //
 // Each file's messages are decoded with its own schemas (decoded.h) and flattened into field
-// paths; times (log times and header stamps) are taken from each file's first message, so two
-// runs started at different wall times compare. The samples of a topic are sorted by (time,
+// paths; times (log times, header stamps and origins) are taken from each file's first message, so
+// two runs started at different wall times compare. The samples of a topic are sorted by (time,
 // source_id) and paired in order; a pair differs where a numeric field differs by more than
-// `tolerance` (header.stamp_ns by more than the time tolerance), another field is unequal, or a
+// `tolerance` (header.stamp_ns and origin_ns by more than the time tolerance), another field is unequal, or a
 // field is missing on one side.
 
 #include <cstddef>
