@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "eventually.h"
+#include "data_steps.h"
 #include "process.h"
 
 namespace devre {
@@ -88,10 +89,7 @@ TEST(Experiment1, ReachesAndHoldsEachDepth) { reaches_and_holds_each_depth({}); 
 // The reaction chain stepping on its data (navigation on each sensor sample, the low level on each
 // estimate, the propellers on each command) keeps the experiment's figures.
 TEST(Experiment1, ReachesAndHoldsEachDepthWithDataTriggeredSteps) {
-  const auto file = std::filesystem::current_path() / "data_steps.overrides.yaml";
-  std::ofstream(file) << "set:\n  components.navigation.step: data\n  components.lowlevel.step: data\n"
-                         "  actuators.thrusters.step: data\n";
-  reaches_and_holds_each_depth({"--overrides", file.string()});
+  reaches_and_holds_each_depth({"--overrides", test::data_steps_overrides().string()});
 }
 
 std::string slurp(const std::filesystem::path& path) {

@@ -20,6 +20,7 @@
 
 #include "devre/image/png.h"
 #include "devre/runtime/topics.h"
+#include "data_steps.h"
 #include "process.h"
 #include "run_files.h"
 
@@ -146,10 +147,7 @@ TEST(Experiment2, TheDockMissionPassesItsWaypointsKeepsOffThePierAndMapsIt) { do
 // The reaction chain stepping on its data (navigation on each sensor sample, the low level on each
 // estimate, the propellers on each command) keeps the experiment's figures.
 TEST(Experiment2, TheDockMissionKeepsItsFiguresWithDataTriggeredSteps) {
-  const auto file = std::filesystem::current_path() / "data_steps.overrides.yaml";
-  std::ofstream(file) << "set:\n  components.navigation.step: data\n  components.lowlevel.step: data\n"
-                         "  actuators.thrusters.step: data\n";
-  dock_mission_passes_its_waypoints({"--overrides", file.string()});
+  dock_mission_passes_its_waypoints({"--overrides", test::data_steps_overrides().string()});
 }
 
 // The deliberative layer end to end, in lockstep (tests/data/scenarios/survey.yaml): four free
