@@ -39,11 +39,7 @@ ReplayData ReplayData::load(const std::string& path, const ReplayOptions& option
   mcap::Decoders decoders(path);
   std::map<std::uint16_t, const introspect::Type*> reencode;  // channel -> this build's type
   mcap::Reader::Callbacks cb;
-  std::map<std::uint16_t, std::string> schema_texts;
-  cb.on_schema = [&](const mcap::Schema& schema) {
-    decoders.schema(schema);
-    schema_texts[schema.id].assign(schema.data.begin(), schema.data.end());
-  };
+  cb.on_schema = [&](const mcap::Schema& schema) { decoders.schema(schema); };
   cb.on_channel = [&](const mcap::Channel& c) {
     decoders.channel(c);
     channel_topic[c.id] = c.topic;
@@ -64,9 +60,9 @@ ReplayData ReplayData::load(const std::string& path, const ReplayOptions& option
     routes[c.id] = info;
     // A schema that is not this build's IDL of the type: an older (or newer) contract.
     const introspect::Type* now = introspect::TypeLibrary::embedded().find(info->type_name);
-    if (now == nullptr || c.schema_id == 0) return;
-    if (schema_texts.count(c.schema_id) == 0) return;
-    if (schema_texts.at(c.schema_id) == introspect::to_idl(*now)) return;
+    const mcap::Schema* schema = decoders.schema_of(c.id);
+    if (now == nullptr || schema == nullptr) return;
+    if (std::string(schema->data.begin(), schema->data.end()) == introspect::to_idl(*now)) return;
     // Only a schema that parses can convert; the samples of one that does not are played as they
     // are (what a reader of this build makes of them is its own check).
     try {

@@ -31,10 +31,14 @@ class Decoders {
   }
   std::uint64_t first_ns() const { return first_ns_; }
   double seconds_since_first(std::uint64_t t_ns) const { return static_cast<double>(t_ns - first_ns_) * 1e-9; }
+  // The channel's schema, nullptr for none.
+  const Schema* schema_of(std::uint16_t channel) const {
+    auto it = schemas_.find(channels_.at(channel).schema_id);
+    return it == schemas_.end() ? nullptr : &it->second;
+  }
   std::string schema_name(std::uint16_t channel) const {
-    const auto& c = channels_.at(channel);
-    auto it = schemas_.find(c.schema_id);
-    return it == schemas_.end() ? "" : it->second.name;
+    const Schema* s = schema_of(channel);
+    return s == nullptr ? "" : s->name;
   }
   // The channel's type, parsed from its schema on first use. Throws std::runtime_error (one line).
   const introspect::Type& type(std::uint16_t channel);

@@ -268,19 +268,20 @@ void ComponentHost::run(Slot& slot) {
     // them (trigger()); this thread steps it when that thread could not (it was stepping already),
     // on any other wake-up, and when the watchdog finds no step for watchdog_ns.
     const auto watchdog = std::chrono::nanoseconds(slot.watchdog_ns);
+    // The last step's time plus the watchdog (a delivering thread's step moves it).
+    auto watchdog_due = [&] { return steady::time_point(steady::duration(slot.last_step.load())) + watchdog; };
     bool fault_seen = book.fault();
     while (!stop_.load()) {
       bool due = false;
       while (!stop_.load() && !due) {
-        const auto last = steady::time_point(steady::duration(slot.last_step.load()));
-        const bool notified = slot.wakeup.wait_until(std::min(last + watchdog, next_heartbeat));
+        const bool notified = slot.wakeup.wait_until(std::min(watchdog_due(), next_heartbeat));
         const auto now = steady::now();
         if (now >= next_heartbeat || book.fault() != fault_seen) {
           fault_seen = book.fault();
           publish_health(hw, config, bus, book, system::STATE_ACTIVE, overruns, uptime());
           next_heartbeat = now + heartbeat;
         }
-        due = notified || now >= steady::time_point(steady::duration(slot.last_step.load())) + watchdog;
+        due = notified || now >= watchdog_due();
       }
       if (!stop_.load()) step_once();
     }
@@ -373,7 +374,7 @@ void ComponentHost::step_slot(Slot& slot) {
   } catch (const std::exception& e) {
     slot.ctx->error(std::string("step failed: ") + e.what());
   }
-  slot.last_step.store(steady::now().time_since_epoch().count(), std::memory_order_relaxed);
+  if (lockstep_clock_ == nullptr) slot.last_step.store(steady::now().time_since_epoch().count(), std::memory_order_relaxed);
 }
 
 void ComponentHost::trigger(Slot& slot) {

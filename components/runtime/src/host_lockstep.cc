@@ -130,35 +130,31 @@ void ComponentHost::relax_local_topics(const Totals& totals) {
   for (const auto& slot : slots_) slot->bus->relax(writers, Participant::Endpoints::kWriters);
 }
 
-namespace {
-
-// Waits for a component's inputs up to the marks and steps it; returns why it could not.
-template <typename Slot, typename Step>
-std::string step_one(Slot* s, const Marks& marks, steady::duration timeout, double timeout_s, Step&& step) {
+std::string ComponentHost::step_on_marks(Slot& s) {
   std::string missing;
   const auto t0 = steady::now();
-  if (!s->bus->wait_marks(marks, t0 + timeout, &missing)) {
-    return s->config->name + " waited " + std::to_string(static_cast<int>(timeout_s)) + " s for its inputs: " + missing;
+  if (!s.bus->wait_marks(marks_, t0 + wall(options_.clock.timeout_s), &missing)) {
+    return s.config->name + " waited " + std::to_string(static_cast<int>(options_.clock.timeout_s)) + " s for its inputs: " +
+           missing;
   }
-  step(s);
-  s->step_time += steady::now() - t0;
-  ++s->steps;
+  stepping_.store(&s, std::memory_order_release);
+  step_slot(s);
+  stepping_.store(nullptr, std::memory_order_release);
+  progress_.fetch_add(1, std::memory_order_relaxed);
+  s.step_time += steady::now() - t0;
+  ++s.steps;
   return "";
 }
 
-}  // namespace
-
 std::string ComponentHost::step_due(std::int64_t t) {
-  const auto timeout = wall(options_.clock.timeout_s);
   std::vector<Slot*> due;
   for (auto& slot : slots_) {
     if (slot->next_due_ns == t) due.push_back(slot.get());
   }
   // One after another in this thread: a step sees only samples written before the tick, so the
   // order does not change what any component computes, and no thread hand-off is paid.
-  auto step = [this](Slot* s) { step_watched(*s); };
   for (Slot* s : due) {
-    if (std::string e = step_one(s, marks_, timeout, options_.clock.timeout_s, step); !e.empty()) return e;
+    if (std::string e = step_on_marks(*s); !e.empty()) return e;
   }
   for (Slot* s : due) {
     ++s->k;
@@ -167,22 +163,27 @@ std::string ComponentHost::step_due(std::int64_t t) {
   return "";
 }
 
-void ComponentHost::step_watched(Slot& s) {
-  stepping_.store(&s, std::memory_order_release);
-  step_slot(s);
-  stepping_.store(nullptr, std::memory_order_release);
-  progress_.fetch_add(1, std::memory_order_relaxed);
+namespace {
+
+// A data-triggered component not yet stepped in `tick` whose driving topics' marks moved since it
+// last stepped (fed), or whose watchdog is due at `t` (starved).
+template <typename Slot>
+bool fed(const Slot& s, const Marks& marks, std::uint64_t tick) {
+  return s.data && s.stepped_tick != tick && advanced(marks, s.seen, s.bus->drive().topics());
+}
+template <typename Slot>
+bool starved(const Slot& s, std::int64_t t, std::uint64_t tick) {
+  return s.data && s.stepped_tick != tick && s.next_watchdog_ns <= t;
 }
 
+}  // namespace
+
 bool ComponentHost::triggered_pending(std::uint64_t tick) const {
-  return std::any_of(slots_.begin(), slots_.end(), [&](const auto& s) {
-    return s->data && s->stepped_tick != tick && advanced(marks_, s->seen, s->bus->drive().topics());
-  });
+  return std::any_of(slots_.begin(), slots_.end(), [&](const auto& s) { return fed(*s, marks_, tick); });
 }
 
 bool ComponentHost::watchdog_pending(std::int64_t t, std::uint64_t tick) const {
-  return std::any_of(slots_.begin(), slots_.end(),
-                     [&](const auto& s) { return s->data && s->stepped_tick != tick && s->next_watchdog_ns <= t; });
+  return std::any_of(slots_.begin(), slots_.end(), [&](const auto& s) { return starved(*s, t, tick); });
 }
 
 std::int64_t ComponentHost::next_watchdog_ns() const {
@@ -194,19 +195,14 @@ std::int64_t ComponentHost::next_watchdog_ns() const {
 }
 
 std::string ComponentHost::step_triggered(std::int64_t t, std::uint64_t tick, bool watchdog) {
-  const auto timeout = wall(options_.clock.timeout_s);
   // Decided on the round's marks before any steps, so that the order of the slots changes nothing:
   // an output of this round drives the next round's steps.
   std::vector<Slot*> go;
   for (auto& slot : slots_) {
-    Slot* s = slot.get();
-    if (!s->data || s->stepped_tick == tick) continue;
-    const bool fed = advanced(marks_, s->seen, s->bus->drive().topics());
-    if (fed || (watchdog && s->next_watchdog_ns <= t)) go.push_back(s);
+    if (fed(*slot, marks_, tick) || (watchdog && starved(*slot, t, tick))) go.push_back(slot.get());
   }
-  auto step = [this](Slot* s) { step_watched(*s); };
   for (Slot* s : go) {
-    if (std::string e = step_one(s, marks_, timeout, options_.clock.timeout_s, step); !e.empty()) return e;
+    if (std::string e = step_on_marks(*s); !e.empty()) return e;
     s->stepped_tick = tick;
     s->next_watchdog_ns = t + s->watchdog_ns;
     s->seen = restrict(marks_, s->bus->drive().topics());
@@ -349,6 +345,15 @@ void ComponentHost::lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& a
 
   // 3. Ticks.
   const auto timeout = wall(co.timeout_s);
+  auto answered = [](const Site& s, std::uint64_t tick, std::uint32_t round) {
+    return s.acked > tick || (s.acked == tick && s.acked_round >= round);
+  };
+  // Every writer's mark, here and on the other sites (as they last said).
+  auto collect_marks = [&] {
+    marks_.clear();
+    for (const auto& slot : slots_) add_marks(marks_, slot->bus->writer_marks());
+    for (const auto& [name, s] : sites) add_marks(marks_, s.marks);
+  };
   // Waits for the DONE of `round` of `tick` from every site in `due`; returns why not ("" if all).
   auto await_sites = [&](std::uint64_t tick, std::uint32_t round, const std::vector<std::string>& due) -> std::string {
     const auto site_deadline = steady::now() + timeout;
@@ -358,8 +363,7 @@ void ComponentHost::lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& a
       if (!fault.empty()) return fault;
       std::vector<std::string> late;
       for (const auto& n : due) {
-        const Site& s = sites[n];
-        if (s.acked < tick || (s.acked == tick && s.acked_round < round)) late.push_back(n);
+        if (!answered(sites[n], tick, round)) late.push_back(n);
       }
       if (late.empty()) return "";
       if (stop_.load()) return "stopped at t = " + std::to_string(ns_to_s(t)) + " s";
@@ -384,26 +388,33 @@ void ComponentHost::lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& a
       const bool writer_here = std::any_of(site.components.begin(), site.components.end(), [&](const std::string& name) {
         return e.find(" of " + name + " never arrived") != std::string::npos;
       });
-      const bool late = std::find(due.begin(), due.end(), n) != due.end() &&
-                        (site.acked < tick || (site.acked == tick && site.acked_round < round));
+      const bool late = std::find(due.begin(), due.end(), n) != due.end() && !answered(site, tick, round);
       if (writer_here || late) who += (who.empty() ? "" : "; ") + n + " (" + join_names(site.components) + ")";
     }
     if (who.empty()) return e;
     return "site " + who + " did not finish tick " + std::to_string(tick) + " (t = " + std::to_string(ns_to_s(t)) +
            " s) within " + std::to_string(static_cast<int>(co.timeout_s)) + " s: it died or hangs (" + e + ")";
   };
-  auto marks_idl = [&] {
-    std::vector<system::WriterMark> out;
+  // sim/clock TICK of `round` of `tick` at `t` for the sites in `due`, with the marks in force.
+  auto tick_message = [&](std::uint64_t tick, std::uint32_t round, bool watchdog, std::int64_t t,
+                          const std::vector<std::string>& due) {
+    system::Clock c;
+    c.phase(system::CLOCK_TICK);
+    c.tick(tick);
+    c.round(round);
+    c.watchdog(watchdog);
+    c.scenario_time_ns(t);
+    c.due(due);
     for (const auto& [topic, writers] : marks_) {
       for (const auto& [source, seq] : writers) {
         system::WriterMark m;
         m.topic(topic);
         m.source_id(source);
         m.seq(seq);
-        out.push_back(std::move(m));
+        c.marks().push_back(std::move(m));
       }
     }
-    return out;
+    return c;
   };
   // Data-triggered steps anywhere (else a tick has its periodic round only).
   const bool any_data = std::any_of(slots_.begin(), slots_.end(), [](const auto& s) { return s->data; }) ||
@@ -420,21 +431,16 @@ void ComponentHost::lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& a
     if (stop_.load()) return stop_all("stopped at t = " + std::to_string(ns_to_s(clock_->now_ns())) + " s", false);
     if (co.speed > 0) std::this_thread::sleep_until(wall_start + wall(ns_to_s(t) / co.speed));
 
-    marks_.clear();
-    for (const auto& slot : slots_) add_marks(marks_, slot->bus->writer_marks());
+    collect_marks();
     std::vector<std::string> due_sites;
     for (const auto& [name, s] : sites) {
-      add_marks(marks_, s.marks);
       if (s.next_due_ns == t) due_sites.push_back(name);
     }
     lockstep_clock_->set_ns(t);
-    system::Clock c;
-    c.phase(system::CLOCK_TICK);
-    c.tick(tick);
-    c.scenario_time_ns(t);
-    c.due(due_sites);
-    c.marks(marks_idl());
-    if (!due_sites.empty()) publish(c);
+    if (!due_sites.empty()) {
+      system::Clock c = tick_message(tick, 0, false, t, due_sites);
+      publish(c);
+    }
 
     // Local components that are due.
     if (const std::string e = step_due(t); !e.empty()) return stop_all(local_failure(e, tick, 0, t, due_sites), true);
@@ -444,9 +450,7 @@ void ComponentHost::lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& a
     // Rounds of data-triggered steps within the tick: each on the marks of everything written so
     // far in it, until no driving topic has moved and no watchdog is due.
     for (std::uint32_t round = 1; any_data; ++round) {
-      marks_.clear();
-      for (const auto& slot : slots_) add_marks(marks_, slot->bus->writer_marks());
-      for (const auto& [name, s] : sites) add_marks(marks_, s.marks);
+      collect_marks();
       bool watchdog = false;
       std::vector<std::string> ask;
       for (auto& [name, s] : sites) {
@@ -462,14 +466,7 @@ void ComponentHost::lockstep_master(Wakeup& wake, Reader<system::LockstepAck>& a
       for (const auto& name : ask) sites[name].seen = restrict(marks_, sites[name].triggers);
       rounds_.fetch_add(1, std::memory_order_relaxed);
       if (!ask.empty()) {
-        system::Clock r;
-        r.phase(system::CLOCK_TICK);
-        r.tick(tick);
-        r.round(round);
-        r.watchdog(watchdog);
-        r.scenario_time_ns(t);
-        r.due(ask);
-        r.marks(marks_idl());
+        system::Clock r = tick_message(tick, round, watchdog, t, ask);
         publish(r);
       }
       if (const std::string e = step_triggered(t, tick, watchdog); !e.empty()) {

@@ -106,8 +106,10 @@ class ComponentHost {
   void run(Slot& slot);
   // One step of a component (its exceptions counted as errors), under the slot's step_mutex.
   void step_slot(Slot& slot);
-  // Lockstep: step_slot on the scheduler's thread, watched by the watchdog (stepping_, progress_).
-  void step_watched(Slot& slot);
+  // Lockstep: waits for a component's inputs up to the tick's marks, then steps it on the
+  // scheduler's thread, watched by the watchdog (stepping_, progress_) and profiled; returns why it
+  // could not ("" when done).
+  std::string step_on_marks(Slot& slot);
   // Real time, `step: data`: a driving sample arrived (in the middleware's thread).
   void trigger(Slot& slot);
   void run_lockstep();
