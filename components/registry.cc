@@ -24,57 +24,75 @@
 #include "safety_component.h"
 
 namespace devre {
+namespace {
+
+// The ports of a kind (component_config.h), written with the contract's handles.
+template <typename... Topics>
+std::vector<std::string> W(const Topics&... t) {
+  return {std::string(t.info.name)...};
+}
+Ports P(std::vector<std::string> writes, std::vector<std::string> reads) { return Ports{std::move(writes), std::move(reads)}; }
+
+using namespace topics;  // NOLINT: the handles, for the table below
+
+// A state sensor: the simulator's state in, its topic out, its source and faults followed.
+template <typename Topic>
+Ports sensor(const Topic& out) {
+  return P(W(out), W(kSimState, kSources, kFaults));
+}
+
+}  // namespace
 
 void register_builtin_components(ComponentRegistry& registry) {
   registry.add("clock", Role::kControl, "publishes the scenario clock on sim/clock",
-               [] { return std::make_unique<ClockComponent>(); });
+               P(W(kSimClock), {}), [] { return std::make_unique<ClockComponent>(); });
   registry.add("monitor", Role::kControl, "watches every component's heartbeat and reports",
-               [] { return std::make_unique<MonitorComponent>(); });
+               P({}, W(kHealth, kSimClock)), [] { return std::make_unique<MonitorComponent>(); });
   registry.add("dynamics", Role::kModel, "the vehicle's 6-DOF dynamics (eq. 1-5): sim/thrusters -> sim/state",
-               [] { return std::make_unique<DynamicsComponent>(); });
+               P(W(kSimState, kSimContact, kSimClock), W(kSimThrusters, kSources)), [] { return std::make_unique<DynamicsComponent>(); });
   registry.add("thrusters", Role::kActuator, "virtual propellers: actuators/thrusters -> sim/thrusters",
-               [] { return std::make_unique<ThrustersComponent>(); });
+               P(W(kSimThrusters), W(kThrusterCommand, kSafetyStatus, kSources, kFaults)), [] { return std::make_unique<ThrustersComponent>(); });
   registry.add("navigation", Role::kControl, "logical sensors: compasses, speed, depth -> nav/state",
-               [] { return std::make_unique<NavigationComponent>(); });
+               P(W(kNavState, kNavCalibration), W(kCompass, kWaterSpeed, kDepthPressure, kThrusterCommand, kCalibrationCommand)), [] { return std::make_unique<NavigationComponent>(); });
   registry.add("lowlevel", Role::kControl, "PID depth/heading/surge and thrust allocation -> actuators/thrusters",
-               [] { return std::make_unique<LowLevelComponent>(); });
+               P(W(kThrusterCommand), W(kNavState, kSetpoint, kTeleop)), [] { return std::make_unique<LowLevelComponent>(); });
   registry.add("setpoints", Role::kControl, "a timed list of depth set points -> control/setpoint",
-               [] { return std::make_unique<SetpointsComponent>(); });
+               P(W(kSetpoint), {}), [] { return std::make_unique<SetpointsComponent>(); });
   registry.add("reactive", Role::kControl, "behaviours with fuzzy rules, merged by the coordinator -> control/setpoint",
-               [] { return std::make_unique<ReactiveComponent>(); });
+               P(W(kSetpoint, kBehaviorStatus, kMissionEvents), W(kNavState, kSonar, kBottlePressure, kBehaviors, kTeleop)), [] { return std::make_unique<ReactiveComponent>(); });
   registry.add("execution", Role::kControl, "runs the mission's state machine: mission/events -> control/behaviors, mission/status",
-               [] { return std::make_unique<ExecutionComponent>(); });
+               P(W(kBehaviors, kMissionStatus, kMissionEvents), W(kMissionPlan, kMissionEvents, kMissionRequest, kNavState)), [] { return std::make_unique<ExecutionComponent>(); });
   registry.add("deliberative", Role::kControl, "re-plans the mission (free waypoints, added tasks, failures) -> mission/plan",
-               [] { return std::make_unique<DeliberativeComponent>(); });
+               P(W(kMissionPlan, kMissionEvents), W(kMissionEvents, kMissionRequest, kMissionStatus, kNavState)), [] { return std::make_unique<DeliberativeComponent>(); });
   registry.add("recorder", Role::kControl, "records topics to an MCAP file (Foxglove, devre info/replay/diff)",
-               [] { return std::make_unique<RecorderComponent>(); });
+               P({}, {"*"}), [] { return std::make_unique<RecorderComponent>(); });
   registry.add("replay", Role::kControl, "publishes a recording again, marked replay (also a device's source: replay)",
-               [] { return std::make_unique<ReplayComponent>(); });
+               P({"*"}, {}), [] { return std::make_unique<ReplayComponent>(); });
   registry.add("depth_log", Role::kControl, "records a depth experiment: CSV and figure at the end",
-               [] { return std::make_unique<DepthLogComponent>(); });
+               P({}, W(kDepthPressure, kNavState, kNavCalibration, kSetpoint)), [] { return std::make_unique<DepthLogComponent>(); });
   registry.add("track_log", Role::kControl, "records heading and track, navigated and true: CSV and figures at the end",
-               [] { return std::make_unique<TrackLogComponent>(); });
+               P({}, W(kNavState, kSimState, kSetpoint, kBehaviorStatus, kMissionEvents, kLocalMap, kFaults, kSafetyStatus)), [] { return std::make_unique<TrackLogComponent>(); });
   using Sensor = StateSensorComponent;
   registry.add("compass", Role::kSensor, "virtual compass: yaw + Table 1 error on sensors/compass",
-               [] { return std::make_unique<Sensor>(Sensor::Kind::kCompass); });
+               sensor(kCompass), [] { return std::make_unique<Sensor>(Sensor::Kind::kCompass); });
   registry.add("speed", Role::kSensor, "virtual water-speed sensor with dead zone on sensors/water_speed",
-               [] { return std::make_unique<Sensor>(Sensor::Kind::kSpeed); });
+               sensor(kWaterSpeed), [] { return std::make_unique<Sensor>(Sensor::Kind::kSpeed); });
   registry.add("depth", Role::kSensor, "virtual depth (pressure) sensor on sensors/depth",
-               [] { return std::make_unique<Sensor>(Sensor::Kind::kDepth); });
+               sensor(kDepthPressure), [] { return std::make_unique<Sensor>(Sensor::Kind::kDepth); });
   registry.add("bottle", Role::kSensor, "virtual air-bottle pressure sensor on sensors/bottle",
-               [] { return std::make_unique<Sensor>(Sensor::Kind::kBottle); });
+               sensor(kBottlePressure), [] { return std::make_unique<Sensor>(Sensor::Kind::kBottle); });
   registry.add("leak", Role::kSensor, "leak detector: water inside the hull on sensors/leak (the simulated hull is dry)",
-               [] { return std::make_unique<Sensor>(Sensor::Kind::kLeak); });
+               sensor(kLeak), [] { return std::make_unique<Sensor>(Sensor::Kind::kLeak); });
   registry.add("sonar", Role::kSensor, "virtual sonar: cones cast against the world -> sensors/sonar",
-               [] { return std::make_unique<SonarComponent>(); });
+               P(W(kSonar), W(kSimState, kNavState, kSources)), [] { return std::make_unique<SonarComponent>(); });
   registry.add("mapper", Role::kControl, "local occupancy map from sonar and navigation -> map/local, PNG",
-               [] { return std::make_unique<MapperComponent>(); });
+               P(W(kLocalMap), W(kNavState, kSonar)), [] { return std::make_unique<MapperComponent>(); });
   registry.add("safety", Role::kControl, "the safety supervisor: rules with levels WARN, ABORT, EMERGENCY -> safety/status",
-               [] { return std::make_unique<SafetyComponent>(); });
+               P(W(kSafetyStatus, kMissionEvents, kMissionRequest), W(kNavState, kSonar, kBottlePressure, kLeak, kHealth, kSafetyRequest)), [] { return std::make_unique<SafetyComponent>(); });
   registry.add("console", Role::kControl, "the operator console: every topic over WebSocket (Foxglove protocol) and the page",
-               [] { return std::make_unique<ConsoleComponent>(); });
+               P(topics::operator_topics(), {"*"}), [] { return std::make_unique<ConsoleComponent>(); });
   registry.add(kSourcesKind, Role::kControl, "keeps the real / virtual / off selection on system/sources",
-               [] { return std::make_unique<SourcesComponent>(); });
+               P(W(kSources, kFaults), W(kSources, kFaults)), [] { return std::make_unique<SourcesComponent>(); });
 }
 
 const ComponentRegistry& builtin_registry() {

@@ -26,6 +26,7 @@ MAIN_PACKAGES=(
   libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libpng-dev libzstd-dev liblz4-dev zlib1g-dev
   libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev libfuzzylite-dev
   libboost-dev                        # Beast and Asio: the web bridge (bridge/web)
+  libssl-dev                          # the keystore (devre security) and the console's TLS
 )
 TEST_PACKAGES=(
   bc time                             # the benchmark scripts (tests/bench)
@@ -37,6 +38,7 @@ TEST_PACKAGES=(
   slurmctld slurmd slurm-client munge # devre batch --slurm against a one-node Slurm (tests/campaign/slurm_test)
   dpkg-dev                            # deploy/package.sh: dpkg-shlibdeps (tests/package)
   systemd                             # systemd-analyze verify of the package's units (tests/package)
+  openssl                             # a self-signed certificate for the console's TLS test (tests/web)
 )
 
 # Node.js and npm: the console's page and its bundler (bridge/web/console, for every build), the

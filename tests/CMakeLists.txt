@@ -30,7 +30,7 @@ function(devre_add_test name)
   endif()
 endfunction()
 
-foreach(dir runtime image system faults safety sensors dynamics actuators control world recorder campaign hardware fuzz lab web package)
+foreach(dir runtime image system faults safety sensors dynamics actuators control world recorder campaign hardware fuzz lab web package security)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -7,7 +7,8 @@ add_library(devre_web_core STATIC core/protocol.cc core/server.cc)
 # GCC 12 flags a null dereference inside Asio's scheduler once it is inlined (not in our code).
 set_source_files_properties(core/server.cc PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
 target_include_directories(devre_web_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(devre_web_core PUBLIC Boost::boost Threads::Threads PRIVATE nlohmann_json::nlohmann_json devre_warnings)
+find_package(OpenSSL REQUIRED COMPONENTS SSL Crypto)
+target_link_libraries(devre_web_core PUBLIC Boost::boost Threads::Threads PRIVATE OpenSSL::SSL OpenSSL::Crypto nlohmann_json::nlohmann_json devre_warnings)
 
 # The page is built where an installed devre finds it: share/devre/console beside bin/devre
 # (devre/runtime/install.h), in the build tree as under the install prefix.

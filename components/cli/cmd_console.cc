@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "registry.h"
 #include "console_component.h"
 #include "devre/runtime/host.h"
 
@@ -21,6 +22,7 @@ Action add_console(CLI::App& app) {
     std::string token;
     std::string www;
     std::string scenario;
+    std::string tls_cert, tls_key;
     double duration_s = 0;
   };
   auto o = std::make_shared<Options>();
@@ -35,6 +37,9 @@ Action add_console(CLI::App& app) {
   app.add_option("--www", o->www, "serve the page from this directory (default: share/devre/console beside bin/devre)");
   app.add_option("--scenario", o->scenario,
                  "the scenario being run elsewhere: the page then draws its world and lists its instances");
+  app.add_option("--tls-cert", o->tls_cert, "serve https and wss with this certificate chain (PEM); needs --tls-key")
+      ->check(CLI::ExistingFile);
+  app.add_option("--tls-key", o->tls_key, "the certificate's private key (PEM)")->check(CLI::ExistingFile);
   app.add_option("--duration", o->duration_s, "stop after this many seconds (0 = until Ctrl-C)")->check(CLI::NonNegativeNumber);
   app.footer(
       "Open http://127.0.0.1:8765/ in a browser while a scenario runs (same domain). Foxglove Studio and Lichtblick\n"
@@ -45,9 +50,18 @@ Action add_console(CLI::App& app) {
       scenario = load_scenario(o->scenario);
       if (!scenario) return 2;
     }
+    if (!o->bus.apply_security(scenario.get(), "", "")) return 2;
     nlohmann::json section = {{"port", o->port}, {"listen", o->listen}};
     if (!o->token.empty()) section["token"] = o->token;
     if (!o->www.empty()) section["www"] = o->www;
+    if (o->tls_cert.empty() != o->tls_key.empty()) {
+      std::cerr << "devre console: --tls-cert and --tls-key go together\n";
+      return 2;
+    }
+    if (!o->tls_cert.empty()) {
+      section["tls_cert"] = std::filesystem::absolute(o->tls_cert).string();
+      section["tls_key"] = std::filesystem::absolute(o->tls_key).string();
+    }
     ComponentConfig config;
     config.name = "console";
     config.kind = "console";
@@ -57,6 +71,7 @@ Action add_console(CLI::App& app) {
     try {
       config.section = ConfigNode::load_string(section.dump(), "(devre console options)");
       auto component = std::make_unique<ConsoleComponent>();
+      component->declare_ports(builtin_registry().find("console")->ports);
       component->configure(config);
       instances.emplace_back(&config, std::move(component));
     } catch (const ConfigError& e) {

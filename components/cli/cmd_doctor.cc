@@ -24,6 +24,8 @@
 #include <vector>
 
 #include "commands.h"
+#include "registry.h"
+#include "security/keystore.h"
 #include "devre/runtime/install.h"
 #include "devre/runtime/version.h"
 
@@ -327,6 +329,40 @@ void check_data(Report& r) {
   }
 }
 
+// The keystore this machine's runs would use (--keystore, DEVRE_SECURITY_KEYSTORE, the scenario's):
+// its authorities, signatures and identities, and with a scenario whether each component is covered.
+void check_security(Report& r, const BusOptions& bus, const Scenario* scenario) {
+  std::string dir = bus.keystore;
+  if (dir.empty()) {
+    if (const char* env = std::getenv("DEVRE_SECURITY_KEYSTORE"); env != nullptr) dir = env;
+  }
+  if (dir.empty() && scenario != nullptr) dir = scenario->keystore().string();
+  if (dir.empty() || bus.security == "off") {
+    r.add(Verdict::kInfo, "security", "off: no keystore (any participant on the domain may read and write)",
+          "devre security init DIR; docs/SECURITY.md");
+    return;
+  }
+  try {
+    const security::Keystore keys(dir);
+    const auto expected = scenario != nullptr ? security::grants_for(*scenario, builtin_registry()) : security::tool_grants();
+    int bad = 0;
+    std::string first;
+    for (const auto& f : keys.check(expected)) {
+      if (f.ok) continue;
+      if (bad++ == 0) first = f.text;
+    }
+    if (bad == 0) {
+      r.add(Verdict::kOk, "security", "keystore " + dir + ": " + std::to_string(keys.identities().size()) +
+                                          " identities, signatures valid" + (scenario != nullptr ? ", the scenario covered" : ""));
+    } else {
+      r.add(Verdict::kFail, "security", "keystore " + dir + ": " + std::to_string(bad) + " problem(s), first: " + first,
+            "devre security check " + dir + (scenario != nullptr ? " --scenario " + scenario->file().string() : ""));
+    }
+  } catch (const std::exception& e) {
+    r.add(Verdict::kFail, "security", e.what(), "devre security init " + dir);
+  }
+}
+
 }  // namespace
 
 Action add_doctor(CLI::App& app) {
@@ -364,6 +400,7 @@ Action add_doctor(CLI::App& app) {
     check_shm(r);
     check_clock(r);
     check_serial(r, scenario.get());
+    check_security(r, o->bus, scenario.get());
     std::cout << r.failures() << " failed, " << r.warnings() << " warning(s)\n";
     return r.failures() == 0 ? 0 : 1;
   };

@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "devre/runtime/security.h"
 #include "devre/runtime/host.h"
 #include "devre/runtime/introspect.h"
 
@@ -30,6 +31,7 @@ Action add_echo(CLI::App& app) {
     if (info == nullptr) return 2;
     const introspect::Type* type = introspect::TypeLibrary::embedded().find(info->type_name);
     if (type == nullptr) throw std::logic_error("type " + std::string(info->type_name) + " missing from the IDL");
+    if (!o->bus.apply_security(nullptr, "", security::kObserver)) return 2;
     Participant p(o->bus.resolve_domain(nullptr), "devre-echo", o->bus.resolve_network(nullptr));
     Wakeup wakeup;
     Reader<RawSample> reader = p.raw_reader(*info, 1024, &wakeup, /*best_effort=*/true);

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "devre/runtime/security.h"
 #include "devre/runtime/host.h"
 #include "hardware/emulator.h"
 #include "emulator_setup.h"
@@ -113,6 +114,7 @@ Action add_emulate(CLI::App& app) {
     std::unique_ptr<Participant> bus;
     Writer<sim::State> truth;
     if (o->truth) {
+      if (!o->bus.apply_security(scenario.get(), "", security::kPlayer)) return 2;
       bus = std::make_unique<Participant>(o->bus.resolve_domain(scenario.get()), "devre-emulate",
                                           o->bus.resolve_network(scenario.get()));
       truth = bus->writer(topics::kSimState, {common::SOURCE_REAL, "emulator"});

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "devre/runtime/security.h"
 #include "devre/runtime/fault_list.h"
 #include "devre/units.h"
 
@@ -77,6 +78,7 @@ Action add_fault(CLI::App& app) {
       "console site and the others. Faults and their parameters: docs/SAFETY.md. Exit 2: unknown device or\n"
       "kind, a bad parameter, an overlap.");
   return [o] {
+    if (!o->bus.apply_security(nullptr, "", security::kOperator)) return 2;
     Participant p(o->bus.resolve_domain(nullptr), "devre-fault", o->bus.resolve_network(nullptr));
     Wakeup wakeup;
     auto faults_in = p.reader(topics::kFaults, 16, &wakeup);
@@ -225,6 +227,7 @@ Action add_safety(CLI::App& app) {
              "(safety/status). reset: asks it back to OK (safety/request); refused while a rule holds, and it says\n"
              "which. Rules and levels: docs/SAFETY.md.");
   return [o] {
+    if (!o->bus.apply_security(nullptr, "", security::kOperator)) return 2;
     Participant p(o->bus.resolve_domain(nullptr), "devre-safety", o->bus.resolve_network(nullptr));
     Wakeup wakeup;
     auto status_in = p.reader(topics::kSafetyStatus, 16, &wakeup);

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "commands.h"
+#include "devre/runtime/security.h"
 #include "devre/latency.h"
 #include "devre/runtime/host.h"
 
@@ -58,6 +59,7 @@ Action add_latency(CLI::App& app) {
         return 2;
       }
     }
+    if (!o->bus.apply_security(nullptr, "", security::kObserver)) return 2;
     Participant p(o->bus.resolve_domain(nullptr), "devre-latency", o->bus.resolve_network(nullptr));
     Wakeup wakeup;
     Reader<RawSample> to_in = p.raw_reader(*to, 4096, &wakeup, /*best_effort=*/true);

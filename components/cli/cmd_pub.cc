@@ -3,6 +3,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "devre/runtime/security.h"
 #include "devre/runtime/host.h"
 #include "devre/runtime/introspect.h"
 
@@ -116,7 +117,10 @@ Action add_pub(CLI::App& app) {
       std::cerr << "devre pub: " << info->name << ": " << e.what() << '\n';
       return 2;
     }
-    Participant p(o->bus.resolve_domain(nullptr), o->source_id, o->bus.resolve_network(nullptr));
+    if (!o->bus.apply_security(nullptr, "", security::kOperator)) return 2;
+    // Named for what it is, not after --from: a participant's name travels in clear in discovery,
+    // even secured; what its samples say (header.source_id) is encrypted with them.
+    Participant p(o->bus.resolve_domain(nullptr), "devre-pub", o->bus.resolve_network(nullptr));
     auto* writer = p.raw_writer(*info);
     // Give discovery a moment so that the first samples are not lost.
     eprosima::fastdds::dds::PublicationMatchedStatus matched;

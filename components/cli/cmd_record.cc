@@ -20,6 +20,7 @@
 #include <set>
 
 #include "commands.h"
+#include "devre/runtime/security.h"
 #include "devre/runtime/host.h"
 #include "recorder/mcap.h"
 #include "recording.h"
@@ -117,6 +118,7 @@ Action add_record(CLI::App& app) {
     ro.chunk_bytes = o->chunk_kb << 10;
     ForeignTopics foreign;
     const std::regex include(o->topics), exclude(o->exclude.empty() ? "$^" : o->exclude);
+    if (!o->bus.apply_security(nullptr, "", security::kObserver)) return 2;
     Participant p(o->bus.resolve_domain(nullptr), "devre-record", o->bus.resolve_network(nullptr), nullptr, &foreign);
     Wakeup wakeup;
     recorder::Recording rec(p, chosen, &wakeup);
@@ -304,6 +306,7 @@ Action add_replay(CLI::App& app) {
       return 1;
     }
     realtime_priority(o->priority, "replay");
+    if (!o->bus.apply_security(nullptr, "", security::kPlayer)) return 2;
     Participant p(o->bus.resolve_domain(nullptr), "devre-replay", o->bus.resolve_network(nullptr));
     recorder::Replayer player(p, data, /*tracked=*/false);
     using clock = std::chrono::steady_clock;

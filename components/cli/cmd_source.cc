@@ -2,6 +2,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "devre/runtime/security.h"
 #include "devre/runtime/sources.h"
 
 namespace devre::cli {
@@ -21,6 +22,7 @@ Action add_source(CLI::App& app) {
   app.footer("Reads the selection in force on system/sources, changes one device, and publishes the new\n"
              "selection; every publisher of that device obeys it within one sample period.");
   return [o] {
+    if (!o->bus.apply_security(nullptr, "", security::kOperator)) return 2;
     Participant p(o->bus.resolve_domain(nullptr), "devre-source", o->bus.resolve_network(nullptr));
     Wakeup wakeup;
     auto reader = p.reader(topics::kSources, 16, &wakeup);

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "devre/runtime/security.h"
 #include "devre/runtime/host.h"
 
 namespace devre::cli {
@@ -124,6 +125,7 @@ Action add_topics(CLI::App& app) {
   return [o] {
     DiscoveryTable table;
     {
+      if (!o->bus.apply_security(nullptr, "", security::kObserver)) return 2;
       Participant p(o->bus.resolve_domain(nullptr), "devre-topics", o->bus.resolve_network(nullptr), nullptr, &table);
       if (StopSignal::wait_for(std::chrono::milliseconds(static_cast<long>(o->wait_s * 1000))) != 0) return 0;
       table.print(std::cout);

@@ -38,6 +38,7 @@ Action add_console(CLI::App& app);
 Action add_batch(CLI::App& app);
 Action add_doctor(CLI::App& app);
 Action add_latency(CLI::App& app);
+Action add_security(CLI::App& app);
 
 // After a writer has matched a reader, how long the reader's side of the same match may take
 // [ms]: a volatile reader drops samples from a writer it has not matched yet (pub, replay).
@@ -47,9 +48,16 @@ inline constexpr int kReaderSideMatch = 200;
 struct BusOptions {
   int domain_id = -1;           // -1: from DEVRE_DOMAIN_ID, else the scenario, else 0
   std::string network;          // "": from DEVRE_NETWORK, else the scenario, else local
+  std::string security;         // "enforce", "off", "": enforce when a keystore is named
+  std::string keystore;         // "": from DEVRE_SECURITY_KEYSTORE, else the site's, else the scenario's
+  std::string identity;         // "": the command's own (a tool's observer or operator; a host's per component)
   void add_to(CLI::App& sub);
   int resolve_domain(const Scenario* scenario) const;
   Network resolve_network(const Scenario* scenario) const;
+  // Sets this process's DDS-Security (devre/runtime/security.h) before any participant exists:
+  // `tool_identity` is what a tool authenticates as without --identity ("" for a host of
+  // components, whose participants are each their component). False after saying why on stderr.
+  bool apply_security(const Scenario* scenario, const std::string& site, const std::string& tool_identity) const;
 };
 
 // Options of the commands that host components (run, node).

@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "devre/runtime/host.h"
 #include "devre/runtime/install.h"
+#include "devre/runtime/security.h"
 #include "registry.h"
 
 namespace devre::cli {
@@ -16,6 +17,48 @@ void BusOptions::add_to(CLI::App& sub) {
       ->check(CLI::Range(0, 232));
   sub.add_option("--network", network, "participant profile: local (this machine) or lab (default: $DEVRE_NETWORK, the scenario's, local)")
       ->check(CLI::IsMember({"local", "lab"}));
+  sub.add_option("--security", security,
+                 "DDS-Security: enforce or off (default: enforce when a keystore is named, docs/SECURITY.md)")
+      ->check(CLI::IsMember({"enforce", "off"}));
+  sub.add_option("--keystore", keystore,
+                 "the keystore (devre security init) (default: $DEVRE_SECURITY_KEYSTORE, the site's or the scenario's "
+                 "security.keystore)");
+  sub.add_option("--identity", identity, "the keystore identity to authenticate as (default: the command's own)");
+}
+
+bool BusOptions::apply_security(const Scenario* scenario, const std::string& site, const std::string& tool_identity) const {
+  security::Settings settings;
+  if (security != "off") {
+    settings.keystore = keystore;
+    if (settings.keystore.empty()) {
+      if (const char* env = std::getenv("DEVRE_SECURITY_KEYSTORE"); env != nullptr) settings.keystore = env;
+    }
+    if (settings.keystore.empty() && scenario != nullptr) {
+      const Site* s = site.empty() ? nullptr : scenario->site(site);
+      settings.keystore = s != nullptr && !s->keystore.empty() ? s->keystore.string() : scenario->keystore().string();
+    }
+    if (security == "enforce" && settings.keystore.empty()) {
+      std::cerr << "devre: --security enforce: no keystore (give --keystore DIR, DEVRE_SECURITY_KEYSTORE or the "
+                   "scenario's security: {keystore: DIR})\n";
+      return false;
+    }
+    settings.identity = identity.empty() ? tool_identity : identity;
+  }
+  if (!settings.on() && !identity.empty()) {
+    std::cerr << "devre: --identity " << identity << ": security is off (no keystore named)\n";
+    return false;
+  }
+  try {
+    security::configure(settings);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "devre: " << e.what() << '\n';
+    return false;
+  }
+  if (settings.on()) {
+    spdlog::info("security: enforced with keystore {}{}", settings.keystore,
+                 settings.identity.empty() ? "" : " as " + settings.identity);
+  }
+  return true;
 }
 
 int BusOptions::resolve_domain(const Scenario* scenario) const {
@@ -95,6 +138,7 @@ int run_instances(Scenario& scenario, const std::vector<std::string>& names, dou
     std::cerr << e.what() << '\n';
     return 2;
   }
+  if (!bus.apply_security(&scenario, site, "")) return 2;
   HostOptions options;
   try {
     options.domain_id = bus.resolve_domain(&scenario);

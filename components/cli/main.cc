@@ -76,6 +76,8 @@ int main(int argc, char** argv) {
       devre::cli::add_batch);
   add("latency", "the reaction time of a running system: sensor sample to propellers, p50/p99/max live",
       devre::cli::add_latency);
+  add("security", "the lab's keystore for DDS-Security: init, add (permissions from the ports), revoke, check",
+      devre::cli::add_security);
   add("doctor", "check this machine for a run or a lab: network, multicast, domain, shared memory, clock, serial ports",
       devre::cli::add_doctor);
   add("world", "world files: `devre world render WORLD -o map.png` draws the map view", devre::cli::add_world);

@@ -30,6 +30,7 @@ add_library(devre_runtime STATIC
   src/host_lockstep.cc
   src/links.cc
   src/raw.cc
+  src/security.cc
   src/shm.cc
   src/sources.cc
   src/topics.cc

@@ -13,7 +13,7 @@
 // origin reaches a source sample's stamp: that sample's reaction time) serve both, in alternating
 // blocks so that both see the same noise.
 //
-//   bench_latency [--extra-load 1.5] [--fifo PRIORITY] [--samples N] [benchmark flags]
+//   bench_latency [--extra-load 1.5] [--fifo PRIORITY] [--samples N] [--keystore DIR] [benchmark flags]
 //
 // one_process: everything in this process. lab: the lab_depth placement over three processes
 // (this one: sensors, propellers, sink; `devre node --site onboard`: navigation, lowlevel,
@@ -49,6 +49,7 @@
 #include "devre/runtime/bus.h"
 #include "devre/runtime/host.h"
 #include "devre/runtime/overrides.h"
+#include "devre/runtime/security.h"
 #include "registry.h"
 
 namespace {
@@ -74,7 +75,7 @@ double q(std::vector<double> v, double p) { return quantile(v, p); }
 // Writes compass1 and depth samples at a fixed period, each its own origin.
 class Source {
  public:
-  explicit Source(int domain) : bus_(domain, "bench_source", Network::kLocal, &bench_clock()) {
+  explicit Source(int domain) : bus_(domain, "player@bench_source", Network::kLocal, &bench_clock()) {
     compass_ = make<sensors::Heading, sensors::HeadingPubSubType>(topics::kCompass.info);
     depth_ = make<sensors::Pressure, sensors::PressurePubSubType>(topics::kDepthPressure.info);
   }
@@ -133,7 +134,7 @@ class Source {
 // its origin reaches.
 class Sink final : public dds::DataReaderListener {
  public:
-  explicit Sink(int domain) : bus_(domain, "bench_sink", Network::kLocal, &bench_clock()) {
+  explicit Sink(int domain) : bus_(domain, "observer@bench_sink", Network::kLocal, &bench_clock()) {
     const auto& info = topics::kSimThrusters.info;
     auto* t = bus_.topic(info, dds::TypeSupport(new sim::AppliedThrustersPubSubType()));
     reader_ = bus_.subscriber()->create_datareader(t, bus_.reader_qos(info), this, dds::StatusMask::data_available());
@@ -256,8 +257,8 @@ void fill_applied(sim::AppliedThrusters& a) {
 // The onboard site of the bare chain: navigation's and the low level's relays.
 struct BareOnboard {
   explicit BareOnboard(int domain)
-      : nav(domain, "bare_navigation", topics::kNavState.info, fill_nav),
-        lowlevel(domain, "bare_lowlevel", topics::kThrusterCommand.info, fill_command) {
+      : nav(domain, "navigation@bare", topics::kNavState.info, fill_nav),
+        lowlevel(domain, "lowlevel@bare", topics::kThrusterCommand.info, fill_command) {
     nav.input<sensors::Heading, sensors::HeadingPubSubType>(topics::kCompass.info);
     nav.input<sensors::Pressure, sensors::PressurePubSubType>(topics::kDepthPressure.info);
     // The model-aided heading filter reads the commands: so does the bare navigation.
@@ -268,7 +269,7 @@ struct BareOnboard {
   Relay<actuators::ThrusterCommand, actuators::ThrusterCommandPubSubType> lowlevel;
 };
 struct BareSimulator {
-  explicit BareSimulator(int domain) : thrusters(domain, "bare_thrusters", topics::kSimThrusters.info, fill_applied) {
+  explicit BareSimulator(int domain) : thrusters(domain, "thrusters@bare", topics::kSimThrusters.info, fill_applied) {
     thrusters.input<actuators::ThrusterCommand, actuators::ThrusterCommandPubSubType>(topics::kThrusterCommand.info);
   }
   Relay<sim::AppliedThrusters, sim::AppliedThrustersPubSubType> thrusters;
@@ -480,9 +481,22 @@ void BM_Lab(benchmark::State& state) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // --keystore DIR: both chains secured (docs/SECURITY.md), every participant with the identity
+  // of the component it stands for; passed to the sites and the bare onboard relays it starts
+  // through the environment, as a lab's sites get it.
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::string(argv[i]) == "--keystore") ::setenv("DEVRE_SECURITY_KEYSTORE", argv[i + 1], 1);
+  }
+  if (const char* keys = std::getenv("DEVRE_SECURITY_KEYSTORE"); keys != nullptr && *keys != '\0') {
+    security::configure({keys, ""});
+  }
   std::vector<char*> rest;
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--keystore" && i + 1 < argc) {
+      ++i;
+      continue;
+    }
     if (a == "--burn" && i + 1 < argc) burn(std::stod(argv[i + 1]));
     if (a == "--bare-onboard") bare_onboard_site();
     if (a == "--extra-load" && i + 1 < argc) {

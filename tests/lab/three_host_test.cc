@@ -210,6 +210,25 @@ TEST(ThreeHosts, LockstepExperimentOneGivesTheOneProcessResult) {
   EXPECT_EQ(lockstep_here(), over) << "three hosts and one process, byte for byte";
 }
 
+// With DDS-Security (docs/SECURITY.md): every site's participants authenticate with their own
+// identity from one keystore, everything on the lab network encrypted, discovery by unicast to
+// the lab's machines (a secured lab's: DEVRE_PEERS); experiment 1 in lockstep over the three
+// hosts gives the plain one-process result, byte for byte.
+TEST(ThreeHosts, SecuredLockstepExperimentOneGivesThePlainResult) {
+  Lab lab;
+  if (const auto why = lab.up(); !why.empty()) GTEST_SKIP() << "three-host lab: " << why;
+  const std::filesystem::path keys = std::filesystem::absolute("three_host_keys");
+  std::filesystem::remove_all(keys);
+  auto r = test::run({DEVRE_EXECUTABLE, "security", "init", keys.string()}, 30s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = test::run({DEVRE_EXECUTABLE, "security", "add", keys.string(), "--scenario", kLockstepScenario}, 30s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string secured =
+      lockstep_over(lab, {"DEVRE_SECURITY_KEYSTORE=" + keys.string(), "DEVRE_PEERS=10.213.0.1,10.213.0.2,10.213.0.3"});
+  ASSERT_GT(secured.size(), 20000u);
+  EXPECT_EQ(secured, lockstep_here()) << "secured over three hosts and plain in one process";
+}
+
 // Without multicast (the switch passes none), through discovery servers, the primary in the
 // simulator's host and a backup in the console's: experiment 1 in lockstep gives the one-process
 // result with only the primary up, and again with only the backup up.

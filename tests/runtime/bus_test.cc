@@ -270,3 +270,52 @@ TEST(SharedMemory, StaleFilesFromACrashNeverBreakALaterStart) {
 
 }  // namespace
 }  // namespace devre
+
+namespace devre {
+namespace {
+
+std::string topic_name(const TopicInfo& t) { return std::string(t.name); }
+
+// A component's participant creates only the endpoints its kind's ports declare (the ports the
+// keystore's permissions are drawn from, docs/SECURITY.md).
+TEST(Ports, AnEndpointOutsideTheComponentsPortsIsRefused) {
+  Participant p(kDomain, "ports-test");
+  p.set_ports(Ports{{topic_name(topics::kNavState.info)}, {topic_name(topics::kCompass.info)}}, "nav1 (a navigation)");
+  EXPECT_NO_THROW(p.writer(topics::kNavState, {}));
+  EXPECT_NO_THROW(p.reader(topics::kCompass));
+  try {
+    p.writer(topics::kThrusterCommand, {});
+    ADD_FAILURE() << "a writer outside the ports was created";
+  } catch (const BusError& e) {
+    EXPECT_NE(std::string(e.what()).find("nav1 (a navigation) may not write actuators/thrusters"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(p.raw_reader(topics::kSonar.info), BusError);
+  // A participant without ports (a tool's) is not checked.
+  Participant tool(kDomain, "ports-tool");
+  EXPECT_NO_THROW(tool.writer(topics::kThrusterCommand, {}));
+}
+
+TEST(Ports, EveryKindDeclaresPortsOfTheContract) {
+  const Ports any{{"*"}, {"sensors/*"}};
+  EXPECT_TRUE(any.allows_write(topic_name(topics::kThrusterCommand.info)));
+  EXPECT_TRUE(any.allows_read(topic_name(topics::kSonar.info)));
+  EXPECT_FALSE(any.allows_read(topic_name(topics::kNavState.info)));
+  for (const auto& [kind, entry] : builtin_registry().entries()) {
+    EXPECT_FALSE(entry.ports.writes.empty() && entry.ports.reads.empty()) << kind << " declares no ports";
+    for (const auto* list : {&entry.ports.writes, &entry.ports.reads}) {
+      for (const auto& t : *list) {
+        EXPECT_TRUE(t.find('*') != std::string::npos || topics::find(t) != nullptr)
+            << kind << ": '" << t << "' is neither a topic of the contract nor a pattern";
+      }
+    }
+  }
+  // A device played from a recording writes what the device would.
+  ComponentConfig compass;
+  compass.kind = "compass";
+  compass.source = SourceMode::kReplay;
+  EXPECT_EQ(builtin_registry().ports_of(compass).writes, std::vector<std::string>{topic_name(topics::kCompass.info)});
+}
+
+}  // namespace
+}  // namespace devre

@@ -10,6 +10,11 @@ import { MessageReader } from "@foxglove/omgidl-serialization";
 import wsProtocol from "@foxglove/ws-protocol";
 const { FoxgloveClient } = wsProtocol;
 import WebSocket from "ws";
+import { spawnSync } from "node:child_process";
+import fs from "node:fs";
+import https from "node:https";
+import os from "node:os";
+import path from "node:path";
 
 import { TOPICS as T } from "../../bridge/web/console/src/contract.js";
 import { args, bridge_address, check, connect, devre, eventually, failed, header, stop } from "./support.mjs";
@@ -173,6 +178,38 @@ try {
     anyone.client.close();
     holder.client.close();
   }
+
+  // 8. Over TLS (--tls-cert, --tls-key): the page over https, the Foxglove client over wss with
+  //    the token; plain ws and http on the same port get nothing.
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), "devre-tls-"));
+  const cert = path.join(dir, "cert.pem"), key = path.join(dir, "key.pem");
+  const made = spawnSync("openssl", ["req", "-x509", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:P-256", "-nodes",
+    "-keyout", key, "-out", cert, "-days", "1", "-subj", "/CN=127.0.0.1", "-addext", "subjectAltName=IP:127.0.0.1"]);
+  check(made.status === 0, "a self-signed certificate for 127.0.0.1 (openssl)", made.status === 0 ? "" : String(made.stderr));
+  const tls = devre(opt.devre, ["console", "--port", "0", "--token", TOKEN, "--tls-cert", cert, "--tls-key", key, ...domain]);
+  procs.push(tls);
+  const tlsLine = await eventually(() => /console at https:\/\/([0-9.]+:\d+)\//.exec(tls.log), 20000);
+  check(!!tlsLine, "with --tls-cert the console is at https://", tls.log);
+  if (tlsLine) {
+    const ca = fs.readFileSync(cert);
+    const secure = await connect(tlsLine[1], `?token=${TOKEN}`, { ca });
+    check(secure.info.capabilities.includes("clientPublish"), "  the npm Foxglove client over wss, with the token, may publish",
+      secure.info.capabilities.join(","));
+    check(secure.channels.has(T.thrusters), "  and sees the channels", [...secure.channels.keys()].length + " channels");
+    secure.client.close();
+    const page = await new Promise((resolve) => {
+      https.get(`https://${tlsLine[1]}/api/scenario`, { ca }, (res) => resolve(res.statusCode)).on("error", (e) => resolve(String(e)));
+    });
+    check(typeof page === "number", "  https answers a GET", String(page));
+    const plain = await new Promise((resolve) => {
+      const ws = new WebSocket(`ws://${tlsLine[1]}/?token=${TOKEN}`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+      ws.on("open", () => resolve("opened"));
+      ws.on("error", () => resolve("refused"));
+      ws.on("close", () => resolve("refused"));
+    });
+    check(plain === "refused", "  a plain ws:// connection to it gets nothing", plain);
+  }
+  fs.rmSync(dir, { recursive: true, force: true });
 } catch (e) {
   check(false, "test ran to the end", e.stack);
 } finally {

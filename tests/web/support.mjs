@@ -53,9 +53,9 @@ export function devre(bin, argv, env = {}) {
   return p;
 }
 
-// Waits for the bridge's "console at http://ADDR:PORT/" line; returns "ADDR:PORT".
+// Waits for the bridge's "console at http(s)://ADDR:PORT/" line; returns "ADDR:PORT".
 export async function bridge_address(p, ms = 30000) {
-  const found = await eventually(() => /console at http:\/\/([0-9.]+:\d+)\//.exec(p.log), ms);
+  const found = await eventually(() => /console at https?:\/\/([0-9.]+:\d+)\//.exec(p.log), ms);
   if (!found) throw new Error(`no "console at" line within ${ms} ms; output:\n${p.log}`);
   return found[1];
 }
@@ -70,9 +70,11 @@ export async function stop(p, ms = 15000) {
 }
 
 // A connected FoxgloveClient with its serverInfo, channels by topic, statuses and decoded
-// messages per topic.
-export async function connect(address, query = "") {
-  const ws = new WebSocket(`ws://${address}/${query}`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+// messages per topic. With `tls: {ca}` over wss, trusting that certificate authority (PEM).
+export async function connect(address, query = "", tls = null) {
+  const ws = tls
+    ? new WebSocket(`wss://${address}/${query}`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL], { ca: tls.ca })
+    : new WebSocket(`ws://${address}/${query}`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
   const client = new FoxgloveClient({ ws });
   const c = { client, ws, info: null, channels: new Map(), byId: new Map(), statuses: [], messages: new Map(), closed: null };
   const readers = new Map();

@@ -4,13 +4,16 @@
 #include <boost/asio/post.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/beast/ssl.hpp>
 #include <boost/beast/websocket.hpp>
+#include <boost/beast/websocket/ssl.hpp>
 
 #include <cctype>
 #include <chrono>
 #include <deque>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
 
 #include "web/protocol.h"
 
@@ -27,7 +30,16 @@ namespace {
 constexpr std::size_t kHttpLimit = 64 * 1024;
 constexpr std::size_t kReadPiece = 64 * 1024;  // a WebSocket message is read this much at a time
 
-class WsSession;
+using TlsStream = beast::ssl_stream<beast::tcp_stream>;
+
+// A WebSocket connection, over plain TCP or TLS (WsSession<Stream>), as the server's API sees it.
+class WsSession {
+ public:
+  virtual ~WsSession() = default;
+  virtual bool enqueue(std::string text, Server::Frame frame, bool droppable) = 0;
+  virtual void request_close(const std::string& reason,
+                             websocket::close_code code = websocket::close_code::policy_error) = 0;
+};
 
 }  // namespace
 
@@ -42,6 +54,7 @@ struct Server::Impl {
   std::atomic<ConnectionId> next_id{1};
   std::atomic<bool> stopping{false};
   std::atomic<std::uint64_t> dropped{0}, http_requests{0};
+  std::optional<net::ssl::context> tls;  // https and wss when the options name a certificate
 
   std::shared_ptr<WsSession> find(ConnectionId id) const {
     std::lock_guard<std::mutex> lock(mutex);
@@ -53,10 +66,13 @@ struct Server::Impl {
 
 namespace {
 
-class WsSession : public std::enable_shared_from_this<WsSession> {
+template <class Stream>
+class WsSessionOn final : public WsSession, public std::enable_shared_from_this<WsSessionOn<Stream>> {
+  using std::enable_shared_from_this<WsSessionOn<Stream>>::shared_from_this;
+  using std::enable_shared_from_this<WsSessionOn<Stream>>::weak_from_this;
+
  public:
-  WsSession(tcp::socket socket, Server::Impl& impl, ConnectionId id)
-      : ws_(std::move(socket)), impl_(impl), id_(id) {}
+  WsSessionOn(Stream stream, Server::Impl& impl, ConnectionId id) : ws_(std::move(stream)), impl_(impl), id_(id) {}
 
   void run(http::request<http::string_body> request) {
     target_ = std::string(request.target());
@@ -71,10 +87,10 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       res.set(http::field::server, "devre-bridge");
     }));
     ws_.read_message_max(0);  // no limit in Beast: on_read() bounds messages
-    ws_.async_accept(request, beast::bind_front_handler(&WsSession::on_accept, shared_from_this()));
+    ws_.async_accept(request, beast::bind_front_handler(&WsSessionOn::on_accept, shared_from_this()));
   }
 
-  bool enqueue(std::string text, Server::Frame frame, bool droppable) {
+  bool enqueue(std::string text, Server::Frame frame, bool droppable) override {
     const std::size_t size = frame ? frame->size() : text.size();
     std::lock_guard<std::mutex> lock(mutex_);
     if (closed_ || close_requested_) return false;
@@ -86,20 +102,13 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     return true;
   }
 
-  void request_close(const std::string& reason, websocket::close_code code = websocket::close_code::policy_error) {
+  void request_close(const std::string& reason, websocket::close_code code) override {
     std::lock_guard<std::mutex> lock(mutex_);
     if (closed_ || close_requested_) return;
     close_requested_ = true;
     close_code_ = code;
     close_reason_ = reason.substr(0, 120);  // a close frame's reason fits in 123 bytes
     kick_locked();
-  }
-
-  void abort() {
-    net::post(ws_.get_executor(), [self = shared_from_this()] {
-      beast::error_code ec;
-      beast::get_lowest_layer(self->ws_).socket().close(ec);
-    });
   }
 
  private:
@@ -112,7 +121,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   void kick_locked() {
     if (writing_) return;
     writing_ = true;
-    net::post(ws_.get_executor(), beast::bind_front_handler(&WsSession::write_next, shared_from_this()));
+    net::post(ws_.get_executor(), beast::bind_front_handler(&WsSessionOn::write_next, shared_from_this()));
   }
 
   void on_accept(beast::error_code ec) {
@@ -131,7 +140,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   // never sees the close frame. Here an oversized message is read to its end and discarded, and
   // the connection is closed with 1009 after a proper closing handshake.
   void read() {
-    ws_.async_read_some(buffer_, kReadPiece, beast::bind_front_handler(&WsSession::on_read, shared_from_this()));
+    ws_.async_read_some(buffer_, kReadPiece, beast::bind_front_handler(&WsSessionOn::on_read, shared_from_this()));
   }
 
   void on_read(beast::error_code ec, std::size_t) {
@@ -192,7 +201,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       buffer = text ? net::buffer(front.text) : net::buffer(*front.frame);
     }
     ws_.text(text);
-    ws_.async_write(buffer, beast::bind_front_handler(&WsSession::on_write, shared_from_this()));
+    ws_.async_write(buffer, beast::bind_front_handler(&WsSessionOn::on_write, shared_from_this()));
   }
 
   void on_write(beast::error_code ec, std::size_t) {
@@ -226,7 +235,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     if (opened_) impl_.handler.on_close(id_, how, why);
   }
 
-  websocket::stream<beast::tcp_stream> ws_;
+  websocket::stream<Stream> ws_;
   Server::Impl& impl_;
   ConnectionId id_;
   std::string target_, remote_;
@@ -241,15 +250,32 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   bool too_big_ = false;    // the connection is closing for that
 };
 
-class HttpSession : public std::enable_shared_from_this<HttpSession> {
+template <class Stream>
+class HttpSession : public std::enable_shared_from_this<HttpSession<Stream>> {
+  using std::enable_shared_from_this<HttpSession<Stream>>::shared_from_this;
+
  public:
   HttpSession(tcp::socket socket, Server::Impl& impl) : stream_(std::move(socket)), impl_(impl) {}
+  HttpSession(tcp::socket socket, Server::Impl& impl, net::ssl::context& tls)
+      : stream_(std::move(socket), tls), impl_(impl) {}
+
+  // Over TLS the handshake first, then the requests.
+  void start() {
+    if constexpr (std::is_same_v<Stream, TlsStream>) {
+      beast::get_lowest_layer(stream_).expires_after(std::chrono::seconds(30));
+      stream_.async_handshake(net::ssl::stream_base::server, [self = shared_from_this()](beast::error_code ec) {
+        if (!ec) self->read();
+      });
+    } else {
+      read();
+    }
+  }
 
   void read() {
     parser_.emplace();
     parser_->header_limit(kHttpLimit);
     parser_->body_limit(kHttpLimit);
-    stream_.expires_after(std::chrono::seconds(30));
+    beast::get_lowest_layer(stream_).expires_after(std::chrono::seconds(30));
     http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
   }
 
@@ -257,7 +283,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void on_read(beast::error_code ec, std::size_t) {
     if (ec) {
       beast::error_code ignored;
-      stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
+      beast::get_lowest_layer(stream_).socket().shutdown(tcp::socket::shutdown_both, ignored);
       return;
     }
     auto request = parser_->release();
@@ -268,9 +294,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
         reply(request, 400, "text/plain", std::string("a WebSocket here speaks the subprotocol ") + kSubprotocol + "\n");
         return;
       }
-      stream_.expires_never();
+      beast::get_lowest_layer(stream_).expires_never();
       const ConnectionId id = impl_.next_id.fetch_add(1);
-      std::make_shared<WsSession>(stream_.release_socket(), impl_, id)->run(std::move(request));
+      std::make_shared<WsSessionOn<Stream>>(std::move(stream_), impl_, id)->run(std::move(request));
       return;
     }
     if (request.method() != http::verb::get && request.method() != http::verb::head) {
@@ -330,14 +356,14 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     http::async_write(stream_, *res, [self = shared_from_this(), res](beast::error_code ec, std::size_t) {
       if (ec || !res->keep_alive()) {
         beast::error_code ignored;
-        self->stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+        beast::get_lowest_layer(self->stream_).socket().shutdown(tcp::socket::shutdown_send, ignored);
         return;
       }
       self->read();
     });
   }
 
-  beast::tcp_stream stream_;
+  Stream stream_;
   Server::Impl& impl_;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::string_body>> parser_;
@@ -348,13 +374,35 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 void Server::Impl::accept() {
   acceptor.async_accept([this](beast::error_code ec, tcp::socket socket) {
     if (stopping.load()) return;
-    if (!ec) std::make_shared<HttpSession>(std::move(socket), *this)->read();
+    if (!ec && tls) {
+      std::make_shared<HttpSession<TlsStream>>(std::move(socket), *this, *tls)->start();
+    } else if (!ec) {
+      std::make_shared<HttpSession<beast::tcp_stream>>(std::move(socket), *this)->start();
+    }
     accept();
   });
 }
 
 Server::Server(ServerOptions options, ServerHandler& handler) : options_(std::move(options)) {
   impl_ = std::make_unique<Impl>(options_, handler);
+  if (!options_.tls_cert.empty() || !options_.tls_key.empty()) {
+    if (options_.tls_cert.empty() || options_.tls_key.empty()) {
+      throw std::runtime_error("TLS needs both a certificate and its key (--tls-cert and --tls-key)");
+    }
+    auto& tls = impl_->tls.emplace(net::ssl::context::tls_server);
+    tls.set_options(net::ssl::context::default_workarounds | net::ssl::context::no_sslv2 | net::ssl::context::no_sslv3 |
+                    net::ssl::context::no_tlsv1 | net::ssl::context::no_tlsv1_1);
+    try {
+      tls.use_certificate_chain_file(options_.tls_cert.string());
+    } catch (const std::exception& e) {
+      throw std::runtime_error("cannot load the TLS certificate " + options_.tls_cert.string() + ": " + e.what());
+    }
+    try {
+      tls.use_private_key_file(options_.tls_key.string(), net::ssl::context::pem);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("cannot load the TLS key " + options_.tls_key.string() + ": " + e.what());
+    }
+  }
   const std::string where = options_.address + ":" + std::to_string(options_.port);
   try {
     const std::string host = options_.address == "localhost" ? "127.0.0.1" : options_.address;

@@ -20,11 +20,8 @@ using nlohmann::json;
 
 // The operator's topics: what the paper's HMI commands.
 std::string default_publish() {
-  const TopicInfo* list[] = {&topics::kTeleop.info,      &topics::kCalibrationCommand.info, &topics::kBehaviors.info,
-                             &topics::kMissionRequest.info, &topics::kSources.info,     &topics::kRecorderCommand.info,
-                             &topics::kSafetyRequest.info};
   std::string re;
-  for (const TopicInfo* t : list) re += (re.empty() ? "" : "|") + std::string(t->name);
+  for (const auto& t : topics::operator_topics()) re += (re.empty() ? "" : "|") + t;
   return re;
 }
 
@@ -110,12 +107,17 @@ json world_summary(const world::World& w, const std::string& name, std::string& 
 
 void ConsoleComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
-  s.allow_keys({"port", "listen", "token", "topics", "publish", "www", "max_frame_kb", "rate_hz"});
+  s.allow_keys({"port", "listen", "token", "topics", "publish", "www", "max_frame_kb", "rate_hz", "tls_cert", "tls_key"});
   name_ = config.name;
   rate_hz_ = s.number_or("rate_hz", 100.0, Range::between(1.0, 1000.0));
   server_options_.port = static_cast<std::uint16_t>(s.integer_or("port", 8765, Range::between(0, 65535)));
   server_options_.address = s.string_or("listen", "127.0.0.1");
   server_options_.www = s.string_or("www", (install::data_dir() / "console").string());
+  // https and wss (docs/CONSOLE.md, "TLS"): both files or neither.
+  if (s.has("tls_cert") || s.has("tls_key")) {
+    server_options_.tls_cert = s.file_path("tls_cert");
+    server_options_.tls_key = s.file_path("tls_key");
+  }
   server_options_.max_frame_bytes =
       static_cast<std::size_t>(s.integer_or("max_frame_kb", 1024, Range::between(1, 64 * 1024))) << 10;
   const char* env = std::getenv("DEVRE_CONSOLE_TOKEN");
@@ -125,6 +127,15 @@ void ConsoleComponent::configure(const ComponentConfig& config) {
     publish_ = std::regex(publish_text_, std::regex::ECMAScript);
   } catch (const std::regex_error& e) {
     s.fail("publish", "'" + publish_text_ + "' is not a regular expression: " + e.what());
+  }
+  if (const Ports* ports = this->ports()) {
+    for (const auto& t : topics::all()) {
+      const std::string name(t.name);
+      if (std::regex_match(name, publish_) && !ports->allows_write(name)) {
+        s.fail("publish", "'" + publish_text_ + "' lets clients publish " + name +
+                              ", which is not one of the operator's topics (" + default_publish() + ")");
+      }
+    }
   }
   const std::string topics = s.string_or("topics", ".*");
   try {
@@ -214,7 +225,7 @@ void ConsoleComponent::activate(Context& ctx) {
   web::ServerHandler& handler = *this;
   server_ = std::make_unique<web::Server>(server_options_, handler);
   const std::string host = server_options_.address == "0.0.0.0" ? "HOST" : server_options_.address;
-  spdlog::info("{}: console at http://{}:{}/{}", name_, host, server_->port(),
+  spdlog::info("{}: console at {}://{}:{}/{}", name_, server_options_.tls() ? "https" : "http", host, server_->port(),
                web::is_loopback(server_options_.address) && token_.empty() ? "" : "?token=" + token_);
 }
 

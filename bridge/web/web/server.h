@@ -1,7 +1,8 @@
 #pragma once
 // The bridge's network side: one TCP port that serves the console's files over HTTP, answers
 // the handler's API paths (/api/...), and upgrades WebSocket requests that offer the Foxglove
-// subprotocol. Boost.Beast on one I/O thread of its own; no DDS here.
+// subprotocol. Boost.Beast on one I/O thread of its own; no DDS here. With a certificate in the
+// options everything is over TLS (https and wss) and nothing in clear is accepted.
 //
 // The handler's callbacks run on the I/O thread and must return quickly (the console component
 // queues what arrives and wakes its own thread). send_*() may be called from any thread.
@@ -31,6 +32,10 @@ struct ServerOptions {
   std::filesystem::path www;                   // static files; "" serves none
   std::size_t max_frame_bytes = 1 << 20;       // incoming WebSocket message limit
   std::size_t max_queue_bytes = 16u << 20;     // outgoing bytes waiting per connection
+  // https and wss (TLS 1.2 or later) with this certificate chain and key (PEM); both empty: plain
+  std::filesystem::path tls_cert;
+  std::filesystem::path tls_key;
+  bool tls() const { return !tls_cert.empty(); }
 };
 
 using ConnectionId = std::uint64_t;

@@ -83,6 +83,7 @@ void Recording::open(const RecordOptions& options) {
   schema_ids_.clear();
   for (auto& tap : taps_) tap.channel = -1;
   last_flush_ = std::chrono::steady_clock::now();
+  last_flush_scenario_ns_ = bus_.clock().now_ns();
   last_log_ns_ = 0;
   messages_ = bytes_ = 0;
   per_topic_.clear();
@@ -155,10 +156,15 @@ void Recording::poll() {
     bytes_ += m.size;
     ++per_topic_[std::string(tap.info->name)];
   }
+  // In lockstep on the scenario clock: the wall clock would make a file's chunks, and so its
+  // bytes, depend on how busy the machine was (two runs of one scenario must give one file).
   const auto now = std::chrono::steady_clock::now();
-  if (now - last_flush_ >= std::chrono::duration<double>(options_.flush_s)) {
+  const bool due = lockstep ? now_ns - last_flush_scenario_ns_ >= static_cast<std::int64_t>(options_.flush_s * 1e9)
+                            : now - last_flush_ >= std::chrono::duration<double>(options_.flush_s);
+  if (due) {
     writer_->flush();
     last_flush_ = now;
+    last_flush_scenario_ns_ = now_ns;
   }
 }
 

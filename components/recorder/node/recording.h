@@ -10,8 +10,8 @@
 //   publish_time  real time: the writer's DDS source timestamp; lockstep: header.stamp_ns
 //   sequence      the low 32 bits of header.seq
 //
-// Chunks are closed at least every `flush_s` of wall time, so a killed recorder loses at most
-// that much.
+// Chunks are closed at least every `flush_s` of wall time (in lockstep: of scenario time, so
+// that the chunks too are the same in every run), so a killed recorder loses at most that much.
 
 #include <chrono>
 #include <deque>
@@ -98,6 +98,7 @@ class Recording {
   RecordOptions options_;
   std::string path_;
   std::chrono::steady_clock::time_point last_flush_{};
+  std::int64_t last_flush_scenario_ns_ = 0;
   std::uint64_t last_log_ns_ = 0;
   std::uint64_t messages_ = 0, bytes_ = 0, dropped_ = 0;
   std::map<std::string, std::uint64_t> per_topic_;

@@ -5,6 +5,10 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <net/if.h>
+#include <netinet/in.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +17,7 @@
 #include <mutex>
 
 #include "devre/runtime/embedded.h"
+#include "devre/runtime/security.h"
 #include "participant_ids.h"
 #include "devre/runtime/shm.h"
 
@@ -98,19 +103,53 @@ std::vector<std::string> split_list(const char* text) {
   return out;
 }
 
+// This machine's first IPv4 address on an interface that is up and not the loopback
+// ("127.0.0.1" when there is none).
+std::string lab_address() {
+  std::string address = "127.0.0.1";
+  ifaddrs* list = nullptr;
+  if (::getifaddrs(&list) != 0) return address;
+  for (const ifaddrs* i = list; i != nullptr; i = i->ifa_next) {
+    if (i->ifa_addr == nullptr || i->ifa_addr->sa_family != AF_INET || (i->ifa_flags & IFF_UP) == 0 ||
+        (i->ifa_flags & IFF_LOOPBACK) != 0) {
+      continue;
+    }
+    char text[INET_ADDRSTRLEN] = {};
+    ::inet_ntop(AF_INET, &reinterpret_cast<const sockaddr_in*>(i->ifa_addr)->sin_addr, text, sizeof text);
+    address = text;
+    break;
+  }
+  ::freeifaddrs(list);
+  return address;
+}
+
 // The lab profile's choices from the environment (docs/LAB.md):
 //   DEVRE_INTERFACE=ADDR[,ADDR]  UDP on these addresses only (a machine on several networks)
 //   DEVRE_PEERS=ADDR[,ADDR]      initial peers: discovery sent to these machines by unicast,
 //                                for networks without multicast and without a discovery server
 // Either replaces the builtin transports by a UDP transport so configured plus shared memory
 // (the participants of this machine).
+//
+// With DDS-Security the lab discovers by unicast only (docs/SECURITY.md): with multicast
+// discovery Fast DDS 2.9 left some secured endpoint pairs unmatched for good (lab_depth over
+// three processes with the lab profile: every run of five; by unicast: every run matched). So a
+// secured lab needs DEVRE_PEERS (or a discovery server), and its participants take their
+// discovery on this machine's lab address (DEVRE_INTERFACE's first, else the first interface up
+// that is not the loopback) instead of multicast.
 void configure_lab_network(eprosima::fastdds::dds::DomainParticipantQos& qos) {
   const char* interfaces = std::getenv("DEVRE_INTERFACE");
   const char* peers = std::getenv("DEVRE_PEERS");
   const bool any_interface = interfaces != nullptr && *interfaces != '\0';
   const bool any_peer = peers != nullptr && *peers != '\0';
+  const char* servers = std::getenv("ROS_DISCOVERY_SERVER");
+  const bool any_server = servers != nullptr && *servers != '\0';
+  if (security::settings().on() && !any_peer && !any_server) {
+    throw BusError("a secured lab discovers by unicast: list the lab's machines in DEVRE_PEERS (or give "
+                   "ROS_DISCOVERY_SERVER); with multicast discovery Fast DDS 2.9 leaves secured endpoints "
+                   "unmatched (docs/SECURITY.md)");
+  }
   if (!any_interface && !any_peer) return;
-  if (const char* servers = std::getenv("ROS_DISCOVERY_SERVER"); servers != nullptr && *servers != '\0') {
+  if (any_server) {
     // Seen on the three-host test: with our own transports the clients of a discovery server
     // never meet. Refuse the mix rather than run a lab that cannot discover itself.
     throw BusError("ROS_DISCOVERY_SERVER does not combine with DEVRE_INTERFACE or DEVRE_PEERS: unset those "
@@ -134,6 +173,14 @@ void configure_lab_network(eprosima::fastdds::dds::DomainParticipantQos& qos) {
     }
     peer.port = 0;  // every participant id of that machine
     qos.wire_protocol().builtin.initialPeersList.push_back(peer);
+  }
+  if (security::settings().on()) {
+    // A unicast metatraffic locator of our own: no multicast discovery (see above).
+    eprosima::fastrtps::rtps::Locator_t here;
+    here.kind = LOCATOR_KIND_UDPv4;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(here, any_interface ? split_list(interfaces).front() : lab_address());
+    here.port = 0;  // the participant's own metatraffic port
+    qos.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(here);
   }
 }
 
@@ -177,6 +224,11 @@ Participant::Participant(int domain_id, const std::string& name, Network network
   char host[256] = {};
   if (::gethostname(host, sizeof host - 1) == 0) qos.properties().properties().emplace_back("devre.host", host, true);
   if (network == Network::kLab) configure_lab_network(qos);
+  try {
+    security::apply(qos, name);
+  } catch (const std::runtime_error& e) {
+    throw BusError(e.what());
+  }
   // One participant at a time per process: a lockstep run's components start their
   // participants from 14 threads at once, and about one start in 700 crashed inside Fast DDS 2.9
   // (like concurrent deletion, see ComponentHost's teardown). Creation is CPU-bound: serialised,
@@ -187,11 +239,14 @@ Participant::Participant(int domain_id, const std::string& name, Network network
   // route every sample to the listener's (empty) on_data_on_readers instead of the readers'
   // on_data_available (DDS: the subscriber-level status takes precedence): nothing would arrive.
   const int id = participant_ids::take(qos);
+  const std::uint64_t refused_before = security::refusals().count;
   participant_ = factory->create_participant(static_cast<eprosima::fastdds::dds::DomainId_t>(domain_id), qos, listener,
                                              eprosima::fastdds::dds::StatusMask::none());
   if (participant_ == nullptr) {
     participant_ids::give(id);
-    throw BusError("cannot create DDS participant '" + name + "' on domain " + std::to_string(domain_id));
+    const std::string why = security::error_since(refused_before);
+    throw BusError("cannot create DDS participant '" + name + "' on domain " + std::to_string(domain_id) +
+                   (why.empty() ? "" : " (identity " + security::identity_of(name) + " refused: " + why + ")"));
   }
   participant_ids::bind(participant_, id);
   publisher_ = participant_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);
@@ -246,9 +301,15 @@ namespace devre {
 
 eprosima::fastdds::dds::DataWriter* Participant::raw_writer(const TopicInfo& info) {
   auto* t = topic(info, eprosima::fastdds::dds::TypeSupport(new RawPubSubType(std::string(info.type_name))));
+  const std::uint64_t refused = security::refusals().count;
   auto* w = publisher_->create_datawriter(t, writer_qos(info));
-  if (w == nullptr) throw BusError("cannot create raw writer for " + std::string(info.name));
+  if (w == nullptr) throw BusError(creation_failed("cannot create raw writer for " + std::string(info.name), refused));
   return w;
+}
+
+std::string Participant::creation_failed(const std::string& what, std::uint64_t refused_before) const {
+  const std::string why = security::error_since(refused_before);
+  return why.empty() ? what : what + " (identity " + security::identity_of(name_) + " refused: " + why + ")";
 }
 
 Reader<RawSample> Participant::raw_reader(const TopicInfo& info, std::size_t capacity, Wakeup* wakeup, bool best_effort) {
@@ -256,9 +317,10 @@ Reader<RawSample> Participant::raw_reader(const TopicInfo& info, std::size_t cap
   auto inbox = std::make_unique<detail::Inbox<RawSample>>(std::string(info.name), capacity, counters_, wakeup);
   if (lockstep_) inbox->set_tick_clock(clock_);
   if (links_) inbox->set_links(links_.get(), site_, clock_);
+  const std::uint64_t refused = security::refusals().count;
   auto* r = subscriber_->create_datareader(t, reader_qos(info, best_effort), inbox.get(),
                                            eprosima::fastdds::dds::StatusMask::all());
-  if (r == nullptr) throw BusError("cannot create raw reader for " + std::string(info.name));
+  if (r == nullptr) throw BusError(creation_failed("cannot create raw reader for " + std::string(info.name), refused));
   track_reader(inbox.get(), inbox.get(), r, info);
   return Reader<RawSample>(*this, std::move(inbox));
 }
@@ -291,6 +353,10 @@ void make_lockstep(Qos& q, bool in_process) {
 }  // namespace
 
 eprosima::fastdds::dds::DataWriterQos Participant::writer_qos(const TopicInfo& info) {
+  if (ports_ && !ports_->allows_write(std::string(info.name))) {
+    throw BusError(ports_owner_ + " may not write " + std::string(info.name) +
+                   ": not among its kind's ports (components/registry.cc)");
+  }
   eprosima::fastdds::dds::DataWriterQos q;
   if (publisher_->get_datawriter_qos_from_profile(std::string(info.profile), q) != ReturnCode_t::RETCODE_OK) {
     throw BusError("QoS profile " + std::string(info.profile) + " missing (topic " + std::string(info.name) + ")");
@@ -318,6 +384,10 @@ eprosima::fastdds::dds::DataWriterQos Participant::writer_qos(const TopicInfo& i
 }
 
 eprosima::fastdds::dds::DataReaderQos Participant::reader_qos(const TopicInfo& info, bool best_effort) {
+  if (ports_ && !ports_->allows_read(std::string(info.name))) {
+    throw BusError(ports_owner_ + " may not read " + std::string(info.name) +
+                   ": not among its kind's ports (components/registry.cc)");
+  }
   eprosima::fastdds::dds::DataReaderQos q;
   if (subscriber_->get_datareader_qos_from_profile(std::string(info.profile), q) != ReturnCode_t::RETCODE_OK) {
     throw BusError("QoS profile " + std::string(info.profile) + " missing (topic " + std::string(info.name) + ")");

@@ -103,9 +103,21 @@ void Context::error(const std::string& what) {
   if (worth_logging(n)) spdlog::error("{}: {} ({} errors so far)", config_.name, what, n);
 }
 
-void ComponentRegistry::add(std::string kind, Role role, std::string summary, Factory make) {
+void ComponentRegistry::add(std::string kind, Role role, std::string summary, Ports ports, Factory make) {
   std::string key = kind;
-  entries_.emplace(std::move(key), Entry{{std::move(kind), role, std::move(summary)}, std::move(make)});
+  entries_.emplace(std::move(key), Entry{{std::move(kind), role, std::move(summary), std::move(ports)}, std::move(make)});
+}
+
+Ports ComponentRegistry::ports_of(const ComponentConfig& config) const {
+  if (config.source != SourceMode::kReplay) {
+    const Entry* entry = find(config.kind);
+    return entry != nullptr ? entry->ports : Ports{};
+  }
+  // A device played from a recording writes what the device would, read as the replay reads.
+  Ports ports;
+  if (const Entry* device = find(config.kind)) ports.writes = device->ports.writes;
+  if (const Entry* replay = find("replay")) ports.reads = replay->ports.reads;
+  return ports;
 }
 
 const ComponentRegistry::Entry* ComponentRegistry::find(const std::string& kind) const {
@@ -144,6 +156,7 @@ std::vector<std::pair<const ComponentConfig*, std::unique_ptr<Component>>> insta
     const auto* entry = registry.find(c->source == SourceMode::kReplay ? std::string("replay") : c->kind);
     if (entry == nullptr) c->section.fail("source", "no replay component is registered");
     auto component = entry->make();
+    component->declare_ports(registry.ports_of(*c));
     try {
       component->configure(*c);
     } catch (const ConfigError&) {

@@ -1,4 +1,5 @@
 #include "devre/runtime/host.h"
+#include "devre/runtime/security.h"
 
 #include <signal.h>
 #include <spdlog/spdlog.h>
@@ -12,6 +13,15 @@
 #include "host_internal.h"
 
 namespace devre {
+
+Ports heartbeat_ports() { return Ports{{std::string(topics::kHealth.info.name)}, {}}; }
+
+Ports lockstep_ports() {
+  const std::string clock(topics::kSimClock.info.name), acks(topics::kLockstep.info.name);
+  return Ports{{clock, acks}, {clock, acks}};
+}
+
+Ports links_ports() { return Ports{{}, {std::string(topics::kFaults.info.name)}}; }
 
 using host_detail::steady;
 using host_detail::wall;
@@ -47,7 +57,7 @@ void ComponentHost::start() {
   if (options_.links) {
     // One reader of the run's faults per process, for the links of every component it hosts.
     try {
-      links_bus_ = std::make_unique<Participant>(options_.domain_id, "links@" + options_.clock.site, participant_network(),
+      links_bus_ = std::make_unique<Participant>(options_.domain_id, std::string(kLinksParticipant) + "@" + options_.clock.site, participant_network(),
                                                  clock_.get());
       const auto& info = topics::kFaults.info;
       auto* t = links_bus_->topic(info, eprosima::fastdds::dds::TypeSupport(new system::FaultListPubSubType()));
@@ -164,6 +174,9 @@ void publish_health(Writer<system::Health>* writer, const ComponentConfig& confi
   h.latency_p50_us(l.p50);
   h.latency_p99_us(l.p99);
   h.latency_max_us(l.max);
+  const security::Refusals refused = security::refusals();
+  h.security_refused(refused.count);
+  h.last_refusal(refused.last);
   writer->write(h);
 }
 
@@ -180,6 +193,10 @@ void ComponentHost::run(Slot& slot) {
   const bool lockstep = lockstep_clock_ != nullptr;
   try {
     slot.bus = std::make_unique<Participant>(options_.domain_id, config.name, participant_network(), clock_.get());
+    if (const Ports* ports = slot.component->ports()) {
+      Ports own = *ports;
+      slot.bus->set_ports(own.merge(heartbeat_ports()), config.name + " (a " + config.kind + ")");
+    }
     if (options_.links) slot.bus->set_links(options_.links, std::string(options_.links->site_of(config.name)));
     if (lockstep) {
       slot.bus->enable_lockstep(in_process_);

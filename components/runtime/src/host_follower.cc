@@ -97,11 +97,19 @@ void ComponentHost::lockstep_follower(Wakeup& wake, Reader<system::Clock>& ticks
   // 2. Ticks.
   const auto timeout = wall(co.timeout_s);
   auto last_heard = steady::now();
+  // Until the first tick the master may still be waiting for another site's endpoints to match
+  // (with DDS-Security a writer learns of a remote reader only after their handshake): the
+  // start-up deadline holds then, the site timeout from the first tick on.
+  bool ticked = false;
   for (;;) {
     if (stop_.load()) return fail("stopped by signal at t = " + std::to_string(ns_to_s(clock_->now_ns())) + " s");
     auto got = ticks_in.take();
     if (got.empty()) {
-      if (steady::now() - last_heard > timeout) {
+      if (!ticked && steady::now() > startup_deadline) {
+        return finish(true, "lockstep: no first tick from the master within the start-up time (" +
+                                std::to_string(static_cast<int>(co.startup_timeout_s)) + " s): it died, or a site never matched");
+      }
+      if (ticked && steady::now() - last_heard > timeout) {
         return finish(true, "lockstep: no tick from the master for " + std::to_string(static_cast<int>(co.timeout_s)) +
                                 " s (last t = " + std::to_string(ns_to_s(clock_->now_ns())) + " s): it died or hangs");
       }
@@ -118,6 +126,7 @@ void ComponentHost::lockstep_follower(Wakeup& wake, Reader<system::Clock>& ticks
       if (c.phase() == system::CLOCK_STOP) {
         return finish(c.reason().rfind("fault", 0) == 0, "lockstep: master: " + c.reason());
       }
+      ticked = true;
       if (std::find(c.due().begin(), c.due().end(), co.site) == c.due().end()) continue;
       const std::int64_t t = c.scenario_time_ns();
       marks_.clear();

@@ -55,7 +55,7 @@ void ComponentHost::run_lockstep() {
   Writer<system::LockstepAck> ack_out;
   try {
     const ClockOptions& co = options_.clock;
-    proto = std::make_unique<Participant>(options_.domain_id, "lockstep@" + co.site, participant_network(), clock_.get());
+    proto = std::make_unique<Participant>(options_.domain_id, std::string(kLockstepParticipant) + "@" + co.site, participant_network(), clock_.get());
     proto->enable_lockstep();
     proto->set_stamp_tolerance_ns(kNever / 4);
     if (co.master) {

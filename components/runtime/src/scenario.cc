@@ -78,7 +78,8 @@ std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file, cons
   if (!root.is_map()) root.fail("", "a scenario must be a map of keys");
   overrides.apply(root);
   root.allow_keys({"name", "description", "domain_id", "network", "seed", "clock", "duration_s", "mode",
-                   "world", "vehicle", "mission", "sensors", "actuators", "components", "deploy", "faults"});
+                   "world", "vehicle", "mission", "sensors", "actuators", "components", "deploy", "faults",
+                   "security"});
 
   s->name_ = root.string("name");
   if (!valid_name(s->name_)) {
@@ -107,6 +108,10 @@ std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file, cons
       }
     }
     s->clock_timeout_s_ = clock->number_or("timeout_s", 10.0, {0.0, 3600.0, true});
+  }
+  if (auto security = root.find("security")) {
+    security->allow_keys({"keystore"});
+    s->keystore_ = security->file_path("keystore");
   }
   if (root.has("world")) s->world_ = root.include("world");
   if (root.has("vehicle")) s->vehicle_ = root.include("vehicle");
@@ -197,7 +202,7 @@ void Scenario::load_deploy(const ConfigNode& deploy) {
   deploy.allow_keys({"sites"});
   std::map<std::string, std::string> placed;  // component -> site
   for (auto& [site_name, node] : deploy.child("sites").entries()) {
-    node.allow_keys({"host", "components"});
+    node.allow_keys({"host", "components", "security"});
     Site site;
     site.name = site_name;
     if (const ComponentConfig* same = instance(site_name);
@@ -206,6 +211,10 @@ void Scenario::load_deploy(const ConfigNode& deploy) {
                                                 "' would mean either (rename the site)");
     }
     site.host = node.string("host");
+    if (auto security = node.find("security")) {
+      security->allow_keys({"keystore"});
+      site.keystore = security->file_path("keystore");
+    }
     if (site.host.empty()) node.fail("host", "must not be empty");
     const ConfigNode list = node.child("components");
     for (const auto& item : list.items()) {

@@ -89,6 +89,15 @@ const std::vector<TopicInfo>& all() {
   return kAll;
 }
 
+std::vector<std::string> operator_topics() {
+  std::vector<std::string> out;
+  for (const TopicInfo* t : {&kTeleop.info, &kCalibrationCommand.info, &kBehaviors.info, &kMissionRequest.info,
+                             &kSources.info, &kRecorderCommand.info, &kSafetyRequest.info}) {
+    out.emplace_back(t->name);
+  }
+  return out;
+}
+
 const TopicInfo* find(std::string_view name) {
   for (const auto& t : all()) {
     if (t.name == name) return &t;

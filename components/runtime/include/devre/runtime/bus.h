@@ -28,10 +28,12 @@ namespace devre {
 template <typename T, typename P>
 Writer<T> Participant::writer(const Topic<T, P>& topic_decl, WriterIdentity identity, bool tracked) {
   auto* t = topic(topic_decl.info, eprosima::fastdds::dds::TypeSupport(new P()));
+  const std::uint64_t refused = security::refusals().count;
   auto* w = publisher_->create_datawriter(t, writer_qos(topic_decl.info));
   if (w == nullptr) {
-    throw BusError("cannot create writer for " + std::string(topic_decl.info.name) + " with profile " +
-                   std::string(topic_decl.info.profile));
+    throw BusError(creation_failed("cannot create writer for " + std::string(topic_decl.info.name) + " with profile " +
+                                       std::string(topic_decl.info.profile),
+                                   refused));
   }
   auto seq = track_writer(topic_decl.info, identity.source_id, tracked, w);
   return Writer<T>(*this, std::move(identity), std::move(seq));
@@ -45,11 +47,13 @@ Reader<T> Participant::reader(const Topic<T, P>& topic_decl, std::size_t capacit
   auto inbox = std::make_unique<detail::Inbox<T>>(std::string(topic_decl.info.name), capacity, counters_, wakeup);
   if (links_) inbox->set_links(links_.get(), site_, clock_);
   if (drive_.drives(topic_decl.info.name)) inbox->set_drive(&drive_);
+  const std::uint64_t refused = security::refusals().count;
   auto* r = subscriber_->create_datareader(t, reader_qos(topic_decl.info), inbox.get(),
                                            eprosima::fastdds::dds::StatusMask::all());
   if (r == nullptr) {
-    throw BusError("cannot create reader for " + std::string(topic_decl.info.name) + " with profile " +
-                   std::string(topic_decl.info.profile));
+    throw BusError(creation_failed("cannot create reader for " + std::string(topic_decl.info.name) + " with profile " +
+                                       std::string(topic_decl.info.profile),
+                                   refused));
   }
   track_reader(inbox.get(), inbox.get(), r, topic_decl.info);
   return Reader<T>(*this, std::move(inbox));

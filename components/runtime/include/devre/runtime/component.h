@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,9 +48,16 @@ class Component {
   // it steps with `step: data`, and whose samples' origin what it writes carries
   // (header.origin_ns). None: it starts chains (a sensor, a model, an operator's tool).
   virtual std::vector<std::string> driving_inputs() const { return {}; }
+  // The topics it may write and read (its kind's, KindInfo::ports), given by instantiate();
+  // nullptr for a component made by hand (a test's), whose bus then checks nothing.
+  const Ports* ports() const { return ports_ ? &*ports_ : nullptr; }
+  void declare_ports(Ports ports) { ports_ = std::move(ports); }
 
  protected:
   double rate_hz_ = 10.0;
+
+ private:
+  std::optional<Ports> ports_;
 };
 
 // Per-component counters, the latest error and the latest rejection, published on
@@ -130,7 +138,9 @@ class ComponentRegistry final : public ComponentKinds {
     Factory make;
   };
 
-  void add(std::string kind, Role role, std::string summary, Factory make);
+  void add(std::string kind, Role role, std::string summary, Ports ports, Factory make);
+  // The ports an instance gets: its kind's (a device played from a recording: its device's writes).
+  Ports ports_of(const ComponentConfig& config) const;
   const Entry* find(const std::string& kind) const;
   const KindInfo* find_kind(const std::string& kind) const override { return find(kind); }
   std::vector<std::string> kinds(Role role) const override;

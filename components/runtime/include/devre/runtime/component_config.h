@@ -63,11 +63,26 @@ struct ComponentConfig {
   const Scenario* scenario = nullptr;
 };
 
+// The topics an instance of a kind writes and reads: its ports, declared once beside the kind
+// (components/registry.cc). Entries are topic names of the contract or fnmatch(3) patterns ("*":
+// any topic, for the recorder and the console). The bus refuses an endpoint outside them
+// (Participant::set_ports), and the keystore's permissions are drawn from them
+// (docs/SECURITY.md): what a component may do on the bus is what its kind says, in one place.
+struct Ports {
+  std::vector<std::string> writes;
+  std::vector<std::string> reads;
+  bool allows_write(const std::string& topic) const;
+  bool allows_read(const std::string& topic) const;
+  // Both lists of `other` added (no duplicates).
+  Ports& merge(const Ports& other);
+};
+
 // A kind of component a scenario may name.
 struct KindInfo {
   std::string kind;
   Role role;
   std::string summary;
+  Ports ports;
 };
 
 // The kinds a scenario may name (the component registry is one; a test may have its own).

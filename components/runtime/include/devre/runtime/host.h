@@ -36,6 +36,17 @@
 
 namespace devre {
 
+// What the host itself does on the bus, beside its components (for their ports and the keystore's
+// permissions): every component's participant writes its heartbeat; the participant a host
+// keeps for the lockstep protocol (named "lockstep@SITE") and the one following link faults
+// ("links@SITE").
+Ports heartbeat_ports();
+Ports lockstep_ports();
+Ports links_ports();
+// The participant names the host gives its own participants, without "@SITE".
+inline constexpr const char* kLockstepParticipant = "lockstep";
+inline constexpr const char* kLinksParticipant = "links";
+
 struct ClockOptions {
   enum class Mode { kRealtime, kLockstep };
   Mode mode = Mode::kRealtime;

@@ -31,6 +31,7 @@
 #include "devre/runtime/component_config.h"
 #include "devre/runtime/clock.h"
 #include "devre/runtime/raw.h"
+#include "devre/runtime/security.h"
 #include "devre/runtime/topics.h"
 #include "devre/runtime/validate.h"
 
@@ -200,6 +201,18 @@ class Participant {
   // --- tracing and data-triggered steps ---
   Drive& drive() { return drive_; }
 
+  // The topics this participant may write and read (its component's ports, component_config.h).
+  // Once set, an endpoint outside them is refused with a BusError naming the topic and the kind;
+  // unset (a tool, the host's own participants), nothing is checked here.
+  // `what` failed; with the security refusal that caused it, if one was logged since `refused_before`
+  // (security::refusals().count before the attempt).
+  std::string creation_failed(const std::string& what, std::uint64_t refused_before) const;
+
+  void set_ports(Ports ports, std::string owner) {
+    ports_ = std::move(ports);
+    ports_owner_ = std::move(owner);
+  }
+
   // --- a lab's links ---
   // This participant's component is hosted on `site` of the run's sites, whose links `links`
   // knows (faults on them drop or delay what its readers get); call before creating readers.
@@ -275,6 +288,8 @@ class Participant {
   std::map<std::string, eprosima::fastdds::dds::Topic*, std::less<>> topics_;
   std::map<std::string, bool, std::less<>> type_raw_;  // type name -> registered raw
   BusCounters counters_;
+  std::optional<Ports> ports_;
+  std::string ports_owner_;
   Drive drive_;
   RejectSink reject_sink_;
   std::shared_ptr<LinkFilter> links_;

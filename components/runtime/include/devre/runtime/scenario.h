@@ -38,6 +38,7 @@ struct Site {
   std::string name;
   std::string host;
   std::vector<std::string> components;
+  std::filesystem::path keystore;  // its `security: {keystore: DIR}`; empty: the scenario's
 };
 
 // The kind of the source-selection keeper, added to every scenario that has sensors or
@@ -78,6 +79,9 @@ class Scenario {
   const std::vector<ComponentConfig>& instances() const { return instances_; }
   const ComponentConfig* instance(const std::string& name) const;
   const std::vector<Site>& sites() const { return sites_; }
+  // `security: {keystore: DIR}` (docs/SECURITY.md), resolved; empty when the scenario names none.
+  // A site's own keystore, if it names one, wins for the components of that site.
+  const std::filesystem::path& keystore() const { return keystore_; }
   const Site* site(const std::string& name) const;
   const ConfigNode& root() const { return root_; }
 
@@ -105,6 +109,7 @@ class Scenario {
   std::vector<ComponentConfig> instances_;
   std::vector<std::string> implicit_;  // instances the loader added (the sources keeper)
   std::vector<Site> sites_;
+  std::filesystem::path keystore_;
 };
 
 }  // namespace devre

@@ -101,6 +101,9 @@ extern const Topic<safety::SafetyRequest, safety::SafetyRequestPubSubType>    kS
 const std::vector<TopicInfo>& all();
 // The topic of that name, or nullptr.
 const TopicInfo* find(std::string_view name);
+// The operator's commands (the paper's HMI): what the console publishes by default and the
+// `operator` identity may write (docs/SECURITY.md).
+std::vector<std::string> operator_topics();
 
 }  // namespace topics
 }  // namespace devre

@@ -1,0 +1,170 @@
+#include "devre/runtime/security.h"
+
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/log/Log.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <regex>
+#include <set>
+#include <stdexcept>
+
+namespace devre::security {
+namespace {
+
+using eprosima::fastdds::dds::Log;
+
+std::mutex& settings_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+Settings& current() {
+  static Settings s;
+  return s;
+}
+
+// What the security plugins logged: counted, the last kept, each distinct line said once.
+class RefusalLog {
+ public:
+  static RefusalLog& instance() {
+    static RefusalLog log;
+    return log;
+  }
+  void add(const std::string& line) {
+    if (line.empty()) return;  // Fast DDS logs some failures twice, the second time without text
+    bool first = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++refusals_.count;
+      // One refusal is often logged as its reason, then a generic line ("Error verifying
+      // certificate"): the reason stays the last one said.
+      const bool detailed = line.find('(') != std::string::npos;
+      if (detailed || refusals_.last.find('(') == std::string::npos) refusals_.last = line;
+      first = said_.insert(line).second && said_.size() < 1000;
+    }
+    if (first) std::cerr << "devre: security: " << line << '\n';
+  }
+  Refusals get() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return refusals_;
+  }
+
+ private:
+  std::mutex mutex_;
+  Refusals refusals_;
+  std::set<std::string> said_;
+};
+
+// Whether an entry is a refusal: an error or warning of the security plugins, but not the crypto
+// plugin's "no key material yet" (a sample that came before its keys, during discovery).
+// Nor "Cannot find local reader/writer": a token for an endpoint this process has just deleted
+// (lockstep recreates some at its start).
+bool is_refusal(const Log::Entry& e) {
+  const std::string category = e.context.category != nullptr ? e.context.category : "";
+  if (category.rfind("SECURITY", 0) != 0) return false;
+  return category != "SECURITY_CRYPTO" && e.message.rfind("Cannot find local ", 0) != 0;
+}
+
+// Fast DDS's text without its source position: "... (./src/cpp/security/x.cpp:12)" -> "...".
+std::string clean(std::string line) {
+  static const std::regex position(R"(\s*\(\./src/[^()]*:[0-9]+\))");
+  static const std::regex spaces(R"(\s+)");
+  line = std::regex_replace(line, position, "");
+  line = std::regex_replace(line, spaces, " ");
+  while (!line.empty() && line.back() == ' ') line.pop_back();
+  return line;
+}
+
+// With security on, the process's Fast DDS log goes through here: the security plugins' errors and
+// warnings are refusals (their reasons, e.g. a revoked certificate, are warnings); every other
+// error is printed as Fast DDS's own console would, other warnings are dropped as before.
+class Consumer final : public eprosima::fastdds::dds::LogConsumer {
+ public:
+  void Consume(const Log::Entry& e) override {
+    if (is_refusal(e)) {
+      RefusalLog::instance().add(clean(e.message));
+    } else if (e.kind == Log::Kind::Error) {
+      std::fprintf(stderr, "fastdds: %s: %s\n", e.context.category != nullptr ? e.context.category : "",
+                   clean(e.message).c_str());
+    }
+  }
+};
+
+void install_consumer() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    Log::ClearConsumers();
+    Log::RegisterConsumer(std::make_unique<Consumer>());
+    Log::SetVerbosity(Log::Kind::Warning);
+  });
+}
+
+std::string file_uri(const std::filesystem::path& p) { return "file://" + std::filesystem::absolute(p).string(); }
+
+}  // namespace
+
+void configure(const Settings& settings) {
+  if (settings.on()) {
+    const Layout layout{settings.keystore};
+    for (const auto& p : {layout.identity_ca(), layout.permissions_ca(), layout.governance(), layout.crl()}) {
+      if (!std::filesystem::exists(p)) {
+        throw std::invalid_argument("keystore " + settings.keystore + ": " + p.string() +
+                                    " missing (make one with devre security init " + settings.keystore + ")");
+      }
+    }
+    install_consumer();
+  }
+  std::lock_guard<std::mutex> lock(settings_mutex());
+  current() = settings;
+}
+
+const Settings& settings() {
+  std::lock_guard<std::mutex> lock(settings_mutex());
+  return current();
+}
+
+std::string identity_of(const std::string& participant_name) {
+  const Settings s = settings();
+  if (!s.identity.empty()) return s.identity;
+  return participant_name.substr(0, participant_name.find('@'));
+}
+
+void apply(eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& participant_name) {
+  const Settings s = settings();
+  if (!s.on()) return;
+  const Layout layout{s.keystore};
+  const std::string who = identity_of(participant_name);
+  for (const auto& p : {layout.cert(who), layout.key(who), layout.permissions(who)}) {
+    if (!std::filesystem::exists(p)) {
+      throw std::runtime_error("no identity '" + who + "' in keystore " + s.keystore + " (" + p.filename().string() +
+                               " missing): add it with devre security add " + s.keystore + " --scenario S");
+    }
+  }
+  auto& props = qos.properties().properties();
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  props.emplace_back(auth + "identity_ca", file_uri(layout.identity_ca()));
+  props.emplace_back(auth + "identity_certificate", file_uri(layout.cert(who)));
+  props.emplace_back(auth + "private_key", file_uri(layout.key(who)));
+  props.emplace_back(auth + "identity_crl", file_uri(layout.crl()));
+  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  props.emplace_back(access + "permissions_ca", file_uri(layout.permissions_ca()));
+  props.emplace_back(access + "governance", file_uri(layout.governance()));
+  props.emplace_back(access + "permissions", file_uri(layout.permissions(who)));
+  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+Refusals refusals() { return RefusalLog::instance().get(); }
+
+std::string error_since(std::uint64_t count) {
+  if (!settings().on()) return "";
+  Log::Flush();
+  const Refusals now = RefusalLog::instance().get();
+  return now.count > count ? now.last : "";
+}
+
+}  // namespace devre::security
