@@ -40,6 +40,12 @@ install(CODE "${devre_etc_code}")
 
 # The Debian package: deploy/package.sh runs cpack on this build. Installed under /usr; Depends
 # computed by dpkg-shlibdeps from the executable (runtime libraries only).
+#
+# Installing and packaging never build: deploy/setup.sh and deploy/package.sh build what they
+# install first. Otherwise cpack's "preinstall" builds the whole tree, and did so under the test
+# suite (install_test packages this build): executables relinked while other tests ran them
+# (crash_restart_test's components failing to start, "execve: Permission denied").
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME devre)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})

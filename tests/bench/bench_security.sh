@@ -61,8 +61,9 @@ three_sites() {  # $1 = mode -> "whole_s tick_s"
 latency() {  # $1 = mode -> "p50 p99" [us] of DEVRE's chain in one process
   local extra=()
   [ "$1" = secured ] && extra=(--keystore "$KEYS")
-  "$LATENCY" "${extra[@]}" --samples 2000 --benchmark_filter='one_process/step_data' --benchmark_format=json \
-    >"$OUT/latency.json" 2>"$OUT/latency.err" || { cat "$OUT/latency.err" >&2; exit 1; }
+  "$LATENCY" "${extra[@]}" --samples 2000 --benchmark_filter='one_process/step_data' \
+    --benchmark_out="$OUT/latency.json" --benchmark_out_format=json >"$OUT/latency.log" 2>&1 ||
+    { cat "$OUT/latency.log" >&2; exit 1; }
   python3 -c 'import json,sys; b=json.load(open(sys.argv[1]))["benchmarks"][0]; print(b["p50_us"], b["p99_us"], b["bare_p50_us"])' \
     "$OUT/latency.json"
 }
