@@ -35,7 +35,14 @@ void ComponentHost::run_lockstep() {
         continue;
       }
       const Slot* s = stepping_.load(std::memory_order_acquire);
-      if (s != nullptr && steady::now() - since > limit && !hung_.load()) {
+      if (s == nullptr) {
+        // No step in flight: nothing can hang. (Counted from here, not from the watchdog's start:
+        // a start-up that waits longer than the limit for the sites to match, as a secured lab's
+        // may, is no hung step.)
+        since = steady::now();
+        continue;
+      }
+      if (steady::now() - since > limit && !hung_.load()) {
         hung_.store(true);
         lock.unlock();
         finish(true, "lockstep: " + s->config->name + " has not returned from its step at t = " +
