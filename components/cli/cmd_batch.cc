@@ -1,9 +1,12 @@
-// devre batch: a test campaign (components/campaign, docs/CAMPAIGNS.md). Every run is one
-// `devre run SCENARIO --overrides runs/K/overrides.yaml --clock lockstep` in its own directory,
-// on a domain of its own, --jobs at a time; when a run ends its recording of the criteria's
-// topics is judged here and its result.json written; the summary is made from the results.
+// devre batch: a test campaign (components/campaign, docs/CAMPAIGNS.md). --jobs workers, each a
+// `devre run SCENARIO --serve --clock lockstep` on a domain of its own, run the runs one after
+// another, each in its directory runs/K with its overrides.yaml (what `devre run --overrides`
+// would run), keeping their participants from run to run; when a run ends its recording of the
+// criteria's topics is judged here and its result.json written; the summary is made from the
+// results.
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,6 +24,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "batch_slurm.h"
 #include "campaign/campaign.h"
@@ -90,35 +94,62 @@ void check_run(const campaign::Campaign& c, const campaign::Run& run, std::size_
   }
 }
 
-struct Child {
+// A worker: `devre run SCENARIO --serve --clock lockstep --domain D` in a process group of its
+// own (a terminal's Ctrl-C reaches the campaign alone, which stops its runs and keeps none of them
+// as a result; a run that got the signal itself would end early with exit 0 and be judged as if it
+// had run to its end). It runs each run directory written to its standard input in turn, keeping
+// its participants from run to run, and answers each with the run's exit code on a line.
+struct Worker {
   pid_t pid = -1;
-  std::uint64_t run = 0;
-  int slot = 0;
+  int to = -1;    // its standard input
+  int from = -1;  // its answers
+  std::string answer;
+  std::optional<std::uint64_t> run;  // the run under way
   Clock::time_point started;
 };
 
-// Starts `devre run` for one run in `dir`, its output in dir/run.log.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& dir) {
-  const pid_t pid = ::fork();
-  if (pid != 0) return pid;
-  // A group of its own: a terminal's Ctrl-C reaches the campaign alone, which stops its runs and
-  // keeps none of them as a result; a run that got the signal itself would end early with exit 0
-  // and be judged as if it had run to its end.
-  ::setpgid(0, 0);
-  if (::chdir(dir.c_str()) != 0) ::_exit(127);
-  const int log = ::open("run.log", O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (log >= 0) {
-    ::dup2(log, 1);
-    ::dup2(log, 2);
-    ::close(log);
+bool start_worker(Worker& w, const std::vector<std::string>& args) {
+  int in[2], out[2];
+  if (::pipe2(in, O_CLOEXEC) != 0) return false;
+  if (::pipe2(out, O_CLOEXEC) != 0) {
+    ::close(in[0]);
+    ::close(in[1]);
+    return false;
   }
-  const int null = ::open("/dev/null", O_RDONLY);
-  if (null >= 0) ::dup2(null, 0);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  ::execv(argv[0], argv.data());
-  ::_exit(127);
+  const pid_t pid = ::fork();
+  if (pid < 0) return false;
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::dup2(in[0], 0);
+    ::dup2(out[1], 1);
+    // Its own words between runs (a run's go to its run.log) are nobody's: the parent's terminal
+    // shows the progress bar.
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, 2);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  ::close(in[0]);
+  ::close(out[1]);
+  w = Worker{};
+  w.pid = pid;
+  w.to = in[1];
+  w.from = out[0];
+  return true;
+}
+
+// Closes a worker's pipes and waits for it; its exit status as a run's exit code.
+int end_worker(Worker& w) {
+  if (w.to >= 0) ::close(w.to);
+  if (w.from >= 0) ::close(w.from);
+  int status = 0;
+  int code = 0;
+  if (w.pid > 0 && ::waitpid(w.pid, &status, 0) == w.pid) code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  w = Worker{};
+  return code;
 }
 
 std::string last_line(const fs::path& log) {
@@ -365,8 +396,9 @@ Action add_batch(CLI::App& app) {
     std::cerr << "devre batch: " << c->name() << ": " << todo.size() << " runs of " << c->scenario().filename().string()
               << ", " << jobs << " at a time, in " << out.string() << '\n';
 
-    std::vector<bool> slot_busy(static_cast<std::size_t>(jobs), false);
-    std::vector<Child> running;
+    // A worker that died leaves a pipe that a write would take this process down with.
+    ::signal(SIGPIPE, SIG_IGN);
+    std::vector<Worker> workers(static_cast<std::size_t>(jobs));
     std::size_t next = 0, done = 0, failed = 0;
     const auto start = Clock::now();
     double scenario_total = 0;
@@ -385,68 +417,122 @@ Action add_batch(CLI::App& app) {
       if (tty) std::cerr << "\r\033[K" << s.str() << std::flush;
       else std::cerr << s.str() << '\n';
     };
-    while (done < todo.size()) {
-      while (!stopped && next < todo.size() && running.size() < static_cast<std::size_t>(jobs)) {
-        const std::uint64_t k = todo[next++];
-        const campaign::Run& run = runs.at(k);
-        const fs::path dir = out / "runs" / std::to_string(k);
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-        std::ostringstream comment;
-        comment << "run " << k << " of campaign " << c->name() << " (" << c->file().string() << "), seed " << run.seed
-                << "\nits scenario: " << scenario << " with these values; again, exactly:\n  " << rerun << ' ' << k;
-        {
-          std::ofstream f(dir / "overrides.yaml");
-          f << run.overrides.to_yaml(comment.str());
+    // Hands the next run to an idle worker (started on its slot's domain if it has none).
+    auto dispatch = [&](std::size_t slot) -> bool {
+      Worker& w = workers[slot];
+      const std::uint64_t k = todo[next];
+      const campaign::Run& run = runs.at(k);
+      const fs::path dir = out / "runs" / std::to_string(k);
+      fs::remove_all(dir);
+      fs::create_directories(dir);
+      std::ostringstream comment;
+      comment << "run " << k << " of campaign " << c->name() << " (" << c->file().string() << "), seed " << run.seed
+              << "\nits scenario: " << scenario << " with these values; again, exactly:\n  " << rerun << ' ' << k;
+      {
+        std::ofstream f(dir / "overrides.yaml");
+        f << run.overrides.to_yaml(comment.str());
+      }
+      if (w.pid < 0 && !start_worker(w, {exe, "run", scenario, "--serve", "--clock", "lockstep", "--domain",
+                                         std::to_string(o->domain + static_cast<int>(slot))})) {
+        std::cerr << "devre batch: cannot start a worker: " << std::strerror(errno) << '\n';
+        return false;
+      }
+      const std::string line = dir.string() + "\n";
+      if (::write(w.to, line.data(), line.size()) != static_cast<ssize_t>(line.size())) {
+        // A worker that died between runs: its successor takes the run.
+        end_worker(w);
+        if (!start_worker(w, {exe, "run", scenario, "--serve", "--clock", "lockstep", "--domain",
+                              std::to_string(o->domain + static_cast<int>(slot))}) ||
+            ::write(w.to, line.data(), line.size()) != static_cast<ssize_t>(line.size())) {
+          std::cerr << "devre batch: cannot start a worker: " << std::strerror(errno) << '\n';
+          return false;
         }
-        const int slot = static_cast<int>(std::find(slot_busy.begin(), slot_busy.end(), false) - slot_busy.begin());
-        slot_busy[static_cast<std::size_t>(slot)] = true;
-        const std::vector<std::string> args{exe, "run", scenario, "--overrides", (dir / "overrides.yaml").string(),
-                                            "--clock", "lockstep", "--domain", std::to_string(o->domain + slot)};
-        Child ch;
-        ch.pid = spawn(args, dir);
-        ch.run = k;
-        ch.slot = slot;
-        ch.started = Clock::now();
-        if (ch.pid < 0) {
-          std::cerr << "devre batch: cannot start a run: " << std::strerror(errno) << '\n';
+      }
+      w.run = k;
+      w.started = Clock::now();
+      ++next;
+      return true;
+    };
+    // A run a worker finished (its exit code) or died in (the worker's).
+    std::vector<std::tuple<std::uint64_t, int, double>> finished;
+    auto busy = [&] {
+      return std::count_if(workers.begin(), workers.end(), [](const Worker& w) { return w.run.has_value(); });
+    };
+    for (;;) {
+      for (std::size_t slot = 0; !stopped && slot < workers.size() && next < todo.size(); ++slot) {
+        if (!workers[slot].run && !dispatch(slot)) {
+          for (auto& w : workers) {
+            if (w.pid > 0) ::kill(w.pid, SIGTERM);
+            end_worker(w);
+          }
           return 1;
         }
-        running.push_back(ch);
       }
-      if (running.empty()) break;  // stopped
-      int status = 0;
-      const pid_t pid = ::waitpid(-1, &status, WNOHANG);
-      if (pid <= 0) {
-        if (const int sig = StopSignal::wait_for(std::chrono::milliseconds(10)); sig != 0 && !stopped) {
+      // Judged after the idle workers have their next run: judging overlaps running.
+      for (const auto& [k, code, wall] : finished) {
+        const fs::path dir = out / "runs" / std::to_string(k);
+        const auto result = judge(*c, runs.at(k), dir, code, wall);
+        scenario_total += result.scenario_s;
+        {
+          std::ofstream f(dir / "result.json.tmp");
+          f << result.to_json().dump(1) << '\n';
+        }
+        fs::rename(dir / "result.json.tmp", dir / "result.json");
+        if (o->record == "none" || (o->record == "failed" && result.passed())) fs::remove(dir / "run.mcap");
+        ++done;
+        if (!result.passed()) ++failed;
+        progress();
+      }
+      finished.clear();
+      if (busy() == 0) break;  // all done, or stopped
+      std::vector<pollfd> fds;
+      std::vector<std::size_t> of;
+      for (std::size_t slot = 0; slot < workers.size(); ++slot) {
+        if (!workers[slot].run) continue;
+        fds.push_back({workers[slot].from, POLLIN, 0});
+        of.push_back(slot);
+      }
+      const int ready = ::poll(fds.data(), fds.size(), 10);
+      if (ready <= 0) {
+        if (const int sig = StopSignal::wait_for(std::chrono::milliseconds(0)); sig != 0 && !stopped) {
           stopped = true;
           if (tty) std::cerr << '\n';
-          std::cerr << "devre batch: signal " << sig << ": stopping the " << running.size()
+          std::cerr << "devre batch: signal " << sig << ": stopping the " << busy()
                     << " runs under way; the finished ones are kept\n";
-          for (const auto& ch : running) ::kill(ch.pid, SIGTERM);
+          for (auto& w : workers) {
+            if (w.pid > 0) ::kill(w.pid, SIGTERM);
+          }
+          // An interrupted run is no result.
+          for (auto& w : workers) {
+            if (w.pid > 0) end_worker(w);
+          }
         }
         continue;
       }
-      const auto it = std::find_if(running.begin(), running.end(), [&](const Child& ch) { return ch.pid == pid; });
-      if (it == running.end()) continue;
-      const Child ch = *it;
-      running.erase(it);
-      slot_busy[static_cast<std::size_t>(ch.slot)] = false;
-      if (stopped) continue;  // an interrupted run is no result
-      const fs::path dir = out / "runs" / std::to_string(ch.run);
-      const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      const double wall = std::chrono::duration<double>(Clock::now() - ch.started).count();
-      const auto result = judge(*c, runs.at(ch.run), dir, code, wall);
-      scenario_total += result.scenario_s;
-      {
-        std::ofstream f(dir / "result.json.tmp");
-        f << result.to_json().dump(1) << '\n';
+      for (std::size_t i = 0; i < fds.size(); ++i) {
+        if (fds[i].revents == 0) continue;
+        Worker& w = workers[of[i]];
+        char buf[64];
+        const ssize_t got = ::read(w.from, buf, sizeof buf);
+        const double wall = std::chrono::duration<double>(Clock::now() - w.started).count();
+        if (got <= 0) {
+          // The worker died in the run (a crash, or a step that hung): the run failed with its exit
+          // status; the slot's next run starts a new worker.
+          const std::uint64_t k = *w.run;
+          finished.emplace_back(k, end_worker(w), wall);
+          continue;
+        }
+        w.answer.append(buf, static_cast<std::size_t>(got));
+        const auto nl = w.answer.find('\n');
+        if (nl == std::string::npos) continue;
+        const int code = std::atoi(w.answer.substr(0, nl).c_str());
+        w.answer.erase(0, nl + 1);
+        finished.emplace_back(*w.run, code, wall);
+        w.run.reset();
       }
-      fs::rename(dir / "result.json.tmp", dir / "result.json");
-      if (o->record == "none" || (o->record == "failed" && result.passed())) fs::remove(dir / "run.mcap");
-      ++done;
-      if (!result.passed()) ++failed;
-      progress();
+    }
+    for (auto& w : workers) {
+      if (w.pid > 0) end_worker(w);
     }
     if (tty) std::cerr << '\n';
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();

@@ -83,5 +83,7 @@ const TopicInfo* find_topic(const std::string& command, const std::string& name)
 // system/lockstep. Returns the exit code.
 int run_instances(Scenario& scenario, const std::vector<std::string>& names, double duration_s,
                   const BusOptions& bus, const ClockFlags& clock, const std::string& site);
+// True once a SIGINT or SIGTERM stopped a run_instances of this process.
+bool stop_signalled();
 
 }  // namespace devre::cli

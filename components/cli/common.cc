@@ -1,3 +1,4 @@
+#include <atomic>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -129,6 +130,12 @@ const TopicInfo* find_topic(const std::string& command, const std::string& name)
   return info;
 }
 
+namespace {
+std::atomic<bool> signalled{false};
+}  // namespace
+
+bool stop_signalled() { return signalled.load(); }
+
 int run_instances(Scenario& scenario, const std::vector<std::string>& names, double duration_s,
                   const BusOptions& bus, const ClockFlags& clock_flags, const std::string& site) {
   ComponentHost::Instances instances;
@@ -198,6 +205,7 @@ int run_instances(Scenario& scenario, const std::vector<std::string>& names, dou
   while (!host.failed() && !host.finished()) {
     if (const int sig = StopSignal::wait_for(std::chrono::milliseconds(lockstep ? 20 : 100)); sig != 0) {
       spdlog::info("signal {}: stopping", sig);
+      signalled.store(true);
       break;
     }
     const auto now = clock::now();

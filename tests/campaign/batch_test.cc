@@ -1,6 +1,7 @@
-// `devre batch` with real runs (each a `devre run` process in lockstep on the test's domains):
-// a campaign gives the same summary with one job or two and run K alone the same outputs as
-// inside it, a criterion that cannot hold exits 1 with its failures in junit.xml, Ctrl-C leaves a
+// `devre batch` with real runs (workers, each a `devre run --serve` process that runs its runs one
+// after another in lockstep on the test's domains, keeping their participants): a campaign gives
+// the same summary with one job or two and run K alone (its worker's first run) the same outputs
+// as inside it (after other runs in its worker), a criterion that cannot hold exits 1 with its failures in junit.xml, Ctrl-C leaves a
 // summary of the finished runs that --merge accepts, and every malformed campaign is refused at
 // the line and key its first comment announces.
 
@@ -94,6 +95,17 @@ TEST(Batch, RunKAloneIsRunKInsideTheCampaign) {
   const auto r = batch({(kData / "short_exp1.yaml").string(), "--only", "4", "--out", alone.string()});
   ASSERT_LE(r.exit_code, 1) << r.err;
   const fs::path a = alone / "runs/4", b = two_jobs() / "runs/4";
+  // Inside the campaign run 4 came after others in its worker, on the participants they left;
+  // alone it was its worker's first.
+  const std::regex served("run ([0-9]+) of this worker, ([0-9]+) participants kept");
+  std::smatch m;
+  const std::string log_b = test::read_file(b / "run.log"), log_a = test::read_file(a / "run.log");
+  ASSERT_TRUE(std::regex_search(log_b, m, served)) << log_b.substr(0, 500);
+  EXPECT_GT(std::stoi(m[1]), 1);
+  EXPECT_GE(std::stoi(m[2]), 15) << "the runs before left their participants";
+  ASSERT_TRUE(std::regex_search(log_a, m, served));
+  EXPECT_EQ(std::stoi(m[1]), 1);
+  EXPECT_EQ(std::stoi(m[2]), 0);
   // The run's scenario as run: the same values (its first lines name the directory it ran in).
   auto values = [](const fs::path& p) { return std::regex_replace(test::read_file(p), std::regex("^#.*\n", std::regex::multiline), ""); };
   EXPECT_EQ(values(a / "overrides.yaml"), values(b / "overrides.yaml"));
@@ -108,6 +120,20 @@ TEST(Batch, RunKAloneIsRunKInsideTheCampaign) {
   EXPECT_EQ(ra, rb);
   // Only that run is in the directory.
   EXPECT_EQ(nlohmann::json::parse(test::read_file(alone / "summary.json"))["finished"], 1);
+}
+
+TEST(Batch, AWorkerAnswersEachRunAndRefusesADirectoryThatIsNotThere) {
+  const fs::path d = scratch("worker");
+  fs::create_directories(d / "a");
+  const std::string scenario = (fs::path(DEVRE_SOURCE_DIR) / "scenarios/virtual_depth.yaml").string();
+  const std::string cmd = "printf '" + (d / "a").string() + "\\n" + (d / "missing").string() + "\\n' | " + kDevre +
+                          " run " + scenario + " --serve --clock lockstep --duration 1 --domain " + test::domain();
+  const auto r = test::run({"/bin/sh", "-c", cmd}, 60s);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.out, "0\n") << "one answer: the first run's exit code";
+  EXPECT_NE(r.err.find((d / "missing").string() + ": No such file or directory"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(d / "a/out/virtual_depth/depth.csv"));
+  EXPECT_NE(test::read_file(d / "a/run.log").find("duration reached"), std::string::npos);
 }
 
 TEST(Batch, ACriterionThatCannotHoldExitsOneWithItsFailuresInJunit) {

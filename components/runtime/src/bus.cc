@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <map>
 #include <cstdlib>
 #include <memory>
 #include <mutex>
@@ -186,6 +187,76 @@ void configure_lab_network(eprosima::fastdds::dds::DomainParticipantQos& qos) {
 
 }  // namespace
 
+namespace participant_pool {
+namespace {
+
+struct Pool {
+  std::mutex mutex;
+  bool enabled = false;
+  std::multimap<std::string, eprosima::fastdds::dds::DomainParticipant*> kept;
+};
+
+Pool& pool() {
+  static Pool instance;
+  return instance;
+}
+
+}  // namespace
+
+void enable() {
+  std::lock_guard<std::mutex> lock(pool().mutex);
+  pool().enabled = true;
+}
+
+std::size_t kept() {
+  std::lock_guard<std::mutex> lock(pool().mutex);
+  return pool().kept.size();
+}
+
+void clear() {
+  std::multimap<std::string, eprosima::fastdds::dds::DomainParticipant*> gone;
+  {
+    std::lock_guard<std::mutex> lock(pool().mutex);
+    gone.swap(pool().kept);
+  }
+  for (auto& [key, p] : gone) {
+    DomainParticipantFactory::get_instance()->delete_participant(p);
+    participant_ids::release(p);
+  }
+}
+
+// What makes two participants interchangeable: everything their QoS is made of.
+std::string key(int domain_id, const std::string& name, Network network) {
+  {
+    std::lock_guard<std::mutex> lock(pool().mutex);
+    if (!pool().enabled) return "";
+  }
+  const security::Settings& sec = security::settings();
+  return std::to_string(domain_id) + "|" + name + "|" + std::to_string(static_cast<int>(network)) + "|" +
+         (sec.on() ? sec.keystore + "|" + sec.identity : std::string("-"));
+}
+
+eprosima::fastdds::dds::DomainParticipant* take(const std::string& key) {
+  if (key.empty()) return nullptr;
+  std::lock_guard<std::mutex> lock(pool().mutex);
+  const auto it = pool().kept.find(key);
+  if (it == pool().kept.end()) return nullptr;
+  auto* p = it->second;
+  pool().kept.erase(it);
+  return p;
+}
+
+// Keeps an emptied participant for the next of its key; false when the pool is off.
+bool keep(const std::string& key, eprosima::fastdds::dds::DomainParticipant* p) {
+  if (key.empty()) return false;
+  std::lock_guard<std::mutex> lock(pool().mutex);
+  if (!pool().enabled) return false;
+  pool().kept.emplace(key, p);
+  return true;
+}
+
+}  // namespace participant_pool
+
 Participant::Participant(int domain_id, const std::string& name, Network network, const Clock* clock,
                          eprosima::fastdds::dds::DomainParticipantListener* listener)
     : domain_id_(domain_id), name_(name) {
@@ -195,60 +266,66 @@ Participant::Participant(int domain_id, const std::string& name, Network network
     clock = own_clock_.get();
   }
   clock_ = clock;
-  const char* profile = network == Network::kLab ? "devre.participant.lab" : "devre.participant.local";
   auto* factory = DomainParticipantFactory::get_instance();
-  eprosima::fastdds::dds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
-    throw BusError(std::string("participant profile ") + profile + " missing from the QoS profiles");
+  if (listener == nullptr) {
+    pool_key_ = participant_pool::key(domain_id, name, network);
+    participant_ = participant_pool::take(pool_key_);
   }
-  // DEVRE_SHM=0: no shared memory on this machine either, loopback UDP only. A process killed
-  // (-9) while it writes into a reader's shared-memory port can leave that port unusable to every
-  // writer, even to the reader's restarted successor that opens the same port (Fast DDS 2.9;
-  // eProsima/Fast-DDS#5469, seen in crash_restart_test): where components are killed and
-  // restarted, UDP costs a copy and is never poisoned.
-  const char* shm = std::getenv("DEVRE_SHM");
-  const bool no_shm = network == Network::kProcess || (network == Network::kLocal && shm != nullptr && std::string(shm) == "0");
-  if (no_shm) {
-    // Within one process (kProcess) Fast DDS delivers from writer to reader directly, and each
-    // participant would zero a segment nobody uses.
-    auto& transports = qos.transport().user_transports;
-    transports.erase(std::remove_if(transports.begin(), transports.end(),
-                                    [](const auto& t) {
-                                      return std::dynamic_pointer_cast<
-                                                 eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) != nullptr;
-                                    }),
-                     transports.end());
-  }
-  qos.name(name);
-  // Which host this participant is on, for `devre topics` (discovery carries it to every peer).
-  char host[256] = {};
-  if (::gethostname(host, sizeof host - 1) == 0) qos.properties().properties().emplace_back("devre.host", host, true);
-  if (network == Network::kLab) configure_lab_network(qos);
-  try {
-    security::apply(qos, name);
-  } catch (const std::runtime_error& e) {
-    throw BusError(e.what());
-  }
-  // One participant at a time per process: a lockstep run's components start their
-  // participants from 14 threads at once, and about one start in 700 crashed inside Fast DDS 2.9
-  // (like concurrent deletion, see ComponentHost's teardown). Creation is CPU-bound: serialised,
-  // the 14 participants of virtual_depth still start in about 0.2 s on 2 cores.
-  static std::mutex creation;
-  std::lock_guard<std::mutex> one_at_a_time(creation);
-  // The listener is for discovery, which no status mask gates. A mask with data_on_readers would
-  // route every sample to the listener's (empty) on_data_on_readers instead of the readers'
-  // on_data_available (DDS: the subscriber-level status takes precedence): nothing would arrive.
-  const int id = participant_ids::take(qos);
-  const std::uint64_t refused_before = security::refusals().count;
-  participant_ = factory->create_participant(static_cast<eprosima::fastdds::dds::DomainId_t>(domain_id), qos, listener,
-                                             eprosima::fastdds::dds::StatusMask::none());
   if (participant_ == nullptr) {
-    participant_ids::give(id);
-    const std::string why = security::error_since(refused_before);
-    throw BusError("cannot create DDS participant '" + name + "' on domain " + std::to_string(domain_id) +
-                   (why.empty() ? "" : " (identity " + security::identity_of(name) + " refused: " + why + ")"));
+    const char* profile = network == Network::kLab ? "devre.participant.lab" : "devre.participant.local";
+    eprosima::fastdds::dds::DomainParticipantQos qos;
+    if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+      throw BusError(std::string("participant profile ") + profile + " missing from the QoS profiles");
+    }
+    // DEVRE_SHM=0: no shared memory on this machine either, loopback UDP only. A process killed
+    // (-9) while it writes into a reader's shared-memory port can leave that port unusable to every
+    // writer, even to the reader's restarted successor that opens the same port (Fast DDS 2.9;
+    // eProsima/Fast-DDS#5469, seen in crash_restart_test): where components are killed and
+    // restarted, UDP costs a copy and is never poisoned.
+    const char* shm = std::getenv("DEVRE_SHM");
+    const bool no_shm = network == Network::kProcess || (network == Network::kLocal && shm != nullptr && std::string(shm) == "0");
+    if (no_shm) {
+      // Within one process (kProcess) Fast DDS delivers from writer to reader directly, and each
+      // participant would zero a segment nobody uses.
+      auto& transports = qos.transport().user_transports;
+      transports.erase(std::remove_if(transports.begin(), transports.end(),
+                                      [](const auto& t) {
+                                        return std::dynamic_pointer_cast<
+                                                   eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) != nullptr;
+                                      }),
+                       transports.end());
+    }
+    qos.name(name);
+    // Which host this participant is on, for `devre topics` (discovery carries it to every peer).
+    char host[256] = {};
+    if (::gethostname(host, sizeof host - 1) == 0) qos.properties().properties().emplace_back("devre.host", host, true);
+    if (network == Network::kLab) configure_lab_network(qos);
+    try {
+      security::apply(qos, name);
+    } catch (const std::runtime_error& e) {
+      throw BusError(e.what());
+    }
+    // One participant at a time per process: a lockstep run's components start their
+    // participants from 14 threads at once, and about one start in 700 crashed inside Fast DDS 2.9
+    // (like concurrent deletion, see ComponentHost's teardown). Creation is CPU-bound: serialised,
+    // the 14 participants of virtual_depth still start in about 0.2 s on 2 cores.
+    static std::mutex creation;
+    std::lock_guard<std::mutex> one_at_a_time(creation);
+    // The listener is for discovery, which no status mask gates. A mask with data_on_readers would
+    // route every sample to the listener's (empty) on_data_on_readers instead of the readers'
+    // on_data_available (DDS: the subscriber-level status takes precedence): nothing would arrive.
+    const int id = participant_ids::take(qos);
+    const std::uint64_t refused_before = security::refusals().count;
+    participant_ = factory->create_participant(static_cast<eprosima::fastdds::dds::DomainId_t>(domain_id), qos, listener,
+                                               eprosima::fastdds::dds::StatusMask::none());
+    if (participant_ == nullptr) {
+      participant_ids::give(id);
+      const std::string why = security::error_since(refused_before);
+      throw BusError("cannot create DDS participant '" + name + "' on domain " + std::to_string(domain_id) +
+                     (why.empty() ? "" : " (identity " + security::identity_of(name) + " refused: " + why + ")"));
+    }
+    participant_ids::bind(participant_, id);
   }
-  participant_ids::bind(participant_, id);
   publisher_ = participant_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
@@ -266,6 +343,10 @@ Participant::~Participant() {
   publisher_->get_datawriters(writers);
   for (auto* w : writers) delete_writer(publisher_, w);
   participant_->delete_contained_entities();
+  // Kept for the next of its name: with nothing of this one's left (its types too, so that the
+  // next may register a type raw where this one had it typed).
+  for (const auto& [type, raw] : type_raw_) participant_->unregister_type(type);
+  if (participant_pool::keep(pool_key_, participant_)) return;
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
   participant_ids::release(participant_);
 }
@@ -335,6 +416,10 @@ namespace {
 // about 15 us per reader (measured with `devre run --clock lockstep --profile`). So a lockstep
 // run that is all in one process keeps its volatile topics best effort; latched topics stay
 // reliable (their history reaches late joiners) and a run over several processes is reliable.
+// Such a run's writers keep the last sample only: every reader in the process has it by the
+// time write() returns, and a history kept whole grows by a sample each write, for nobody (a
+// transient-local writer never lets one go): 28 MB over virtual_depth's 160 s, and its ticks 15%
+// slower (bench_campaign.sh, docs/BENCHMARKS.md).
 template <typename Qos>
 void make_lockstep(Qos& q, bool in_process) {
   const bool latched = q.durability().kind != eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
@@ -342,6 +427,12 @@ void make_lockstep(Qos& q, bool in_process) {
                                                 : eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
   q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(5, 0);
   q.history().kind = eprosima::fastdds::dds::KEEP_ALL_HISTORY_QOS;
+  if constexpr (std::is_same_v<Qos, eprosima::fastdds::dds::DataWriterQos>) {
+    if (in_process) {
+      q.history().kind = eprosima::fastdds::dds::KEEP_LAST_HISTORY_QOS;
+      q.history().depth = 1;
+    }
+  }
   q.resource_limits().max_samples = 100000;
   q.resource_limits().max_samples_per_instance = 100000;
   q.resource_limits().allocated_samples = 4;

@@ -70,7 +70,7 @@ const Topic<system::FaultList, system::FaultListPubSubType> kFaults{
 const Topic<sensors::Leak, sensors::LeakPubSubType> kLeak{
     {"sensors/leak", "devre::sensors::Leak", qos::kSensor, "water-ingress detector inside the hull"}};
 const Topic<safety::SafetyStatus, safety::SafetyStatusPubSubType> kSafetyStatus{
-    {"safety/status", "devre::safety::SafetyStatus", qos::kLatched,
+    {"safety/status", "devre::safety::SafetyStatus", qos::kState,
      "the safety supervisor's level and the rules that tripped"}};
 const Topic<safety::SafetyRequest, safety::SafetyRequestPubSubType> kSafetyRequest{
     {"safety/request", "devre::safety::SafetyRequest", qos::kCommand, "the operator's reset of the safety supervisor"}};

@@ -64,7 +64,8 @@ void SafetyComponent::activate(Context& ctx) {
   std::vector<std::string> names;
   for (const auto& r : rules_) names.push_back(r.name + " (" + safety_core::to_string(r.level) + ")");
   spdlog::info("{}: watching {}", ctx.name(), names.empty() ? "nothing" : join(names));
-  publish(ctx);
+  // The first status goes out with the first step: safety/status is a state at the supervisor's
+  // rate (not latched), and a sample written now, before the readers have matched, could be lost.
 }
 
 void SafetyComponent::step(Context& ctx) {

@@ -155,6 +155,21 @@ struct WriterIdentity {
   std::string source_id;
 };
 
+// Participants kept for reuse. While enabled, a Participant made without a listener does not
+// delete its DDS participant when it goes: it deletes the participant's endpoints, topics and
+// types and keeps it, and the next Participant of the same name, domain, network and security
+// takes it, already discovered by the others kept beside it. Successive lockstep runs in one
+// process (`devre run --serve`, devre batch's workers) so skip creating, discovering and deleting
+// 15 participants each (docs/ARCHITECTURE.md, "Successive runs in one process"). Off by default:
+// a participant that goes is gone for its peers.
+namespace participant_pool {
+void enable();
+// Participants kept now (not in use).
+std::size_t kept();
+// Deletes every kept participant.
+void clear();
+}  // namespace participant_pool
+
 class Participant {
  public:
   // Creates a DDS participant named `name` on `domain_id`. Throws BusError.
@@ -283,6 +298,7 @@ class Participant {
   std::unique_ptr<Clock> own_clock_;
   const Clock* clock_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  std::string pool_key_;  // non-empty: kept for reuse when this Participant goes
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Topic*, std::less<>> topics_;
