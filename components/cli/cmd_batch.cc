@@ -27,6 +27,7 @@
 #include <tuple>
 
 #include "batch_slurm.h"
+#include "batch_workers.h"
 #include "campaign/campaign.h"
 #include "campaign/summary.h"
 #include "commands.h"
@@ -92,64 +93,6 @@ void check_run(const campaign::Campaign& c, const campaign::Run& run, std::size_
     }
     throw;
   }
-}
-
-// A worker: `devre run SCENARIO --serve --clock lockstep --domain D` in a process group of its
-// own (a terminal's Ctrl-C reaches the campaign alone, which stops its runs and keeps none of them
-// as a result; a run that got the signal itself would end early with exit 0 and be judged as if it
-// had run to its end). It runs each run directory written to its standard input in turn, keeping
-// its participants from run to run, and answers each with the run's exit code on a line.
-struct Worker {
-  pid_t pid = -1;
-  int to = -1;    // its standard input
-  int from = -1;  // its answers
-  std::string answer;
-  std::optional<std::uint64_t> run;  // the run under way
-  Clock::time_point started;
-};
-
-bool start_worker(Worker& w, const std::vector<std::string>& args) {
-  int in[2], out[2];
-  if (::pipe2(in, O_CLOEXEC) != 0) return false;
-  if (::pipe2(out, O_CLOEXEC) != 0) {
-    ::close(in[0]);
-    ::close(in[1]);
-    return false;
-  }
-  const pid_t pid = ::fork();
-  if (pid < 0) return false;
-  if (pid == 0) {
-    ::setpgid(0, 0);
-    ::dup2(in[0], 0);
-    ::dup2(out[1], 1);
-    // Its own words between runs (a run's go to its run.log) are nobody's: the parent's terminal
-    // shows the progress bar.
-    const int null = ::open("/dev/null", O_WRONLY);
-    if (null >= 0) ::dup2(null, 2);
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  ::close(in[0]);
-  ::close(out[1]);
-  w = Worker{};
-  w.pid = pid;
-  w.to = in[1];
-  w.from = out[0];
-  return true;
-}
-
-// Closes a worker's pipes and waits for it; its exit status as a run's exit code.
-int end_worker(Worker& w) {
-  if (w.to >= 0) ::close(w.to);
-  if (w.from >= 0) ::close(w.from);
-  int status = 0;
-  int code = 0;
-  if (w.pid > 0 && ::waitpid(w.pid, &status, 0) == w.pid) code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  w = Worker{};
-  return code;
 }
 
 std::string last_line(const fs::path& log) {
@@ -432,18 +375,13 @@ Action add_batch(CLI::App& app) {
         std::ofstream f(dir / "overrides.yaml");
         f << run.overrides.to_yaml(comment.str());
       }
-      if (w.pid < 0 && !start_worker(w, {exe, "run", scenario, "--serve", "--clock", "lockstep", "--domain",
-                                         std::to_string(o->domain + static_cast<int>(slot))})) {
-        std::cerr << "devre batch: cannot start a worker: " << std::strerror(errno) << '\n';
-        return false;
-      }
+      const std::vector<std::string> args{exe, "run", scenario, "--serve", "--clock", "lockstep", "--domain",
+                                          std::to_string(o->domain + static_cast<int>(slot))};
       const std::string line = dir.string() + "\n";
-      if (::write(w.to, line.data(), line.size()) != static_cast<ssize_t>(line.size())) {
-        // A worker that died between runs: its successor takes the run.
-        end_worker(w);
-        if (!start_worker(w, {exe, "run", scenario, "--serve", "--clock", "lockstep", "--domain",
-                              std::to_string(o->domain + static_cast<int>(slot))}) ||
-            ::write(w.to, line.data(), line.size()) != static_cast<ssize_t>(line.size())) {
+      auto send = [&] { return ::write(w.to, line.data(), line.size()) == static_cast<ssize_t>(line.size()); };
+      if (w.pid < 0 || !send()) {
+        end_worker(w);  // none yet, or one that died between runs: a new one takes the run
+        if (!start_worker(w, args) || !send()) {
           std::cerr << "devre batch: cannot start a worker: " << std::strerror(errno) << '\n';
           return false;
         }
@@ -512,23 +450,10 @@ Action add_batch(CLI::App& app) {
       for (std::size_t i = 0; i < fds.size(); ++i) {
         if (fds[i].revents == 0) continue;
         Worker& w = workers[of[i]];
-        char buf[64];
-        const ssize_t got = ::read(w.from, buf, sizeof buf);
+        const std::uint64_t k = *w.run;
         const double wall = std::chrono::duration<double>(Clock::now() - w.started).count();
-        if (got <= 0) {
-          // The worker died in the run (a crash, or a step that hung): the run failed with its exit
-          // status; the slot's next run starts a new worker.
-          const std::uint64_t k = *w.run;
-          finished.emplace_back(k, end_worker(w), wall);
-          continue;
-        }
-        w.answer.append(buf, static_cast<std::size_t>(got));
-        const auto nl = w.answer.find('\n');
-        if (nl == std::string::npos) continue;
-        const int code = std::atoi(w.answer.substr(0, nl).c_str());
-        w.answer.erase(0, nl + 1);
-        finished.emplace_back(*w.run, code, wall);
-        w.run.reset();
+        // A worker that died in its run is ended: the slot's next run starts a new one.
+        if (const auto code = read_answer(w)) finished.emplace_back(k, *code, wall);
       }
     }
     for (auto& w : workers) {

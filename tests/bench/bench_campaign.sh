@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Campaign throughput (issue: test campaigns): scenarios/campaigns/exp1_robustness.yaml (experiment 1
-# x RUNS, 160 s of scenario time each) with --jobs 1 and --jobs 2, in aggregate times real time,
+# x RUNS, 160 s of scenario time each; --jobs workers, each running its runs one after another on
+# the participants it keeps) with --jobs 1 and --jobs 2, in aggregate times real time,
 # against the baseline measured in the same run: one `devre run scenarios/virtual_depth.yaml
 # --clock lockstep` (median of REPS), split into what every run pays whatever its length (the same
 # command for 0.02 s of scenario time: process start, participants, discovery, matching, shutdown)
