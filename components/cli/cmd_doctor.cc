@@ -332,12 +332,8 @@ void check_data(Report& r) {
 // The keystore this machine's runs would use (--keystore, DEVRE_SECURITY_KEYSTORE, the scenario's):
 // its authorities, signatures and identities, and with a scenario whether each component is covered.
 void check_security(Report& r, const BusOptions& bus, const Scenario* scenario) {
-  std::string dir = bus.keystore;
+  const std::string dir = bus.resolve_keystore(scenario, "");
   if (dir.empty()) {
-    if (const char* env = std::getenv("DEVRE_SECURITY_KEYSTORE"); env != nullptr) dir = env;
-  }
-  if (dir.empty() && scenario != nullptr) dir = scenario->keystore().string();
-  if (dir.empty() || bus.security == "off") {
     r.add(Verdict::kInfo, "security", "off: no keystore (any participant on the domain may read and write)",
           "devre security init DIR; docs/SECURITY.md");
     return;

@@ -54,6 +54,9 @@ struct BusOptions {
   void add_to(CLI::App& sub);
   int resolve_domain(const Scenario* scenario) const;
   Network resolve_network(const Scenario* scenario) const;
+  // The keystore named for this process ("" when none or --security off): --keystore, else
+  // DEVRE_SECURITY_KEYSTORE, else the site's security.keystore, else the scenario's.
+  std::string resolve_keystore(const Scenario* scenario, const std::string& site) const;
   // Sets this process's DDS-Security (devre/runtime/security.h) before any participant exists:
   // `tool_identity` is what a tool authenticates as without --identity ("" for a host of
   // components, whose participants are each their component). False after saying why on stderr.

@@ -27,17 +27,19 @@ void BusOptions::add_to(CLI::App& sub) {
   sub.add_option("--identity", identity, "the keystore identity to authenticate as (default: the command's own)");
 }
 
+std::string BusOptions::resolve_keystore(const Scenario* scenario, const std::string& site) const {
+  if (security == "off") return "";
+  if (!keystore.empty()) return keystore;
+  if (const char* env = std::getenv("DEVRE_SECURITY_KEYSTORE"); env != nullptr && *env != '\0') return env;
+  if (scenario == nullptr) return "";
+  const Site* s = site.empty() ? nullptr : scenario->site(site);
+  return s != nullptr && !s->keystore.empty() ? s->keystore.string() : scenario->keystore().string();
+}
+
 bool BusOptions::apply_security(const Scenario* scenario, const std::string& site, const std::string& tool_identity) const {
   security::Settings settings;
   if (security != "off") {
-    settings.keystore = keystore;
-    if (settings.keystore.empty()) {
-      if (const char* env = std::getenv("DEVRE_SECURITY_KEYSTORE"); env != nullptr) settings.keystore = env;
-    }
-    if (settings.keystore.empty() && scenario != nullptr) {
-      const Site* s = site.empty() ? nullptr : scenario->site(site);
-      settings.keystore = s != nullptr && !s->keystore.empty() ? s->keystore.string() : scenario->keystore().string();
-    }
+    settings.keystore = resolve_keystore(scenario, site);
     if (security == "enforce" && settings.keystore.empty()) {
       std::cerr << "devre: --security enforce: no keystore (give --keystore DIR, DEVRE_SECURITY_KEYSTORE or the "
                    "scenario's security: {keystore: DIR})\n";
