@@ -21,6 +21,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -31,6 +32,7 @@
 #include <vector>
 
 #include "devre/runtime/topics.h"
+#include "security/keystore.h"
 #include "eventually.h"
 #include "process.h"
 
@@ -242,6 +244,29 @@ TEST_F(Security, AnIdentityWithoutThePermissionIsRefusedAndSaysSo) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("identity observer refused"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(kThrusters), std::string::npos) << r.err;
+}
+
+TEST_F(Security, AnExpiredIdentityIsRefusedAndCheckSaysSo) {
+  // A copy of the keystore whose observer has a certificate that ends now (valid from an hour
+  // ago: the skew the keystore allows). Waiting for it to pass is wall time by nature.
+  const fs::path dir = root() / "expired";
+  fs::remove_all(dir);
+  fs::copy(stale(), dir, fs::copy_options::recursive);
+  security::Keystore keys(dir);
+  const auto grants = security::tool_grants();
+  const auto observer = std::find_if(grants.begin(), grants.end(), [](const auto& g) { return g.name == "observer"; });
+  ASSERT_NE(observer, grants.end());
+  ASSERT_EQ(keys.add(*observer, 0), security::Keystore::Added::kRenewed);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  auto r = devre({"security", "check", dir.string()});
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("observer: certificate has expired"))) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("operator: [0-9]+ days left"))) << r.out;
+  r = devre(on_domain({"echo", kApplied, "-n", "1", "--timeout", "5", "--keystore", dir.string(), "--identity", "observer"}),
+            std::chrono::seconds(30));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("identity observer refused"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("expired"), std::string::npos) << r.err;
 }
 
 TEST_F(Security, ARevokedIdentityIsRefused) {

@@ -227,10 +227,18 @@ std::string iso8601(const ASN1_TIME* t) {
   return buf;
 }
 
-int days_left(const ASN1_TIME* t) {
+// How long until `t` [s] (negative: past).
+long seconds_left(const ASN1_TIME* t) {
   int days = 0, seconds = 0;
   ASN1_TIME_diff(&days, &seconds, nullptr, t);
-  return days;
+  return static_cast<long>(days) * 86400L + seconds;
+}
+
+// "12 days left", "5 hours left" (a certificate's last day is not its expiry), "expired".
+std::string time_left(long seconds) {
+  if (seconds <= 0) return "expired";
+  if (seconds >= 86400) return std::to_string(seconds / 86400) + " days left";
+  return std::to_string(std::max(1L, seconds / 3600)) + " hours left";
 }
 
 
@@ -439,8 +447,8 @@ std::vector<Keystore::Finding> Keystore::check(const std::vector<Grant>& expecte
   Cert perm_ca = read_cert(layout_.permissions_ca());
   Crl crl = read_crl(layout_.crl());
   for (const auto& [label, c] : {std::pair<const char*, X509*>{"identity CA", ca.get()}, {"permissions CA", perm_ca.get()}}) {
-    const int left = days_left(X509_get0_notAfter(c));
-    out.push_back({left > 0, std::string(label) + ": " + (left > 0 ? std::to_string(left) + " days left" : "expired")});
+    const long left = seconds_left(X509_get0_notAfter(c));
+    out.push_back({left > 0, std::string(label) + ": " + time_left(left)});
   }
   {
     Key ca_pub(X509_get_pubkey(ca.get()));
@@ -466,7 +474,7 @@ std::vector<Keystore::Finding> Keystore::check(const std::vector<Grant>& expecte
       continue;
     }
     const std::string chain_why = chain ? "" : X509_verify_cert_error_string(X509_STORE_CTX_get_error(ctx.get()));
-    const int left = days_left(X509_get0_notAfter(cert.get()));
+    const long left = seconds_left(X509_get0_notAfter(cert.get()));
     std::string perm_why = fs::exists(layout_.permissions(name)) ? smime_verify(read_text(layout_.permissions(name)), perm_ca.get())
                                                                  : "permissions.p7s missing";
     const bool ok = chain && perm_why.empty();
@@ -474,7 +482,7 @@ std::vector<Keystore::Finding> Keystore::check(const std::vector<Grant>& expecte
     if (!chain) {
       text += chain_why;
     } else {
-      text += std::to_string(left) + " days left";
+      text += time_left(left);
     }
     text += perm_why.empty() ? ", permissions signed" : ", permissions: " + perm_why;
     out.push_back({ok, text});
