@@ -37,7 +37,8 @@ add_library(devre_runtime STATIC
   src/sources.cc
   src/topics.cc
   src/validate.cc)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # the keystore's identities named by their GUID (security.cc)
 target_include_directories(devre_runtime PUBLIC include)
 target_link_libraries(devre_runtime
   PUBLIC devre_config devre_scenario devre_behaviors devre_introspect devre_idl yaml-cpp nlohmann_json::nlohmann_json fastrtps fastcdr Threads::Threads
-  PRIVATE devre_embedded spdlog::spdlog devre_warnings)
+  PRIVATE devre_embedded spdlog::spdlog OpenSSL::Crypto devre_warnings)

@@ -296,7 +296,10 @@ TEST_F(Security, ARevokedIdentityIsRefused) {
       },
       std::chrono::seconds(90)))
       << health;
-  EXPECT_NE(run.process().err().find("devre: security:"), std::string::npos) << run.process().err();
+  // Whom (the identity its secured GUID names) and why.
+  const std::regex whom(R"(refused identity operator \(participant [0-9a-f]{2}(\.[0-9a-f]{2}){11}\): [^\n"]*revoked)");
+  EXPECT_TRUE(std::regex_search(health, whom)) << health;
+  EXPECT_TRUE(std::regex_search(run.process().err(), whom)) << run.process().err();
 }
 
 // The UDP payloads on the loopback interface to the ports of one DDS domain (RTPS: 7400 + 250 x

@@ -148,7 +148,9 @@ Participant::Participant(int domain_id, const std::string& name, Network network
     // on_data_available (DDS: the subscriber-level status takes precedence): nothing would arrive.
     const int id = participant_ids::take(qos);
     const std::uint64_t refused_before = security::refusals().count;
-    participant_ = factory->create_participant(static_cast<eprosima::fastdds::dds::DomainId_t>(domain_id), qos, listener,
+    // Secured, a participant without a listener of its own says whom it refused (security.h).
+    auto* used = listener != nullptr || !security::settings().on() ? listener : security::refusal_listener();
+    participant_ = factory->create_participant(static_cast<eprosima::fastdds::dds::DomainId_t>(domain_id), qos, used,
                                                eprosima::fastdds::dds::StatusMask::none());
     if (participant_ == nullptr) {
       participant_ids::give(id);

@@ -1,15 +1,24 @@
 #include "devre/runtime/security.h"
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/log/Log.hpp>
+#include <openssl/evp.h>
+#include <openssl/pem.h>
+#include <openssl/x509.h>
 
 #include <cstdio>
+#include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <stdexcept>
+
 
 namespace devre::security {
 namespace {
@@ -156,6 +165,82 @@ void apply(eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string&
   props.emplace_back(access + "governance", file_uri(layout.governance()));
   props.emplace_back(access + "permissions", file_uri(layout.permissions(who)));
   props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+namespace {
+
+using Prefix = std::array<std::uint8_t, 12>;
+
+// The first six bytes of the GUID prefix DDS-Security gives a participant of this certificate
+// (DDS-Security 1.1, 9.3.3: 0x80 | the first 47 bits of SHA-256(subject name)).
+std::optional<std::array<std::uint8_t, 6>> identity_tag(const std::filesystem::path& cert_pem) {
+  std::FILE* f = std::fopen(cert_pem.c_str(), "r");
+  if (f == nullptr) return std::nullopt;
+  X509* cert = PEM_read_X509(f, nullptr, nullptr, nullptr);
+  std::fclose(f);
+  if (cert == nullptr) return std::nullopt;
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  const bool ok = X509_NAME_digest(X509_get_subject_name(cert), EVP_sha256(), md, &length) == 1 && length >= 6;
+  X509_free(cert);
+  if (!ok) return std::nullopt;
+  std::array<std::uint8_t, 6> tag{};
+  tag[0] = static_cast<std::uint8_t>(0x80 | (md[0] >> 1));
+  for (std::size_t i = 1; i < tag.size(); ++i) tag[i] = static_cast<std::uint8_t>((md[i - 1] << 7) | (md[i] >> 1));
+  return tag;
+}
+
+// The keystore's identities by their tag, read once per keystore.
+std::string identity_named_by(const Prefix& prefix, const std::string& keystore) {
+  static std::mutex mutex;
+  static std::string read_from;
+  static std::map<std::array<std::uint8_t, 6>, std::string> names;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (read_from != keystore) {
+    names.clear();
+    read_from = keystore;
+    std::error_code ec;
+    for (const auto& d : std::filesystem::directory_iterator(Layout{keystore}.identities(), ec)) {
+      if (const auto tag = identity_tag(d.path() / "cert.pem")) names[*tag] = d.path().filename().string();
+    }
+  }
+  std::array<std::uint8_t, 6> tag{};
+  std::copy(prefix.begin(), prefix.begin() + 6, tag.begin());
+  const auto it = names.find(tag);
+  return it == names.end() ? "" : it->second;
+}
+
+}  // namespace
+
+std::string describe_participant(const Prefix& v) {
+  std::ostringstream guid;
+  for (std::size_t i = 0; i < v.size(); ++i) guid << (i ? "." : "") << std::hex << std::setw(2) << std::setfill('0') << int(v[i]);
+  const std::string keystore = settings().keystore;
+  const std::string name = identity_named_by(v, keystore);
+  return (name.empty() ? "an identity not in keystore " + keystore : "identity " + name) + " (participant " + guid.str() + ")";
+}
+
+namespace {
+
+class AuthenticationListener final : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
+    std::array<std::uint8_t, 12> prefix{};
+    std::copy(std::begin(info.guid.guidPrefix.value), std::end(info.guid.guidPrefix.value), prefix.begin());
+    // The reason was logged just before, by the plugin that refused it.
+    Log::Flush();
+    const std::string why = RefusalLog::instance().get().last;
+    RefusalLog::instance().add("refused " + describe_participant(prefix) + (why.empty() ? "" : ": " + why));
+  }
+};
+
+}  // namespace
+
+eprosima::fastdds::dds::DomainParticipantListener* refusal_listener() {
+  static AuthenticationListener listener;
+  return &listener;
 }
 
 Refusals refusals() { return RefusalLog::instance().get(); }

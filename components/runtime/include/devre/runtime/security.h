@@ -13,12 +13,14 @@
 // per distinct line, and counted; the host reports the count and the last one in every
 // component's system/health.
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 
 namespace eprosima::fastdds::dds {
 class DomainParticipantQos;
+class DomainParticipantListener;
 }
 
 namespace devre::security {
@@ -79,5 +81,15 @@ Refusals refusals();
 // The latest security error since refusals().count was `count`, after the log has been flushed
 // (why a participant could not be created), or "" when there is none.
 std::string error_since(std::uint64_t count);
+
+// The listener a participant without one of its own is created with while security is on (bus.cc):
+// a remote participant that fails its handshake with one of this process's is a refusal that names
+// it (Fast DDS's log of the reason names nobody): "refused identity operator (participant
+// f9.d2...): Invalidation error of certificate (certificate revoked)".
+eprosima::fastdds::dds::DomainParticipantListener* refusal_listener();
+// Who a secured participant's GUID prefix is: DDS-Security makes its first 47 bits of the SHA-256
+// of its certificate's subject name, so an identity of the keystore in force is named ("identity
+// operator (participant f9.d2...)"); another is "an identity not in keystore DIR (participant ...)".
+std::string describe_participant(const std::array<std::uint8_t, 12>& prefix);
 
 }  // namespace devre::security
