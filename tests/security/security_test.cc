@@ -224,6 +224,10 @@ TEST_F(Security, WithoutACertificateNothingIsSeenAndNothingMoves) {
     auto seen = applied(keys, 40);  // two seconds of the propellers while the intruder commands
     EXPECT_EQ(seen.size(), 40u);
     EXPECT_TRUE(all_still(seen)) << seen.front();
+    // The run says whom it ignores: the intruder's process, by the id its GUID carries.
+    const std::string said = "refused a participant without a certificate (process " + std::to_string(intruder.pid()) + ",";
+    EXPECT_TRUE(test::eventually([&] { return run.process().err().find(said) != std::string::npos; }, std::chrono::seconds(20)))
+        << run.process().err();
     intruder.signal(SIGINT);
     intruder.wait(std::chrono::seconds(10));
   }

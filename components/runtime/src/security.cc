@@ -215,6 +215,12 @@ std::string identity_named_by(const Prefix& prefix, const std::string& keystore)
 std::string describe_participant(const Prefix& v) {
   std::ostringstream guid;
   for (std::size_t i = 0; i < v.size(); ++i) guid << (i ? "." : "") << std::hex << std::setw(2) << std::setfill('0') << int(v[i]);
+  if ((v[0] & 0x80) == 0) {
+    // Not a secured participant's GUID: one without a certificate. Fast DDS's prefixes (and
+    // participant_ids.cc's) carry the process id in bytes 4 to 7.
+    const std::uint32_t pid = v[4] | (v[5] << 8) | (v[6] << 16) | (static_cast<std::uint32_t>(v[7]) << 24);
+    return "a participant without a certificate (process " + std::to_string(pid) + ", participant " + guid.str() + ")";
+  }
   const std::string keystore = settings().keystore;
   const std::string name = identity_named_by(v, keystore);
   return (name.empty() ? "an identity not in keystore " + keystore : "identity " + name) + " (participant " + guid.str() + ")";
@@ -229,11 +235,24 @@ class AuthenticationListener final : public eprosima::fastdds::dds::DomainPartic
     if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
     std::array<std::uint8_t, 12> prefix{};
     std::copy(std::begin(info.guid.guidPrefix.value), std::end(info.guid.guidPrefix.value), prefix.begin());
-    // The reason was logged just before, by the plugin that refused it.
-    Log::Flush();
-    const std::string why = RefusalLog::instance().get().last;
+    std::string why;
+    if ((prefix[0] & 0x80) == 0) {
+      why = "the governance admits no unauthenticated participant";
+    } else {
+      // The reason, when there is one, was logged just before by the plugin that refused it.
+      Log::Flush();
+      const Refusals now = RefusalLog::instance().get();
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (now.count > seen_) why = now.last;
+    }
     RefusalLog::instance().add("refused " + describe_participant(prefix) + (why.empty() ? "" : ": " + why));
+    std::lock_guard<std::mutex> lock(mutex_);
+    seen_ = RefusalLog::instance().get().count;
   }
+
+ private:
+  std::mutex mutex_;
+  std::uint64_t seen_ = 0;  // refusals counted when the last handshake failure was said
 };
 
 }  // namespace

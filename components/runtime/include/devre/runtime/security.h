@@ -89,7 +89,8 @@ std::string error_since(std::uint64_t count);
 eprosima::fastdds::dds::DomainParticipantListener* refusal_listener();
 // Who a secured participant's GUID prefix is: DDS-Security makes its first 47 bits of the SHA-256
 // of its certificate's subject name, so an identity of the keystore in force is named ("identity
-// operator (participant f9.d2...)"); another is "an identity not in keystore DIR (participant ...)".
+// operator (participant f9.d2...)"); another is "an identity not in keystore DIR (participant ...)";
+// a GUID that is not a secured one is "a participant without a certificate (process N, ...)".
 std::string describe_participant(const std::array<std::uint8_t, 12>& prefix);
 
 }  // namespace devre::security
