@@ -33,12 +33,18 @@ Action add_security(CLI::App& app) {
     std::string name;
     int days = 365;        // an identity's certificate
     int authority_days = 3650;
+    std::string protect = "encrypt";
   };
   auto o = std::make_shared<Options>();
   CLI::App* init = app.add_subcommand("init", "make a keystore: the identity and permissions authorities, the governance");
   init->add_option("dir", o->dir, "the keystore's directory (made; must not hold a keystore)")->required();
   init->add_option("--days", o->authority_days, "how long the authorities are valid [days]")
       ->check(CLI::Range(1, 36500))
+      ->capture_default_str();
+  init->add_option("--protect", o->protect,
+                   "the topics' samples: encrypt (every topic's) or sign (the commands' and the safety topics' "
+                   "encrypted, the others' signed: docs/SECURITY.md)")
+      ->check(CLI::IsMember({"encrypt", "sign"}))
       ->capture_default_str();
 
   CLI::App* add = app.add_subcommand(
@@ -66,7 +72,7 @@ Action add_security(CLI::App& app) {
   return [o, init, add, revoke, check]() -> int {
     try {
       if (init->parsed()) {
-        Keystore::init(o->dir, o->authority_days);
+        Keystore::init(o->dir, o->authority_days, o->protect == "sign" ? security::Protection::kSign : security::Protection::kEncrypt);
         std::cout << "keystore " << o->dir << ": identity and permissions authorities made, governance signed\n"
                   << "next: devre security add " << o->dir << " --scenario SCENARIO\n";
         return 0;

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# What DDS-Security costs (issue: security), secured against plain in the same run, alternating
-# REPS times so that both see the same machine: medians of
+# What DDS-Security costs (issue: security), secured (every topic encrypted) and signed (devre
+# security init --protect sign: the commands and safety topics encrypted, the others signed)
+# against plain in the same run, alternating REPS times so that all see the same machine: medians of
 #   discovery  experiment 2 (scenarios/virtual_dock.yaml, 15 participants in one process) in
 #              lockstep: from "starting N components" to "site(s) matched; clock starts" [s]
 #   lockstep   experiment 1 over three processes (scenarios/lab_depth.yaml, three `devre node`):
@@ -21,18 +22,28 @@ DOMAIN=${DEVRE_BENCH_DOMAIN:-202}
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
 cd "$OUT"
-KEYS="$OUT/keys"
+KEYS="$OUT/keys"            # devre security init: every topic encrypted
+SIGNED="$OUT/signed-keys"   # --protect sign: the commands and safety topics encrypted, the others signed
 "$DEVRE" security init "$KEYS" >/dev/null
-for s in scenarios/virtual_dock.yaml scenarios/lab_depth.yaml tests/bench/latency_chain.yaml; do
-  "$DEVRE" security add "$KEYS" --scenario "$ROOT/$s" >/dev/null
+"$DEVRE" security init "$SIGNED" --protect sign >/dev/null
+for k in "$KEYS" "$SIGNED"; do
+  for s in scenarios/virtual_dock.yaml scenarios/lab_depth.yaml tests/bench/latency_chain.yaml; do
+    "$DEVRE" security add "$k" --scenario "$ROOT/$s" >/dev/null
+  done
 done
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
 now() { date +%s.%N; }
 secs() { date -d "$1" +%s.%N; }  # "HH:MM:SS.mmm" today -> seconds
 
-# $1: plain|secured -> the options of devre for it
-mode() { if [ "$1" = secured ]; then echo "--keystore $KEYS"; else echo "--security off"; fi; }
+# $1: plain|secured|signed -> the options of devre for it
+mode() {
+  case "$1" in
+    secured) echo "--keystore $KEYS" ;;
+    signed) echo "--keystore $SIGNED" ;;
+    *) echo "--security off" ;;
+  esac
+}
 
 discovery() {  # $1 = mode
   # shellcheck disable=SC2046
@@ -61,6 +72,7 @@ three_sites() {  # $1 = mode -> "whole_s tick_s"
 latency() {  # $1 = mode -> "p50 p99" [us] of DEVRE's chain in one process
   local extra=()
   [ "$1" = secured ] && extra=(--keystore "$KEYS")
+  [ "$1" = signed ] && extra=(--keystore "$SIGNED")
   "$LATENCY" "${extra[@]}" --samples 2000 --benchmark_filter='one_process/step_data' \
     --benchmark_out="$OUT/latency.json" --benchmark_out_format=json >"$OUT/latency.log" 2>&1 ||
     { cat "$OUT/latency.log" >&2; exit 1; }
@@ -69,16 +81,16 @@ latency() {  # $1 = mode -> "p50 p99" [us] of DEVRE's chain in one process
 }
 
 echo "bench_security: $REPS alternating runs each, $(nproc) cores, load $(cut -d' ' -f1 /proc/loadavg)"
-for m in plain secured; do : >"$OUT/disc.$m"; : >"$OUT/lock.$m"; : >"$OUT/lat.$m"; done
+for m in plain secured signed; do : >"$OUT/disc.$m"; : >"$OUT/lock.$m"; : >"$OUT/lat.$m"; done
 for i in $(seq "$REPS"); do
-  for m in plain secured; do
+  for m in plain secured signed; do
     discovery "$m" >>"$OUT/disc.$m"
     three_sites "$m" >>"$OUT/lock.$m"
     [ -x "$LATENCY" ] && latency "$m" >>"$OUT/lat.$m"
   done
   echo "  round $i of $REPS done" >&2
 done
-for m in plain secured; do
+for m in plain secured signed; do
   d=$(median <"$OUT/disc.$m")
   whole=$(cut -d' ' -f1 "$OUT/lock.$m" | median)
   ticks=$(cut -d' ' -f2 "$OUT/lock.$m" | median)

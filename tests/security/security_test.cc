@@ -153,6 +153,30 @@ TEST_F(Security, ExperimentOneSecuredIsByteIdenticalToPlain) {
   ASSERT_GT(plain.size(), 20000u);
   const std::string secured = experiment1({"--keystore", keys().string()}, "security: enforced with keystore");
   EXPECT_EQ(secured, plain);
+  // The other governance: the commands and safety topics encrypted, the others signed.
+  const fs::path signed_keys = root() / "signed";
+  fs::remove_all(signed_keys);
+  auto r = devre({"security", "init", signed_keys.string(), "--protect", "sign"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = devre({"security", "add", signed_keys.string(), "--scenario", kSource + "/scenarios/virtual_depth.yaml"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string governance = slurp(signed_keys / "public/governance.xml");
+  auto rule_of = [&](const std::string& topic) {
+    const auto at = governance.find("<topic_expression>" + topic + "</topic_expression>");
+    if (at == std::string::npos) return std::string("none");
+    const auto meta = governance.find("<metadata_protection_kind>", at), data = governance.find("<data_protection_kind>", at);
+    auto value = [&](std::size_t from) {
+      const auto open = governance.find('>', from) + 1;
+      return governance.substr(open, governance.find('<', open) - open);
+    };
+    return value(meta) + "/" + value(data);
+  };
+  EXPECT_EQ(rule_of(kThrusters), "ENCRYPT/ENCRYPT");
+  EXPECT_EQ(rule_of(name(topics::kSafetyStatus)), "ENCRYPT/ENCRYPT");
+  EXPECT_EQ(rule_of("*"), "SIGN/NONE");
+  EXPECT_LT(governance.find(kThrusters), governance.find("<topic_expression>*<")) << "the first rule that matches is a topic's";
+  EXPECT_EQ(devre({"security", "check", signed_keys.string()}).exit_code, 0);
+  EXPECT_EQ(experiment1({"--keystore", signed_keys.string()}, "security: enforced with keystore"), plain);
 }
 
 // thruster_test running secured in real time on the test's domain.

@@ -34,9 +34,14 @@ std::vector<Grant> grants_for(const Scenario& scenario, const ComponentRegistry&
 // The tools' identities alone.
 std::vector<Grant> tool_grants();
 
+// How the governance protects the topics' samples: every topic's data and metadata encrypted, or
+// the commands' and the safety topics' encrypted and every other topic's signed (each submessage
+// authenticated by its MAC, the sample readable on the wire). docs/BENCHMARKS.md ("Security")
+// measures the two.
+enum class Protection { kEncrypt, kSign };
 // The governance document: every participant authenticated, discovery and liveliness encrypted,
-// every topic's data encrypted, reading and writing under access control.
-std::string governance_xml();
+// reading and writing under access control, the samples as `protection` says.
+std::string governance_xml(Protection protection = Protection::kEncrypt);
 // The permissions document of one identity, valid over [not_before, not_after] (ISO 8601 UTC).
 std::string permissions_xml(const Grant& grant, const std::string& not_before, const std::string& not_after);
 
@@ -44,7 +49,7 @@ class Keystore {
  public:
   // Creates the authorities, the governance and an empty revocation list in `dir` (which must not
   // hold a keystore yet), valid for `days`.
-  static void init(const std::filesystem::path& dir, int days);
+  static void init(const std::filesystem::path& dir, int days, Protection protection = Protection::kEncrypt);
   // Opens an existing keystore; throws KeystoreError naming what is missing.
   explicit Keystore(std::filesystem::path dir);
 

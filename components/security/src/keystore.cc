@@ -286,7 +286,34 @@ std::vector<Grant> grants_for(const Scenario& scenario, const ComponentRegistry&
   return out;
 }
 
-std::string governance_xml() {
+std::string governance_xml(Protection protection) {
+  auto rule = [](const std::string& expression, const char* kind, const char* meta) {
+    return "        <topic_rule>\n"
+           "          <topic_expression>" + xml_escape(expression) + "</topic_expression>\n"
+           "          <enable_discovery_protection>true</enable_discovery_protection>\n"
+           "          <enable_liveliness_protection>true</enable_liveliness_protection>\n"
+           "          <enable_read_access_control>true</enable_read_access_control>\n"
+           "          <enable_write_access_control>true</enable_write_access_control>\n"
+           "          <metadata_protection_kind>" + std::string(meta) + "</metadata_protection_kind>\n"
+           "          <data_protection_kind>" + std::string(kind) + "</data_protection_kind>\n"
+           "        </topic_rule>\n";
+  };
+  std::string rules;
+  if (protection == Protection::kSign) {
+    // The first rule that matches a topic is its rule: the commands and the safety topics first.
+    for (const auto& t : topics::all()) {
+      if (t.profile == qos::kCommand || t.profile == qos::kSafety || std::string(t.name).rfind("safety/", 0) == 0) {
+        rules += rule(std::string(t.name), "ENCRYPT", "ENCRYPT");
+      }
+    }
+    // Signed: the submessage (header and serialized sample) authenticated by its MAC, the sample in
+    // clear. Not data_protection_kind SIGN: with it Fast DDS 2.9 never delivered a transient-local
+    // sample written before its reader matched (system/faults at the start of virtual_depth: the
+    // lockstep run stopped at its first tick, every run of four).
+    rules += rule("*", "NONE", "SIGN");
+  } else {
+    rules = rule("*", "ENCRYPT", "ENCRYPT");
+  }
   std::ostringstream x;
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
        "<!-- DEVRE's governance (devre security init): written by the tool, signed by the permissions CA. -->\n"
@@ -301,16 +328,8 @@ std::string governance_xml() {
        "      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>\n"
        "      <rtps_protection_kind>NONE</rtps_protection_kind>\n"
        "      <topic_access_rules>\n"
-       "        <topic_rule>\n"
-       "          <topic_expression>*</topic_expression>\n"
-       "          <enable_discovery_protection>true</enable_discovery_protection>\n"
-       "          <enable_liveliness_protection>true</enable_liveliness_protection>\n"
-       "          <enable_read_access_control>true</enable_read_access_control>\n"
-       "          <enable_write_access_control>true</enable_write_access_control>\n"
-       "          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>\n"
-       "          <data_protection_kind>ENCRYPT</data_protection_kind>\n"
-       "        </topic_rule>\n"
-       "      </topic_access_rules>\n"
+    << rules
+    << "      </topic_access_rules>\n"
        "    </domain_rule>\n"
        "  </domain_access_rules>\n"
        "</dds>\n";
@@ -349,7 +368,7 @@ std::string permissions_xml(const Grant& grant, const std::string& not_before, c
   return x.str();
 }
 
-void Keystore::init(const fs::path& dir, int days) {
+void Keystore::init(const fs::path& dir, int days, Protection protection) {
   const Layout layout{dir};
   if (fs::exists(layout.identity_ca()) || fs::exists(layout.identity_ca_key())) {
     throw KeystoreError(dir.string() + " already holds a keystore (" + layout.identity_ca().string() + ")");
@@ -364,7 +383,7 @@ void Keystore::init(const fs::path& dir, int days) {
   write_text(layout.permissions_ca_key(), key_pem(permissions_key.get()), true);
   write_text(layout.identity_ca(), cert_pem(identity_ca.get()));
   write_text(layout.permissions_ca(), cert_pem(permissions_ca.get()));
-  const std::string governance = governance_xml();
+  const std::string governance = governance_xml(protection);
   write_text(layout.governance_xml(), governance);
   write_text(layout.governance(), smime_sign(governance, permissions_ca.get(), permissions_key.get()));
   Crl crl = make_crl(identity_ca.get(), identity_key.get(), nullptr, nullptr);
