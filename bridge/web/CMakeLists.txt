@@ -3,7 +3,7 @@
 #        Boost.Beast (server.h), no DDS;
 # node/: the `console` component: every topic to the clients, the clients' commands to the bus;
 # console/: the page it serves (JavaScript, npm packages; bundled by esbuild into the build tree).
-add_library(devre_web_core STATIC core/protocol.cc core/server.cc)
+add_library(devre_web_core STATIC core/protocol.cc core/server.cc core/http_text.cc)
 # GCC 12 flags a null dereference inside Asio's scheduler once it is inlined (not in our code).
 set_source_files_properties(core/server.cc PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
 target_include_directories(devre_web_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
