@@ -5,10 +5,8 @@
 // criteria's topics is judged here and its result.json written; the summary is made from the
 // results.
 
-#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -396,13 +394,20 @@ Action add_batch(CLI::App& app) {
     auto busy = [&] {
       return std::count_if(workers.begin(), workers.end(), [](const Worker& w) { return w.run.has_value(); });
     };
+    // Every worker ended: told to stop its run first (`interrupt`), else idle and told by its
+    // standard input's end.
+    auto end_workers = [&](bool interrupt) {
+      for (auto& w : workers) {
+        if (interrupt && w.pid > 0) ::kill(w.pid, SIGTERM);
+      }
+      for (auto& w : workers) {
+        if (w.pid > 0) end_worker(w);
+      }
+    };
     for (;;) {
       for (std::size_t slot = 0; !stopped && slot < workers.size() && next < todo.size(); ++slot) {
         if (!workers[slot].run && !dispatch(slot)) {
-          for (auto& w : workers) {
-            if (w.pid > 0) ::kill(w.pid, SIGTERM);
-            end_worker(w);
-          }
+          end_workers(true);
           return 1;
         }
       }
@@ -437,13 +442,7 @@ Action add_batch(CLI::App& app) {
           if (tty) std::cerr << '\n';
           std::cerr << "devre batch: signal " << sig << ": stopping the " << busy()
                     << " runs under way; the finished ones are kept\n";
-          for (auto& w : workers) {
-            if (w.pid > 0) ::kill(w.pid, SIGTERM);
-          }
-          // An interrupted run is no result.
-          for (auto& w : workers) {
-            if (w.pid > 0) end_worker(w);
-          }
+          end_workers(true);  // an interrupted run is no result
         }
         continue;
       }
@@ -456,9 +455,7 @@ Action add_batch(CLI::App& app) {
         if (const auto code = read_answer(w)) finished.emplace_back(k, *code, wall);
       }
     }
-    for (auto& w : workers) {
-      if (w.pid > 0) end_worker(w);
-    }
+    end_workers(false);
     if (tty) std::cerr << '\n';
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
     std::cerr << "devre batch: " << done << " runs, " << std::fixed << std::setprecision(1) << scenario_total

@@ -7,6 +7,7 @@
 #include <openssl/pem.h>
 #include <openssl/x509.h>
 
+#include <array>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -18,7 +19,6 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
-
 
 namespace devre::security {
 namespace {
@@ -210,14 +210,18 @@ std::string identity_named_by(const Prefix& prefix, const std::string& keystore)
   return it == names.end() ? "" : it->second;
 }
 
-}  // namespace
+// A GUID prefix DDS-Security made from a certificate (its top bit set), not a plain one.
+bool secured(const Prefix& prefix) { return (prefix[0] & 0x80) != 0; }
 
+// Who a refused participant is: a secured GUID's first 47 bits are the SHA-256 of its
+// certificate's subject name, so an identity of the keystore in force is named ("identity operator
+// (participant f9.d2...)"), another is "an identity not in keystore DIR"; a plain GUID is a
+// participant without a certificate, named by the process id Fast DDS's prefixes (and
+// participant_ids.cc's) carry in bytes 4 to 7.
 std::string describe_participant(const Prefix& v) {
   std::ostringstream guid;
   for (std::size_t i = 0; i < v.size(); ++i) guid << (i ? "." : "") << std::hex << std::setw(2) << std::setfill('0') << int(v[i]);
-  if ((v[0] & 0x80) == 0) {
-    // Not a secured participant's GUID: one without a certificate. Fast DDS's prefixes (and
-    // participant_ids.cc's) carry the process id in bytes 4 to 7.
+  if (!secured(v)) {
     const std::uint32_t pid = v[4] | (v[5] << 8) | (v[6] << 16) | (static_cast<std::uint32_t>(v[7]) << 24);
     return "a participant without a certificate (process " + std::to_string(pid) + ", participant " + guid.str() + ")";
   }
@@ -226,17 +230,15 @@ std::string describe_participant(const Prefix& v) {
   return (name.empty() ? "an identity not in keystore " + keystore : "identity " + name) + " (participant " + guid.str() + ")";
 }
 
-namespace {
-
 class AuthenticationListener final : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
   void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
                                    eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
     if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
-    std::array<std::uint8_t, 12> prefix{};
+    Prefix prefix{};
     std::copy(std::begin(info.guid.guidPrefix.value), std::end(info.guid.guidPrefix.value), prefix.begin());
     std::string why;
-    if ((prefix[0] & 0x80) == 0) {
+    if (!secured(prefix)) {
       why = "the governance admits no unauthenticated participant";
     } else {
       // The reason, when there is one, was logged just before by the plugin that refused it.

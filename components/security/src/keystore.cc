@@ -16,11 +16,6 @@
 #include <memory>
 #include <sstream>
 
-#include "devre/runtime/host.h"
-#include "devre/runtime/scenario.h"
-#include "devre/runtime/topics.h"
-#include "devre/text.h"
-
 namespace devre::security {
 namespace fs = std::filesystem;
 namespace {

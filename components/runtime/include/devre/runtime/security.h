@@ -13,7 +13,6 @@
 // per distinct line, and counted; the host reports the count and the last one in every
 // component's system/health.
 
-#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -87,10 +86,5 @@ std::string error_since(std::uint64_t count);
 // it (Fast DDS's log of the reason names nobody): "refused identity operator (participant
 // f9.d2...): Invalidation error of certificate (certificate revoked)".
 eprosima::fastdds::dds::DomainParticipantListener* refusal_listener();
-// Who a secured participant's GUID prefix is: DDS-Security makes its first 47 bits of the SHA-256
-// of its certificate's subject name, so an identity of the keystore in force is named ("identity
-// operator (participant f9.d2...)"); another is "an identity not in keystore DIR (participant ...)";
-// a GUID that is not a secured one is "a participant without a certificate (process N, ...)".
-std::string describe_participant(const std::array<std::uint8_t, 12>& prefix);
 
 }  // namespace devre::security
