@@ -67,7 +67,7 @@ std::string governance_xml(Protection protection) {
   if (protection == Protection::kSign) {
     // The first rule that matches a topic is its rule: the commands and the safety topics first.
     for (const auto& t : topics::all()) {
-      if (t.profile == qos::kCommand || t.profile == qos::kSafety || std::string(t.name).rfind("safety/", 0) == 0) {
+      if (t.profile == qos::kCommand || t.profile == qos::kSafety || t.name == topics::kSafetyStatus.info.name) {
         rules += rule(std::string(t.name), "ENCRYPT", "ENCRYPT");
       }
     }
