@@ -212,6 +212,7 @@ void ComponentHost::run(Slot& slot) {
     failed_.store(true);
     mark_activated(false);
     arrive_deactivated();
+    arrive_released();
     return;
   }
   Participant& bus = *slot.bus;
@@ -243,6 +244,25 @@ void ComponentHost::run(Slot& slot) {
       return false;
     }
   };
+  // No component deletes its entities while another still writes (a last zero command is
+  // delivered into the reader inside write()), and one at a time: Fast DDS 2.9 can crash when
+  // participants of one process remove endpoints at the same moment (seen: a segmentation fault
+  // in the intra-process delivery of discovery data during a concurrent deletion). And every
+  // endpoint of the host goes before any participant: an endpoint deleted after a participant of
+  // this process crashed in the gap its deletion sends a peer's discovery reader, the deleted
+  // participant's (StatefulWriter::intraprocess_gap, when the peer had discovered it and not yet
+  // heard it go; lockstep_test, about once in 300 runs under load).
+  auto teardown = [&] {
+    {
+      std::lock_guard<std::mutex> lock(teardown_mutex_);
+      guarded("shutdown", [&] { slot.component->shutdown(); });
+      health.reset();
+      slot.bus->release_endpoints();  // the component's readers and writers: it need not reset them
+    }
+    arrive_released();
+    std::lock_guard<std::mutex> lock(teardown_mutex_);
+    slot.bus.reset();
+  };
 
   if (!guarded("activation", [&] { slot.component->activate(ctx); })) {
     publish_health(hw, config, bus, book, system::STATE_FAULT, overruns, uptime());
@@ -250,10 +270,7 @@ void ComponentHost::run(Slot& slot) {
     mark_activated(false);
     if (hw != nullptr) hw->wait_acknowledged(std::chrono::milliseconds(500));
     arrive_deactivated();
-    std::lock_guard<std::mutex> teardown(teardown_mutex_);
-    guarded("shutdown", [&] { slot.component->shutdown(); });
-    health.reset();
-    slot.bus.reset();
+    teardown();
     return;
   }
   publish_health(hw, config, bus, book, system::STATE_ACTIVE, overruns, uptime());
@@ -372,16 +389,8 @@ void ComponentHost::run(Slot& slot) {
   publish_health(hw, config, bus, book, system::STATE_FINISHED, overruns, uptime());
   // The last heartbeat must reach the monitors before its writer goes.
   if (hw != nullptr) hw->wait_acknowledged(std::chrono::milliseconds(1000));
-  // No component deletes its entities while another still writes (a last zero command is
-  // delivered into the reader inside write()), and one at a time: Fast DDS 2.9 can crash when
-  // participants of one process remove endpoints at the same moment (seen: a segmentation fault
-  // in the intra-process delivery of discovery data during a concurrent deletion).
   arrive_deactivated();
-  std::lock_guard<std::mutex> teardown(teardown_mutex_);
-  guarded("shutdown", [&] { slot.component->shutdown(); });
-  health.reset();
-  slot.bus->release_endpoints();  // the component's readers and writers: it need not reset them
-  slot.bus.reset();
+  teardown();
   spdlog::info("{} stopped", config.name);
 }
 
@@ -412,6 +421,27 @@ void ComponentHost::arrive_deactivated() {
   barrier_cv_.notify_all();
   // A component stuck in a step never arrives: the others go on after a while.
   barrier_cv_.wait_for(lock, std::chrono::seconds(3), [&] { return deactivated_ >= slots_.size(); });
+}
+
+void ComponentHost::arrive_released() {
+  {
+    // The links' reader of system/faults is the host's endpoint too.
+    std::lock_guard<std::mutex> teardown(teardown_mutex_);
+    if (links_bus_ != nullptr && !links_released_) {
+      links_bus_->subscriber()->delete_contained_entities();
+      links_released_ = true;
+    }
+  }
+  std::unique_lock<std::mutex> lock(barrier_mutex_);
+  ++released_;
+  barrier_cv_.notify_all();
+  // Those that passed the deactivation barrier (one stuck in a step never comes).
+  barrier_cv_.wait_for(lock, std::chrono::seconds(3), [&] { return released_ >= deactivated_; });
+}
+
+void ComponentHost::await_released() {
+  std::unique_lock<std::mutex> lock(barrier_mutex_);
+  barrier_cv_.wait_for(lock, std::chrono::seconds(3), [&] { return released_ >= slots_.size(); });
 }
 
 void StopSignal::install() {

@@ -83,7 +83,6 @@ void ComponentHost::run_lockstep() {
     ticks_out.reset();
     ticks_in.reset();
     ack_out.reset();
-    proto.reset();
   }
   {
     std::lock_guard<std::mutex> lock(watchdog_mutex_);
@@ -91,6 +90,10 @@ void ComponentHost::run_lockstep() {
   }
   watchdog_cv_.notify_all();
   watchdog.join();
+  // The participant once every component's endpoints are gone (run(): endpoints first).
+  await_released();
+  std::lock_guard<std::mutex> teardown(teardown_mutex_);
+  proto.reset();
 }
 
 void ComponentHost::relax_local_topics(const Totals& totals) {

@@ -142,6 +142,11 @@ class ComponentHost {
   void finish(bool failed, const std::string& why);
   // Every component thread arrives here after deactivating (or failing); waits for the others.
   void arrive_deactivated();
+  // Teardown in two phases: every endpoint of the host is deleted before any participant is
+  // (host.cc, teardown()). A component thread arrives here once its endpoints are gone and waits
+  // for the others'; the scheduler waits for them all (await_released) before it deletes its own.
+  void arrive_released();
+  void await_released();
   // The run's network, or Network::kProcess for a lockstep run on a local network whose every
   // participant is in this process (shared memory would carry nothing there, and its segments
   // cost each participant's start).
@@ -176,7 +181,9 @@ class ComponentHost {
   std::mutex barrier_mutex_;
   std::condition_variable barrier_cv_;
   std::size_t deactivated_ = 0;
+  std::size_t released_ = 0;  // component threads whose endpoints are deleted (under barrier_mutex_)
   std::mutex teardown_mutex_;  // one component's entities are deleted at a time
+  bool links_released_ = false;  // links_bus_'s reader deleted (under teardown_mutex_)
 };
 
 // SIGINT and SIGTERM as a stop request. install() blocks both signals in the calling thread and
