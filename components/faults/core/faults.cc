@@ -66,19 +66,9 @@ const KindInfo* info_of(Kind kind, Device device) {
 }  // namespace
 
 const char* to_string(Kind kind) {
-  switch (kind) {
-    case Kind::kOff: return "off";
-    case Kind::kStuck: return "stuck";
-    case Kind::kBias: return "bias";
-    case Kind::kDrift: return "drift";
-    case Kind::kNoise: return "noise";
-    case Kind::kGarbage: return "garbage";
-    case Kind::kDelayed: return "delayed";
-    case Kind::kIntermittent: return "intermittent";
-    case Kind::kWrong: return "wrong";
-    case Kind::kFailed: return "failed";
-    case Kind::kDegraded: return "degraded";
-    case Kind::kLost: return "lost";
+  // The name the kind table gives it (the table has every kind).
+  for (const auto& [name, infos] : kind_table()) {
+    if (infos.front().kind == kind) return name.c_str();
   }
   return "?";
 }

@@ -29,12 +29,7 @@ std::string strip_digits(const std::string& s) {
   return s.substr(0, end);
 }
 
-SourceMode parse_source(const std::string& s) {
-  if (s == "real") return SourceMode::kReal;
-  if (s == "virtual") return SourceMode::kVirtual;
-  if (s == "replay") return SourceMode::kReplay;
-  return SourceMode::kOff;
-}
+SourceMode parse_source(const std::string& s) { return value_named(kSourceModeNames, s).value_or(SourceMode::kOff); }
 
 // splitmix64: a good 64-bit mixer for deriving independent seeds.
 std::uint64_t mix64(std::uint64_t x) {

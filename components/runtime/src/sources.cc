@@ -25,10 +25,9 @@ system::SourceMode to_idl(SourceMode mode) {
 }
 
 std::optional<SourceMode> parse_source_mode(const std::string& text) {
-  if (text == "real") return SourceMode::kReal;
-  if (text == "virtual") return SourceMode::kVirtual;
-  if (text == "off") return SourceMode::kOff;
-  return std::nullopt;
+  const auto mode = value_named(kSourceModeNames, text);
+  if (mode == SourceMode::kReplay) return std::nullopt;  // a replay is chosen in the scenario, with its file
+  return mode;
 }
 
 bool SourceFollower::apply(const system::SourceSelection& selection) {

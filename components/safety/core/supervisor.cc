@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "devre/names.h"
 #include "devre/text.h"
 #include "devre/units.h"
 #include "navigation/navigator.h"
@@ -35,13 +36,9 @@ const std::vector<RuleSpec>& specs() {
 }  // namespace
 
 const char* to_string(Level level) {
-  switch (level) {
-    case Level::kOk: return "OK";
-    case Level::kWarn: return "WARN";
-    case Level::kAbort: return "ABORT";
-    case Level::kEmergency: return "EMERGENCY";
-  }
-  return "?";
+  static constexpr EnumName<Level> kNames[] = {
+      {Level::kOk, "OK"}, {Level::kWarn, "WARN"}, {Level::kAbort, "ABORT"}, {Level::kEmergency, "EMERGENCY"}};
+  return name_of(kNames, level);
 }
 
 bool inside(const std::vector<Point>& polygon, Point p) {

@@ -1,6 +1,7 @@
 #include "execution/executor.h"
 
 #include "devre/behaviors.h"
+#include "devre/names.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,26 +9,19 @@
 
 namespace devre::execution_core {
 
-const char* to_string(MissionState state) {
-  switch (state) {
-    case MissionState::kIdle: return "idle";
-    case MissionState::kRunning: return "running";
-    case MissionState::kPaused: return "paused";
-    case MissionState::kDone: return "done";
-    case MissionState::kFailed: return "failed";
-    case MissionState::kAborted: return "aborted";
-  }
-  return "?";
-}
+namespace {
 
-const char* to_string(Outcome outcome) {
-  switch (outcome) {
-    case Outcome::kDone: return "done";
-    case Outcome::kFailed: return "failed";
-    case Outcome::kTimeout: return "timeout";
-  }
-  return "?";
-}
+constexpr EnumName<MissionState> kMissionStateNames[] = {
+    {MissionState::kIdle, "idle"}, {MissionState::kRunning, "running"}, {MissionState::kPaused, "paused"},
+    {MissionState::kDone, "done"}, {MissionState::kFailed, "failed"},   {MissionState::kAborted, "aborted"}};
+constexpr EnumName<Outcome> kOutcomeNames[] = {
+    {Outcome::kDone, "done"}, {Outcome::kFailed, "failed"}, {Outcome::kTimeout, "timeout"}};
+
+}  // namespace
+
+const char* to_string(MissionState state) { return name_of(kMissionStateNames, state); }
+
+const char* to_string(Outcome outcome) { return name_of(kOutcomeNames, outcome); }
 
 Executor::Executor(Mission mission) : mission_(std::move(mission)) {}
 

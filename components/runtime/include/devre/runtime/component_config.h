@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "devre/runtime/config.h"
+#include "devre/names.h"
 
 namespace devre {
 
@@ -21,12 +22,16 @@ enum class Role {
   kSensor,    // a sensor; real or virtual publisher chosen per scenario
   kActuator,  // an actuator; real or virtual chosen per scenario
 };
-const char* to_string(Role role);
+inline constexpr EnumName<Role> kRoleNames[] = {
+    {Role::kControl, "control"}, {Role::kModel, "model"}, {Role::kSensor, "sensor"}, {Role::kActuator, "actuator"}};
+inline const char* to_string(Role role) { return name_of(kRoleNames, role); }
 
 // The source selected for a sensor or actuator instance.
 // kReplay: the device's samples come from a recording (scenario `source: replay` + `file:`).
 enum class SourceMode { kOff, kReal, kVirtual, kReplay };
-const char* to_string(SourceMode mode);
+inline constexpr EnumName<SourceMode> kSourceModeNames[] = {
+    {SourceMode::kOff, "off"}, {SourceMode::kReal, "real"}, {SourceMode::kVirtual, "virtual"}, {SourceMode::kReplay, "replay"}};
+inline const char* to_string(SourceMode mode) { return name_of(kSourceModeNames, mode); }
 
 // Which participant profile to use (idl/qos/profiles.xml).
 enum class Network {
