@@ -27,6 +27,42 @@ namespace {
   std::_Exit(rc);
 }
 
+namespace cli = devre::cli;
+
+// Every command: its name, what `devre --help` says of it, and what adds its options.
+struct Command {
+  const char* name;
+  const char* help;
+  cli::Action (*add)(CLI::App&);
+};
+
+const Command kCommands[] = {
+    {"check", "validate scenarios and every file they include", cli::add_check},
+    {"behaviors", "the behaviour kinds and their parameters: units, ranges, defaults (the mission contract)", cli::add_behaviors},
+    {"run", "run every component of a scenario on this machine", cli::add_run},
+    {"node", "host some components of a scenario (the daemon deployment scripts start)", cli::add_node},
+    {"topics", "list the topics seen on the bus with their types, writers and readers", cli::add_topics},
+    {"echo", "print the samples of a topic", cli::add_echo},
+    {"pub", "publish a sample given as JSON, once or at a rate", cli::add_pub},
+    {"emulate", "emulate the vehicle's sensors and thrusters behind their serial protocols (real mode on a desk)", cli::add_emulate},
+    {"source", "switch one sensor or actuator to real, virtual or off while running", cli::add_source},
+    {"fault", "inject a fault on a device, or clear it, while running (system/faults)", cli::add_fault},
+    {"safety", "the safety supervisor's level and rules tripped; reset it (safety/status, safety/request)", cli::add_safety},
+    {"console", "the operator console in a browser (and Foxglove Studio) over WebSocket, outside a scenario", cli::add_console},
+    {"record", "record topics into an MCAP file (opens in Foxglove Studio and Lichtblick)", cli::add_record},
+    {"replay", "publish a recording again, marked replay, in real time or in lockstep", cli::add_replay},
+    {"info", "what a recording holds: topics, types, counts, rates, time span, and whether it is complete", cli::add_info},
+    {"recover", "rewrite a recording left incomplete (a killed recorder) with its summary and index", cli::add_recover},
+    {"export", "a topic of a recording as CSV or JSON lines, decoded with the file's own schema", cli::add_export},
+    {"plot", "fields of a topic of a recording against time, as a PNG", cli::add_plot},
+    {"diff", "compare two recordings topic by topic; exit 1 when they differ beyond tolerance", cli::add_diff},
+    {"batch", "a test campaign: many lockstep runs with drawn values and faults, judged, with a report", cli::add_batch},
+    {"latency", "the reaction time of a running system: sensor sample to propellers, p50/p99/max live", cli::add_latency},
+    {"security", "the lab's keystore for DDS-Security: init, add (permissions from the ports), revoke, check", cli::add_security},
+    {"doctor", "check this machine for a run or a lab: network, multicast, domain, shared memory, clock, serial ports", cli::add_doctor},
+    {"world", "world files: `devre world render WORLD -o map.png` draws the map view", cli::add_world},
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -45,42 +81,10 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", verbose, "log debug messages");
   app.set_version_flag("--version", devre::version::describe(), "the version and the git commit devre was built from");
   std::map<CLI::App*, devre::cli::Action> actions;
-  auto add = [&](const char* name, const char* help, devre::cli::Action (*make)(CLI::App&)) {
-    CLI::App* sub = app.add_subcommand(name, help);
-    actions[sub] = make(*sub);
-  };
-  add("check", "validate scenarios and every file they include", devre::cli::add_check);
-  add("behaviors", "the behaviour kinds and their parameters: units, ranges, defaults (the mission contract)",
-      devre::cli::add_behaviors);
-  add("run", "run every component of a scenario on this machine", devre::cli::add_run);
-  add("node", "host some components of a scenario (the daemon deployment scripts start)", devre::cli::add_node);
-  add("topics", "list the topics seen on the bus with their types, writers and readers", devre::cli::add_topics);
-  add("echo", "print the samples of a topic", devre::cli::add_echo);
-  add("pub", "publish a sample given as JSON, once or at a rate", devre::cli::add_pub);
-  add("emulate", "emulate the vehicle's sensors and thrusters behind their serial protocols (real mode on a desk)",
-      devre::cli::add_emulate);
-  add("source", "switch one sensor or actuator to real, virtual or off while running", devre::cli::add_source);
-  add("fault", "inject a fault on a device, or clear it, while running (system/faults)", devre::cli::add_fault);
-  add("safety", "the safety supervisor's level and rules tripped; reset it (safety/status, safety/request)",
-      devre::cli::add_safety);
-  add("console", "the operator console in a browser (and Foxglove Studio) over WebSocket, outside a scenario",
-      devre::cli::add_console);
-  add("record", "record topics into an MCAP file (opens in Foxglove Studio and Lichtblick)", devre::cli::add_record);
-  add("replay", "publish a recording again, marked replay, in real time or in lockstep", devre::cli::add_replay);
-  add("info", "what a recording holds: topics, types, counts, rates, time span, and whether it is complete", devre::cli::add_info);
-  add("recover", "rewrite a recording left incomplete (a killed recorder) with its summary and index", devre::cli::add_recover);
-  add("export", "a topic of a recording as CSV or JSON lines, decoded with the file's own schema", devre::cli::add_export);
-  add("plot", "fields of a topic of a recording against time, as a PNG", devre::cli::add_plot);
-  add("diff", "compare two recordings topic by topic; exit 1 when they differ beyond tolerance", devre::cli::add_diff);
-  add("batch", "a test campaign: many lockstep runs with drawn values and faults, judged, with a report",
-      devre::cli::add_batch);
-  add("latency", "the reaction time of a running system: sensor sample to propellers, p50/p99/max live",
-      devre::cli::add_latency);
-  add("security", "the lab's keystore for DDS-Security: init, add (permissions from the ports), revoke, check",
-      devre::cli::add_security);
-  add("doctor", "check this machine for a run or a lab: network, multicast, domain, shared memory, clock, serial ports",
-      devre::cli::add_doctor);
-  add("world", "world files: `devre world render WORLD -o map.png` draws the map view", devre::cli::add_world);
+  for (const Command& c : kCommands) {
+    CLI::App* sub = app.add_subcommand(c.name, c.help);
+    actions[sub] = c.add(*sub);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -242,6 +242,19 @@ Reader<RawSample> Participant::raw_reader(const TopicInfo& info, std::size_t cap
 
 namespace {
 
+// An endpoint outside its kind's ports is refused, whatever its QoS.
+void require_port(bool allowed, const std::string& owner, const char* access, const TopicInfo& info) {
+  if (!allowed) {
+    throw BusError(owner + " may not " + access + " " + std::string(info.name) + ": not among its kind's ports (components/registry.cc)");
+  }
+}
+
+void require_profile(ReturnCode_t found, const TopicInfo& info) {
+  if (found != ReturnCode_t::RETCODE_OK) {
+    throw BusError("QoS profile " + std::string(info.profile) + " missing (topic " + std::string(info.name) + ")");
+  }
+}
+
 // Lockstep endpoints: nothing may be lost (reliable, keep all) and nothing may depend on wall
 // time (no deadline, no liveliness lease): the scenario clock alone decides timeouts.
 //
@@ -278,14 +291,9 @@ void make_lockstep(Qos& q, bool in_process) {
 }  // namespace
 
 eprosima::fastdds::dds::DataWriterQos Participant::writer_qos(const TopicInfo& info) {
-  if (ports_ && !ports_->allows_write(std::string(info.name))) {
-    throw BusError(ports_owner_ + " may not write " + std::string(info.name) +
-                   ": not among its kind's ports (components/registry.cc)");
-  }
+  require_port(!ports_ || ports_->allows_write(std::string(info.name)), ports_owner_, "write", info);
   eprosima::fastdds::dds::DataWriterQos q;
-  if (publisher_->get_datawriter_qos_from_profile(std::string(info.profile), q) != ReturnCode_t::RETCODE_OK) {
-    throw BusError("QoS profile " + std::string(info.profile) + " missing (topic " + std::string(info.name) + ")");
-  }
+  require_profile(publisher_->get_datawriter_qos_from_profile(std::string(info.profile), q), info);
   if (lockstep_) {
     make_lockstep(q, lockstep_in_process_);
     q.liveliness().announcement_period = eprosima::fastrtps::c_TimeInfinite;
@@ -309,14 +317,9 @@ eprosima::fastdds::dds::DataWriterQos Participant::writer_qos(const TopicInfo& i
 }
 
 eprosima::fastdds::dds::DataReaderQos Participant::reader_qos(const TopicInfo& info, bool best_effort) {
-  if (ports_ && !ports_->allows_read(std::string(info.name))) {
-    throw BusError(ports_owner_ + " may not read " + std::string(info.name) +
-                   ": not among its kind's ports (components/registry.cc)");
-  }
+  require_port(!ports_ || ports_->allows_read(std::string(info.name)), ports_owner_, "read", info);
   eprosima::fastdds::dds::DataReaderQos q;
-  if (subscriber_->get_datareader_qos_from_profile(std::string(info.profile), q) != ReturnCode_t::RETCODE_OK) {
-    throw BusError("QoS profile " + std::string(info.profile) + " missing (topic " + std::string(info.name) + ")");
-  }
+  require_profile(subscriber_->get_datareader_qos_from_profile(std::string(info.profile), q), info);
   if (lockstep_) make_lockstep(q, lockstep_in_process_);
   if (best_effort) q.reliability().kind = eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS;
   return q;
