@@ -30,7 +30,7 @@ function(devre_add_test name)
   endif()
 endfunction()
 
-foreach(dir runtime image system faults safety sensors dynamics actuators control world recorder campaign hardware fuzz lab web package security)
+foreach(dir runtime image system faults comms safety sensors dynamics actuators control world recorder campaign hardware fuzz lab web package security)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
@@ -42,7 +42,7 @@ endif()
 # The core/node split: every core library's link closure, for core_split_test (no Fast DDS, no
 # runtime in any of them).
 set(DEVRE_CORE_LIBRARIES devre_config devre_scenario devre_behaviors devre_faults_core devre_campaign_core devre_introspect devre_image devre_system_core devre_dynamics_core devre_sensors_core
-  devre_actuators_core devre_navigation_core devre_lowlevel_core devre_setpoints_core devre_reactive_core devre_execution_core devre_safety_core
+  devre_actuators_core devre_navigation_core devre_lowlevel_core devre_setpoints_core devre_reactive_core devre_execution_core devre_safety_core devre_comms_core
   devre_experiment_core devre_world_core devre_mcap devre_hardware_core devre_emulator devre_web_core)
 function(devre_link_closure target out)
   set(seen "")

@@ -1,0 +1,1 @@
+devre_add_test(acoustic_channel_test SOURCES acoustic_channel_test.cc LIBS devre_comms_core)
