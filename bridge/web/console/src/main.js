@@ -22,6 +22,7 @@ import { SourcesPanel } from "./panels/sources.js";
 import { LoggingPanel } from "./panels/logging.js";
 import { SafetyPanel } from "./panels/safety.js";
 import { el, logLine, rad, setText } from "./util.js";
+import { zeroHeader } from "./codec.js";
 
 const PANEL_PERIOD_MS = 200; // panels refresh at 5 Hz; views at the frame rate when something moved
 const SONAR_STALE_MS = 2000; // a transducer silent this long is not drawn
@@ -128,6 +129,22 @@ async function main() {
     store,
     state,
     publish: (topic, sample) => conn.publish(topic, sample),
+    // Publishes `fields` with its `kind` the enumerator `kindName` of `enumName` and a zero header,
+    // and logs "`what` sent"; false (said in the log) when the contract has no such enumerator.
+    publishKind(topic, enumName, kindName, fields, what) {
+      const codec = conn.codec(topic);
+      if (!codec) return conn.publish(topic, {}); // logs why not
+      let kind;
+      try {
+        kind = codec.enumValue(enumName, kindName);
+      } catch (err) {
+        logLine(err.message, "error");
+        return false;
+      }
+      const sent = conn.publish(topic, { header: zeroHeader(), ...fields, kind });
+      if (sent) logLine(`${what} sent`);
+      return sent;
+    },
     canPublish: () => conn.canPublish,
     cmd(node) {
       node.classList.add("cmd");

@@ -20,6 +20,11 @@ export function el(tag, attrs = {}, ...children) {
   return node;
 }
 
+// A definition list of labels and values (class kv): kv(["resets", node], ["by", node2]).
+export function kv(...pairs) {
+  return el("dl", { class: "kv" }, pairs.flatMap(([label, value]) => [el("dt", {}, label), value]));
+}
+
 // Sets textContent only when it changed (panels refresh a few times a second).
 export function setText(node, text) {
   const s = String(text);

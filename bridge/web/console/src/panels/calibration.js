@@ -3,9 +3,8 @@
 // (CALIBRATE_ZERO_DEPTH_VALUE), reset dead reckoning to a position (CALIBRATE_RESET_POSITION).
 // Shows the calibration in force (nav/calibration, latched), the pressure and nav/state's depth.
 
-import { el, fmt, setText, logLine } from "../util.js";
+import { el, kv, fmt, setText, logLine } from "../util.js";
 import { TOPICS } from "../contract.js";
-import { zeroHeader } from "../codec.js";
 
 export class CalibrationPanel {
   constructor(root, ctx) {
@@ -29,21 +28,13 @@ export class CalibrationPanel {
     root.append(
       el("h3", {}, "Depth ", el("small", { class: "dim" }, "zero-depth pressure")),
       ctx.note(),
-      el(
-        "dl",
-        { class: "kv" },
-        el("dt", {}, "depth (nav/state)"),
-        this.fields.depth,
-        el("dt", {}, "depth calibrated"),
-        this.fields.calibrated,
-        el("dt", {}, "pressure (sensors/depth)"),
-        this.fields.pressure,
-        el("dt", {}, "zero-depth pressure in force"),
-        this.fields.zero,
-        el("dt", {}, "calibration kind"),
-        this.fields.kind,
-        el("dt", {}, "published by"),
-        this.fields.by,
+      kv(
+        ["depth (nav/state)", this.fields.depth],
+        ["depth calibrated", this.fields.calibrated],
+        ["pressure (sensors/depth)", this.fields.pressure],
+        ["zero-depth pressure in force", this.fields.zero],
+        ["calibration kind", this.fields.kind],
+        ["published by", this.fields.by],
       ),
       el(
         "div",
@@ -69,18 +60,8 @@ export class CalibrationPanel {
   }
 
   send(kindName, extra = {}) {
-    const codec = this.ctx.conn.codec(TOPICS.calibration);
-    if (!codec) return this.ctx.publish(TOPICS.calibration, {}); // logs why not
-    let kind;
-    try {
-      kind = codec.enumValue("CalibrationKind", kindName);
-    } catch (err) {
-      logLine(err.message, "error");
-      return false;
-    }
-    const ok = this.ctx.publish(TOPICS.calibration, { header: zeroHeader(), kind, zero_depth_pressure_bar: 0, x_m: 0, y_m: 0, ...extra });
-    if (ok) logLine(`calibration ${kindName.replace(/^CALIBRATE_/, "").toLowerCase()} sent`);
-    return ok;
+    const what = `calibration ${kindName.replace(/^CALIBRATE_/, "").toLowerCase()}`;
+    return this.ctx.publishKind(TOPICS.calibration, "CalibrationKind", kindName, { zero_depth_pressure_bar: 0, x_m: 0, y_m: 0, ...extra }, what);
   }
 
   sendValue() {

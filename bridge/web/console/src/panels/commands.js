@@ -236,18 +236,8 @@ export class CommandsPanel {
   }
 
   request(kindName, newTask = {}) {
-    const codec = this.ctx.conn.codec(TOPICS.missionRequest);
-    if (!codec) return this.ctx.publish(TOPICS.missionRequest, {}); // logs why not
-    let kind;
-    try {
-      kind = codec.enumValue("RequestKind", kindName);
-    } catch (err) {
-      logLine(err.message, "error");
-      return false;
-    }
-    const sent = this.ctx.publish(TOPICS.missionRequest, { header: zeroHeader(), kind, new_task: newTask });
-    if (sent) logLine(`mission request ${kindName.replace(/^REQUEST_/, "").toLowerCase()} sent`);
-    return sent;
+    const what = `mission request ${kindName.replace(/^REQUEST_/, "").toLowerCase()}`;
+    return this.ctx.publishKind(TOPICS.missionRequest, "RequestKind", kindName, { new_task: newTask }, what);
   }
 
   addTask() {

@@ -2,7 +2,7 @@
 // the newest command naming them, "" = every recorder), and a plot of any numeric field of any
 // topic over the last 60 s.
 
-import { el, fitCanvas, fmt, getPath, logLine, numericFields, setText } from "../util.js";
+import { el, kv, fitCanvas, fmt, getPath, logLine, numericFields, setText } from "../util.js";
 import { TOPICS } from "../contract.js";
 import { zeroHeader } from "../codec.js";
 import { Series } from "../store.js";
@@ -30,13 +30,9 @@ export class LoggingPanel {
         ctx.cmd(el("button", { class: "primary", testid: "recorder-start", onclick: () => this.record(true) }, "Start recording")),
         ctx.cmd(el("button", { testid: "recorder-stop", onclick: () => this.record(false) }, "Stop")),
       ),
-      el(
-        "dl",
-        { class: "kv" },
-        el("dt", {}, "command in force"),
-        (this.recState = el("dd", { testid: "recorder-state" }, "none")),
-        el("dt", {}, "recorders"),
-        (this.recHealth = el("dd", { testid: "recorder-health" }, "-")),
+      kv(
+        ["command in force", (this.recState = el("dd", { testid: "recorder-state" }, "none"))],
+        ["recorders", (this.recHealth = el("dd", { testid: "recorder-health" }, "-"))],
       ),
       el("h3", {}, "Plot ", el("small", { class: "dim" }, "a numeric field over the last 60 s")),
       el("div", { class: "row" }, this.topicSelect, this.fieldSelect, this.sourceSelect),

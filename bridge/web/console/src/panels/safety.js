@@ -3,7 +3,7 @@
 // while a rule holds, and the refusal shown from its health), and the run's faults
 // (system/faults: the scenario's and those injected with `devre fault`, each with its interval).
 
-import { el, fmt, logLine, setText } from "../util.js";
+import { el, kv, fmt, logLine, setText } from "../util.js";
 import { TOPICS } from "../contract.js";
 import { zeroHeader } from "../codec.js";
 
@@ -22,15 +22,10 @@ export class SafetyPanel {
         (this.level = el("span", { class: "safety-level", testid: "safety-level" }, "no supervisor")),
         ctx.cmd(el("button", { testid: "safety-reset", onclick: () => this.reset() }, "Reset")),
       ),
-      el(
-        "dl",
-        { class: "kv" },
-        el("dt", {}, "holding now"),
-        (this.active = el("dd", { testid: "safety-active" }, "-")),
-        el("dt", {}, "resets"),
-        (this.resets = el("dd", { testid: "safety-resets" }, "-")),
-        el("dt", {}, "last refusal"),
-        (this.refusal = el("dd", { testid: "safety-refusal" }, "-")),
+      kv(
+        ["holding now", (this.active = el("dd", { testid: "safety-active" }, "-"))],
+        ["resets", (this.resets = el("dd", { testid: "safety-resets" }, "-"))],
+        ["last refusal", (this.refusal = el("dd", { testid: "safety-refusal" }, "-"))],
       ),
       el("h4", {}, "Tripped since the last reset"),
       (this.trips = el("table", { class: "grid", testid: "safety-trips" })),

@@ -3,7 +3,7 @@
 // selection in force). The console reads the selection from the topic and publishes a whole new
 // one; the devices obey it without a restart.
 
-import { el, setText, logLine } from "../util.js";
+import { el, kv, setText, logLine } from "../util.js";
 import { TOPICS } from "../contract.js";
 import { zeroHeader } from "../codec.js";
 
@@ -19,7 +19,7 @@ export class SourcesPanel {
     root.append(
       el("h3", {}, "Sources ", el("small", { class: "dim" }, "system/sources: real, virtual or off per device")),
       ctx.note(),
-      el("dl", { class: "kv" }, el("dt", {}, "selection"), (this.modeDd = el("dd", { testid: "sources-mode" }, "-")), el("dt", {}, "from"), (this.byDd = el("dd", { testid: "sources-by" }, "-"))),
+      kv(["selection", (this.modeDd = el("dd", { testid: "sources-mode" }, "-"))], ["from", (this.byDd = el("dd", { testid: "sources-by" }, "-"))]),
       el(
         "div",
         { class: "row" },
