@@ -29,6 +29,6 @@ target_link_libraries(devre_dynamics PUBLIC devre_runtime devre_dynamics_core de
 add_library(devre_components STATIC registry.cc)
 target_include_directories(devre_components PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(devre_components PUBLIC devre_runtime devre_system devre_sensors devre_dynamics devre_actuators
-  devre_navigation devre_lowlevel devre_setpoints devre_reactive devre_execution devre_safety devre_experiment devre_world_nodes devre_recorder devre_web PRIVATE devre_warnings)
+  devre_navigation devre_lowlevel devre_setpoints devre_reactive devre_execution devre_safety devre_experiment devre_world_nodes devre_recorder devre_web devre_comms PRIVATE devre_warnings)
 
 add_subdirectory(cli)

@@ -22,6 +22,7 @@
 #include "monitor_component.h"
 #include "sources_component.h"
 #include "safety_component.h"
+#include "acoustic_component.h"
 
 namespace devre {
 namespace {
@@ -44,6 +45,8 @@ Ports sensor(const Topic& out) {
 }  // namespace
 
 void register_builtin_components(ComponentRegistry& registry) {
+  registry.add("acoustic", Role::kModel, "the water between acoustic modems: delay, losses, collisions, half duplex",
+               P(W(kAcousticRx), W(kAcousticTx, kSimState)), [] { return std::make_unique<AcousticComponent>(); });
   registry.add("clock", Role::kControl, "publishes the scenario clock on sim/clock",
                P(W(kSimClock), {}), [] { return std::make_unique<ClockComponent>(); });
   registry.add("monitor", Role::kControl, "watches every component's heartbeat and reports",

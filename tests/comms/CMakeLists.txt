@@ -1,1 +1,2 @@
 devre_add_test(acoustic_channel_test SOURCES acoustic_channel_test.cc LIBS devre_comms_core)
+devre_add_test(acoustic_node_test DOMAIN 68 SOURCES acoustic_node_test.cc LIBS devre_components devre_test_support)

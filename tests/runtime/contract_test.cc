@@ -39,7 +39,8 @@ const auto kTyped = std::make_tuple(
     &topics::kBehaviorStatus, &topics::kMissionPlan, &topics::kMissionStatus, &topics::kMissionEvents,
     &topics::kMissionRequest, &topics::kLocalMap, &topics::kTeleop, &topics::kCalibrationCommand,
     &topics::kSources, &topics::kHealth, &topics::kLockstep, &topics::kSimContact,
-    &topics::kRecorderCommand, &topics::kFaults, &topics::kLeak, &topics::kSafetyStatus, &topics::kSafetyRequest);
+    &topics::kRecorderCommand, &topics::kFaults, &topics::kLeak, &topics::kSafetyStatus, &topics::kSafetyRequest,
+    &topics::kAcousticTx, &topics::kAcousticRx);
 
 template <typename F>
 void for_each_typed(F&& f) {

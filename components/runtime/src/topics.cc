@@ -74,6 +74,11 @@ const Topic<safety::SafetyStatus, safety::SafetyStatusPubSubType> kSafetyStatus{
      "the safety supervisor's level and the rules that tripped"}};
 const Topic<safety::SafetyRequest, safety::SafetyRequestPubSubType> kSafetyRequest{
     {"safety/request", "devre::safety::SafetyRequest", qos::kCommand, "the operator's reset of the safety supervisor"}};
+const Topic<comms::AcousticPacket, comms::AcousticPacketPubSubType> kAcousticTx{
+    {"comms/acoustic_tx", "devre::comms::AcousticPacket", qos::kEvent, "a packet handed to an acoustic modem to send"}};
+const Topic<comms::AcousticReception, comms::AcousticReceptionPubSubType> kAcousticRx{
+    {"comms/acoustic_rx", "devre::comms::AcousticReception", qos::kEvent,
+     "a packet an acoustic modem received through the water (delayed, or lost and never here)"}};
 // clang-format on
 
 const std::vector<TopicInfo>& all() {
@@ -85,7 +90,7 @@ const std::vector<TopicInfo>& all() {
       kMissionEvents.info, kMissionRequest.info, kLocalMap.info,       kTeleop.info,
       kCalibrationCommand.info, kSources.info,   kHealth.info,         kLockstep.info,
       kSimContact.info,    kRecorderCommand.info, kFaults.info,       kLeak.info,
-      kSafetyStatus.info,  kSafetyRequest.info};
+      kSafetyStatus.info,  kSafetyRequest.info,  kAcousticTx.info,     kAcousticRx.info};
   return kAll;
 }
 

@@ -289,4 +289,16 @@ Result invalid(const system::RecorderCommand& s) {
 
 Result invalid(const system::LockstepAck& s) { return known("phase", s.phase(), system::LOCKSTEP_FAULT); }
 
+Result invalid(const comms::AcousticPacket& s) {
+  if (s.from_modem().empty()) return Invalid{"from_modem", "empty: which modem sends it"};
+  if (s.from_modem() == s.to_modem()) return Invalid{"to_modem", "the sending modem itself"};
+  return std::nullopt;
+}
+
+Result invalid(const comms::AcousticReception& s) {
+  if (!std::isfinite(s.range_m()) || s.range_m() < 0.0) return Invalid{"range_m", "not a finite distance"};
+  if (s.sent_ns() > s.header().stamp_ns()) return Invalid{"sent_ns", "after its reception"};
+  return std::nullopt;
+}
+
 }  // namespace devre

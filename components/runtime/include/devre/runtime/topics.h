@@ -9,6 +9,8 @@
 
 #include "actuators.h"
 #include "actuatorsPubSubTypes.h"
+#include "comms.h"
+#include "commsPubSubTypes.h"
 #include "control.h"
 #include "controlPubSubTypes.h"
 #include "mission.h"
@@ -95,6 +97,9 @@ extern const Topic<system::FaultList, system::FaultListPubSubType>            kF
 extern const Topic<sensors::Leak, sensors::LeakPubSubType>                    kLeak;
 extern const Topic<safety::SafetyStatus, safety::SafetyStatusPubSubType>      kSafetyStatus;
 extern const Topic<safety::SafetyRequest, safety::SafetyRequestPubSubType>    kSafetyRequest;
+// Acoustic communication
+extern const Topic<comms::AcousticPacket, comms::AcousticPacketPubSubType>    kAcousticTx;
+extern const Topic<comms::AcousticReception, comms::AcousticReceptionPubSubType> kAcousticRx;
 // clang-format on
 
 // Every topic above, in declaration order.

@@ -48,6 +48,8 @@ std::optional<Invalid> invalid(const system::RecorderCommand& s);
 std::optional<Invalid> invalid(const system::FaultList& s);
 std::optional<Invalid> invalid(const safety::SafetyStatus& s);
 std::optional<Invalid> invalid(const safety::SafetyRequest& s);
+std::optional<Invalid> invalid(const comms::AcousticPacket& s);
+std::optional<Invalid> invalid(const comms::AcousticReception& s);
 // Samples of no declared type (raw bytes) are not checked here.
 template <typename T>
 std::optional<Invalid> invalid(const T&) {
