@@ -9,6 +9,7 @@
 #     baseline   no unity build, full debug information (-g): the build before this issue
 #     g1         no unity build, line tables only (-g1)
 #     current    the project's defaults (unity build, -g1)
+#     clang      the defaults, compiled by clang instead of GCC
 # Environment: JOBS (default: the number of cores).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -23,7 +24,8 @@ flags() {
     baseline) echo "-DCMAKE_UNITY_BUILD=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2\ -g\ -DNDEBUG" ;;
     g1) echo "-DCMAKE_UNITY_BUILD=OFF" ;;
     current) echo "" ;;
-    *) echo "bench_build: unknown variant '$1' (baseline, g1, current)" >&2; exit 2 ;;
+    clang) echo "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++" ;;
+    *) echo "bench_build: unknown variant '$1' (baseline, g1, current, clang)" >&2; exit 2 ;;
   esac
 }
 

@@ -254,8 +254,8 @@ void encode_value(const Type& t, const nlohmann::ordered_json* v, Writer& w, con
     case Kind::kStruct: {
       if (!absent && !x.is_object()) throw EncodeError((field.empty() ? "sample" : field) + ": expected an object");
       if (!absent) {
-        for (const auto& [k, unused] : x.items()) {
-          (void)unused;
+        for (const auto& item : x.items()) {
+          const std::string& k = item.key();
           if (std::none_of(t.members.begin(), t.members.end(), [&](const Member& m) { return m.name == k; })) {
             std::string allowed;
             for (const auto& m : t.members) allowed += (allowed.empty() ? "" : ", ") + m.name;
