@@ -68,7 +68,9 @@ std::vector<Rule> rules_from_config(const ConfigNode& rules, const std::set<std:
   };
   if (rules.defined()) {
     if (!rules.is_map()) rules.fail("", "a map of rules: {max_depth: {depth_m: 10, level: abort}, ...}");
-    for (const auto& [name, node] : rules.entries()) {
+    for (const auto& entry : rules.entries()) {
+      const std::string& name = entry.first;  // named, not bound: lambdas capture it
+      const ConfigNode& node = entry.second;
       const auto spec = std::find_if(specs().begin(), specs().end(), [&](const RuleSpec& s) { return name == s.name; });
       if (spec == specs().end()) {
         std::vector<std::string> names;

@@ -24,7 +24,9 @@ void SourcesComponent::configure(const ComponentConfig& config) {
     Change c;
     previous_s = item.number("at_s", Range::between(previous_s, 1e9));  // in order
     c.at_ns = s_to_ns(previous_s);
-    for (const auto& [device, mode] : item.child("set").entries()) {
+    for (const auto& entry : item.child("set").entries()) {
+      const std::string& device = entry.first;  // named, not bound: the lambda below captures it
+      const ConfigNode& mode = entry.second;
       const bool known = std::any_of(current_.entries().begin(), current_.entries().end(),
                                      [&](const auto& e) { return e.device_id() == device; });
       if (!known) mode.fail("", "no sensor or actuator '" + device + "' in the scenario");

@@ -127,7 +127,8 @@ Mission read_mission(const ConfigNode& root, const MissionChecks& checks) {
   if (entries.empty()) tasks.fail("", "a mission needs at least one task");
   std::vector<ConfigNode> nodes;
   for (std::size_t i = 0; i < entries.size(); ++i) {
-    const auto& [id, s] = entries[i];
+    const std::string& id = entries[i].first;
+    const ConfigNode& s = entries[i].second;  // named, not bound: the lambdas below capture it
     if (id == kEnd || id == kAbort) s.fail("", "'" + id + "' is a transition target, not a task id");
     Task t;
     t.id = id;

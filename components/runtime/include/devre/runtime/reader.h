@@ -174,9 +174,10 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
       const auto topic_marks = marks.find(topic_);
       if (topic_marks == marks.end()) return true;
       std::unique_lock<std::mutex> lock(mutex_);
-      for (const auto& [source, seq] : topic_marks->second) {
+      for (const auto& mark : topic_marks->second) {
+        const std::uint64_t seq = mark.second;  // named, not bound: the wait's lambda captures it
         if (seq == 0) continue;
-        const std::string key(source);
+        const std::string key(mark.first);
         const bool ok = arrived_.wait_until(lock, deadline, [&] {
           const auto it = max_seq_.find(key);
           return it != max_seq_.end() && it->second >= seq;
