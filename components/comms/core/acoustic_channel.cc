@@ -24,7 +24,8 @@ ModemParams read_modem(const ConfigNode& node) {
   p.sound_speed_mps = node.number_or("sound_speed_mps", p.sound_speed_mps, Range::between(1400.0, 1600.0));
   p.range_m = node.number_or("range_m", p.range_m, Range::positive());
   p.bit_rate_bps = node.number_or("bit_rate_bps", p.bit_rate_bps, Range::positive());
-  p.max_packet_bytes = static_cast<int>(node.integer_or("max_packet_bytes", p.max_packet_bytes, Range::between(1, 65536)));
+  // At most what comms::AcousticPacket carries (idl/comms.idl: sequence<octet, 256>).
+  p.max_packet_bytes = static_cast<int>(node.integer_or("max_packet_bytes", p.max_packet_bytes, Range::between(1, 256)));
   p.near_m = node.number_or("near_m", p.near_m, Range::at_least(0.0));
   if (p.near_m >= p.range_m) node.fail("near_m", "must be below range_m (" + std::to_string(p.range_m) + " m)");
   p.loss_near = node.number_or("loss_near", p.loss_near, Range::between(0.0, 1.0));
