@@ -20,10 +20,15 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/world/CMakeLists.txt)
   add_subdirectory(world)
 endif()
 
+# A fleet's other vehicles as one vehicle's world knows them (the dynamics' and the sonar's).
+add_library(devre_other_vehicles STATIC dynamics/node/other_vehicles.cc)
+target_include_directories(devre_other_vehicles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dynamics/node)
+target_link_libraries(devre_other_vehicles PUBLIC devre_runtime devre_dynamics_core PRIVATE devre_warnings)
+
 # The dynamics engine's component (the core library is components/dynamics).
 add_library(devre_dynamics STATIC dynamics/node/dynamics_component.cc)
 target_include_directories(devre_dynamics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dynamics/node)
-target_link_libraries(devre_dynamics PUBLIC devre_runtime devre_dynamics_core devre_world_core PRIVATE spdlog::spdlog devre_warnings)
+target_link_libraries(devre_dynamics PUBLIC devre_runtime devre_dynamics_core devre_world_core devre_other_vehicles PRIVATE spdlog::spdlog devre_warnings)
 
 # Every component kind the devre executable can host.
 add_library(devre_components STATIC registry.cc)

@@ -9,6 +9,7 @@
 #include "deliberative_component.h"
 #include "execution_component.h"
 #include "track_log_component.h"
+#include "fleet_log_component.h"
 #include "lowlevel_component.h"
 #include "mapper_component.h"
 #include "console_component.h"
@@ -52,7 +53,7 @@ void register_builtin_components(ComponentRegistry& registry) {
   registry.add("monitor", Role::kControl, "watches every component's heartbeat and reports",
                P({}, W(kHealth, kSimClock)), [] { return std::make_unique<MonitorComponent>(); });
   registry.add("dynamics", Role::kModel, "the vehicle's 6-DOF dynamics (eq. 1-5): sim/thrusters -> sim/state",
-               P(W(kSimState, kSimContact, kSimClock), W(kSimThrusters, kSources)), [] { return std::make_unique<DynamicsComponent>(); });
+               P(W(kSimState, kSimContact, kSimClock), W(kSimThrusters, kSources, kSimState)), [] { return std::make_unique<DynamicsComponent>(); });
   registry.add("thrusters", Role::kActuator, "virtual propellers: actuators/thrusters -> sim/thrusters",
                P(W(kSimThrusters), W(kThrusterCommand, kSafetyStatus, kSources, kFaults)), [] { return std::make_unique<ThrustersComponent>(); });
   registry.add("navigation", Role::kControl, "logical sensors: compasses, speed, depth -> nav/state",
@@ -64,7 +65,7 @@ void register_builtin_components(ComponentRegistry& registry) {
   registry.add("reactive", Role::kControl, "behaviours with fuzzy rules, merged by the coordinator -> control/setpoint",
                P(W(kSetpoint, kBehaviorStatus, kMissionEvents), W(kNavState, kSonar, kBottlePressure, kBehaviors, kTeleop)), [] { return std::make_unique<ReactiveComponent>(); });
   registry.add("execution", Role::kControl, "runs the mission's state machine: mission/events -> control/behaviors, mission/status",
-               P(W(kBehaviors, kMissionStatus, kMissionEvents), W(kMissionPlan, kMissionEvents, kMissionRequest, kNavState)), [] { return std::make_unique<ExecutionComponent>(); });
+               P(W(kBehaviors, kMissionStatus, kMissionEvents, kAcousticTx), W(kMissionPlan, kMissionEvents, kMissionRequest, kNavState, kAcousticRx)), [] { return std::make_unique<ExecutionComponent>(); });
   registry.add("deliberative", Role::kControl, "re-plans the mission (free waypoints, added tasks, failures) -> mission/plan",
                P(W(kMissionPlan, kMissionEvents), W(kMissionEvents, kMissionRequest, kMissionStatus, kNavState)), [] { return std::make_unique<DeliberativeComponent>(); });
   registry.add("recorder", Role::kControl, "records topics to an MCAP file (Foxglove, devre info/replay/diff)",
@@ -75,6 +76,8 @@ void register_builtin_components(ComponentRegistry& registry) {
                P({}, W(kDepthPressure, kNavState, kNavCalibration, kSetpoint)), [] { return std::make_unique<DepthLogComponent>(); });
   registry.add("track_log", Role::kControl, "records heading and track, navigated and true: CSV and figures at the end",
                P({}, W(kNavState, kSimState, kSetpoint, kBehaviorStatus, kMissionEvents, kLocalMap, kFaults, kSafetyStatus)), [] { return std::make_unique<TrackLogComponent>(); });
+  registry.add("fleet_log", Role::kControl, "records a fleet: every vehicle's tracks and local map, the acoustic fixes: CSV and figure",
+               P({}, W(kSimState, kNavState, kLocalMap, kSimContact, kAcousticRx)), [] { return std::make_unique<FleetLogComponent>(); });
   using Sensor = StateSensorComponent;
   registry.add("compass", Role::kSensor, "virtual compass: yaw + Table 1 error on sensors/compass",
                sensor(kCompass), [] { return std::make_unique<Sensor>(Sensor::Kind::kCompass); });

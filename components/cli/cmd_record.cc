@@ -62,7 +62,7 @@ class ForeignTopics final : public eprosima::fastdds::dds::DomainParticipantList
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     if (info.status != eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER) return;
     const std::string topic = info.info.topicName().to_string();
-    if (topics::find(topic) != nullptr) return;
+    if (topics::find_named(topic) != nullptr) return;
     std::lock_guard<std::mutex> lock(mutex_);
     if (seen_.insert(topic).second) pending_.emplace_back(topic, info.info.typeName().to_string());
   }

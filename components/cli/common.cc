@@ -123,7 +123,7 @@ std::shared_ptr<Scenario> load_scenario(const std::string& path, const std::stri
 }
 
 const TopicInfo* find_topic(const std::string& command, const std::string& name) {
-  const TopicInfo* info = topics::find(name);
+  const TopicInfo* info = topics::find_named(name);
   if (info == nullptr) {
     std::vector<std::string> names;
     for (const auto& t : topics::all()) names.emplace_back(t.name);

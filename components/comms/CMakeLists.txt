@@ -1,6 +1,6 @@
 # Acoustic communication between vehicles and the surface (comms/acoustic_channel.h): the
 # channel's model, DDS-free.
-add_library(devre_comms_core STATIC core/acoustic_channel.cc)
+add_library(devre_comms_core STATIC core/acoustic_channel.cc core/position_report.cc)
 target_include_directories(devre_comms_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(devre_comms_core PUBLIC devre_config PRIVATE devre_warnings)
 

@@ -2,6 +2,7 @@
 # model and its RK4 step. No DDS here; the dynamics node is a thin shell around this library.
 add_library(devre_dynamics_core STATIC
   core/disturbance.cc
+  core/hull.cc
   core/kinematics.cc
   core/vehicle_model.cc
   core/vehicle_params.cc)

@@ -25,4 +25,4 @@ add_library(devre_world_nodes STATIC
   node/sonar_component.cc
   node/mapper_component.cc)
 target_include_directories(devre_world_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
-target_link_libraries(devre_world_nodes PUBLIC devre_world_core devre_runtime PRIVATE spdlog::spdlog devre_warnings)
+target_link_libraries(devre_world_nodes PUBLIC devre_world_core devre_other_vehicles devre_runtime PRIVATE spdlog::spdlog devre_warnings)

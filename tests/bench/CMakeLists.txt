@@ -27,3 +27,7 @@ add_executable(bench_latency bench_latency.cc)
 target_link_libraries(bench_latency PRIVATE devre_components benchmark::benchmark devre_warnings)
 target_compile_definitions(bench_latency PRIVATE DEVRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                  DEVRE_EXECUTABLE="$<TARGET_FILE:devre>")
+
+# What a fleet's naming costs: topic prefix against partition, discovery and matching (docs/ARCHITECTURE.md, "A fleet").
+add_executable(bench_fleet_naming bench_fleet_naming.cc)
+target_link_libraries(bench_fleet_naming PRIVATE devre_runtime devre_warnings)

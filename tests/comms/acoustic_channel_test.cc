@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "comms/acoustic_channel.h"
+#include "comms/position_report.h"
 
 namespace devre::comms_core {
 namespace {
@@ -182,4 +183,19 @@ TEST(AcousticChannel, AModemSectionIsCheckedWithItsFileAndKey) {
 }
 
 }  // namespace
+TEST(PositionReport, ItsTextRoundTripsToTheCentimetreAndAnythingElseIsNoFix) {
+  const std::vector<std::uint8_t> bytes = encode(PositionReport{35.124, -10.2, 3.0});
+  EXPECT_EQ(std::string(bytes.begin(), bytes.end()), "POS 35.12 -10.20 3.00");
+  EXPECT_LE(bytes.size(), 40u);
+  const auto back = decode_position(bytes);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_NEAR(back->x_m, 35.12, 1e-9);
+  EXPECT_NEAR(back->y_m, -10.20, 1e-9);
+  EXPECT_NEAR(back->depth_m, 3.0, 1e-9);
+  for (const std::string bad : {"alpha at rendezvous", "POS 1 2", "POS 1 2 3 4", "POS a b c", "POS 1 2 nan", ""}) {
+    EXPECT_FALSE(decode_position({bad.begin(), bad.end()}).has_value()) << bad;
+  }
+  EXPECT_EQ(payload_text({'h', 'i', 0, 200}), "hi??");
+}
+
 }  // namespace devre::comms_core

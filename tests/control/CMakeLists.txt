@@ -10,3 +10,4 @@ devre_add_test(experiment2_test DOMAIN 25 TIMEOUT 180 SOURCES experiment2_test.c
 devre_add_test(faults_dock_test DOMAIN 34 TIMEOUT 240 SOURCES faults_dock_test.cc LIBS devre_runtime devre_image devre_test_support)
 devre_add_test(planner_node_test DOMAIN 26 TIMEOUT 60 SOURCES planner_node_test.cc LIBS devre_components devre_test_support)
 devre_add_test(setpoints_schedule_test SOURCES setpoints_schedule_test.cc LIBS devre_setpoints_core)
+devre_add_test(fleet_dock_test DOMAIN 70 TIMEOUT 900 SOURCES fleet_dock_test.cc LIBS devre_runtime devre_image devre_test_support)

@@ -304,6 +304,129 @@ std::vector<std::string> chain(const Mission& m) {
   return ids;
 }
 
+// An acoustic mission: report every 15 s, a send task, then a wait for the peer's word.
+Mission acoustic_mission() {
+  Mission m;
+  m.id = "rendezvous";
+  m.report_to = "surface";
+  m.report_period_s = 15.0;
+  Task hold;
+  hold.id = "hold";
+  hold.kind = TaskKind::kHold;
+  hold.duration_s = 40;
+  hold.on_done = "say";
+  Task say;
+  say.id = "say";
+  say.kind = TaskKind::kSend;
+  say.peer = "bravo";
+  say.text = "alpha at rendezvous";
+  say.on_done = "wait";
+  Task wait;
+  wait.id = "wait";
+  wait.kind = TaskKind::kWaitMessage;
+  wait.peer = "bravo";
+  wait.text = "at rendezvous";
+  wait.timeout_s = 20;
+  wait.on_done = kEnd;
+  wait.on_timeout = "say";
+  m.tasks = {hold, say, wait};
+  m.start = "hold";
+  return m;
+}
+
+TEST(Executor, TheReportIsDueAtTheStartAndEveryPeriodWhileRunning) {
+  Executor x(acoustic_mission());
+  EXPECT_FALSE(x.tick(0.0).report_due) << "not before the start";
+  x.start(0.0);
+  std::vector<double> due;
+  for (int k = 0; k <= 400; ++k) {  // 10 Hz over 40 s, a pause from 20 to 25 s
+    const double t = 0.1 * k;
+    if (k == 200) x.pause(t);
+    if (k == 250) x.resume(t);
+    if (x.tick(t).report_due) due.push_back(t);
+  }
+  ASSERT_EQ(due.size(), 3u);
+  EXPECT_NEAR(due[0], 0.0, 1e-9);
+  EXPECT_NEAR(due[1], 15.0, 1e-9);
+  EXPECT_NEAR(due[2], 30.0, 1e-9) << "on the mission's clock, not one tick late after each";
+}
+
+TEST(Executor, ASendTaskSendsOnEntryAndEndsAtTheNextTick) {
+  Executor x(acoustic_mission());
+  x.start(0.0);
+  const auto s = x.tick(45.0);  // hold's 40 s over: into say
+  ASSERT_TRUE(s.command);
+  EXPECT_EQ(s.command->task_id, "say");
+  ASSERT_EQ(s.sends.size(), 1u);
+  EXPECT_EQ(s.sends[0].to, "bravo");
+  EXPECT_EQ(s.sends[0].text, "alpha at rendezvous");
+  const auto next = x.tick(45.1);
+  ASSERT_EQ(next.ended.size(), 1u);
+  EXPECT_EQ(next.ended[0].task, "say");
+  EXPECT_EQ(x.current()->id, "wait");
+  EXPECT_TRUE(next.sends.empty()) << "sent once";
+}
+
+TEST(Executor, AWaitEndsOnTheRightPeersWordHeardBeforeOrDuringIt) {
+  {  // during: another modem's or another text changes nothing
+    Executor x(acoustic_mission());
+    x.start(0.0);
+    x.tick(41.0);
+    x.tick(41.1);
+    ASSERT_EQ(x.current()->id, "wait");
+    EXPECT_TRUE(x.message(42.0, "surface", "bravo at rendezvous").ended.empty());
+    EXPECT_TRUE(x.message(42.5, "bravo", "POS 1.00 2.00 3.00").ended.empty());
+    const auto s = x.message(43.0, "bravo", "bravo at rendezvous");
+    ASSERT_EQ(s.ended.size(), 1u);
+    EXPECT_EQ(x.state(), MissionState::kDone);
+    EXPECT_EQ(x.history().back(), "wait: done at 43.0 s (message from bravo: bravo at rendezvous)");
+  }
+  {  // before: bravo was there first; the wait ends at its first tick
+    Executor x(acoustic_mission());
+    x.start(0.0);
+    x.message(10.0, "bravo", "bravo at rendezvous");
+    x.tick(41.0);
+    x.tick(41.1);
+    EXPECT_EQ(x.current()->id, "wait");
+    const auto s = x.tick(41.2);
+    ASSERT_EQ(s.ended.size(), 1u);
+    EXPECT_EQ(x.state(), MissionState::kDone);
+  }
+  {  // never: after 20 s it says it again
+    Executor x(acoustic_mission());
+    x.start(0.0);
+    x.tick(41.0);
+    x.tick(41.1);
+    const auto s = x.tick(61.1);
+    ASSERT_TRUE(s.command);
+    EXPECT_EQ(s.command->task_id, "say");
+    ASSERT_EQ(s.sends.size(), 1u);
+  }
+}
+
+TEST_F(MissionFile, AcousticTasksAndTheReportAreReadAndChecked) {
+  const auto m = load_mission(write("mission: m\nreport: {to: surface, period_s: 15}\ntasks:\n"
+                                    "  say: {kind: send, to: bravo, text: hello}\n"
+                                    "  wait: {kind: wait_message, from: bravo, text: hi, depth_m: 2, timeout_s: 9}\n"));
+  EXPECT_EQ(m.report_to, "surface");
+  EXPECT_DOUBLE_EQ(m.report_period_s, 15.0);
+  ASSERT_EQ(m.tasks.size(), 2u);
+  EXPECT_EQ(m.tasks[0].kind, TaskKind::kSend);
+  EXPECT_EQ(m.tasks[0].peer, "bravo");
+  EXPECT_EQ(m.tasks[0].text, "hello");
+  EXPECT_EQ(m.tasks[1].kind, TaskKind::kWaitMessage);
+  EXPECT_EQ(m.tasks[1].text, "hi");
+  ASSERT_EQ(m.tasks[1].behaviors.size(), 1u);
+  EXPECT_EQ(m.tasks[1].behaviors[0].name, "depth") << "its depth held while it waits";
+  EXPECT_NE(error_of("mission: m\nreport: {to: surface, period_s: 0.1}\ntasks:\n  h: {kind: surface}\n")
+                .find(":2:"), std::string::npos);
+  const std::string long_text(65, 'x');
+  const std::string e = error_of("mission: m\ntasks:\n  say: {kind: send, to: b, text: " + long_text + "}\n");
+  EXPECT_NE(e.find(":3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("text: must be 1-64 bytes"), std::string::npos) << e;
+  EXPECT_NE(error_of("mission: m\ntasks:\n  w: {kind: wait_message}\n").find("from"), std::string::npos);
+}
+
 TEST(Planner, TheFreeTasksOrderIsTheBruteForceOptimumOnRandomInstances) {
   std::mt19937 rng(11);
   const CostModel cost = island();

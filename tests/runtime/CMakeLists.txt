@@ -12,3 +12,4 @@ devre_add_test(bad_input_test DOMAIN 22 SOURCES bad_input_test.cc LIBS devre_com
 devre_add_test(behaviors_test SOURCES behaviors_test.cc LIBS devre_runtime devre_execution_core)
 devre_add_test(doctor_test DOMAIN 40 SOURCES doctor_test.cc LIBS devre_runtime devre_test_support)
 devre_add_test(trigger_test DOMAIN 41 TIMEOUT 120 SOURCES trigger_test.cc LIBS devre_components devre_test_support)
+devre_add_test(fleet_test DOMAIN 69 SOURCES fleet_test.cc LIBS devre_components devre_test_support)

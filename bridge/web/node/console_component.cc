@@ -128,6 +128,9 @@ void ConsoleComponent::configure(const ComponentConfig& config) {
   } catch (const std::regex_error& e) {
     s.fail("publish", "'" + publish_text_ + "' is not a regular expression: " + e.what());
   }
+  // A fleet's: every vehicle's topics too (topics::of_fleet); `publish` and `topics` match the
+  // declared names (hmi/teleop is every vehicle's).
+  fleet_ = config.scenario != nullptr ? config.scenario->vehicle_names() : std::vector<std::string>{};
   if (const Ports* ports = this->ports()) {
     for (const auto& t : topics::all()) {
       const std::string name(t.name);
@@ -141,8 +144,8 @@ void ConsoleComponent::configure(const ComponentConfig& config) {
   try {
     const std::regex re(topics, std::regex::ECMAScript);
     topics_.clear();
-    for (const auto& t : topics::all()) {
-      if (std::regex_match(std::string(t.name), re)) topics_.push_back(&t);
+    for (const TopicInfo* t : topics::of_fleet(fleet_)) {
+      if (std::regex_match(std::string(topics::declared_name(t->name)), re)) topics_.push_back(t);
     }
   } catch (const std::regex_error& e) {
     s.fail("topics", "'" + topics + "' is not a regular expression: " + e.what());
@@ -170,8 +173,9 @@ void ConsoleComponent::configure(const ComponentConfig& config) {
     scenario["description"] = sc->description();
     scenario["mode"] = sc->mode();
     scenario["lockstep"] = sc->clock_mode() == "lockstep";
+    scenario["vehicles"] = fleet_;  // a fleet's; [] for one vehicle
     for (const auto& inst : sc->instances()) {
-      json i = {{"name", inst.name}, {"kind", inst.kind}, {"role", to_string(inst.role)}};
+      json i = {{"name", inst.name}, {"kind", inst.kind}, {"role", to_string(inst.role)}, {"vehicle", inst.vehicle}};
       if (inst.role == Role::kSensor || inst.role == Role::kActuator) i["source"] = to_string(inst.source);
       scenario["instances"].push_back(i);
       if (inst.kind == "reactive") scenario["reactive"] = yaml_to_json(inst.section.yaml());
@@ -215,12 +219,12 @@ void ConsoleComponent::activate(Context& ctx) {
   // Writers for what clients may publish, now: created at the first command, a volatile reader
   // would miss it while discovery runs.
   writers_.clear();
-  for (const auto& t : topics::all()) {
-    if (!std::regex_match(std::string(t.name), publish_) || ctx.bus().typed(t.type_name)) continue;
+  for (const TopicInfo* t : topics::of_fleet(fleet_)) {
+    if (!std::regex_match(std::string(topics::declared_name(t->name)), publish_) || ctx.bus().typed(t->type_name)) continue;
     Out out;
-    out.dds = ctx.bus().raw_writer(t);
-    out.seq = ctx.bus().track_writer(t, name_, true, out.dds);
-    writers_.emplace(std::string(t.name), std::move(out));
+    out.dds = ctx.bus().raw_writer(*t);
+    out.seq = ctx.bus().track_writer(*t, name_, true, out.dds);
+    writers_.emplace(std::string(t->name), std::move(out));
   }
   web::ServerHandler& handler = *this;
   server_ = std::make_unique<web::Server>(server_options_, handler);
@@ -329,10 +333,7 @@ void ConsoleComponent::handle_text(Context& ctx, web::ConnectionId id, Client& c
       return;
     }
     for (const auto& c : a->channels) {
-      const TopicInfo* topic = nullptr;
-      for (const auto& t : topics::all()) {
-        if (t.name == c.topic) topic = &t;
-      }
+      const TopicInfo* topic = topics::find_named(c.topic);
       if (topic == nullptr || writers_.find(c.topic) == writers_.end()) {
         refuse(ctx, id, "advertise", "advertise: '" + c.topic + "' is not a topic clients may publish (" + publish_text_ + ")");
         continue;

@@ -111,6 +111,7 @@ class ConsoleComponent final : public Component, private web::ServerHandler {
   std::regex publish_;
   std::string publish_text_;
   std::vector<const TopicInfo*> topics_;
+  std::vector<std::string> fleet_;  // the scenario's vehicles (none: one vehicle)
   // Answers of /api/ (made in configure(), read on the I/O thread).
   std::string scenario_json_;  // without the per-client "publish" key's value
   std::string world_bytes_;

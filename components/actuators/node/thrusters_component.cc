@@ -18,14 +18,16 @@ void ThrustersComponent::configure(const ComponentConfig& config) {
   timeout_ns_ = s_to_ns(s.number_or("command_timeout_s", 0.25, Range::positive()));
   driver_config_ = driver_section(config, hardware::DeviceKind::kThrusters);
   if (config.scenario == nullptr) throw std::logic_error("thrusters needs its scenario");
-  const auto vehicle = dynamics::load_vehicle(config.scenario->require_vehicle(config.name));
+  const auto vehicle = dynamics::load_vehicle(config.scenario->require_vehicle(config));
   limits_.clear();
   for (const auto& t : vehicle.thrusters) limits_.push_back({t.max_omega_radps, t.max_slew_radps2});
   actuators_core::Propellers check(limits_);  // the vehicle file's limits are usable
   (void)check;
   source_.emplace(config.name, config.source);
   const auto& instances = config.scenario->instances();
-  supervised_ = std::any_of(instances.begin(), instances.end(), [](const ComponentConfig& c) { return c.kind == "safety"; });
+  supervised_ = std::any_of(instances.begin(), instances.end(), [&](const ComponentConfig& c) {
+    return c.kind == "safety" && c.vehicle == config.vehicle;  // its vehicle's supervisor
+  });
   safety_timeout_ns_ = s_to_ns(s.number_or("safety_timeout_s", 1.0, Range::positive()));
   faults_stamp_ns_ = std::numeric_limits<std::int64_t>::min();
   faults_ = faults::ThrusterFaults(faults::scenario_faults_of(*config.scenario, config.name));

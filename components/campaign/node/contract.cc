@@ -5,7 +5,7 @@ namespace devre::campaign {
 Contract registry_contract() {
   Contract c;
   c.type_of = [](const std::string& topic) -> const introspect::Type* {
-    const TopicInfo* info = topics::find(topic);
+    const TopicInfo* info = topics::find_named(topic);
     return info == nullptr ? nullptr : introspect::TypeLibrary::embedded().find(info->type_name);
   };
   for (const auto& t : topics::all()) c.topics.emplace_back(t.name);

@@ -14,9 +14,13 @@ void AcousticComponent::configure(const ComponentConfig& config) {
   channel_.emplace(params, config.scenario != nullptr ? config.scenario->seed_for(config.name) : 1);
   const auto modems = s.child("modems").entries();
   if (modems.size() < 2) s.fail("modems", "needs two modems at least (a vehicle's and the surface station's)");
+  groups_.clear();
+  groups_[""];  // the topics as declared: the surface station's, a one-vehicle scenario's modem
   for (const auto& [name, m] : modems) {
-    m.allow_keys({"follows", "position_m"});
-    if (m.has("follows") == m.has("position_m")) m.fail("", "give either follows: sim/state or position_m: [x, y, z]");
+    m.allow_keys({"follows", "position_m", "vehicle"});
+    if (m.has("follows") + m.has("position_m") + m.has("vehicle") != 1) {
+      m.fail("", "give one of follows: sim/state, vehicle: NAME (a fleet's) or position_m: [x, y, z]");
+    }
     comms_core::Position at;
     if (m.has("position_m")) {
       const auto p = m.numbers("position_m", 3);
@@ -26,33 +30,61 @@ void AcousticComponent::configure(const ComponentConfig& config) {
     ids_[name] = id;
     if (m.has("follows")) {
       m.choice("follows", {topics::kSimState.info.name});
-      on_vehicle_.push_back(id);
+      groups_[""].on_vehicle.push_back(id);
     }
+    std::string vehicle;
+    if (m.has("vehicle")) {
+      std::vector<std::string> fleet = config.scenario != nullptr ? config.scenario->vehicle_names() : std::vector<std::string>{};
+      if (fleet.empty()) m.fail("vehicle", "the scenario has no vehicles: (use follows: sim/state)");
+      vehicle = m.string("vehicle");
+      if (std::find(fleet.begin(), fleet.end(), vehicle) == fleet.end()) {
+        m.fail("vehicle", "no vehicle '" + vehicle + "' in the scenario (allowed: " + join(fleet) + ")");
+      }
+      groups_[vehicle].on_vehicle.push_back(id);
+    }
+    groups_[vehicle].modems.insert(id);
   }
 }
 
 void AcousticComponent::activate(Context& ctx) {
-  tx_in_ = ctx.bus().reader(topics::kAcousticTx, 256);
-  state_in_ = ctx.bus().reader(topics::kSimState, 16);
-  rx_out_ = ctx.bus().writer(topics::kAcousticRx, ctx.identity());
+  for (auto& [vehicle, g] : groups_) {
+    g.tx_in = ctx.bus().reader(topics::of_vehicle(topics::kAcousticTx, vehicle), 256);
+    g.rx_out = ctx.bus().writer(topics::of_vehicle(topics::kAcousticRx, vehicle), ctx.identity());
+    if (!g.on_vehicle.empty()) g.state_in = ctx.bus().reader(topics::of_vehicle(topics::kSimState, vehicle), 16);
+  }
 }
 
 void AcousticComponent::step(Context& ctx) {
   const std::int64_t now = ctx.now_ns();
-  state_in_.take();
-  if (const auto& state = state_in_.latest()) {
-    const auto& r = state->position_E_m();
-    for (const int id : on_vehicle_) channel_->move(id, {r.x(), r.y(), r.z()});
+  struct Handed {
+    comms::AcousticPacket packet;
+    const Group* group;
+    std::string topic;
+  };
+  std::vector<Handed> packets;
+  for (auto& [vehicle, g] : groups_) {
+    if (!g.on_vehicle.empty()) {
+      g.state_in.take();
+      if (const auto& state = g.state_in.latest()) {
+        const auto& r = state->position_E_m();
+        for (const int id : g.on_vehicle) channel_->move(id, {r.x(), r.y(), r.z()});
+      }
+    }
+    const std::string topic(topics::of_vehicle(topics::kAcousticTx.info, vehicle).name);
+    for (auto& p : g.tx_in.take()) packets.push_back({std::move(p), &g, topic});
   }
   // Into the water in the order they were handed over, none before what is there already.
-  auto packets = tx_in_.take();
-  std::stable_sort(packets.begin(), packets.end(),
-                   [](const auto& a, const auto& b) { return a.header().stamp_ns() < b.header().stamp_ns(); });
-  const std::string topic(topics::kAcousticTx.info.name);
-  for (auto& p : packets) {
+  std::stable_sort(packets.begin(), packets.end(), [](const Handed& a, const Handed& b) {
+    return a.packet.header().stamp_ns() < b.packet.header().stamp_ns();
+  });
+  for (auto& [p, group, topic] : packets) {
     const auto from = ids_.find(p.from_modem());
     if (from == ids_.end()) {
       ctx.reject(topic, "from_modem", "no modem '" + p.from_modem() + "' in this scenario");
+      continue;
+    }
+    if (group->modems.count(from->second) == 0) {
+      ctx.reject(topic, "from_modem", "modem '" + p.from_modem() + "' does not send on " + topic);
       continue;
     }
     int to = comms_core::kBroadcast;
@@ -81,7 +113,9 @@ void AcousticComponent::step(Context& ctx) {
     r.payload(std::move(d.payload));
     r.sent_ns(d.sent_ns);
     r.range_m(d.range_m);
-    rx_out_.write_stamped(r, d.received_ns);
+    for (auto& [vehicle, g] : groups_) {  // to the receiving modem's topic
+      if (g.modems.count(d.to) != 0) g.rx_out.write_stamped(r, d.received_ns);
+    }
   }
 }
 

@@ -21,7 +21,7 @@ void DynamicsComponent::configure(const ComponentConfig& config) {
     terrain_ = std::make_shared<world::HeightMap>(world::load_world(*config.scenario->world()).map);
   }
   if (config.scenario == nullptr) throw std::logic_error("dynamics needs its scenario");
-  params_ = dynamics::load_vehicle(config.scenario->require_vehicle(config.name));
+  params_ = dynamics::load_vehicle(config.scenario->require_vehicle(config));
   publish_rate_hz_ = s.number_or("publish_rate_hz", 50.0, {0.0, 1.0 / params_->dt_s, true});
   command_timeout_ns_ = s_to_ns(s.number_or("command_timeout_s", 0.5, Range::positive()));
   if (s.has("initial_position_m")) {
@@ -33,6 +33,15 @@ void DynamicsComponent::configure(const ComponentConfig& config) {
     if (std::abs(o[1]) >= 89.0) s.child("initial_orientation_deg").fail("", "pitch must be within (-89, 89) deg");
     eta0_.tail<3>() << deg_to_rad(o[0]), deg_to_rad(o[1]), deg_to_rad(o[2]);
   }
+  // A fleet's vehicle starts at its `start:` unless this section says otherwise; the others'
+  // hulls are in its world.
+  if (const VehicleSpec* v = config.scenario->spec_of(config)) {
+    if (v->start_position_m && !s.has("initial_position_m")) {
+      eta0_.head<3>() << (*v->start_position_m)[0], (*v->start_position_m)[1], (*v->start_position_m)[2];
+    }
+    if (v->start_heading_deg && !s.has("initial_orientation_deg")) eta0_(5) = deg_to_rad(*v->start_heading_deg);
+  }
+  others_.configure(config);
   disturbance_params_.reset();
   if (const auto d = s.find("disturbance")) {
     d->allow_keys({"force_sd_n", "moment_sd_nm", "time_constant_s"});
@@ -52,7 +61,7 @@ void DynamicsComponent::configure(const ComponentConfig& config) {
   model_.emplace(*params_);  // validates once more; load_vehicle has named any bad key
   actuators_.clear();
   for (const auto& i : config.scenario->instances()) {
-    if (i.role == Role::kActuator) actuators_.emplace_back(i.name, i.source);
+    if (i.role == Role::kActuator && i.vehicle == config.vehicle) actuators_.emplace_back(i.name, i.source);
   }
 }
 
@@ -81,18 +90,8 @@ void DynamicsComponent::activate(Context& ctx) {
   contact_out_ = ctx.bus().writer(topics::kSimContact, ctx.identity());
   sources_in_ = ctx.bus().reader(topics::kSources, 16, &ctx.wakeup());
   idle_ = false;
-  hull_G_m_.clear();
-  const Eigen::Vector3d half = 0.5 * params_->dimensions_m;
-  for (int i = 0; i < 8; ++i) {
-    hull_G_m_.emplace_back(i & 1 ? half.x() : -half.x(), i & 2 ? half.y() : -half.y(), i & 4 ? half.z() : -half.z());
-  }
-  for (int a = 0; a < 3; ++a) {
-    for (const double side : {-1.0, 1.0}) {
-      Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      c(a) = side * half(a);
-      hull_G_m_.push_back(c);
-    }
-  }
+  hull_.emplace(params_->dimensions_m);
+  others_.activate(ctx);
   in_contact_ = false;
   contacts_ = 0;
   dt_ns_ = s_to_ns(params_->dt_s);
@@ -128,6 +127,7 @@ void DynamicsComponent::step(Context& ctx) {
     command_stale_ = stale;
   }
   const dynamics::ThrusterVector cmd = stale ? dynamics::ThrusterVector::Zero() : command_;
+  others_.take();
 
   if (diverged_) return;  // FAULT for good: no more states
 
@@ -163,7 +163,7 @@ void DynamicsComponent::step(Context& ctx) {
       return;
     }
     sim_ns_ += dt_ns_;
-    if (terrain_) {
+    if (terrain_ || !others_.empty()) {
       const double speed = state_.nu.head<3>().norm();
       const auto met = contact(before);
       if (met && !in_contact_) {
@@ -187,13 +187,11 @@ void DynamicsComponent::step(Context& ctx) {
 }
 
 bool DynamicsComponent::in_terrain(const dynamics::Vector6d& eta) const {
-  const double cr = std::cos(eta(3)), sr = std::sin(eta(3)), cp = std::cos(eta(4)), sp = std::sin(eta(4));
-  const double cy = std::cos(eta(5)), sy = std::sin(eta(5));
-  Eigen::Matrix3d r;  // {G} -> {E}, ZYX
-  r << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr, -sp,
-      cp * sr, cp * cr;
-  for (const auto& p_G : hull_G_m_) {
-    const Eigen::Vector3d p = eta.head<3>() + r * p_G;
+  for (const auto& [hull, at] : others_.posed()) {
+    if (hull_->touches(eta, *hull, at)) return true;  // another vehicle's hull
+  }
+  if (!terrain_) return false;
+  for (const auto& p : hull_->points_E_m(eta)) {
     const auto bottom = terrain_->depth_at(p.x(), p.y());
     if (bottom && p.z() > *bottom) return true;  // below the bottom, or inside what reaches above it
   }
@@ -202,6 +200,20 @@ bool DynamicsComponent::in_terrain(const dynamics::Vector6d& eta) const {
 
 std::optional<std::string> DynamicsComponent::contact(const dynamics::Vector6d& before) {
   if (!in_terrain(state_.eta)) return std::nullopt;
+  for (const auto& [hull, at] : others_.posed()) {
+    if (hull_->touches(state_.eta, *hull, at)) {
+      // Another hull: undo the move and stop, as at a wall.
+      const auto step = state_.step;
+      const auto tau = state_.tau;
+      dynamics::Vector6d eta = state_.eta, nu = state_.nu;
+      eta.head<3>() = before.head<3>();
+      nu.head<3>().setZero();
+      state_ = model_->make_state(eta, nu);
+      state_.step = step;
+      state_.tau = tau;
+      return "hull of " + others_.name_of(hull);
+    }
+  }
   dynamics::Vector6d eta = state_.eta, nu = state_.nu;
   std::string surface;
   dynamics::Vector6d back_xy = eta;

@@ -1,7 +1,8 @@
 #pragma once
 // dynamics: the MMVVE's dynamic model (paper section 3.2.1) as a component.
 //
-//   reads   sim/thrusters (propeller speeds applied by the actuators)
+//   reads   sim/thrusters (propeller speeds applied by the actuators); in a fleet, the other
+//           vehicles' sim/state
 //   writes  sim/state (truth: pose, velocity, acceleration); in real time also sim/clock (in
 //           lockstep the host's clock master publishes it); sim/contact when the hull meets the
 //           world's terrain
@@ -28,7 +29,9 @@
 // its terrain: a step that would take a hull point below the bottom or into the pier is undone
 // horizontally (a wall: surge and sway stopped) or vertically (the bottom: heave stopped), or
 // both, so the vehicle stops at the face; each contact that begins is logged, counted and written
-// on sim/contact.
+// on sim/contact. In a fleet (the scenario's `vehicles:`) each vehicle has its dynamics; each reads
+// the others' sim/state, and its hull meeting another's is a contact too ("hull of bravo"): the
+// move is undone and the hull stopped, as at a wall. A fleet's vehicle starts at its `start:`.
 
 #include <memory>
 #include <optional>
@@ -38,6 +41,8 @@
 #include "devre/runtime/node.h"
 #include "devre/runtime/sources.h"
 #include "dynamics/disturbance.h"
+#include "dynamics/hull.h"
+#include "other_vehicles.h"
 #include "dynamics/vehicle_model.h"
 #include "world/height_map.h"
 
@@ -80,7 +85,8 @@ class DynamicsComponent final : public Component {
   bool diverged_ = false;
 
   std::shared_ptr<const world::HeightMap> terrain_;
-  std::vector<Eigen::Vector3d> hull_G_m_;  // hull points in {G}
+  std::optional<dynamics::HullBox> hull_;
+  OtherVehicles others_;
   bool in_contact_ = false;
   std::uint64_t contacts_ = 0;
   Writer<sim::Contact> contact_out_;

@@ -17,10 +17,10 @@ void DepthLogComponent::configure(const ComponentConfig& config) {
   s.allow_keys({"rate_hz", "output_dir", "water_density_kgm3", "gravity_mps2", "title"});
   rate_hz_ = s.number_or("rate_hz", 20.0, {0.0, 1000.0, true});
   const std::string scenario = config.scenario != nullptr ? config.scenario->name() : "experiment";
-  output_dir_ = s.string_or("output_dir", "out/" + scenario);
+  output_dir_ = s.string_or("output_dir", output_dir_of(config, scenario));
   title_ = s.string_or("title", scenario + ": depth sensor readings before filtering");
   const auto water =
-      sensors_core::hydrostatics_of(config.scenario != nullptr ? config.scenario->vehicle() : std::nullopt);
+      sensors_core::hydrostatics_of(config.scenario != nullptr ? config.scenario->vehicle_of(config) : std::nullopt);
   density_kgm3_ = s.number_or("water_density_kgm3", water.water_density_kgm3, Range::between(900, 1100));
   gravity_mps2_ = s.number_or("gravity_mps2", water.gravity_mps2, Range::between(9.7, 9.9));
   zero_bar_ = water.atmospheric_pressure_bar;

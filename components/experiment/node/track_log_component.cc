@@ -48,7 +48,7 @@ void TrackLogComponent::configure(const ComponentConfig& config) {
   s.allow_keys({"rate_hz", "output_dir", "map_png", "faults_png"});
   rate_hz_ = s.number_or("rate_hz", 20.0, {0.0, 1000.0, true});
   scenario_ = config.scenario != nullptr ? config.scenario->name() : "experiment";
-  output_dir_ = s.string_or("output_dir", "out/" + scenario_);
+  output_dir_ = s.string_or("output_dir", output_dir_of(config, scenario_));
   map_png_ = s.string_or("map_png", "map.png");
   faults_png_ = s.string_or("faults_png", "");
   world_.reset();
@@ -56,9 +56,9 @@ void TrackLogComponent::configure(const ComponentConfig& config) {
   if (config.scenario != nullptr && config.scenario->world()) {
     world_ = std::make_shared<world::HeightMap>(world::load_world(*config.scenario->world()).map);
   }
-  if (config.scenario != nullptr && config.scenario->mission()) {
+  if (config.scenario != nullptr && config.scenario->mission_of(config)) {
     // The mission's waypoints in 3D, in order: a dive or a surfacing happens where the vehicle is.
-    const auto m = load_scenario_mission(*config.scenario, config.name);
+    const auto m = load_scenario_mission(config);
     double x = 0, y = 0;
     bool known = false;
     int n = 0;
@@ -241,7 +241,6 @@ void TrackLogComponent::write_map(const std::vector<Row>& rows) const {
   o.contour_interval_m = 1.0;
   world::MapFrame f;
   cv::Mat img = world::render_map(*world_, o, &f);
-  const double px = 1.0 / f.metres_per_px;
   const auto polyline = [&](auto&& point_of, const cv::Scalar& colour, int thickness) {
     std::vector<cv::Point> pts;
     for (const auto& r : rows) {
@@ -252,15 +251,8 @@ void TrackLogComponent::write_map(const std::vector<Row>& rows) const {
   const cv::Scalar truth_colour(230, 120, 0), nav_colour(0, 170, 0), waypoint_colour(0, 0, 220), map_colour(160, 0, 160);
   if (local_map_) {  // occupied cells of the map the vehicle built
     const auto& m = *local_map_;
-    const double side = std::max(2.0, m.resolution_m() * px);
-    for (std::uint32_t i = 0; i < m.size_x(); ++i) {
-      for (std::uint32_t j = 0; j < m.size_y(); ++j) {
-        const std::uint8_t occ = m.occupancy()[i * m.size_y() + j];
-        if (occ == 255 || occ < 65) continue;
-        const cv::Point2d a = f.to_px(world::Vec2(m.origin_x_m() + (i + 1) * m.resolution_m(), m.origin_y_m() + j * m.resolution_m()));
-        cv::rectangle(img, cv::Rect2d(a.x, a.y, side, side), map_colour, cv::FILLED);
-      }
-    }
+    world::draw_occupied(img, f, m.origin_x_m(), m.origin_y_m(), m.resolution_m(), m.size_x(), m.size_y(), m.occupancy(),
+                         map_colour);
   }
   polyline([](const Row& r) { return r.truth ? std::optional(world::Vec2(r.truth->x_m, r.truth->y_m)) : std::nullopt; },
            truth_colour, 5);
@@ -287,17 +279,11 @@ void TrackLogComponent::write_map(const std::vector<Row>& rows) const {
     }
   }
   // Legend, on white, at the top left of the map area.
-  const std::pair<std::string, cv::Scalar> legend[] = {{"true track (simulator)", truth_colour},
-                                                       {"navigated track (vehicle)", nav_colour},
-                                                       {"waypoints (x, y, depth)", waypoint_colour},
-                                                       {"local map from the sonar: occupied", map_colour}};
-  cv::rectangle(img, cv::Rect(f.area_px.x + 4, f.area_px.y + 4, 300, 8 + 18 * 4), cv::Scalar(255, 255, 255), cv::FILLED);
-  int y = f.area_px.y + 22;
-  for (const auto& [text, colour] : legend) {
-    cv::rectangle(img, cv::Rect(f.area_px.x + 10, y - 10, 22, 10), colour, cv::FILLED);
-    cv::putText(img, text, cv::Point(f.area_px.x + 38, y), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    y += 18;
-  }
+  world::draw_legend(img, f,
+                     {{"true track (simulator)", truth_colour},
+                      {"navigated track (vehicle)", nav_colour},
+                      {"waypoints (x, y, depth)", waypoint_colour},
+                      {"local map from the sonar: occupied", map_colour}});
   image::write_png(output_dir_ / map_png_, img);
 }
 

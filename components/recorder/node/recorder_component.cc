@@ -19,7 +19,9 @@ void RecorderComponent::configure(const ComponentConfig& config) {
   options_.chunk_bytes = static_cast<std::size_t>(s.integer_or("chunk_kb", 1024, Range::between(1, 1 << 20))) << 10;
   record_at_start_ = s.boolean_or("record", true);
   try {
-    topics_ = recorder::select_topics(options_.topics, options_.exclude);
+    // A fleet's: each vehicle's topics too.
+    topics_ = recorder::select_topics(options_.topics, options_.exclude,
+                                      config.scenario != nullptr ? config.scenario->vehicle_names() : std::vector<std::string>{});
   } catch (const std::invalid_argument& e) {
     s.fail(s.has("exclude") && std::string(e.what()).rfind("--exclude", 0) == 0 ? "exclude" : "topics", e.what());
   }

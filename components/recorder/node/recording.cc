@@ -6,7 +6,8 @@
 
 namespace devre::recorder {
 
-std::vector<const TopicInfo*> select_topics(const std::string& include, const std::string& exclude) {
+std::vector<const TopicInfo*> select_topics(const std::string& include, const std::string& exclude,
+                                            const std::vector<std::string>& vehicles) {
   auto compile = [](const std::string& text, const char* what) {
     try {
       return std::regex(text, std::regex::ECMAScript);
@@ -17,9 +18,9 @@ std::vector<const TopicInfo*> select_topics(const std::string& include, const st
   const std::regex in = compile(include.empty() ? ".*" : include, "--topics");
   const std::regex out = compile(exclude.empty() ? "$^" : exclude, "--exclude");
   std::vector<const TopicInfo*> chosen;
-  for (const auto& t : topics::all()) {
-    const std::string name(t.name);
-    if (std::regex_match(name, in) && !std::regex_match(name, out)) chosen.push_back(&t);
+  for (const TopicInfo* t : topics::of_fleet(vehicles)) {
+    const std::string name(t->name);
+    if (std::regex_match(name, in) && !std::regex_match(name, out)) chosen.push_back(t);
   }
   return chosen;
 }

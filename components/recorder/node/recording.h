@@ -39,7 +39,9 @@ struct RecordOptions {
 
 // The registry's topics whose names match `include` and not `exclude`. Throws
 // std::invalid_argument naming a bad expression.
-std::vector<const TopicInfo*> select_topics(const std::string& include, const std::string& exclude);
+// Of every topic of a run with these vehicles (topics::of_fleet; none: the topics as declared).
+std::vector<const TopicInfo*> select_topics(const std::string& include, const std::string& exclude,
+                                            const std::vector<std::string>& vehicles = {});
 
 // The channel metadata the recorder writes for a topic: its QoS profile and what it means.
 std::map<std::string, std::string> channel_metadata(const TopicInfo& topic, Participant& bus);

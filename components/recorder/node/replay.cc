@@ -27,7 +27,7 @@ ReplayData ReplayData::load(const std::string& path, const ReplayOptions& option
     throw std::invalid_argument("--topics '" + options.topics + "' is not a regular expression: " + e.what());
   }
   for (const auto& [from, to] : options.remap) {
-    const TopicInfo* target = topics::find(to);
+    const TopicInfo* target = topics::find_named(to);
     if (target == nullptr) throw std::invalid_argument("--remap " + from + ":" + to + ": no topic " + to);
   }
   ReplayData data;
@@ -46,8 +46,8 @@ ReplayData ReplayData::load(const std::string& path, const ReplayOptions& option
     if (!std::regex_match(c.topic, include)) return;
     const auto remapped = options.remap.find(c.topic);
     const std::string name = remapped == options.remap.end() ? c.topic : remapped->second;
-    const TopicInfo* info = topics::find(name);
-    const TopicInfo* recorded = topics::find(c.topic);
+    const TopicInfo* info = topics::find_named(name);
+    const TopicInfo* recorded = topics::find_named(c.topic);
     if (info == nullptr) {
       data.unknown_topics.insert(c.topic);
       return;

@@ -2,6 +2,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <unistd.h>
 
@@ -127,6 +128,18 @@ Participant::Participant(int domain_id, const std::string& name, Network network
                                       }),
                        transports.end());
     }
+    // A run with more participants on this machine than profiles.xml's 32 probed ids (a fleet):
+    // every participant probes as many (participant_ids::widen), so that all discover all.
+    if (network != Network::kLab && participant_ids::range() > 32) {
+      for (auto& t : qos.transport().user_transports) {
+        if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t);
+            udp != nullptr && udp->maxInitialPeersRange < static_cast<std::uint32_t>(participant_ids::range())) {
+          auto wider = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
+          wider->maxInitialPeersRange = static_cast<std::uint32_t>(participant_ids::range());
+          t = wider;
+        }
+      }
+    }
     qos.name(name);
     // Which host this participant is on, for `devre topics` (discovery carries it to every peer).
     char host[256] = {};
@@ -214,7 +227,8 @@ eprosima::fastdds::dds::Topic* Participant::topic(const TopicInfo& info,
 
 namespace devre {
 
-eprosima::fastdds::dds::DataWriter* Participant::raw_writer(const TopicInfo& info) {
+eprosima::fastdds::dds::DataWriter* Participant::raw_writer(const TopicInfo& declared) {
+  const TopicInfo info = scoped(declared);
   auto* t = topic(info, eprosima::fastdds::dds::TypeSupport(new RawPubSubType(std::string(info.type_name))));
   const std::uint64_t refused = security::refusals().count;
   auto* w = publisher_->create_datawriter(t, writer_qos(info));
@@ -227,7 +241,9 @@ std::string Participant::creation_failed(const std::string& what, std::uint64_t 
   return why.empty() ? what : what + " (identity " + security::identity_of(name_) + " refused: " + why + ")";
 }
 
-Reader<RawSample> Participant::raw_reader(const TopicInfo& info, std::size_t capacity, Wakeup* wakeup, bool best_effort) {
+Reader<RawSample> Participant::raw_reader(const TopicInfo& declared, std::size_t capacity, Wakeup* wakeup,
+                                          bool best_effort) {
+  const TopicInfo info = scoped(declared);
   auto* t = topic(info, eprosima::fastdds::dds::TypeSupport(new RawPubSubType(std::string(info.type_name))));
   auto inbox = std::make_unique<detail::Inbox<RawSample>>(std::string(info.name), capacity, counters_, wakeup);
   if (lockstep_) inbox->set_tick_clock(clock_);
@@ -291,7 +307,7 @@ void make_lockstep(Qos& q, bool in_process) {
 }  // namespace
 
 eprosima::fastdds::dds::DataWriterQos Participant::writer_qos(const TopicInfo& info) {
-  require_port(!ports_ || ports_->allows_write(std::string(info.name)), ports_owner_, "write", info);
+  require_port(!ports_ || ports_->allows_write(std::string(topics::declared_name(info.name))), ports_owner_, "write", info);
   eprosima::fastdds::dds::DataWriterQos q;
   require_profile(publisher_->get_datawriter_qos_from_profile(std::string(info.profile), q), info);
   if (lockstep_) {
@@ -317,7 +333,7 @@ eprosima::fastdds::dds::DataWriterQos Participant::writer_qos(const TopicInfo& i
 }
 
 eprosima::fastdds::dds::DataReaderQos Participant::reader_qos(const TopicInfo& info, bool best_effort) {
-  require_port(!ports_ || ports_->allows_read(std::string(info.name)), ports_owner_, "read", info);
+  require_port(!ports_ || ports_->allows_read(std::string(topics::declared_name(info.name))), ports_owner_, "read", info);
   eprosima::fastdds::dds::DataReaderQos q;
   require_profile(subscriber_->get_datareader_qos_from_profile(std::string(info.profile), q), info);
   if (lockstep_) make_lockstep(q, lockstep_in_process_);

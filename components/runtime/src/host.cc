@@ -11,6 +11,7 @@
 
 #include "devre/latency.h"
 #include "host_internal.h"
+#include "participant_ids.h"
 
 namespace devre {
 
@@ -29,6 +30,9 @@ using host_detail::kNever;
 
 
 ComponentHost::ComponentHost(Instances instances, HostOptions options) : options_(std::move(options)) {
+  // Every component's participant, the lockstep protocol's, the links', and room for the tools
+  // beside them: discovery on this machine must probe as many ids (a fleet has more than 32).
+  participant_ids::widen(static_cast<int>(std::max(instances.size(), options_.clock.expected.size())) + 8);
   if (options_.clock.mode == ClockOptions::Mode::kLockstep) {
     auto c = std::make_unique<LockstepClock>(options_.clock.speed);
     lockstep_clock_ = c.get();
@@ -198,12 +202,17 @@ void ComponentHost::run(Slot& slot) {
       slot.bus->set_ports(own.merge(heartbeat_ports()), config.name + " (a " + config.kind + ")");
     }
     if (options_.links) slot.bus->set_links(options_.links, std::string(options_.links->site_of(config.name)));
+    slot.bus->set_vehicle(config.vehicle);
     if (lockstep) {
       slot.bus->enable_lockstep(in_process_);
       slot.bus->set_marks(&marks_);
     }
-    const auto driving = slot.component->driving_inputs();
-    slot.bus->drive().set_topics({driving.begin(), driving.end()});
+    std::set<std::string, std::less<>> driving;  // as its participant names them: its vehicle's
+    for (const auto& name : slot.component->driving_inputs()) {
+      const TopicInfo* declared = topics::find(name);
+      driving.emplace(declared != nullptr ? slot.bus->scoped(*declared).name : name);
+    }
+    slot.bus->drive().set_topics(std::move(driving));
     slot.data = config.step.data();
     // In real time a driving sample steps the component at once, in the thread that delivered it.
     if (slot.data && !lockstep) slot.bus->drive().set_trigger([this, &slot] { trigger(slot); });

@@ -117,7 +117,7 @@ void ComponentHost::relax_local_topics(const Totals& totals) {
   std::set<std::string, std::less<>> readers, writers;
   for (const auto& [topic, counts] : local) {
     const auto it = totals.find(topic);
-    const TopicInfo* info = topics::find(topic);
+    const TopicInfo* info = topics::find_named(topic);
     if (it == totals.end() || info == nullptr || info->profile == qos::kLatched) continue;
     const auto [local_writers, local_readers] = counts;
     if (local_writers > 0 && it->second.first == local_writers && local_readers > 0) readers.insert(topic);

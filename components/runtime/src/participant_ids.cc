@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdint>
 #include <map>
 #include <mutex>
@@ -37,6 +38,19 @@ Ids& ids() {
 }
 
 }  // namespace
+
+namespace {
+std::atomic<int> peer_range{32};
+}  // namespace
+
+void widen(int participants) {
+  const int wanted = (participants + 31) / 32 * 32;
+  int now = peer_range.load();
+  while (wanted > now && !peer_range.compare_exchange_weak(now, wanted)) {
+  }
+}
+
+int range() { return peer_range.load(); }
 
 int take(eprosima::fastdds::dds::DomainParticipantQos& qos) {
   Ids& s = ids();

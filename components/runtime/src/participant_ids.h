@@ -9,6 +9,11 @@ namespace devre::participant_ids {
 // before; returns the id, which give() or release() hands back.
 int take(eprosima::fastdds::dds::DomainParticipantQos& qos);
 void give(int id);
+// The machine's participant ids that discovery probes (initial peers, maxInitialPeersRange):
+// profiles.xml's 32 unless a run on this machine has more participants (a fleet); widen() makes
+// it cover `participants` (rounded up to a multiple of 32), range() is the span in force.
+void widen(int participants);
+int range();
 // The id a created participant holds, until release(participant).
 void bind(const void* participant, int id);
 void release(const void* participant);

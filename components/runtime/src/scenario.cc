@@ -74,7 +74,7 @@ std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file, cons
   overrides.apply(root);
   root.allow_keys({"name", "description", "domain_id", "network", "seed", "clock", "duration_s", "mode",
                    "world", "vehicle", "mission", "sensors", "actuators", "components", "deploy", "faults",
-                   "security"});
+                   "security", "vehicles"});
 
   s->name_ = root.string("name");
   if (!valid_name(s->name_)) {
@@ -115,6 +115,7 @@ std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file, cons
   if (auto c = root.find("components")) s->load_instances(*c, Role::kControl, kinds);
   if (auto c = root.find("sensors")) s->load_instances(*c, Role::kSensor, kinds);
   if (auto c = root.find("actuators")) s->load_instances(*c, Role::kActuator, kinds);
+  if (auto v = root.find("vehicles")) s->load_vehicles(*v, kinds);
   if (s->instances_.empty()) root.fail("components", "a scenario must run at least one component");
   // A scenario with sensors or actuators gets the keeper of the source selection unless it
   // names one itself.
@@ -139,21 +140,50 @@ std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file, cons
   return s;
 }
 
-void Scenario::load_instances(const ConfigNode& section, Role section_role,
-                              const ComponentKinds& kinds) {
-  const bool sourced = section_role == Role::kSensor || section_role == Role::kActuator;
+void Scenario::load_vehicles(const ConfigNode& section, const ComponentKinds& kinds) {
+  if (!section.is_map() || section.entries().empty()) section.fail("", "expected a map of vehicles by name");
   for (auto& [name, node] : section.entries()) {
-    if (!valid_name(name)) {
-      section.fail(name, "'" + name + "' is not a valid instance name (allowed: 1-63 of a-z 0-9 _ -)");
+    if (!valid_name(name)) section.fail(name, "'" + name + "' is not a valid vehicle name (allowed: 1-63 of a-z 0-9 _ -)");
+    if (!node.is_map()) node.fail("", "expected the vehicle's keys (vehicle, mission, start, site, sensors, actuators, components)");
+    node.allow_keys({"vehicle", "mission", "start", "site", "sensors", "actuators", "components"});
+    VehicleSpec v;
+    v.name = name;
+    v.node = node;
+    v.vehicle = node.has("vehicle") ? std::optional<ConfigNode>(node.include("vehicle")) : vehicle_;
+    v.mission = node.has("mission") ? std::optional<ConfigNode>(node.include("mission")) : mission_;
+    if (auto start = node.find("start")) {
+      start->allow_keys({"position_m", "heading_deg"});
+      if (start->has("position_m")) {
+        const auto p = start->numbers("position_m", 3, Range::between(-1e7, 1e7));
+        v.start_position_m = std::array<double, 3>{p[0], p[1], p[2]};
+      }
+      if (start->has("heading_deg")) v.start_heading_deg = start->number("heading_deg", Range::between(-180, 360));
     }
+    v.site = node.string_or("site", "");
+    vehicles_.push_back(std::move(v));
+    if (auto c = node.find("components")) load_instances(*c, Role::kControl, kinds, name);
+    if (auto c = node.find("sensors")) load_instances(*c, Role::kSensor, kinds, name);
+    if (auto c = node.find("actuators")) load_instances(*c, Role::kActuator, kinds, name);
+  }
+}
+
+void Scenario::load_instances(const ConfigNode& section, Role section_role,
+                              const ComponentKinds& kinds, const std::string& vehicle) {
+  const bool sourced = section_role == Role::kSensor || section_role == Role::kActuator;
+  for (auto& [local_name, node] : section.entries()) {
+    if (!valid_name(local_name)) {
+      section.fail(local_name, "'" + local_name + "' is not a valid instance name (allowed: 1-63 of a-z 0-9 _ -)");
+    }
+    const std::string name = vehicle.empty() ? local_name : vehicle + "/" + local_name;
     for (const auto& other : instances_) {
-      if (other.name == name) section.fail(name, "duplicate component name (also at " + other.section.path() + ")");
+      if (other.name == name) section.fail(local_name, "duplicate component name (also at " + other.section.path() + ")");
     }
     if (node.defined() && !node.is_map()) node.fail("", "expected a map of parameters");
     ComponentConfig cfg;
     cfg.name = name;
+    cfg.vehicle = vehicle;
     cfg.kind = node.string_or("kind", "");
-    if (cfg.kind.empty()) cfg.kind = kinds.find_kind(name) ? name : strip_digits(name);
+    if (cfg.kind.empty()) cfg.kind = kinds.find_kind(local_name) ? local_name : strip_digits(local_name);
     const KindInfo* entry = kinds.find_kind(cfg.kind);
     std::vector<std::string> allowed = kinds.kinds(section_role);
     if (section_role == Role::kControl) {
@@ -225,6 +255,19 @@ void Scenario::load_deploy(const ConfigNode& deploy) {
     }
     sites_.push_back(std::move(site));
   }
+  // A vehicle's `site:` takes its components that no site lists.
+  for (const auto& v : vehicles_) {
+    if (v.site.empty()) continue;
+    auto it = std::find_if(sites_.begin(), sites_.end(), [&](const Site& s) { return s.name == v.site; });
+    if (it == sites_.end()) {
+      std::vector<std::string> names;
+      for (const auto& s : sites_) names.push_back(s.name);
+      v.node.fail("site", "unknown site '" + v.site + "' (allowed: " + join(names) + ")");
+    }
+    for (const auto& i : instances_) {
+      if (i.vehicle == v.name && placed.emplace(i.name, v.site).second) it->components.push_back(i.name);
+    }
+  }
   for (const auto& i : instances_) {
     if (placed.count(i.name) != 0) continue;
     const bool implicit = std::find(implicit_.begin(), implicit_.end(), i.name) != implicit_.end();
@@ -247,6 +290,43 @@ const Site* Scenario::site(const std::string& name) const {
   return nullptr;
 }
 
+std::vector<std::string> Scenario::vehicle_names() const {
+  std::vector<std::string> out;
+  for (const auto& v : vehicles_) out.push_back(v.name);
+  return out;
+}
+
+const VehicleSpec* Scenario::vehicle_spec(const std::string& name) const {
+  for (const auto& v : vehicles_) {
+    if (v.name == name) return &v;
+  }
+  return nullptr;
+}
+
+const std::optional<ConfigNode>& Scenario::vehicle_of(const ComponentConfig& c) const {
+  const VehicleSpec* v = vehicle_spec(c.vehicle);
+  return v != nullptr ? v->vehicle : vehicle_;
+}
+
+const std::optional<ConfigNode>& Scenario::mission_of(const ComponentConfig& c) const {
+  const VehicleSpec* v = vehicle_spec(c.vehicle);
+  return v != nullptr ? v->mission : mission_;
+}
+
+const ConfigNode& Scenario::require_vehicle(const ComponentConfig& c) const {
+  const VehicleSpec* v = vehicle_spec(c.vehicle);
+  if (v == nullptr) return require_vehicle(c.name);
+  if (!v->vehicle) v->node.fail("vehicle", "component '" + c.name + "' needs a vehicle file (here or the scenario's vehicle:)");
+  return *v->vehicle;
+}
+
+const ConfigNode& Scenario::require_mission(const ComponentConfig& c) const {
+  const VehicleSpec* v = vehicle_spec(c.vehicle);
+  if (v == nullptr) return require_mission(c.name);
+  if (!v->mission) v->node.fail("mission", "component '" + c.name + "' needs a mission file (here or the scenario's mission:)");
+  return *v->mission;
+}
+
 const ConfigNode& Scenario::require_vehicle(const std::string& who) const {
   if (!vehicle_) root_.fail("vehicle", "component '" + who + "' needs a vehicle file");
   return *vehicle_;
@@ -258,6 +338,11 @@ const ConfigNode& Scenario::require_world(const std::string& who) const {
 const ConfigNode& Scenario::require_mission(const std::string& who) const {
   if (!mission_) root_.fail("mission", "component '" + who + "' needs a mission file");
   return *mission_;
+}
+
+std::string output_dir_of(const ComponentConfig& c, const std::string& fallback) {
+  if (c.scenario == nullptr) return "out/" + fallback;
+  return "out/" + c.scenario->name() + (c.vehicle.empty() ? "" : "/" + c.vehicle);
 }
 
 std::uint64_t Scenario::seed_for(const std::string& id) const {

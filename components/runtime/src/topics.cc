@@ -1,6 +1,17 @@
 #include "devre/runtime/topics.h"
 
+#include <cctype>
+#include <map>
+#include <mutex>
+#include <set>
+#include <string>
+
 namespace devre::topics {
+
+namespace {
+// One topic for the whole run, never a vehicle's own.
+constexpr bool kShared = true;
+}  // namespace
 
 // clang-format off
 // The one place where topic names are written.
@@ -13,7 +24,7 @@ const Topic<sim::AppliedThrusters, sim::AppliedThrustersPubSubType> kSimThruster
 const Topic<sim::Contact, sim::ContactPubSubType> kSimContact{
     {"sim/contact", "devre::sim::Contact", qos::kEvent, "the hull met the world's terrain and was stopped there"}};
 const Topic<system::Clock, system::ClockPubSubType> kSimClock{
-    {"sim/clock", "devre::system::Clock", qos::kState, "scenario clock"}};
+    {"sim/clock", "devre::system::Clock", qos::kState, "scenario clock", kShared}};
 const Topic<sensors::Heading, sensors::HeadingPubSubType> kCompass{
     {"sensors/compass", "devre::sensors::Heading", qos::kSensor, "compass headings (compass1, compass2)"}};
 const Topic<sensors::WaterSpeed, sensors::WaterSpeedPubSubType> kWaterSpeed{
@@ -56,17 +67,17 @@ const Topic<nav::Calibration, nav::CalibrationPubSubType> kCalibrationCommand{
     {"hmi/calibration", "devre::nav::Calibration", qos::kCommand, "calibration commands"}};
 const Topic<system::SourceSelection, system::SourceSelectionPubSubType> kSources{
     {"system/sources", "devre::system::SourceSelection", qos::kLatched,
-     "real / virtual / off selection per sensor and actuator"}};
+     "real / virtual / off selection per sensor and actuator", kShared}};
 const Topic<system::Health, system::HealthPubSubType> kHealth{
-    {"system/health", "devre::system::Health", qos::kEvent, "component heartbeats"}};
+    {"system/health", "devre::system::Health", qos::kEvent, "component heartbeats", kShared}};
 const Topic<system::LockstepAck, system::LockstepAckPubSubType> kLockstep{
     {"system/lockstep", "devre::system::LockstepAck", qos::kEvent,
-     "each site's answer to the lockstep clock (tick done, ready, fault)"}};
+     "each site's answer to the lockstep clock (tick done, ready, fault)", kShared}};
 const Topic<system::RecorderCommand, system::RecorderCommandPubSubType> kRecorderCommand{
-    {"system/recorder", "devre::system::RecorderCommand", qos::kLatched, "start or stop a recorder (the logging switch)"}};
+    {"system/recorder", "devre::system::RecorderCommand", qos::kLatched, "start or stop a recorder (the logging switch)", kShared}};
 const Topic<system::FaultList, system::FaultListPubSubType> kFaults{
     {"system/faults", "devre::system::FaultList", qos::kLatched,
-     "the run's faults, scheduled, in force and ended (the scenario's and devre fault's)"}};
+     "the run's faults, scheduled, in force and ended (the scenario's and devre fault's)", kShared}};
 const Topic<sensors::Leak, sensors::LeakPubSubType> kLeak{
     {"sensors/leak", "devre::sensors::Leak", qos::kSensor, "water-ingress detector inside the hull"}};
 const Topic<safety::SafetyStatus, safety::SafetyStatusPubSubType> kSafetyStatus{
@@ -108,6 +119,80 @@ const TopicInfo* find(std::string_view name) {
     if (t.name == name) return &t;
   }
   return nullptr;
+}
+
+namespace {
+
+// A vehicle's topic names live as long as the process: a TopicInfo holds views of them.
+std::string_view intern(std::string name) {
+  static std::mutex mutex;
+  static std::set<std::string, std::less<>> names;
+  std::lock_guard<std::mutex> lock(mutex);
+  return *names.insert(std::move(name)).first;
+}
+
+}  // namespace
+
+TopicInfo of_vehicle(const TopicInfo& info, std::string_view vehicle) {
+  if (vehicle.empty() || info.shared || find(info.name) == nullptr) return info;
+  TopicInfo scoped = info;
+  scoped.name = intern(std::string(vehicle) + "/" + std::string(info.name));
+  return scoped;
+}
+
+std::optional<Named> resolve(std::string_view name) {
+  if (const TopicInfo* t = find(name)) return Named{*t, "", t};
+  const auto slash = name.find('/');
+  if (slash == std::string_view::npos || slash == 0) return std::nullopt;
+  const std::string_view vehicle = name.substr(0, slash);
+  const TopicInfo* t = find(name.substr(slash + 1));
+  if (t == nullptr || t->shared || !valid_vehicle_name(vehicle)) return std::nullopt;
+  return Named{of_vehicle(*t, vehicle), std::string(vehicle), t};
+}
+
+std::string_view declared_name(std::string_view name) {
+  const auto named = resolve(name);
+  return named ? named->declared->name : name;
+}
+
+bool valid_vehicle_name(std::string_view name) {
+  if (name.empty() || name.size() > 63) return false;
+  for (char c : name) {
+    if (!(std::islower(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) || c == '_' ||
+          c == '-')) {
+      return false;
+    }
+  }
+  return true;
+}
+
+namespace {
+
+// A vehicle's topic, kept for as long as the process (callers hold pointers to it).
+const TopicInfo* keep(const TopicInfo& scoped) {
+  static std::mutex mutex;
+  static std::map<std::string, TopicInfo, std::less<>> kept;
+  std::lock_guard<std::mutex> lock(mutex);
+  return &kept.emplace(std::string(scoped.name), scoped).first->second;
+}
+
+}  // namespace
+
+const TopicInfo* find_named(std::string_view name) {
+  const auto named = resolve(name);
+  if (!named) return nullptr;
+  return named->vehicle.empty() ? named->declared : keep(named->info);
+}
+
+std::vector<const TopicInfo*> of_fleet(const std::vector<std::string>& vehicles) {
+  std::vector<const TopicInfo*> out;
+  for (const auto& t : all()) out.push_back(&t);
+  for (const auto& v : vehicles) {
+    for (const auto& t : all()) {
+      if (!t.shared) out.push_back(keep(of_vehicle(t, v)));
+    }
+  }
+  return out;
 }
 
 }  // namespace devre::topics

@@ -34,17 +34,31 @@ void SafetyComponent::configure(const ComponentConfig& config) {
   s.allow_keys({"rate_hz", "rules", "sonar_down_min"});
   rate_hz_ = s.number_or("rate_hz", 10.0, {0.0, 1000.0, true});
   sonar_down_min_ = s.number_or("sonar_down_min", 0.7, {0.0, 1.0, true});
-  std::set<std::string> components;
+  // Its rules name components as the section sees them: in a fleet, its vehicle's by their own
+  // names (navigation for alpha/navigation) and what the fleet shares (console).
+  std::set<std::string> components, own;
   std::optional<double> max_depth;
   can_abort_ = false;
   if (config.scenario != nullptr) {
     for (const auto& c : config.scenario->instances()) {
-      components.insert(c.name);
-      if (c.kind == "execution") can_abort_ = true;
+      if (c.vehicle == config.vehicle) {
+        const std::string local = config.vehicle.empty() ? c.name : c.name.substr(config.vehicle.size() + 1);
+        components.insert(local);
+        if (!config.vehicle.empty()) own.insert(local);
+        if (c.kind == "execution") can_abort_ = true;
+      } else if (c.vehicle.empty()) {
+        components.insert(c.name);
+      }
     }
-    if (config.scenario->vehicle()) max_depth = dynamics::load_vehicle(*config.scenario->vehicle()).max_depth_m;
+    if (config.scenario->vehicle_of(config)) max_depth = dynamics::load_vehicle(*config.scenario->vehicle_of(config)).max_depth_m;
   }
   rules_ = safety_core::rules_from_config(s.find("rules").value_or(ConfigNode{}), components, max_depth, can_abort_);
+  for (auto& r : rules_) {
+    if (r.name == "sensor_faulted") continue;  // navigation's own names of its vehicle's sensors
+    for (auto& n : r.names) {  // heartbeats carry the qualified names
+      if (own.count(n) != 0) n = config.vehicle + "/" + n;
+    }
+  }
 }
 
 void SafetyComponent::activate(Context& ctx) {

@@ -72,7 +72,7 @@ void StateSensorComponent::configure(const ComponentConfig& config) {
   // The vehicle file, parsed by its one parser (dynamics/vehicle_params.h): the water and the air
   // system, which the sensor's own section may override.
   std::optional<dynamics::VehicleParams> vehicle;
-  if (config.scenario != nullptr && config.scenario->vehicle()) vehicle = dynamics::load_vehicle(*config.scenario->vehicle());
+  if (config.scenario != nullptr && config.scenario->vehicle_of(config)) vehicle = dynamics::load_vehicle(*config.scenario->vehicle_of(config));
   const sensors_core::Hydrostatics water = sensors_core::hydrostatics_of(vehicle);
   hydro_.atmospheric_pressure_bar =
       s.number_or("atmospheric_pressure_bar", water.atmospheric_pressure_bar, {0.0, 10.0, true});

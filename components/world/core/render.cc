@@ -325,4 +325,32 @@ cv::Mat render_profile(const HeightMap& map, const Vec2& from_E_m, const Vec2& t
   return image;
 }
 
+void draw_legend(cv::Mat& img, const MapFrame& f, const std::vector<std::pair<std::string, cv::Scalar>>& entries,
+                 int width_px) {
+  const int rows = static_cast<int>(entries.size());
+  cv::rectangle(img, cv::Rect(f.area_px.x + 4, f.area_px.y + 4, width_px, 8 + 18 * rows), cv::Scalar(255, 255, 255), cv::FILLED);
+  int y = f.area_px.y + 22;
+  for (const auto& [text, colour] : entries) {
+    cv::rectangle(img, cv::Rect(f.area_px.x + 10, y - 10, 22, 10), colour, cv::FILLED);
+    cv::putText(img, text, cv::Point(f.area_px.x + 38, y), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    y += 18;
+  }
+}
+
+void draw_occupied(cv::Mat& img, const MapFrame& f, double origin_x_m, double origin_y_m, double resolution_m,
+                   std::uint32_t size_x, std::uint32_t size_y, const std::vector<std::uint8_t>& occupancy,
+                   const cv::Scalar& colour) {
+  const double side = std::max(2.0, resolution_m / f.metres_per_px);
+  for (std::uint32_t i = 0; i < size_x; ++i) {
+    for (std::uint32_t j = 0; j < size_y; ++j) {
+      const std::size_t k = static_cast<std::size_t>(i) * size_y + j;
+      if (k >= occupancy.size()) return;
+      const std::uint8_t occ = occupancy[k];
+      if (occ == 255 || occ < 65) continue;
+      const cv::Point2d a = f.to_px(Vec2(origin_x_m + (i + 1) * resolution_m, origin_y_m + j * resolution_m));
+      cv::rectangle(img, cv::Rect2d(a.x, a.y, side, side), colour, cv::FILLED);
+    }
+  }
+}
+
 }  // namespace devre::world

@@ -58,10 +58,9 @@ void MapperComponent::configure(const ComponentConfig& config) {
   max_vertical_ = s.number_or("max_vertical", 0.7, Range::between(0.0, 1.0));
   min_depth_m_ = s.number_or("min_depth_m", 0.5, Range::between(-100.0, 1000.0));
   max_pose_age_ns_ = s_to_ns(s.number_or("max_pose_age_s", 0.5, Range::positive()));
-  const std::string scenario = config.scenario != nullptr ? config.scenario->name() : "mapper";
-  output_dir_ = s.string_or("output_dir", "out/" + scenario);
+  output_dir_ = s.string_or("output_dir", output_dir_of(config, "mapper"));
   png_period_s_ = s.number_or("png_period_s", 10.0, Range::at_least(0.0));
-  title_ = s.string_or("title", scenario + ": local map from sonar and navigation");
+  title_ = s.string_or("title", (config.scenario != nullptr ? config.scenario->name() : std::string("mapper")) + (config.vehicle.empty() ? "" : " " + config.vehicle) + ": local map from sonar and navigation");
 }
 
 void MapperComponent::activate(Context& ctx) {

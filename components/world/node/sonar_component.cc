@@ -87,7 +87,7 @@ void SonarComponent::configure(const ComponentConfig& config) {
     transducers = read_transducers(s.child("transducers"));
   } else {
     std::optional<ConfigNode> vehicle_sonar;
-    if (scenario.vehicle()) vehicle_sonar = scenario.vehicle()->find("sonar");
+    if (const auto& file = scenario.vehicle_of(config)) vehicle_sonar = file->find("sonar");
     if (!vehicle_sonar) {
       s.fail("transducers", "missing: give them here or as sonar.transducers in the vehicle file");
     }
@@ -119,6 +119,7 @@ void SonarComponent::configure(const ComponentConfig& config) {
     beams_.emplace_back(t.transducer, sampling);
     names_.push_back(t.name);
   }
+  others_.configure(config);
   seed_ = scenario.seed_for(config.name);
   source_.emplace(config.name, config.source);
 }
@@ -132,6 +133,7 @@ void SonarComponent::activate(Context& ctx) {
     nav_in_ = ctx.bus().reader(topics::kNavState, 64);
   }
   sources_ = ctx.bus().reader(topics::kSources, 16, &ctx.wakeup());
+  others_.activate(ctx);
   out_ = ctx.bus().writer(topics::kSonar, WriterIdentity{common::SOURCE_VIRTUAL, ctx.name()});
   period_ns_ = s_to_ns(1.0 / rate_hz_);
   activated_ns_ = ctx.now_ns();
@@ -140,7 +142,39 @@ void SonarComponent::activate(Context& ctx) {
   stale_reported_ = false;
 }
 
+namespace {
+
+// The terrain and the other vehicles' hulls, for one reading.
+class WithHulls final : public world::RayTracer {
+ public:
+  WithHulls(const world::RayTracer& terrain, std::vector<std::pair<const dynamics::HullBox*, dynamics::Vector6d>> hulls)
+      : terrain_(terrain), hulls_(std::move(hulls)) {}
+  world::RayHit trace(const world::Ray& ray) const override { return nearer(ray, terrain_.trace(ray)); }
+  void trace_batch(const world::Ray* rays, world::RayHit* hits, std::size_t count) const override {
+    terrain_.trace_batch(rays, hits, count);  // the terrain's fast path, then the hulls
+    for (std::size_t i = 0; i < count && !hulls_.empty(); ++i) hits[i] = nearer(rays[i], hits[i]);
+  }
+
+ private:
+  world::RayHit nearer(const world::Ray& ray, world::RayHit hit) const {
+    const Eigen::Vector3d o = ray.origin_E_m.cast<double>(), d = ray.direction_E.cast<double>();
+    for (const auto& [hull, eta] : hulls_) {
+      const auto t = hull->ray_entry(eta, o, d);
+      if (t && *t <= static_cast<double>(ray.max_range_m) && *t < static_cast<double>(hit.distance_m)) {
+        hit = {true, static_cast<float>(*t)};
+      }
+    }
+    return hit;
+  }
+
+  const world::RayTracer& terrain_;
+  std::vector<std::pair<const dynamics::HullBox*, dynamics::Vector6d>> hulls_;
+};
+
+}  // namespace
+
 void SonarComponent::take_poses(Context& ctx) {
+  others_.take();
   if (pose_from_ == PoseFrom::kTruth) {
     for (const auto& st : truth_in_.take()) {
       const auto& p = st.position_E_m();
@@ -197,10 +231,11 @@ void SonarComponent::step(Context& ctx) {
 }
 
 void SonarComponent::publish(const PoseSample& ps) {
+  const WithHulls world(*tracer_, others_.posed());
   for (std::size_t i = 0; i < beams_.size(); ++i) {
     const world::SonarBeam& beam = beams_[i];
     const world::Transducer& t = beam.transducer();
-    const world::SonarReading r = beam.measure(*tracer_, ps.pose);
+    const world::SonarReading r = beam.measure(world, ps.pose);
     sensors::SonarRange m;
     m.transducer(static_cast<std::uint16_t>(i));
     m.status(to_idl(r.status));

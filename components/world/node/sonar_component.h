@@ -22,13 +22,16 @@
 // under sensors:, its source (virtual or off; real needs a driver) follows system/sources, and it
 // publishes only while its source in force is virtual. Each transducer draws its noise from its
 // own stream, derived from the scenario seed and the instance name. A pose that is not finite is
-// rejected and counted.
+// rejected and counted. In a fleet the other vehicles' hulls (their vehicle files' envelope
+// boxes, where their sim/state puts them) are in the world too: a cone sees them as it sees the
+// terrain.
 
 #include <memory>
 #include <optional>
 #include <vector>
 
 #include "devre/runtime/node.h"
+#include "other_vehicles.h"
 #include "devre/runtime/sources.h"
 #include "world/ray_tracer.h"
 #include "world/sonar.h"
@@ -58,6 +61,7 @@ class SonarComponent final : public Component {
   std::vector<std::string> names_;
   world::SonarNoiseParams noise_params_;
   std::shared_ptr<const world::GridTracer> tracer_;
+  OtherVehicles others_;
   std::uint64_t seed_ = 0;
 
   std::vector<world::SonarNoise> noise_;

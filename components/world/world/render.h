@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "world/height_map.h"
@@ -42,6 +43,17 @@ struct MapFrame {
 
 // Throws std::invalid_argument for options out of range. `frame`, if given, receives the layout.
 cv::Mat render_map(const HeightMap& map, const RenderOptions& options = {}, MapFrame* frame = nullptr);
+
+// Overlays on a rendered map. A legend on white at the top left of the map area, one swatch and
+// line of text per entry.
+void draw_legend(cv::Mat& img, const MapFrame& frame, const std::vector<std::pair<std::string, cv::Scalar>>& entries,
+                 int width_px = 300);
+// The occupied cells (probability above 0.25, unknown 255 left out) of an occupancy grid of
+// size_x x size_y cells of `resolution_m` from (origin_x_m, origin_y_m), row-major in x: a local
+// map from the sonar (world::LocalMap's fields).
+void draw_occupied(cv::Mat& img, const MapFrame& frame, double origin_x_m, double origin_y_m, double resolution_m,
+                   std::uint32_t size_x, std::uint32_t size_y, const std::vector<std::uint8_t>& occupancy,
+                   const cv::Scalar& colour);
 
 struct ProfileOptions {
   int width_px = 1000;                          // plot area [px], >= 64

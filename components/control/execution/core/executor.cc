@@ -40,11 +40,15 @@ Step Executor::enter(double t_s, const std::string& id) {
   start_distance_m_.reset();
   state_ = MissionState::kRunning;
   s.command = Command{current_, current()->behaviors};
+  if (current()->kind == TaskKind::kSend) s.sends.push_back({current()->peer, current()->text});
   return s;
 }
 
 Step Executor::start(double t_s) {
   if (state_ != MissionState::kIdle) return {};
+  next_report_s_.reset();
+  started_s_ = t_s;
+  received_.clear();
   return enter(t_s, mission_.start);
 }
 
@@ -131,8 +135,42 @@ Step Executor::event(double t_s, Event event, const std::string& task_id, const 
 
 Step Executor::tick(double t_s) {
   if (state_ != MissionState::kRunning) return {};
+  bool report = false;
+  if (!mission_.report_to.empty() && mission_.report_period_s > 0) {
+    if (!next_report_s_) next_report_s_ = started_s_ + mission_.report_offset_s;
+    if (t_s >= *next_report_s_) {
+      report = true;
+      next_report_s_ = *next_report_s_ + mission_.report_period_s;
+    }
+  }
+  Step s = tick_task(t_s);
+  s.report_due = report;
+  return s;
+}
+
+const std::pair<std::string, std::string>* Executor::received_for(const Task& t) const {
+  for (const auto& m : received_) {
+    if (m.first == t.peer && m.second.find(t.text) != std::string::npos) return &m;
+  }
+  return nullptr;
+}
+
+Step Executor::message(double t_s, const std::string& from, const std::string& text) {
+  if (state_ != MissionState::kRunning && state_ != MissionState::kPaused) return {};
+  received_.emplace_back(from, text);
+  const Task* t = current();
+  if (state_ != MissionState::kRunning || t == nullptr || t->kind != TaskKind::kWaitMessage) return {};
+  if (received_for(*t) == nullptr) return {};
+  return finish(t_s, Outcome::kDone, "message from " + from + ": " + text);
+}
+
+Step Executor::tick_task(double t_s) {
   const Task* t = current();
   const double elapsed = task_elapsed_s(t_s);
+  if (t->kind == TaskKind::kSend) return finish(t_s, Outcome::kDone, "sent to " + t->peer);
+  if (t->kind == TaskKind::kWaitMessage) {  // said before the task began
+    if (const auto* m = received_for(*t)) return finish(t_s, Outcome::kDone, "message from " + m->first + ": " + m->second);
+  }
   char why[96];
   if (t->timeout_s > 0 && elapsed >= t->timeout_s) {
     std::snprintf(why, sizeof why, "deadline of %.1f s passed", t->timeout_s);

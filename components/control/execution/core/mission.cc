@@ -27,7 +27,7 @@ const std::map<std::string, TaskKind>& kinds() {
   static const std::map<std::string, TaskKind> k{
       {"goto", TaskKind::kGoto}, {"dive", TaskKind::kDive}, {"surface", TaskKind::kSurface},
       {"circumnavigate", TaskKind::kCircumnavigate}, {"hold", TaskKind::kHold}, {"teleop", TaskKind::kTeleop},
-      {"behaviors", TaskKind::kBehaviors}};
+      {"behaviors", TaskKind::kBehaviors}, {"send", TaskKind::kSend}, {"wait_message", TaskKind::kWaitMessage}};
   return k;
 }
 
@@ -58,6 +58,8 @@ std::vector<std::string> keys_of(TaskKind kind) {
     case TaskKind::kHold: add({"depth_m", "duration_s"}); break;
     case TaskKind::kTeleop: add({"depth_m", "duration_s"}); break;
     case TaskKind::kBehaviors: add({"behaviors", "until", "duration_s"}); break;
+    case TaskKind::kSend: add({"to", "text"}); break;
+    case TaskKind::kWaitMessage: add({"from", "text", "depth_m"}); break;
   }
   return k;
 }
@@ -88,7 +90,7 @@ Mission load_mission(const std::filesystem::path& file, const MissionChecks& che
 }
 
 Mission read_mission(const ConfigNode& root, const MissionChecks& checks) {
-  root.allow_keys({"mission", "start", "names", "avoid_distance_m", "fail_on", "tasks"});
+  root.allow_keys({"mission", "start", "names", "avoid_distance_m", "fail_on", "tasks", "report"});
   Mission m;
   m.id = root.string("mission");
   std::map<std::string, std::string> name;  // role -> behaviour instance
@@ -110,6 +112,13 @@ Mission read_mission(const ConfigNode& root, const MissionChecks& checks) {
       if (it == events().end()) item.fail("", "unknown event '" + item.as_string() + "'");
       m.fail_on.insert(it->second);
     }
+  }
+  if (auto r = root.find("report")) {
+    r->allow_keys({"to", "period_s", "offset_s"});
+    m.report_to = r->string("to");
+    if (m.report_to.empty()) r->fail("to", "must name a modem");
+    m.report_period_s = r->number("period_s", Range::between(1.0, 86400.0));
+    m.report_offset_s = r->number_or("offset_s", 0.0, Range::between(0.0, m.report_period_s));
   }
   // A role used by a task must be a behaviour of that kind in the reactive layer.
   const auto use = [&](const ConfigNode& at, const std::string& role) {
@@ -223,6 +232,25 @@ Mission read_mission(const ConfigNode& root, const MissionChecks& checks) {
         else t.done_on = events().at(until);
         break;
       }
+      case TaskKind::kSend:
+        t.peer = s.string("to");
+        t.text = s.string("text");
+        if (t.peer.empty()) s.fail("to", "must name a modem");
+        if (t.text.empty() || t.text.size() > kMaxTextBytes) {
+          s.fail("text", "must be 1-" + std::to_string(kMaxTextBytes) + " bytes (one acoustic packet)");
+        }
+        break;
+      case TaskKind::kWaitMessage:
+        t.peer = s.string("from");
+        if (t.peer.empty()) s.fail("from", "must name a modem");
+        t.text = s.string_or("text", "");
+        if (s.has(kDepth)) {
+          t.depth_m = s.number(kDepth, range(kDepth));
+          t.behaviors.push_back({use(s, "depth"), 1.0, {{kDepth, t.depth_m}}});
+        } else {
+          t.behaviors.push_back({use(s, "surface"), 1.0, {}});
+        }
+        break;
     }
     if (const std::string why = too_deep(t, checks); !why.empty()) s.fail("depth_m", why);
     if (const std::string why = in_terrain(t, checks); !why.empty()) s.fail("x_m", why);

@@ -10,7 +10,12 @@
 //   abort    running or paused -> aborted: the command is "surface" alone
 //   event    an event for the task in force (its task id) may end it: its done event -> done,
 //            one of the mission's fail_on -> failed, the reactive layer's timeout -> timeout
-//   tick     the task's deadline (timeout_s) and duration (duration_s) on the task's clock
+//   tick     the task's deadline (timeout_s) and duration (duration_s) on the task's clock; a
+//            send task ends done (its packet went out on entry); the report task is due every
+//            report_period_s while running (first at the start)
+//   message  a packet the vehicle's modem received is kept (from, text) while the mission runs; a
+//            wait_message task ends done on one from its modem containing its text, received
+//            while it waits or at any time since the start (at the first tick in the task)
 // A task's end follows its transition: another task, end (done: the mission ends, every
 // behaviour off) or abort (the mission failed: surface alone). A new plan offered while running
 // is taken at the next task boundary, never mid-task: the next task is looked up in it by id
@@ -18,6 +23,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "execution/mission.h"
@@ -35,9 +41,18 @@ struct Command {
   std::vector<Activation> behaviors;
 };
 
-// What a call changed: the command to send (when it changed) and the tasks that ended.
+// A packet for the vehicle's modem to send (a send task's text).
+struct Message {
+  std::string to;
+  std::string text;
+};
+
+// What a call changed: the command to send (when it changed), the tasks that ended, what goes to
+// the modem, and whether the report task's position is due.
 struct Step {
   std::optional<Command> command;
+  std::vector<Message> sends;
+  bool report_due = false;
   struct Ended {
     std::string task;
     Outcome outcome;
@@ -55,7 +70,10 @@ class Executor {
   Step resume(double t_s);
   Step abort(double t_s, const std::string& why = "abort requested");
   Step event(double t_s, Event event, const std::string& task_id, const std::string& detail = "");
+  // The report task's period (while running) and a send task's end (at the tick after it entered).
   Step tick(double t_s);
+  // A packet the vehicle's modem received: ends a wait_message task waiting for it.
+  Step message(double t_s, const std::string& from, const std::string& text);
   // Takes effect at the next task boundary (now, if the mission is not running a task).
   void offer(Mission plan);
 
@@ -71,6 +89,7 @@ class Executor {
  private:
   Step enter(double t_s, const std::string& id);
   Step finish(double t_s, Outcome outcome, const std::string& why);
+  Step tick_task(double t_s);  // the task's own end on the clock
   Command hold_command() const;
 
   Mission mission_;
@@ -79,6 +98,10 @@ class Executor {
   std::string current_;
   double entered_s_ = 0.0, paused_total_s_ = 0.0, paused_at_s_ = 0.0;
   std::optional<double> start_distance_m_;
+  std::optional<double> next_report_s_;
+  double started_s_ = 0.0;
+  std::vector<std::pair<std::string, std::string>> received_;  // (from, text) since the start
+  const std::pair<std::string, std::string>* received_for(const Task& t) const;
   std::vector<std::string> history_;
 };
 

@@ -13,6 +13,10 @@
 //   avoid_distance_m: D               avoid obstacle on (distance D) in goto tasks (along a wall
 //                                     the wall follower keeps its standoff itself); default: off
 //   fail_on: [sensor_stale, bottle_low]  events that fail the task in force (default both)
+//   report: {to: MODEM, period_s: P, offset_s: O}  the mission's report task: while the mission
+//                                     runs, the vehicle's position (navigated) goes to modem MODEM
+//                                     every P s from O s after the start [0] (vehicles that share
+//                                     a channel take turns: two reports at once collide)
 //   tasks:
 //     ID: {kind, <kind's keys>, timeout_s, on: {done: ID|end, failed: ID|abort, timeout: ID|abort}}
 // Kinds and their keys (done when):
@@ -28,6 +32,9 @@
 //   teleop          duration_s (depth_m: held meanwhile)                  duration
 //   behaviors       behaviors: [{name, priority, parameters: {K: V}}], until: position_reached |
 //                   depth_reached | duration (with duration_s)
+//   send            to (a modem), text (at most 64 bytes)                 handed to the modem
+//   wait_message    from (a modem), text [""]: what it must contain,      a packet from it
+//                   depth_m (held meanwhile; default: the surface behaviour floats)   arrived
 // Transitions default to: done -> the next task in the file (the last: end, the mission done),
 // failed -> abort, timeout -> abort (the mission failed). timeout_s 0 is no deadline.
 // Errors: ConfigError "FILE:LINE:COL: KEY: problem".
@@ -50,8 +57,9 @@ namespace devre::execution_core {
 inline constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
 inline constexpr const char* kEnd = "end";      // transition target: the mission is done
 inline constexpr const char* kAbort = "abort";  // transition target: the mission failed
+inline constexpr std::size_t kMaxTextBytes = 64;  // a send task's text: one packet of the default modem
 
-enum class TaskKind { kGoto, kDive, kSurface, kCircumnavigate, kHold, kTeleop, kBehaviors };
+enum class TaskKind { kGoto, kDive, kSurface, kCircumnavigate, kHold, kTeleop, kBehaviors, kSend, kWaitMessage };
 const char* to_string(TaskKind kind);
 
 // What the executor reacts to (the reactive layer's mission/events, by kind).
@@ -74,6 +82,8 @@ struct Task {
   std::string on_done, on_failed = kAbort, on_timeout = kAbort;
   std::vector<Activation> behaviors;  // the command on entry: the complete set
   bool free = false;  // goto only: the planner may move it within its run of free tasks
+  std::string peer;   // send: the modem it is for; wait_message: the modem it waits for
+  std::string text;   // send: what it sends; wait_message: what the packet must contain
 };
 
 struct Mission {
@@ -83,6 +93,9 @@ struct Mission {
   std::set<Event> fail_on{Event::kSensorStale, Event::kBottleLow};
   unsigned revision = 0;
   std::string depth_behavior = "depth", surface_behavior = "up";  // for pause (hold) and abort
+  std::string report_to;        // the report task's modem; "" = no report
+  double report_period_s = 0.0;
+  double report_offset_s = 0.0;  // the first report this long after the start (a TDMA slot)
   const Task* find(const std::string& task_id) const;
 };
 

@@ -21,9 +21,9 @@ void DeliberativeComponent::configure(const ComponentConfig& config) {
   goto_behavior_ = s.string_or("goto_behavior", "goto");
   if (config.scenario == nullptr) s.fail("", "the deliberative layer needs a scenario with a mission");
   // The mission's checks (the world read once) also judge the waypoints an operator adds.
-  checks_ = mission_checks(*config.scenario);
+  checks_ = mission_checks(config);
   cost_.bottom_m = checks_.bottom_m;
-  plan_ = load_scenario_mission(*config.scenario, config.name, checks_);
+  plan_ = load_scenario_mission(config, checks_);
 }
 
 void DeliberativeComponent::activate(Context& ctx) {

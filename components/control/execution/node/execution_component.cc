@@ -2,7 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
+
+#include "comms/position_report.h"
 
 #include "devre/runtime/scenario.h"
 #include "plan_idl.h"
@@ -28,12 +31,22 @@ mission::MissionState to_idl(execution_core::MissionState s) {
 
 void ExecutionComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
-  s.allow_keys({"rate_hz", "autostart"});
+  s.allow_keys({"rate_hz", "autostart", "modem"});
   rate_hz_ = s.number_or("rate_hz", 10.0, {0.0, 1000.0, true});
   autostart_ = s.boolean_or("autostart", true);
   if (config.scenario == nullptr) s.fail("", "the execution layer needs a scenario with a mission");
-  const Scenario& scenario = *config.scenario;
-  mission_ = load_scenario_mission(scenario, config.name);
+  mission_ = load_scenario_mission(config);
+  // The vehicle's acoustic modem, for the report, send and wait_message tasks: a fleet's vehicle's
+  // is its name.
+  modem_ = s.string_or("modem", config.vehicle);
+  const bool acoustic = !mission_->report_to.empty() ||
+                        std::any_of(mission_->tasks.begin(), mission_->tasks.end(), [](const execution_core::Task& t) {
+                          return t.kind == execution_core::TaskKind::kSend || t.kind == execution_core::TaskKind::kWaitMessage;
+                        });
+  if (acoustic && modem_.empty()) {
+    s.fail("modem", "the mission speaks acoustically (report, send, wait_message): name the vehicle's modem");
+  }
+  acoustic_ = acoustic;
 }
 
 void ExecutionComponent::activate(Context& ctx) {
@@ -44,12 +57,33 @@ void ExecutionComponent::activate(Context& ctx) {
   commands_out_ = ctx.bus().writer(topics::kBehaviors, ctx.identity());
   status_out_ = ctx.bus().writer(topics::kMissionStatus, ctx.identity());
   events_out_ = ctx.bus().writer(topics::kMissionEvents, ctx.identity());
+  if (acoustic_) {
+    acoustic_in_ = ctx.bus().reader(topics::kAcousticRx, 64);
+    acoustic_out_ = ctx.bus().writer(topics::kAcousticTx, ctx.identity());
+  }
   executor_.emplace(*mission_);
   start_ns_ = ctx.now_ns();
   autostarted_ = !autostart_;
 }
 
+void ExecutionComponent::send(Context& ctx, const std::string& to, std::vector<std::uint8_t> payload) {
+  comms::AcousticPacket p;
+  p.from_modem(modem_);
+  p.to_modem(to);
+  p.payload(std::move(payload));
+  acoustic_out_.write(p);
+  (void)ctx;
+}
+
 void ExecutionComponent::apply(Context& ctx, const execution_core::Step& step) {
+  for (const auto& m : step.sends) {
+    send(ctx, m.to, {m.text.begin(), m.text.end()});
+    spdlog::info("{}: sent '{}' to {}", ctx.name(), m.text, m.to);
+  }
+  if (step.report_due && nav_) {
+    send(ctx, executor_->mission().report_to,
+         comms_core::encode(comms_core::PositionReport{nav_->x_m(), nav_->y_m(), nav_->depth_m()}));
+  }
   for (const auto& e : step.ended) {
     mission::MissionEvent ev;
     ev.kind(e.outcome == execution_core::Outcome::kDone ? mission::EVENT_TASK_DONE : mission::EVENT_TASK_FAILED);
@@ -111,6 +145,12 @@ void ExecutionComponent::step(Context& ctx) {
   }
   for (const auto& e : events_in_.take()) {
     if (const auto ev = event_from_idl(e.kind())) apply(ctx, executor_->event(t, *ev, e.task_id(), e.detail()));
+  }
+  if (acoustic_) {
+    for (const auto& r : acoustic_in_.take()) {
+      if (r.to_modem() != modem_) continue;  // heard, for another modem
+      apply(ctx, executor_->message(t, r.from_modem(), comms_core::payload_text(r.payload())));
+    }
   }
   apply(ctx, executor_->tick(t));
 

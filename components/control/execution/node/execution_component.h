@@ -6,11 +6,15 @@
 //
 //   reads   mission/events (the task in force's: its id), mission/request (start, pause,
 //           resume, abort), nav/state (progress), mission/plan (the deliberative layer's
-//           revisions: each taken at the next task boundary, never mid-task)
+//           revisions: each taken at the next task boundary, never mid-task),
+//           comms/acoustic_rx (the vehicle's modem's receptions: a wait_message task's end)
 //   writes  control/behaviors (one command per state entered, the complete set, task_id = the
 //           task), mission/status (at rate_hz: state, current task, elapsed, progress, history),
-//           mission/events (EVENT_TASK_DONE / EVENT_TASK_FAILED when a task ends)
+//           mission/events (EVENT_TASK_DONE / EVENT_TASK_FAILED when a task ends),
+//           comms/acoustic_tx when the mission reports its position (report:) or a send task runs
 //   params  rate_hz    [Hz], default 10
+//           modem      the vehicle's acoustic modem (the acoustic component's name for it),
+//                      default: the fleet's vehicle's name
 //           autostart  start the mission at the first step, default true (false: wait for
 //                      REQUEST_START)
 // The mission is the scenario's `mission:` file. Its tasks' behaviours must be the reactive
@@ -31,6 +35,7 @@ class ExecutionComponent final : public Component {
 
  private:
   void apply(Context& ctx, const execution_core::Step& step);
+  void send(Context& ctx, const std::string& to, std::vector<std::uint8_t> payload);
 
   bool autostart_ = true, autostarted_ = false;
   std::optional<execution_core::Mission> mission_;
@@ -45,6 +50,10 @@ class ExecutionComponent final : public Component {
   Writer<control::BehaviorCommand> commands_out_;
   Writer<mission::MissionStatus> status_out_;
   Writer<mission::MissionEvent> events_out_;
+  std::string modem_;     // the vehicle's acoustic modem ("" = none)
+  bool acoustic_ = false;  // the mission reports, sends or waits for messages
+  Reader<comms::AcousticReception> acoustic_in_;
+  Writer<comms::AcousticPacket> acoustic_out_;
 };
 
 }  // namespace devre

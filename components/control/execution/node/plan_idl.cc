@@ -12,7 +12,8 @@ const std::pair<TaskKind, mission::TaskKind> kKinds[] = {
     {TaskKind::kGoto, mission::TASK_GOTO},       {TaskKind::kDive, mission::TASK_DIVE},
     {TaskKind::kSurface, mission::TASK_SURFACE}, {TaskKind::kCircumnavigate, mission::TASK_CIRCUMNAVIGATE},
     {TaskKind::kHold, mission::TASK_HOLD},       {TaskKind::kTeleop, mission::TASK_TELEOP},
-    {TaskKind::kBehaviors, mission::TASK_BEHAVIORS}};
+    {TaskKind::kBehaviors, mission::TASK_BEHAVIORS}, {TaskKind::kSend, mission::TASK_SEND},
+    {TaskKind::kWaitMessage, mission::TASK_WAIT_MESSAGE}};
 
 const std::pair<Event, mission::EventKind> kEvents[] = {
     {Event::kPositionReached, mission::EVENT_POSITION_REACHED}, {Event::kDepthReached, mission::EVENT_DEPTH_REACHED},
@@ -70,6 +71,8 @@ mission::Task task_to_idl(const execution_core::Task& t) {
     }
     o.behaviors().push_back(b);
   }
+  o.peer(t.peer);
+  o.text(t.text);
   return o;
 }
 
@@ -94,6 +97,8 @@ execution_core::Task task_from_idl(const mission::Task& o) {
     for (const auto& p : b.parameters()) a.params[p.key()] = p.value();
     t.behaviors.push_back(std::move(a));
   }
+  t.peer = o.peer();
+  t.text = o.text();
   return t;
 }
 
@@ -119,6 +124,9 @@ mission::MissionPlan to_idl(const execution_core::Mission& m, double cost_m, con
   for (const auto e : m.fail_on) p.fail_on().push_back(static_cast<std::int32_t>(event_to_idl(e)));
   p.depth_behavior(m.depth_behavior);
   p.surface_behavior(m.surface_behavior);
+  p.report_to(m.report_to);
+  p.report_period_s(m.report_period_s);
+  p.report_offset_s(m.report_offset_s);
   return p;
 }
 
@@ -142,6 +150,9 @@ execution_core::Mission from_idl(const mission::MissionPlan& p) {
   }
   m.depth_behavior = p.depth_behavior();
   m.surface_behavior = p.surface_behavior();
+  m.report_to = p.report_to();
+  m.report_period_s = p.report_period_s();
+  m.report_offset_s = p.report_offset_s();
   return m;
 }
 

@@ -8,11 +8,13 @@
 
 namespace devre {
 
-execution_core::MissionChecks mission_checks(const Scenario& scenario) {
+execution_core::MissionChecks mission_checks(const ComponentConfig& who) {
+  const Scenario& scenario = *who.scenario;
   execution_core::MissionChecks checks;
-  // The reactive layer's behaviours (name -> kind), from its section in this scenario.
+  // The reactive layer's behaviours (name -> kind), from its section in this scenario (its
+  // vehicle's, in a fleet).
   for (const auto& c : scenario.instances()) {
-    if (c.kind != "reactive") continue;
+    if (c.kind != "reactive" || c.vehicle != who.vehicle) continue;
     std::map<std::string, std::string> known;
     if (auto b = c.section.find("behaviors")) {
       for (const auto& [name, node] : b->entries()) known[name] = node.string_or("kind", name);
@@ -27,21 +29,20 @@ execution_core::MissionChecks mission_checks(const Scenario& scenario) {
       return bottom && *bottom < z;  // the bottom (or the pier's top, above the surface) is above it
     };
   }
-  if (scenario.vehicle()) {
-    const auto vehicle = dynamics::load_vehicle(*scenario.vehicle());
+  if (const auto& file = scenario.vehicle_of(who)) {
+    const auto vehicle = dynamics::load_vehicle(*file);
     checks.max_depth_m = vehicle.max_depth_m;
-    checks.max_depth_from = scenario.vehicle()->file().filename().string() + ": max_depth_m";
+    checks.max_depth_from = file->file().filename().string() + ": max_depth_m";
   }
   return checks;
 }
 
-execution_core::Mission load_scenario_mission(const Scenario& scenario, const std::string& who,
-                                              const execution_core::MissionChecks& checks) {
-  return execution_core::read_mission(scenario.require_mission(who), checks);
+execution_core::Mission load_scenario_mission(const ComponentConfig& who, const execution_core::MissionChecks& checks) {
+  return execution_core::read_mission(who.scenario->require_mission(who), checks);
 }
 
-execution_core::Mission load_scenario_mission(const Scenario& scenario, const std::string& who) {
-  return load_scenario_mission(scenario, who, mission_checks(scenario));
+execution_core::Mission load_scenario_mission(const ComponentConfig& who) {
+  return load_scenario_mission(who, mission_checks(who));
 }
 
 }  // namespace devre

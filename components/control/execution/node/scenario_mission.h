@@ -9,11 +9,12 @@
 
 namespace devre {
 
-execution_core::MissionChecks mission_checks(const Scenario& scenario);
-// The scenario's mission (require_mission: an error naming `who` when it has none), checked.
-execution_core::Mission load_scenario_mission(const Scenario& scenario, const std::string& who);
+// The checks for the mission of `who` (an instance of a scenario; in a fleet, its vehicle's).
+execution_core::MissionChecks mission_checks(const ComponentConfig& who);
+// The mission of `who` (its vehicle's, else the scenario's; require_mission: an error naming it
+// when there is none), checked.
+execution_core::Mission load_scenario_mission(const ComponentConfig& who);
 // The same with checks already made (a layer that keeps them, to check what comes later).
-execution_core::Mission load_scenario_mission(const Scenario& scenario, const std::string& who,
-                                              const execution_core::MissionChecks& checks);
+execution_core::Mission load_scenario_mission(const ComponentConfig& who, const execution_core::MissionChecks& checks);
 
 }  // namespace devre

@@ -10,7 +10,7 @@ void LowLevelComponent::configure(const ComponentConfig& config) {
   const ConfigNode& s = config.section;
   if (config.scenario == nullptr) throw std::logic_error("lowlevel needs its scenario");
   params_ = lowlevel_core::LowLevelParams::from_config(
-      s, dynamics::load_vehicle(config.scenario->require_vehicle(config.name)));
+      s, dynamics::load_vehicle(config.scenario->require_vehicle(config)));
   rate_hz_ = s.number_or("rate_hz", 20.0, {0.0, 1000.0, true});
 }
 

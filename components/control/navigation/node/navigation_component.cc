@@ -53,9 +53,9 @@ void NavigationComponent::configure(const ComponentConfig& config) {
   c = nav_core::NavigatorConfig{};
   rate_hz_ = s.number_or("rate_hz", 20.0, {0.0, 1000.0, true});
   c.heading_process_noise_deg2ps3 = s.number_or("heading_process_noise_deg2ps3", 4.0, Range::positive());
-  const bool has_vehicle = config.scenario != nullptr && config.scenario->vehicle().has_value();
+  const bool has_vehicle = config.scenario != nullptr && config.scenario->vehicle_of(config).has_value();
   if (s.boolean_or("heading_model", has_vehicle)) {
-    c.yaw_model = yaw_model_of(dynamics::load_vehicle(config.scenario->require_vehicle(config.name)));
+    c.yaw_model = yaw_model_of(dynamics::load_vehicle(config.scenario->require_vehicle(config)));
   }
   c.heading_model_noise_deg2ps3 = s.number_or("heading_model_noise_deg2ps3", c.heading_model_noise_deg2ps3, Range::positive());
   c.heading_bias_noise_deg2ps5 = s.number_or("heading_bias_noise_deg2ps5", c.heading_bias_noise_deg2ps5, Range::positive());
@@ -63,7 +63,7 @@ void NavigationComponent::configure(const ComponentConfig& config) {
   c.stale_after_ns = s_to_ns(s.number_or("stale_after_s", 1.0, Range::positive()));
   c.frozen_after_ns = s_to_ns(s.number_or("frozen_after_s", 0.0, Range::at_least(0.0)));
   const auto water =
-      sensors_core::hydrostatics_of(config.scenario != nullptr ? config.scenario->vehicle() : std::nullopt);
+      sensors_core::hydrostatics_of(config.scenario != nullptr ? config.scenario->vehicle_of(config) : std::nullopt);
   c.water_density_kgm3 = water.water_density_kgm3;
   c.gravity_mps2 = water.gravity_mps2;
   c.zero_depth_pressure_bar = water.atmospheric_pressure_bar;
@@ -100,10 +100,14 @@ void NavigationComponent::configure(const ComponentConfig& config) {
       c.calibrated = true;
     }
   }
+  vehicle_prefix_ = config.vehicle.empty() ? "" : config.vehicle + "/";
   initial_position_m_.reset();
   if (s.has("initial_position_m")) {
     const auto p = s.numbers("initial_position_m", 2, Range::between(-1e7, 1e7));
     initial_position_m_ = std::array<double, 2>{p[0], p[1]};
+  } else if (const VehicleSpec* v = config.scenario != nullptr ? config.scenario->spec_of(config) : nullptr;
+             v != nullptr && v->start_position_m) {
+    initial_position_m_ = std::array<double, 2>{(*v->start_position_m)[0], (*v->start_position_m)[1]};  // its start
   }
 }
 
@@ -155,13 +159,13 @@ void NavigationComponent::step(Context& ctx) {
     }
   }
   feed(ctx, compass_in_, heading_source_,
-       [&](const auto& m) { return navigator_->compass(m.header().source_id(), m.header().stamp_ns(), m.heading_deg()); },
+       [&](const auto& m) { return navigator_->compass(local_id(m.header().source_id()), m.header().stamp_ns(), m.heading_deg()); },
        [](const auto& m) { return "unknown compass '" + m.header().source_id() + "'"; });
   feed(ctx, speed_in_, speed_source_,
-       [&](const auto& m) { return navigator_->speed(m.header().source_id(), m.header().stamp_ns(), m.speed_mps()); },
+       [&](const auto& m) { return navigator_->speed(local_id(m.header().source_id()), m.header().stamp_ns(), m.speed_mps()); },
        [](const auto& m) { return "unknown speed sensor '" + m.header().source_id() + "'"; });
   feed(ctx, depth_in_, depth_source_,
-       [&](const auto& m) { return navigator_->depth(m.header().source_id(), m.header().stamp_ns(), m.pressure_bar()); },
+       [&](const auto& m) { return navigator_->depth(local_id(m.header().source_id()), m.header().stamp_ns(), m.pressure_bar()); },
        [&](const auto&) { return "not the configured depth sensor '" + config_.depth_sensor + "'"; });
   for (const auto& c : calibration_in_.take()) {
     switch (c.kind()) {

@@ -46,6 +46,13 @@ class NavigationComponent final : public Component {
   }
 
  private:
+  // A sensor's name as this section names it: a fleet's vehicle's sensors write its own topics
+  // as alpha/compass1; the section says compass1.
+  std::string local_id(const std::string& source_id) const {
+    return !vehicle_prefix_.empty() && source_id.rfind(vehicle_prefix_, 0) == 0 ? source_id.substr(vehicle_prefix_.size())
+                                                                                 : source_id;
+  }
+  std::string vehicle_prefix_;
   void publish_calibration(Context& ctx);
 
   nav_core::NavigatorConfig config_;

@@ -14,8 +14,8 @@ void SetpointsComponent::configure(const ComponentConfig& config) {
   // Set points no deeper than the vehicle's rating (its file's max_depth_m), one fact with the
   // mission checks.
   double max_depth_m = dynamics::kDeepestOceanM;
-  if (config.scenario != nullptr && config.scenario->vehicle()) {
-    max_depth_m = dynamics::load_vehicle(*config.scenario->vehicle()).max_depth_m;
+  if (config.scenario != nullptr && config.scenario->vehicle_of(config)) {
+    max_depth_m = dynamics::load_vehicle(*config.scenario->vehicle_of(config)).max_depth_m;
   }
   schedule_.emplace(setpoints_core::ScheduleParams::from_config(s, max_depth_m));
 }

@@ -26,7 +26,8 @@
 namespace devre {
 
 template <typename T, typename P>
-Writer<T> Participant::writer(const Topic<T, P>& topic_decl, WriterIdentity identity, bool tracked) {
+Writer<T> Participant::writer(const Topic<T, P>& declared, WriterIdentity identity, bool tracked) {
+  const Topic<T, P> topic_decl{scoped(declared.info)};
   auto* t = topic(topic_decl.info, eprosima::fastdds::dds::TypeSupport(new P()));
   const std::uint64_t refused = security::refusals().count;
   auto* w = publisher_->create_datawriter(t, writer_qos(topic_decl.info));
@@ -40,7 +41,8 @@ Writer<T> Participant::writer(const Topic<T, P>& topic_decl, WriterIdentity iden
 }
 
 template <typename T, typename P>
-Reader<T> Participant::reader(const Topic<T, P>& topic_decl, std::size_t capacity, Wakeup* wakeup) {
+Reader<T> Participant::reader(const Topic<T, P>& declared, std::size_t capacity, Wakeup* wakeup) {
+  const Topic<T, P> topic_decl{scoped(declared.info)};
   auto* t = topic(topic_decl.info, eprosima::fastdds::dds::TypeSupport(new P()));
   // In lockstep nothing may be dropped while a tick's samples wait to be taken.
   if (lockstep_) capacity = std::max<std::size_t>(capacity, 1 << 16);

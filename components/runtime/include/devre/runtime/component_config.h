@@ -59,7 +59,10 @@ struct StepPolicy {
 
 // Everything a component gets to configure itself.
 struct ComponentConfig {
-  std::string name;          // instance name, unique in the scenario ("compass1")
+  std::string name;          // instance name, unique in the scenario ("compass1"; in a fleet's
+                             // vehicle, qualified by it: "alpha/compass1")
+  std::string vehicle;       // the fleet's vehicle it belongs to (scenario `vehicles:`); "" for
+                             // none: a one-vehicle scenario, or what the fleet shares
   std::string kind;          // registered kind ("compass")
   Role role = Role::kControl;
   SourceMode source = SourceMode::kVirtual;  // sensors and actuators only

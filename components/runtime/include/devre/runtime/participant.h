@@ -228,6 +228,15 @@ class Participant {
     ports_owner_ = std::move(owner);
   }
 
+  // --- a fleet ---
+  // This participant's component is in vehicle `vehicle` of the scenario's fleet: every topic it
+  // writes or reads without naming a vehicle is that vehicle's own (topics::of_vehicle); call
+  // before creating endpoints. Empty (the default): the topics as declared.
+  void set_vehicle(std::string vehicle) { vehicle_ = std::move(vehicle); }
+  const std::string& vehicle() const { return vehicle_; }
+  // `info` as this participant uses it: its vehicle's.
+  TopicInfo scoped(const TopicInfo& info) const { return topics::of_vehicle(info, vehicle_); }
+
   // --- a lab's links ---
   // This participant's component is hosted on `site` of the run's sites, whose links `links`
   // knows (faults on them drop or delay what its readers get); call before creating readers.
@@ -310,6 +319,7 @@ class Participant {
   RejectSink reject_sink_;
   std::shared_ptr<LinkFilter> links_;
   std::string site_;
+  std::string vehicle_;
   std::int64_t stamp_tolerance_ns_ = 500'000'000;
   bool lockstep_ = false;
   bool lockstep_in_process_ = false;

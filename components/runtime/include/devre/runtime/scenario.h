@@ -17,10 +17,18 @@
 //   actuators: {thrusters: {source: virtual, ...}}
 //   components: {dynamics: {...}, navigation: {...}, ...}
 //   deploy: {sites: {onboard: {host: garbi.local, components: [navigation, lowlevel]}, ...}}
+//   vehicles:                           # a fleet (docs/ARCHITECTURE.md, "A fleet")
+//     alpha:
+//       vehicle: vehicles/garbi.yaml    # default: the scenario's vehicle file
+//       mission: missions/alpha.yaml    # default: the scenario's mission file
+//       start: {position_m: [0, 0, 0], heading_deg: 0}   # the dynamics' and navigation's start
+//       site: onboard_alpha             # where its components run unless a site lists them
+//       sensors: {...}, actuators: {...}, components: {...}   # its own, named alpha/<name>
 //
 // An instance's kind is its `kind` key, else its name, else its name without trailing digits
 // (compass1 -> compass).
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -39,6 +47,17 @@ struct Site {
   std::string host;
   std::vector<std::string> components;
   std::filesystem::path keystore;  // its `security: {keystore: DIR}`; empty: the scenario's
+};
+
+// A vehicle of a fleet: the scenario's `vehicles:` section. Its instances are named
+// "<vehicle>/<name>" and their topics are the vehicle's own (topics::of_vehicle).
+struct VehicleSpec {
+  std::string name;
+  std::optional<ConfigNode> vehicle, mission;  // its vehicle and mission files, parsed
+  std::optional<std::array<double, 3>> start_position_m;  // {E} [m]
+  std::optional<double> start_heading_deg;
+  std::string site;  // "" when deploy.sites places its components
+  ConfigNode node;   // its section, for errors
 };
 
 // The kind of the source-selection keeper, added to every scenario that has sensors or
@@ -76,6 +95,19 @@ class Scenario {
   const ConfigNode& require_world(const std::string& who) const;
   const ConfigNode& require_mission(const std::string& who) const;
 
+  // A fleet's vehicles, in the file's order; empty for a one-vehicle scenario.
+  const std::vector<VehicleSpec>& vehicles() const { return vehicles_; }
+  std::vector<std::string> vehicle_names() const;
+  const VehicleSpec* vehicle_spec(const std::string& name) const;
+  // The vehicle and mission files of an instance: its vehicle's, else the scenario's.
+  const std::optional<ConfigNode>& vehicle_of(const ComponentConfig& c) const;
+  const std::optional<ConfigNode>& mission_of(const ComponentConfig& c) const;
+  // Fails at the scenario's (or the vehicle's) key when there is none.
+  const ConfigNode& require_vehicle(const ComponentConfig& c) const;
+  const ConfigNode& require_mission(const ComponentConfig& c) const;
+  // The start of an instance's vehicle (`start:`), if it gives one.
+  const VehicleSpec* spec_of(const ComponentConfig& c) const { return vehicle_spec(c.vehicle); }
+
   const std::vector<ComponentConfig>& instances() const { return instances_; }
   const ComponentConfig* instance(const std::string& name) const;
   const std::vector<Site>& sites() const { return sites_; }
@@ -90,7 +122,9 @@ class Scenario {
   std::uint64_t seed_for(const std::string& id) const;
 
  private:
-  void load_instances(const ConfigNode& section, Role section_role, const ComponentKinds& kinds);
+  void load_instances(const ConfigNode& section, Role section_role, const ComponentKinds& kinds,
+                      const std::string& vehicle = "");
+  void load_vehicles(const ConfigNode& section, const ComponentKinds& kinds);
   void load_deploy(const ConfigNode& deploy);
 
   std::filesystem::path file_;
@@ -106,10 +140,15 @@ class Scenario {
   double clock_speed_ = 0.0;
   double clock_timeout_s_ = 10.0;
   std::optional<ConfigNode> world_, vehicle_, mission_;
+  std::vector<VehicleSpec> vehicles_;
   std::vector<ComponentConfig> instances_;
   std::vector<std::string> implicit_;  // instances the loader added (the sources keeper)
   std::vector<Site> sites_;
   std::filesystem::path keystore_;
 };
+
+// Where an instance writes its files unless its section says otherwise: out/<scenario>, and for
+// a fleet's vehicle out/<scenario>/<vehicle>; out/<fallback> without a scenario.
+std::string output_dir_of(const ComponentConfig& c, const std::string& fallback);
 
 }  // namespace devre

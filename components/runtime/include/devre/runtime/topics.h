@@ -4,6 +4,8 @@
 // typed handles only; no topic name appears as a string anywhere else (tests/runtime/
 // contract_test.cc enforces it).
 
+#include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -46,6 +48,9 @@ struct TopicInfo {
   std::string_view type_name;  // scoped IDL name, e.g. "devre::sensors::Heading"
   std::string_view profile;
   std::string_view summary;    // one line for `devre topics` and the docs
+  // One topic for the whole run (the clock, heartbeats, the lockstep, the recorder, faults and
+  // sources); every other topic is each vehicle's own in a fleet (of_vehicle).
+  bool shared = false;
 };
 
 // A typed topic handle.
@@ -106,6 +111,38 @@ extern const Topic<comms::AcousticReception, comms::AcousticReceptionPubSubType>
 const std::vector<TopicInfo>& all();
 // The topic of that name, or nullptr.
 const TopicInfo* find(std::string_view name);
+// A fleet (docs/ARCHITECTURE.md, "A fleet"): each vehicle of a scenario's `vehicles:` has its own
+// copy of every topic that is not shared, named "<vehicle>/<topic>" (alpha/nav/state); the type
+// and the profile are the declared topic's. A component of a vehicle gets its vehicle's topics
+// from its participant without naming them (Participant::set_vehicle); another vehicle's it names
+// with of_vehicle.
+//
+// The topic `info` of `vehicle`; the topic itself when it is shared, `vehicle` is empty or `info`
+// is already a vehicle's.
+TopicInfo of_vehicle(const TopicInfo& info, std::string_view vehicle);
+template <typename T, typename P>
+Topic<T, P> of_vehicle(const Topic<T, P>& topic, std::string_view vehicle) {
+  return Topic<T, P>{of_vehicle(topic.info, vehicle)};
+}
+// A name as a user gives it (nav/state, alpha/nav/state): the topic (with that name), its
+// vehicle ("" for none) and its declaration; nullopt when it names no topic.
+struct Named {
+  TopicInfo info;
+  std::string vehicle;
+  const TopicInfo* declared;
+};
+std::optional<Named> resolve(std::string_view name);
+// The same as a pointer that lives as long as the process: find() for a declared name, else the
+// vehicle's topic; nullptr when it names no topic.
+const TopicInfo* find_named(std::string_view name);
+// The declared topic's name of a vehicle's (alpha/nav/state -> nav/state); else `name`.
+std::string_view declared_name(std::string_view name);
+// A vehicle's name: 1-63 of a-z 0-9 _ - (a declared name has one slash, a vehicle's two: no vehicle
+// name can make one mean the other).
+bool valid_vehicle_name(std::string_view name);
+// Every topic of a run with these vehicles: all() (the shared ones and those of whatever is in no
+// vehicle: the surface station), then each vehicle's own.
+std::vector<const TopicInfo*> of_fleet(const std::vector<std::string>& vehicles);
 // The operator's commands (the paper's HMI): what the console publishes by default and the
 // `operator` identity may write (docs/SECURITY.md).
 std::vector<std::string> operator_topics();
