@@ -10,10 +10,9 @@
 import { chromium } from "../web/node_modules/playwright-core/index.mjs";
 
 import { TOPICS as T } from "../../bridge/web/console/src/contract.js";
-import { args, bridge_address, devre, eventually, sleep, stop } from "../web/support.mjs";
+import { CHROMIUM_ARGS as ARGS, args, bridge_address, devre, eventually, sleep, stop } from "../web/support.mjs";
 
 const opt = args({ devre: "build/bin/devre", seconds: "20", domain: "96", chromium: "/usr/bin/chromium" });
-const ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--disable-gpu-compositing", "--no-sandbox"];
 const median = (xs) => {
   const s = [...xs].sort((a, b) => a - b);
   return s.length ? s[Math.floor(s.length / 2)] : 0;

@@ -29,3 +29,5 @@ devre_add_node_test(bridge_test bridge_test.mjs 33 120)
 devre_add_node_test(console_test console_test.mjs 32 240 --scenario tests/data/scenarios/console_dock.yaml)
 # Real-time tests with wall-clock bounds take the one devre_realtime lock (tests/CMakeLists.txt):
 set_tests_properties(console_test PROPERTIES RESOURCE_LOCK devre_realtime)
+devre_add_node_test(console_fleet_test console_fleet_test.mjs 71 120)
+set_tests_properties(console_fleet_test PROPERTIES RESOURCE_LOCK devre_realtime)

@@ -26,24 +26,13 @@ import crypto from "node:crypto";
 import { chromium } from "playwright-core";
 import { parseIDL } from "@foxglove/omgidl-parser";
 
-import { args, bridge_address, check, connect, devre, eventually, failed, stop } from "./support.mjs";
+import { CHROMIUM_ARGS, bridge_address, check, connect, consoleArgs, devre, eventually, failed, stop } from "./support.mjs";
 import { decodePng, luminanceStddev, pixelAt } from "./png.mjs";
 import { TOPICS as T } from "../../bridge/web/console/src/contract.js";
 
-const opt = args({
-  devre: "build/bin/devre",
-  scenario: "tests/data/scenarios/console_dock.yaml",
-  domain: "32",
-  chromium: "/usr/bin/chromium",
-  out: "out/console",
-  headful: "",
-});
+const opt = consoleArgs({ scenario: "tests/data/scenarios/console_dock.yaml", domain: "32", out: "out/console" });
 fs.mkdirSync(opt.out, { recursive: true });
 
-// WebGL through SwiftShader (no GPU here); compositing in software: with --use-angle=swiftshader
-// alone the compositor and every 2D canvas also go through SwiftShader's GL, at a few frames per
-// second for a full-size canvas (measured: a 669 x 849 fillRect per frame, 3 fps against 57).
-const CHROMIUM_ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--disable-gpu-compositing", "--no-sandbox"];
 const VIEWPORT = { width: 1600, height: 950 };
 const RHO_G = 1025 * 9.81; // the vehicle file's water (scenarios/vehicles/garbi.yaml)
 const TOKEN = crypto.randomBytes(12).toString("hex");

@@ -113,6 +113,17 @@ export async function connect(address, query = "", tls = null) {
   return c;
 }
 
+// Debian's chromium for the console's tests: WebGL through SwiftShader (no GPU here), compositing
+// in software: with --use-angle=swiftshader alone the compositor and every 2D canvas also go
+// through SwiftShader's GL, at a few frames per second for a full-size canvas (measured: a 669 x
+// 849 fillRect per frame, 3 fps against 57).
+export const CHROMIUM_ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--disable-gpu-compositing", "--no-sandbox"];
+
+// The options every console test takes, with its own defaults for the scenario, domain and output.
+export function consoleArgs(defaults) {
+  return args({ devre: "build/bin/devre", chromium: "/usr/bin/chromium", headful: "", ...defaults });
+}
+
 export function header() {
   return { stamp_ns: 0n, seq: 0n, source: 0, source_id: "" };
 }

@@ -168,6 +168,12 @@ void ConsoleComponent::configure(const ComponentConfig& config) {
   for (const auto& [key, def] : behaviors::common_params()) contract["common"][key] = def;
   for (const auto& [key, p] : behaviors::params()) contract["params"][key] = {{"unit", p.unit}, {"meaning", p.meaning}};
   scenario["behaviors"] = contract;
+  // The topics a fleet's vehicles share (TopicInfo.shared); every other is each vehicle's own.
+  scenario["shared_topics"] = json::array();
+  for (const auto& t : topics::all()) {
+    if (t.shared) scenario["shared_topics"].push_back(std::string(t.name));
+  }
+  scenario["vehicles"] = json::array();
   if (const Scenario* sc = config.scenario) {
     scenario["name"] = sc->name();
     scenario["description"] = sc->description();

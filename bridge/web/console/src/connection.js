@@ -7,6 +7,7 @@
 // Every advertised channel is subscribed; each sample is decoded with its channel's schema and
 // handed to the listeners as (topic, sample, info). Reconnects every 2 s after a loss.
 
+import { vehicleTopic } from "./fleet.js";
 import { TopicCodec } from "./codec.js";
 import { logLine } from "./util.js";
 
@@ -31,6 +32,15 @@ export class Connection {
     this.received = 0; // samples decoded since the page loaded
     this.decodeErrors = 0;
     this.listeners = { message: [], state: [], channels: [], status: [] };
+    // A fleet (fleet.js): the vehicle whose topics the page means by the declared names, and the
+    // topics every vehicle shares.
+    this.vehicle = "";
+    this.shared = new Set();
+  }
+
+  // The bus topic the page means by `topic`: the selected vehicle's own in a fleet.
+  busTopic(topic) {
+    return vehicleTopic(topic, this.vehicle, this.shared);
   }
 
   on(event, fn) {
@@ -207,7 +217,7 @@ export class Connection {
 
   // The advertised schema's codec of a topic (to look enumerators up), or null.
   codec(topic) {
-    return this.byTopic.get(topic)?.codec ?? null;
+    return (this.byTopic.get(this.busTopic(topic)) ?? this.byTopic.get(topic))?.codec ?? null;
   }
 
   // Why `topic` cannot be published now ("" if it can).
@@ -220,7 +230,8 @@ export class Connection {
 
   // Encodes `sample` with the advertised schema of `topic` and sends it on a client channel,
   // advertised on first use. Returns true if sent; logs why not otherwise.
-  publish(topic, sample) {
+  publish(pageTopic, sample) {
+    const topic = this.busTopic(pageTopic);
     const why = this.whyNotPublish(topic);
     if (why) {
       logLine(`${topic}: not sent (${why})`, "warn");

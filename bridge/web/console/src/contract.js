@@ -33,6 +33,7 @@ export const TOPICS = {
   leak: "sensors/leak",
   safetyStatus: "safety/status",
   safetyRequest: "safety/request",
+  acousticRx: "comms/acoustic_rx",
 };
 
 // Header.source, by enumerator name, as the console shows it.

@@ -23,6 +23,7 @@ import { LoggingPanel } from "./panels/logging.js";
 import { SafetyPanel } from "./panels/safety.js";
 import { el, logLine, rad, setText } from "./util.js";
 import { zeroHeader } from "./codec.js";
+import { Fleet, splitTopic } from "./fleet.js";
 
 const PANEL_PERIOD_MS = 200; // panels refresh at 5 Hz; views at the frame rate when something moved
 const SONAR_STALE_MS = 2000; // a transducer silent this long is not drawn
@@ -51,6 +52,7 @@ function makeState(store, conn) {
     world: null,
     navTrack: new Track(),
     truthTrack: new Track(),
+    fleet: new Fleet(), // a fleet's vehicles (fleet.js); empty for one vehicle
     series: {
       navDepth: new Series(),
       trueDepth: new Series(),
@@ -195,6 +197,17 @@ async function main() {
     get scenario() {
       return state.scenario;
     },
+    // a fleet: the selected vehicle, and each vehicle's newest pose and acoustic fix
+    get vehicle() {
+      return conn.vehicle;
+    },
+    get fleet() {
+      const out = {};
+      for (const [name, v] of state.fleet.vehicles) {
+        out[name] = { nav: v.nav ? { x_m: v.nav.x_m, y_m: v.nav.y_m, depth_m: v.nav.depth_m } : null, fix: v.fix, fixes: v.fixes };
+      }
+      return out;
+    },
     get world() {
       const w = state.world;
       return w ? { rows: w.rows, cols: w.cols, res: w.res, minDepth: w.minDepth, maxDepth: w.maxDepth } : null;
@@ -205,8 +218,47 @@ async function main() {
   window.devre = devre;
   Object.defineProperty(devre, "views", { value: { xy, z, three }, enumerable: false }); // for debugging
 
+  // A fleet: the vehicle whose panels, commands and views the page shows.
+  const vehicleSelect = document.getElementById("vehicle-select");
+  function selectVehicle(name) {
+    const v = state.fleet.get(name);
+    if (!v) return;
+    conn.vehicle = name;
+    vehicleSelect.value = name;
+    state.navTrack = v.navTrack;
+    state.truthTrack = v.truthTrack;
+    for (const topic of Object.keys(store.latest)) {
+      if (!conn.shared.has(topic)) delete store.latest[topic];
+    }
+    for (const s of Object.values(state.series)) s.clear();
+    state.sonar.clear();
+    xy.clearHits?.();
+    if (v.localMap) xy.setLocalMap(v.localMap);
+    xy.dirty = true;
+    if (three) three.dirty = true;
+    for (const p of panels) p.onVehicle?.(name);
+    logLine(`vehicle ${name}: its panels and commands`);
+  }
+  vehicleSelect.addEventListener("change", () => selectVehicle(vehicleSelect.value));
+
   // Store feeding and the derived series.
-  conn.on("message", (topic, sample, info) => {
+  conn.on("message", (busTopic, sample, info) => {
+    // A fleet's vehicle's topic: kept for the views; the selected vehicle's goes on to the panels
+    // under its declared name.
+    const { vehicle, topic: declared } = splitTopic(busTopic);
+    if (state.fleet.size > 0) {
+      if (vehicle) {
+        if (state.fleet.add(vehicle, declared, sample, TOPICS)) {
+          xy.dirty = true;
+          if (three) three.dirty = true;
+        }
+        if (vehicle !== conn.vehicle) return;
+      } else if (busTopic === TOPICS.acousticRx && state.fleet.addReception(sample)) {
+        xy.dirty = true;
+      }
+    }
+    const topic = vehicle && vehicle === conn.vehicle ? declared : busTopic;
+    const inFleet = state.fleet.size > 0; // the fleet's tracks are the selected vehicle's already
     if (topic === TOPICS.clock) {
       // time axes in scenario seconds: from its start (real time) or its own clock (lockstep)
       const origin = sample.lockstep || !(sample.epoch_ns > 0) ? 0 : sample.epoch_ns;
@@ -217,7 +269,7 @@ async function main() {
     const t = store.t(sample);
     switch (topic) {
       case TOPICS.navState:
-        state.navTrack.push(sample.x_m, sample.y_m, sample.depth_m);
+        if (!inFleet) state.navTrack.push(sample.x_m, sample.y_m, sample.depth_m);
         if (t !== null) {
           state.series.navDepth.push(t, sample.depth_m);
           const bottom = state.world?.depthAt(sample.x_m, sample.y_m);
@@ -226,7 +278,7 @@ async function main() {
         xy.dirty = true;
         break;
       case TOPICS.simState:
-        state.truthTrack.push(sample.position_E_m.x, sample.position_E_m.y, sample.position_E_m.z);
+        if (!inFleet) state.truthTrack.push(sample.position_E_m.x, sample.position_E_m.y, sample.position_E_m.z);
         if (t !== null) state.series.trueDepth.push(t, sample.position_E_m.z);
         xy.dirty = true;
         break;
@@ -406,6 +458,13 @@ async function main() {
     setText(document.getElementById("scenario-mode"), scenario.mode || "-");
     document.getElementById("scenario-lockstep").hidden = !scenario.lockstep;
     document.title = `DEVRE console - ${scenario.name || "bus"}`;
+    conn.shared = new Set(scenario.shared_topics ?? []);
+    if (scenario.vehicles?.length) {
+      state.fleet = new Fleet(scenario.vehicles);
+      for (const name of scenario.vehicles) vehicleSelect.append(el("option", { value: name }, name));
+      vehicleSelect.parentElement.hidden = false;
+      selectVehicle(scenario.vehicles[0]);
+    }
   }
   for (const p of panels) p.onScenario?.(scenario);
   showPublishState();

@@ -64,8 +64,14 @@ export class SourcesPanel {
     return (this.scenario?.instances || []).find((i) => i.name === device)?.role ?? "";
   }
 
+  // A fleet: the selected vehicle's devices only (named alpha/compass1).
+  onVehicle() {
+    this.rebuild();
+  }
+
   rebuild() {
-    const entries = this.current();
+    const vehicle = this.ctx.conn.vehicle;
+    const entries = this.current().filter((e) => !vehicle || e.device_id.startsWith(`${vehicle}/`));
     const devices = entries.map((e) => e.device_id);
     if (devices.join("\n") !== [...this.rows.keys()].join("\n")) {
       this.body.replaceChildren();

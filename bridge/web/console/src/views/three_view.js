@@ -63,11 +63,33 @@ export class ThreeView {
     this.navLine = this.makeLine(XY_COLORS.sensed);
     this.truthLine = this.makeLine(XY_COLORS.truth);
     this.lineVersions = { nav: -1, truth: -1 };
+    this.others = new Map(); // a fleet's other vehicles: name -> {mesh, line}
     this.lastPose = "";
     this.lastRenderMs = -Infinity;
     new ResizeObserver(() => {
       this.dirty = true;
     }).observe(canvas);
+  }
+
+  // A fleet's other vehicles: each its navigated track and its hull at its nav/state pose.
+  updateOthers() {
+    for (const [name, v] of this.state.fleet.vehicles) {
+      let o = this.others.get(name);
+      if (!o) {
+        o = { mesh: this.makeVehicle(0x8fb8ff, false), line: this.makeLine(XY_COLORS.other) };
+        this.scene.add(o.mesh);
+        this.others.set(name, o);
+      }
+      const selected = name === this.state.conn.vehicle;
+      o.line.visible = !selected;
+      o.mesh.visible = !selected && v.nav !== null;
+      if (selected) continue;
+      this.updateLine(o.line, v.navTrack, `other:${name}`);
+      if (v.nav) {
+        o.mesh.position.copy(toThree(v.nav.x_m, v.nav.y_m, v.nav.depth_m));
+        o.mesh.rotation.set(0, -rad(v.nav.heading_deg), 0);
+      }
+    }
   }
 
   makeLine(color) {
@@ -232,6 +254,7 @@ export class ThreeView {
     }
     this.updateLine(this.navLine, this.state.navTrack, "nav");
     this.updateLine(this.truthLine, this.state.truthTrack, "truth");
+    this.updateOthers();
     if (!this.dirty) return false;
     // at most MAX_RATE_HZ: a software-rendered GPU (headless, virtual machines) spends tens of
     // ms per frame, and the other views must keep their rate

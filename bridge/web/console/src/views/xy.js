@@ -28,6 +28,8 @@ export const XY_COLORS = {
   vehicle: "#ffd23f",
   hit: "#ff4d6d",
   waypoint: "#d58cff",
+  other: "#8fb8ff", // a fleet's other vehicles
+  otherTruth: "rgba(62,224,208,0.45)",
 };
 
 export class XYView {
@@ -108,6 +110,12 @@ export class XYView {
     }
     g.putImageData(img, 0, 0);
     this.mapMeta = { res: map.resolution_m, ox: map.origin_x_m, oy: map.origin_y_m, nx, ny };
+    this.dirty = true;
+  }
+
+  clearHits() {
+    this.hitCount = 0;
+    this.hitNext = 0;
     this.dirty = true;
   }
 
@@ -217,6 +225,7 @@ export class XYView {
     if (this.layers.localMap) this.drawLocalMap(g);
     this.drawGrid(g);
     if (this.layers.plan) this.drawPlan(g);
+    this.drawFleet(g);
     if (this.layers.truth) this.drawTrack(g, this.state.truthTrack, XY_COLORS.truth);
     if (this.layers.sensed) this.drawTrack(g, this.state.navTrack, XY_COLORS.sensed);
     if (this.layers.sonar) this.drawSonar(g, nav);
@@ -227,9 +236,11 @@ export class XYView {
     if (nav) {
       const [px, py] = this.drawHull(g, nav.x_m, nav.y_m, rad(nav.heading_deg), XY_COLORS.vehicle, "#111");
       this.vehicleDrawn = { x: nav.x_m, y: nav.y_m, heading_deg: nav.heading_deg, px, py };
+      if (this.state.fleet.size > 0) this.drawName(g, px, py, this.state.conn.vehicle, XY_COLORS.vehicle);
     } else {
       this.vehicleDrawn = null;
     }
+    this.drawFixes(g);
     this.drawLegend(g);
     return true;
   }
@@ -425,12 +436,55 @@ export class XYView {
     return [cx, cy];
   }
 
+  // A fleet's other vehicles: their tracks dimmed, their hulls at their nav/state poses, named.
+  drawFleet(g) {
+    this.fleetDrawn = {};
+    for (const [name, v] of this.state.fleet.vehicles) {
+      if (name === this.state.conn.vehicle) continue;
+      if (this.layers.truth) this.drawTrack(g, v.truthTrack, XY_COLORS.otherTruth);
+      if (this.layers.sensed) this.drawTrack(g, v.navTrack, XY_COLORS.other);
+      if (!v.nav) continue;
+      const [px, py] = this.drawHull(g, v.nav.x_m, v.nav.y_m, rad(v.nav.heading_deg), XY_COLORS.other, "#111");
+      this.drawName(g, px, py, name, XY_COLORS.other);
+      this.fleetDrawn[name] = { x: v.nav.x_m, y: v.nav.y_m, heading_deg: v.nav.heading_deg, px, py };
+    }
+  }
+
+  // Each vehicle's last acoustic fix at the surface station: a cross in its colour.
+  drawFixes(g) {
+    this.fixesDrawn = {};
+    for (const [name, v] of this.state.fleet.vehicles) {
+      if (!v.fix) continue;
+      const [px, py] = this.toCanvas(v.fix.x_m, v.fix.y_m);
+      g.strokeStyle = name === this.state.conn.vehicle ? XY_COLORS.vehicle : XY_COLORS.other;
+      g.lineWidth = 2;
+      g.beginPath();
+      g.moveTo(px - 6, py - 6);
+      g.lineTo(px + 6, py + 6);
+      g.moveTo(px + 6, py - 6);
+      g.lineTo(px - 6, py + 6);
+      g.stroke();
+      this.fixesDrawn[name] = { x: v.fix.x_m, y: v.fix.y_m, px, py };
+    }
+  }
+
+  drawName(g, px, py, name, color) {
+    g.font = "bold 12px system-ui, sans-serif";
+    g.fillStyle = "#0a1119";
+    g.fillText(name, px + 13, py - 9);
+    g.fillStyle = color;
+    g.fillText(name, px + 12, py - 10);
+  }
+
   drawLegend(g) {
     const items = [
       ["sensed (nav/state)", XY_COLORS.sensed],
       ["true (sim/state)", XY_COLORS.truth],
       ["sonar hits", XY_COLORS.hit],
     ];
+    if (this.state.fleet.size > 0) {
+      items.push(["other vehicles (sensed)", XY_COLORS.other], ["x acoustic fix (surface)", XY_COLORS.vehicle]);
+    }
     g.font = "11px system-ui, sans-serif";
     let y = 16;
     for (const [label, color] of items) {
@@ -450,6 +504,8 @@ export class XYView {
       width: this.size.w,
       height: this.size.h,
       vehicle: this.vehicleDrawn ? { ...this.vehicleDrawn } : null,
+      fleet: { ...(this.fleetDrawn ?? {}) }, // the other vehicles, where drawn
+      fixes: { ...(this.fixesDrawn ?? {}) },
     };
   }
 }
