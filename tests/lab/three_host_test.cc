@@ -14,6 +14,8 @@
 // - The onboard site killed with SIGKILL: the thrusters stop within the safety deadline (250 ms);
 //   restarted, its control is back on actuators/thrusters within 3 s.
 // - Both again without multicast, through a discovery server in the simulator's host.
+// - A fleet over four hosts (two onboard computers, the simulator, the console): lockstep gives
+//   the one-process run's every vehicle state, byte for byte.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -22,9 +24,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -48,10 +52,12 @@ std::int64_t epoch_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-// The three hosts and their switch. Names carry the test's pid so that runs never collide.
+// The hosts (by default the three of kSites) and their switch. Names carry the test's pid so that
+// runs never collide.
 class Lab {
  public:
-  Lab() : prefix_("dv" + std::to_string(::getpid() % 100000)) {}
+  explicit Lab(std::vector<std::string> sites = {std::begin(kSites), std::end(kSites)})
+      : prefix_("dv" + std::to_string(::getpid() % 100000)), sites_(std::move(sites)) {}
   ~Lab() { down(); }
 
   // Builds the network (multicast passing the switch, or not);
@@ -67,7 +73,7 @@ class Lab {
       if (!ip(cmd)) return last_;
     }
     int i = 1;
-    for (const char* site : kSites) {
+    for (const auto& site : sites_) {
       const std::string n = ns(site), a = prefix_ + "-" + std::to_string(i), b = a + "b";
       for (const auto& cmd : std::vector<std::vector<std::string>>{
                {"netns", "add", n},
@@ -122,8 +128,10 @@ class Lab {
   }
 
   std::string ns(const std::string& site) const { return prefix_ + "-" + site; }
-  static int index(const std::string& site) { return site == "onboard" ? 1 : site == "simulator" ? 2 : 3; }
-  static std::string address(const std::string& site) { return "10.213.0." + std::to_string(index(site)); }
+  int index(const std::string& site) const {
+    return static_cast<int>(std::find(sites_.begin(), sites_.end(), site) - sites_.begin()) + 1;
+  }
+  std::string address(const std::string& site) const { return "10.213.0." + std::to_string(index(site)); }
 
  private:
   bool ip(std::vector<std::string> args) {
@@ -134,10 +142,12 @@ class Lab {
   }
   void down() {
     if (!built_) return;
-    for (const char* s : {"onboard", "simulator", "console", "br"}) test::run({"/usr/sbin/ip", "netns", "del", ns(s)}, 10s);
+    for (const auto& s : sites_) test::run({"/usr/sbin/ip", "netns", "del", ns(s)}, 10s);
+    test::run({"/usr/sbin/ip", "netns", "del", ns("br")}, 10s);
   }
 
   std::string prefix_;
+  std::vector<std::string> sites_;
   std::string last_;
   bool built_ = false;
 };
@@ -208,6 +218,47 @@ TEST(ThreeHosts, LockstepExperimentOneGivesTheOneProcessResult) {
   }
   EXPECT_GT(held, 4 * 90) << "10 Hz rows over 9.5 s of each of the four depths";
   EXPECT_EQ(lockstep_here(), over) << "three hosts and one process, byte for byte";
+}
+
+// A lab of a fleet: two onboard computers (each vehicle's control), the simulator (both vehicles'
+// dynamics, propellers and sensors, the acoustic channel) and the console (the fleet's record), a
+// host each. In lockstep the four hosts give the one-process run's every state of both vehicles
+// (truth.csv) byte for byte, each vehicle at its own depth.
+TEST(FourHosts, AFleetOverTwoOnboardComputersTheSimulatorAndTheConsoleGivesTheOneProcessResult) {
+  const std::vector<std::string> hosts{"onboard-alpha", "onboard-bravo", "simulator", "console"};
+  Lab lab(hosts);
+  if (const auto why = lab.up(); !why.empty()) GTEST_SKIP() << "four-host lab: " << why;
+  const std::string scenario = std::string(DEVRE_SOURCE_DIR) + "/tests/data/scenarios/fleet_lab.yaml";
+  const std::filesystem::path out = "out/fleet_lab";
+  std::filesystem::remove_all(out);
+  std::vector<std::unique_ptr<test::Process>> sites;
+  for (const auto& s : hosts) sites.push_back(lab.site(s, scenario, "--clock lockstep"));
+  for (auto& p : sites) {
+    EXPECT_TRUE(p->wait(120s));
+    EXPECT_EQ(p->exit_code(), 0) << p->err();
+  }
+  const std::string over = slurp(out / "truth.csv");
+  ASSERT_GT(over.size(), 50000u);
+  // Each vehicle at its depth over the last 10 s (alpha 2 m, bravo 4 m), where it started.
+  std::stringstream rows(over);
+  std::string line;
+  std::getline(rows, line);
+  std::map<std::string, int> held;
+  while (std::getline(rows, line)) {
+    double t = 0, x = 0, y = 0, z = 0;
+    char vehicle[16] = {};
+    if (std::sscanf(line.c_str(), "%lf,%15[^,],%lf,%lf,%lf", &t, vehicle, &x, &y, &z) != 5 || t < 30.0) continue;
+    const std::string v(vehicle);
+    EXPECT_NEAR(z, v == "alpha" ? 2.0 : 4.0, 0.2) << line;
+    ++held[v];
+  }
+  EXPECT_GT(held["alpha"], 400);
+  EXPECT_GT(held["bravo"], 400);
+  // The same scenario in one process on this machine.
+  std::filesystem::remove_all(out);
+  const auto one = test::run({DEVRE_EXECUTABLE, "run", scenario, "--domain", test::domain(), "--clock", "lockstep"}, 60s);
+  EXPECT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(slurp(out / "truth.csv"), over) << "four hosts and one process, byte for byte";
 }
 
 // With DDS-Security (docs/SECURITY.md): every site's participants authenticate with their own
@@ -292,7 +343,7 @@ void cut_and_kill(Lab& lab, const std::vector<std::string>& env, bool interface)
   // several networks.
   auto start = [&](const std::string& s) {
     auto e = env;
-    if (interface) e.push_back("DEVRE_INTERFACE=" + Lab::address(s));
+    if (interface) e.push_back("DEVRE_INTERFACE=" + lab.address(s));
     return lab.site(s, kNetnsScenario, "", e);
   };
   for (const char* s : {"simulator", "onboard", "console"}) sites[s] = start(s);

@@ -174,5 +174,72 @@ TEST(FleetBus, ACommandToOneVehicleNeverReachesTheOtherAndItsSourceSwitchesAlone
   EXPECT_GT(bravo_last_ns, s_to_ns(3.8));
 }
 
+TEST(FleetWorld, EachSonarSeesTheOtherHullAndAHullStopsAtTheOther) {
+  test::LockstepRun run("tests/data/scenarios/fleet_hulls.yaml");
+  Writer<actuators::ThrusterCommand> alpha_cmd;
+  Reader<sensors::SonarRange> alpha_sonar, bravo_sonar;
+  Reader<sim::State> alpha_state, bravo_state;
+  Reader<sim::Contact> alpha_contact;
+  std::vector<double> alpha_ahead, bravo_ahead;  // the forward transducer's echoes in the first second
+  std::vector<sim::Contact> contacts;
+  std::optional<sim::State> a, b;
+  double closest = 1e9;
+  run.probe(
+      50.0,
+      [&](Context& ctx) {
+        alpha_cmd = ctx.bus().writer(topics::of_vehicle(topics::kThrusterCommand, "alpha"), ctx.identity());
+        alpha_sonar = ctx.bus().reader(topics::of_vehicle(topics::kSonar, "alpha"), 256);
+        bravo_sonar = ctx.bus().reader(topics::of_vehicle(topics::kSonar, "bravo"), 256);
+        alpha_state = ctx.bus().reader(topics::of_vehicle(topics::kSimState, "alpha"), 256);
+        bravo_state = ctx.bus().reader(topics::of_vehicle(topics::kSimState, "bravo"), 256);
+        alpha_contact = ctx.bus().reader(topics::of_vehicle(topics::kSimContact, "alpha"), 16);
+      },
+      [&](Context& ctx, std::uint64_t k) {
+        const bool first_second = ctx.now_ns() < s_to_ns(1.0);
+        if (!first_second) {  // then alpha ahead on both horizontal propellers
+          actuators::ThrusterCommand c;
+          c.omega_radps({150.0, 150.0, 0.0, 0.0});
+          alpha_cmd.write(c);
+        }
+        const auto ahead = [](Reader<sensors::SonarRange>& r, std::vector<double>& out, bool keep) {
+          for (const auto& m : r.take()) {
+            if (keep && m.transducer() == 0 && m.status() == sensors::RANGE_ECHO) out.push_back(m.range_m());
+          }
+        };
+        ahead(alpha_sonar, alpha_ahead, first_second);
+        ahead(bravo_sonar, bravo_ahead, first_second);
+        for (auto& s : alpha_state.take()) a = std::move(s);
+        for (auto& s : bravo_state.take()) b = std::move(s);
+        for (auto& c : alpha_contact.take()) contacts.push_back(std::move(c));
+        if (a && b) {
+          closest = std::min(closest, std::hypot(a->position_E_m().x() - b->position_E_m().x(),
+                                                 a->position_E_m().y() - b->position_E_m().y()));
+        }
+        (void)k;
+      });
+  ASSERT_TRUE(run.run(20.0));
+  std::printf("forward echoes: alpha %zu (first %.3f m), bravo %zu (first %.3f m); %zu contacts, closest %.3f m\n",
+              alpha_ahead.size(), alpha_ahead.empty() ? 0.0 : alpha_ahead[0], bravo_ahead.size(),
+              bravo_ahead.empty() ? 0.0 : bravo_ahead[0], contacts.size(), closest);
+  // Bow to bow 6 m apart: the other's bow 6 - 0.65 m from each centre, the forward transducer
+  // 0.65 m ahead of it: 4.70 m plus Table 1's noise (sigma 0.057 m): each reading within 4 sigma,
+  // their mean within 4 sigma / sqrt(n).
+  for (const auto* echoes : {&alpha_ahead, &bravo_ahead}) {
+    ASSERT_GE(echoes->size(), 5u);
+    double sum = 0.0;
+    for (const double r : *echoes) {
+      EXPECT_NEAR(r, 4.70, 4 * 0.057);
+      sum += r;
+    }
+    EXPECT_NEAR(sum / static_cast<double>(echoes->size()), 4.70, 4 * 0.057 / std::sqrt(static_cast<double>(echoes->size())));
+  }
+  // alpha met bravo's hull: a contact, and it stopped there (bow to bow at 1.3 m, less at most
+  // one integration step's advance).
+  ASSERT_EQ(contacts.size(), 1u) << "one contact: alpha met bravo's hull and stayed there";
+  EXPECT_EQ(contacts.front().surface(), "hull of bravo");
+  EXPECT_GT(closest, 1.3 - 0.05);
+  EXPECT_LT(closest, 1.5) << "it was pushing into bravo when it stopped";
+}
+
 }  // namespace
 }  // namespace devre

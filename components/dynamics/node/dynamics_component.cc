@@ -180,7 +180,15 @@ void DynamicsComponent::step(Context& ctx) {
         spdlog::info("{}: contact {} with the {} at ({:.2f}, {:.2f}, {:.2f}) m, {:.2f} m/s", ctx.name(), contacts_, *met,
                      state_.eta(0), state_.eta(1), state_.eta(2), speed);
       }
-      in_contact_ = met.has_value();
+      // One contact lasts while the hull stays at what it met: stopped there, it touches again only
+      // every few steps as the propellers push it back from rest. It ends when the hull has left
+      // the place by kContactLeftM.
+      if (met) {
+        in_contact_ = true;
+        contact_at_ = state_.eta.head<3>();
+      } else if (in_contact_ && (state_.eta.head<3>() - contact_at_).norm() > kContactLeftM) {
+        in_contact_ = false;
+      }
     }
   }
   publish(ctx);

@@ -88,6 +88,8 @@ class DynamicsComponent final : public Component {
   std::optional<dynamics::HullBox> hull_;
   OtherVehicles others_;
   bool in_contact_ = false;
+  Eigen::Vector3d contact_at_ = Eigen::Vector3d::Zero();  // where the contact in force was last met
+  static constexpr double kContactLeftM = 0.1;            // it ends once the hull is this far from it
   std::uint64_t contacts_ = 0;
   Writer<sim::Contact> contact_out_;
   Reader<sim::AppliedThrusters> thrusters_in_;
