@@ -73,8 +73,8 @@ class Security : public ::testing::Test {
     fs::create_directories(root());
     auto r = devre({"security", "init", keys().string()});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    for (const char* s : {"virtual_depth.yaml", "thruster_test.yaml"}) {
-      r = devre({"security", "add", keys().string(), "--scenario", kSource + "/scenarios/" + s});
+    for (const char* s : {"scenarios/virtual_depth.yaml", "scenarios/thruster_test.yaml", "tests/data/scenarios/fleet_pair.yaml"}) {
+      r = devre({"security", "add", keys().string(), "--scenario", kSource + "/" + s});
       ASSERT_EQ(r.exit_code, 0) << r.err;
     }
     fs::copy(keys(), stale(), fs::copy_options::recursive);
@@ -103,6 +103,30 @@ TEST_F(Security, PermissionsAreTheComponentsPorts) {
   const std::string op = slurp(keys() / "identities/operator/permissions.xml");
   EXPECT_NE(op.find("<topic>system/sources</topic>"), std::string::npos);
   EXPECT_EQ(op.find("<topic>actuators/thrusters</topic>"), std::string::npos);
+}
+
+// A fleet (tests/data/scenarios/fleet_pair.yaml): alpha's propellers are the identity
+// alpha.thrusters, which writes alpha's applied speeds and never bravo's, and reads every
+// vehicle's; secured, the fleet runs in lockstep with nothing refused.
+TEST_F(Security, AFleetsComponentWritesItsVehiclesTopicsOnly) {
+  const std::string perms = slurp(keys() / "identities/alpha.thrusters/permissions.xml");
+  ASSERT_FALSE(perms.empty()) << "no identity alpha.thrusters";
+  const std::regex publish("<publish>([\\s\\S]*?)</publish>"), subscribe("<subscribe>([\\s\\S]*?)</subscribe>");
+  std::smatch w, r;
+  ASSERT_TRUE(std::regex_search(perms, w, publish)) << perms;
+  ASSERT_TRUE(std::regex_search(perms, r, subscribe)) << perms;
+  const std::string writes = w[1], reads = r[1];
+  EXPECT_NE(writes.find("<topic>alpha/" + kApplied + "</topic>"), std::string::npos) << writes;
+  EXPECT_EQ(writes.find("bravo/"), std::string::npos) << writes;
+  EXPECT_EQ(writes.find("<topic>" + kApplied + "</topic>"), std::string::npos) << "not the topic as declared: " << writes;
+  EXPECT_NE(reads.find("<topic>alpha/" + kThrusters + "</topic>"), std::string::npos) << reads;
+  EXPECT_NE(perms.find("<subject_name>CN=alpha.thrusters</subject_name>"), std::string::npos);
+  const auto run = devre({"run", kSource + "/tests/data/scenarios/fleet_pair.yaml", "--keystore", keys().string(), "--clock",
+                          "lockstep", "--duration", "2", "--domain", test::domain()},
+                         std::chrono::seconds(120));
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.err.find("refused"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("lockstep: duration reached"), std::string::npos) << run.err;
 }
 
 TEST_F(Security, CheckFindsTamperingAndRevocation) {

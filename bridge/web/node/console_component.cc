@@ -154,8 +154,8 @@ void ConsoleComponent::configure(const ComponentConfig& config) {
   if (!web::is_loopback(server_options_.address) && token_.empty()) token_ = random_token();
 
   // What the page asks of the run: made once here, answered from the I/O thread.
-  json scenario = {{"name", ""}, {"description", ""}, {"mode", ""}, {"lockstep", false},
-                   {"instances", json::array()}, {"reactive", nullptr}, {"world", nullptr}};
+  json scenario = {{"name", ""}, {"description", ""}, {"mode", ""}, {"lockstep", false}, {"instances", json::array()},
+                   {"reactive", nullptr}, {"world", nullptr}, {"vehicles", json::array()}, {"shared_topics", json::array()}};
   world_bytes_.clear();
   // The mission-to-behaviour contract (devre/behaviors.h), for the page's behaviour forms: each
   // kind's parameters with their defaults (null: none), those every kind takes, each key's unit.
@@ -168,12 +168,9 @@ void ConsoleComponent::configure(const ComponentConfig& config) {
   for (const auto& [key, def] : behaviors::common_params()) contract["common"][key] = def;
   for (const auto& [key, p] : behaviors::params()) contract["params"][key] = {{"unit", p.unit}, {"meaning", p.meaning}};
   scenario["behaviors"] = contract;
-  // The topics a fleet's vehicles share (TopicInfo.shared); every other is each vehicle's own.
-  scenario["shared_topics"] = json::array();
-  for (const auto& t : topics::all()) {
+  for (const auto& t : topics::all()) {  // what a fleet's vehicles share; every other is each one's own
     if (t.shared) scenario["shared_topics"].push_back(std::string(t.name));
   }
-  scenario["vehicles"] = json::array();
   if (const Scenario* sc = config.scenario) {
     scenario["name"] = sc->name();
     scenario["description"] = sc->description();

@@ -88,9 +88,9 @@ void FleetLogComponent::write_png() const {
                            light);
     }
     const auto polyline = [&](const std::vector<Point>& track, const cv::Scalar& colour, int thickness) {
-      std::vector<cv::Point> pts;
-      for (const auto& p : track) pts.push_back(f.to_px(world::Vec2(p.x_m, p.y_m)));
-      if (pts.size() > 1) cv::polylines(img, pts, false, colour, thickness, cv::LINE_AA);
+      std::vector<world::Vec2> points;
+      for (const auto& p : track) points.emplace_back(p.x_m, p.y_m);
+      world::draw_polyline(img, f, points, colour, thickness);
     };
     polyline(v.truth, dark, 4);
     polyline(v.nav, light, 2);

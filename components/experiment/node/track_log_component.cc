@@ -41,6 +41,20 @@ TrackLogComponent::Truth lerp(const TrackLogComponent::Truth& a, const TrackLogC
           mix(a.speed_mps, b.speed_mps)};
 }
 
+// The rows' tracks in {E}: true (where the truth is known) and navigated.
+std::vector<world::Vec2> truth_track(const std::vector<TrackLogComponent::Row>& rows) {
+  std::vector<world::Vec2> out;
+  for (const auto& r : rows) {
+    if (r.truth) out.emplace_back(r.truth->x_m, r.truth->y_m);
+  }
+  return out;
+}
+std::vector<world::Vec2> nav_track(const std::vector<TrackLogComponent::Row>& rows) {
+  std::vector<world::Vec2> out;
+  for (const auto& r : rows) out.emplace_back(r.nav[0], r.nav[1]);
+  return out;
+}
+
 }  // namespace
 
 void TrackLogComponent::configure(const ComponentConfig& config) {
@@ -241,22 +255,14 @@ void TrackLogComponent::write_map(const std::vector<Row>& rows) const {
   o.contour_interval_m = 1.0;
   world::MapFrame f;
   cv::Mat img = world::render_map(*world_, o, &f);
-  const auto polyline = [&](auto&& point_of, const cv::Scalar& colour, int thickness) {
-    std::vector<cv::Point> pts;
-    for (const auto& r : rows) {
-      if (const auto p = point_of(r)) pts.push_back(f.to_px(*p));
-    }
-    if (pts.size() > 1) cv::polylines(img, pts, false, colour, thickness, cv::LINE_AA);
-  };
   const cv::Scalar truth_colour(230, 120, 0), nav_colour(0, 170, 0), waypoint_colour(0, 0, 220), map_colour(160, 0, 160);
   if (local_map_) {  // occupied cells of the map the vehicle built
     const auto& m = *local_map_;
     world::draw_occupied(img, f, m.origin_x_m(), m.origin_y_m(), m.resolution_m(), m.size_x(), m.size_y(), m.occupancy(),
                          map_colour);
   }
-  polyline([](const Row& r) { return r.truth ? std::optional(world::Vec2(r.truth->x_m, r.truth->y_m)) : std::nullopt; },
-           truth_colour, 5);
-  polyline([](const Row& r) { return std::optional(world::Vec2(r.nav[0], r.nav[1])); }, nav_colour, 2);
+  world::draw_polyline(img, f, truth_track(rows), truth_colour, 5);
+  world::draw_polyline(img, f, nav_track(rows), nav_colour, 2);
   // Waypoints: one circle per place, its points (in order) beside it.
   std::vector<std::pair<world::Vec2, std::vector<std::string>>> places;
   for (const auto& w : waypoints_) {
@@ -343,16 +349,8 @@ void TrackLogComponent::write_faults(const std::vector<Row>& rows) const {
     o.contour_interval_m = 1.0;
     world::MapFrame f;
     cv::Mat img = world::render_map(*world_, o, &f);
-    const auto polyline = [&](auto&& point_of, const cv::Scalar& colour, int thickness) {
-      std::vector<cv::Point> pts;
-      for (const auto& r : rows) {
-        if (const auto p = point_of(r)) pts.push_back(f.to_px(*p));
-      }
-      if (pts.size() > 1) cv::polylines(img, pts, false, colour, thickness, cv::LINE_AA);
-    };
-    polyline([](const Row& r) { return r.truth ? std::optional(world::Vec2(r.truth->x_m, r.truth->y_m)) : std::nullopt; },
-             cv::Scalar(230, 120, 0), 4);
-    polyline([](const Row& r) { return std::optional(world::Vec2(r.nav[0], r.nav[1])); }, cv::Scalar(0, 170, 0), 2);
+    world::draw_polyline(img, f, truth_track(rows), cv::Scalar(230, 120, 0), 4);
+    world::draw_polyline(img, f, nav_track(rows), cv::Scalar(0, 170, 0), 2);
     cv::Mat scaled;
     cv::resize(img, scaled, cv::Size(width, std::max(1, img.rows * width / std::max(1, img.cols))), 0, 0, cv::INTER_AREA);
     panels.push_back(scaled);

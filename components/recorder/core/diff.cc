@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <iomanip>
 #include <map>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <utility>
@@ -21,6 +22,24 @@ struct Sample {
 };
 using Topics = std::map<std::string, std::vector<Sample>>;
 
+bool numbers(const nlohmann::ordered_json& v) {
+  return v.is_array() && !v.empty() && std::all_of(v.begin(), v.end(), [](const auto& e) { return e.is_number(); });
+}
+
+// flatten (decoded.h), but an array of numbers stays one field: a local map's 160,000 cells are
+// one comparison, not 160,000 fields each with its key (fleet_dock's recording took 2 min to
+// compare so, 0.9 s without its maps).
+void leaves(const nlohmann::ordered_json& v, const std::string& prefix,
+            std::vector<std::pair<std::string, nlohmann::ordered_json>>& out) {
+  if (v.is_object()) {
+    for (auto it = v.begin(); it != v.end(); ++it) leaves(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
+  } else if (v.is_array() && !numbers(v)) {
+    for (std::size_t i = 0; i < v.size(); ++i) leaves(v[i], prefix + "[" + std::to_string(i) + "]", out);
+  } else {
+    out.emplace_back(prefix, v);
+  }
+}
+
 Topics load(const std::string& path, const std::regex& include) {
   Topics out;
   Decoders d(path);
@@ -31,7 +50,7 @@ Topics load(const std::string& path, const std::regex& include) {
                  const std::int64_t first = static_cast<std::int64_t>(d.first_ns());
                  s.rel_ns = static_cast<std::int64_t>(m.log_time_ns) - first;
                  nlohmann::ordered_json v = d.decode(m);
-                 flatten(v, "", s.fields);
+                 leaves(v, "", s.fields);
                  for (auto& [k, val] : s.fields) {
                    if (k == "header.stamp_ns" && val.is_number()) val = val.get<std::int64_t>() - first;
                    // A chain's origin is a time as well (0: not known, kept).
@@ -69,7 +88,27 @@ std::vector<std::string> compare(const Sample& x, const Sample& y, const DiffOpt
       continue;
     }
     const nlohmann::ordered_json& w = *it->second;
-    if (v.is_number() && w.is_number()) {
+    if (numbers(v) && numbers(w)) {  // element by element, the worst and the first over tolerance
+      if (v.size() != w.size()) {
+        why.push_back(k + ": " + std::to_string(v.size()) + " vs " + std::to_string(w.size()) + " elements");
+        continue;
+      }
+      std::optional<std::size_t> first;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const double d = std::fabs(v[i].get<double>() - w[i].get<double>());
+        if (d <= o.tolerance) continue;
+        if (d > t.max_abs || std::isnan(d)) {
+          t.max_abs = d;
+          t.max_field = k + "[" + std::to_string(i) + "]";
+        }
+        if (!first) first = i;
+      }
+      if (first) {
+        std::ostringstream s;
+        s << std::setprecision(10) << k << "[" << *first << "] " << v[*first].get<double>() << " vs " << w[*first].get<double>();
+        why.push_back(s.str());
+      }
+    } else if (v.is_number() && w.is_number()) {
       const double d = std::fabs(v.get<double>() - w.get<double>());
       const bool time = k == "header.stamp_ns" || k == "header.origin_ns";
       const double tol = time ? static_cast<double>(time_tol) : o.tolerance;

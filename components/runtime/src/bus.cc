@@ -2,7 +2,6 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <unistd.h>
 
@@ -128,18 +127,7 @@ Participant::Participant(int domain_id, const std::string& name, Network network
                                       }),
                        transports.end());
     }
-    // A run with more participants on this machine than profiles.xml's 32 probed ids (a fleet):
-    // every participant probes as many (participant_ids::widen), so that all discover all.
-    if (network != Network::kLab && participant_ids::range() > 32) {
-      for (auto& t : qos.transport().user_transports) {
-        if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t);
-            udp != nullptr && udp->maxInitialPeersRange < static_cast<std::uint32_t>(participant_ids::range())) {
-          auto wider = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
-          wider->maxInitialPeersRange = static_cast<std::uint32_t>(participant_ids::range());
-          t = wider;
-        }
-      }
-    }
+    if (network != Network::kLab) participant_ids::probe_range(qos);  // a fleet's: more than 32 ids
     qos.name(name);
     // Which host this participant is on, for `devre topics` (discovery carries it to every peer).
     char host[256] = {};
@@ -222,10 +210,6 @@ eprosima::fastdds::dds::Topic* Participant::topic(const TopicInfo& info,
   type_raw_[std::string(info.type_name)] = raw;
   return t;
 }
-
-}  // namespace devre
-
-namespace devre {
 
 eprosima::fastdds::dds::DataWriter* Participant::raw_writer(const TopicInfo& declared) {
   const TopicInfo info = scoped(declared);

@@ -8,6 +8,8 @@
 
 #include "participant_ids.h"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+
 #include <unistd.h>
 
 #include <atomic>
@@ -51,6 +53,17 @@ void widen(int participants) {
 }
 
 int range() { return peer_range.load(); }
+
+void probe_range(eprosima::fastdds::dds::DomainParticipantQos& qos) {
+  const auto wanted = static_cast<std::uint32_t>(range());
+  for (auto& t : qos.transport().user_transports) {
+    auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t);
+    if (udp == nullptr || udp->maxInitialPeersRange >= wanted) continue;
+    auto wider = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
+    wider->maxInitialPeersRange = wanted;
+    t = wider;
+  }
+}
 
 int take(eprosima::fastdds::dds::DomainParticipantQos& qos) {
   Ids& s = ids();

@@ -14,6 +14,8 @@ void give(int id);
 // it cover `participants` (rounded up to a multiple of 32), range() is the span in force.
 void widen(int participants);
 int range();
+// Sets qos's loopback UDP transport to probe range() ids (a copy of the profile's descriptor).
+void probe_range(eprosima::fastdds::dds::DomainParticipantQos& qos);
 // The id a created participant holds, until release(participant).
 void bind(const void* participant, int id);
 void release(const void* participant);

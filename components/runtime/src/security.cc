@@ -1,5 +1,7 @@
 #include "devre/runtime/security.h"
 
+#include <algorithm>
+
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/log/Log.hpp>
@@ -135,10 +137,16 @@ const Settings& settings() {
   return current();
 }
 
+std::string identity_name(const std::string& participant_name) {
+  std::string id = participant_name.substr(0, participant_name.find('@'));
+  std::replace(id.begin(), id.end(), '/', '.');
+  return id;
+}
+
 std::string identity_of(const std::string& participant_name) {
   const Settings s = settings();
   if (!s.identity.empty()) return s.identity;
-  return participant_name.substr(0, participant_name.find('@'));
+  return identity_name(participant_name);
 }
 
 void apply(eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& participant_name) {

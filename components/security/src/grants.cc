@@ -6,6 +6,7 @@
 
 #include "devre/runtime/host.h"
 #include "devre/runtime/scenario.h"
+#include "devre/runtime/security.h"
 #include "devre/runtime/topics.h"
 #include "devre/text.h"
 #include "security/keystore.h"
@@ -19,10 +20,37 @@ std::string domains(int indent) {
          std::to_string(kMaxDomain) + "</max></id_range></domains>\n";
 }
 
+// A fleet's ports (docs/ARCHITECTURE.md, "A fleet"): a vehicle's component writes its vehicle's
+// topics only and may read every vehicle's (a dynamics sees the others' hulls); what the fleet
+// shares writes and reads the topics as declared and every vehicle's. Patterns and shared topics
+// stay as they are.
+std::vector<std::string> in_fleet(const std::vector<std::string>& names, const std::string& vehicle,
+                                  const std::vector<std::string>& fleet, bool writes) {
+  std::vector<std::string> out;
+  for (const auto& n : names) {
+    const TopicInfo* t = topics::find(n);
+    if (t == nullptr || t->shared) {
+      out.push_back(n);
+      continue;
+    }
+    if (writes && !vehicle.empty()) {
+      out.push_back(std::string(topics::of_vehicle(*t, vehicle).name));
+      continue;
+    }
+    if (vehicle.empty()) out.push_back(n);
+    for (const auto& v : fleet) out.push_back(std::string(topics::of_vehicle(*t, v).name));
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<Grant> tool_grants() {
   Ports operator_ports{topics::operator_topics(), {"*"}};
+  // A fleet's vehicles' commands too (alpha/hmi/teleop): a permissions document's topic is a pattern.
+  for (const auto& t : topics::operator_topics()) {
+    if (!topics::find(t)->shared) operator_ports.writes.push_back("*/" + t);
+  }
   operator_ports.writes.emplace_back(topics::kFaults.info.name);
   return {
       Grant{kObserver, "a tool that reads every topic and writes none (echo, topics, record, latency)", Ports{{}, {"*"}}},
@@ -34,9 +62,14 @@ std::vector<Grant> tool_grants() {
 
 std::vector<Grant> grants_for(const Scenario& scenario, const ComponentRegistry& registry) {
   std::vector<Grant> out;
+  const std::vector<std::string> fleet = scenario.vehicle_names();
   for (const auto& c : scenario.instances()) {
-    Ports ports = registry.ports_of(c);
-    out.push_back(Grant{c.name, "component (a " + c.kind + ")", ports.merge(heartbeat_ports())});
+    Ports ports = registry.ports_of(c).merge(heartbeat_ports());
+    if (!fleet.empty()) {
+      ports.writes = in_fleet(ports.writes, c.vehicle, fleet, true);
+      ports.reads = in_fleet(ports.reads, c.vehicle, fleet, false);
+    }
+    out.push_back(Grant{identity_name(c.name), "component (a " + c.kind + ")", ports});
   }
   // `devre console` hosts a console of its own beside any scenario.
   if (scenario.instance("console") == nullptr) {

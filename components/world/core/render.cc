@@ -337,6 +337,14 @@ void draw_legend(cv::Mat& img, const MapFrame& f, const std::vector<std::pair<st
   }
 }
 
+void draw_polyline(cv::Mat& img, const MapFrame& f, const std::vector<Vec2>& points_E_m, const cv::Scalar& colour,
+                   int thickness) {
+  std::vector<cv::Point> pts;
+  pts.reserve(points_E_m.size());
+  for (const auto& p : points_E_m) pts.push_back(f.to_px(p));
+  if (pts.size() > 1) cv::polylines(img, pts, false, colour, thickness, cv::LINE_AA);
+}
+
 void draw_occupied(cv::Mat& img, const MapFrame& f, double origin_x_m, double origin_y_m, double resolution_m,
                    std::uint32_t size_x, std::uint32_t size_y, const std::vector<std::uint8_t>& occupancy,
                    const cv::Scalar& colour) {

@@ -48,6 +48,9 @@ cv::Mat render_map(const HeightMap& map, const RenderOptions& options = {}, MapF
 // line of text per entry.
 void draw_legend(cv::Mat& img, const MapFrame& frame, const std::vector<std::pair<std::string, cv::Scalar>>& entries,
                  int width_px = 300);
+// A polyline through points in {E} (nothing for fewer than two).
+void draw_polyline(cv::Mat& img, const MapFrame& frame, const std::vector<Vec2>& points_E_m, const cv::Scalar& colour,
+                   int thickness);
 // The occupied cells (probability above 0.25, unknown 255 left out) of an occupancy grid of
 // size_x x size_y cells of `resolution_m` from (origin_x_m, origin_y_m), row-major in x: a local
 // map from the sonar (world::LocalMap's fields).

@@ -10,6 +10,7 @@
 import { fitCanvas, clamp, rad } from "../util.js";
 import { depthColor } from "../world.js";
 import { TOPICS } from "../contract.js";
+import { drawFixes, drawFleet, drawName } from "./xy_fleet.js";
 
 // GARBI seen from above in {G} (x forward, y starboard) [m]: 1.3 m long, 0.7 m wide, a pointed bow.
 const HULL_G = [
@@ -225,7 +226,7 @@ export class XYView {
     if (this.layers.localMap) this.drawLocalMap(g);
     this.drawGrid(g);
     if (this.layers.plan) this.drawPlan(g);
-    this.drawFleet(g);
+    drawFleet(this, g);
     if (this.layers.truth) this.drawTrack(g, this.state.truthTrack, XY_COLORS.truth);
     if (this.layers.sensed) this.drawTrack(g, this.state.navTrack, XY_COLORS.sensed);
     if (this.layers.sonar) this.drawSonar(g, nav);
@@ -236,11 +237,11 @@ export class XYView {
     if (nav) {
       const [px, py] = this.drawHull(g, nav.x_m, nav.y_m, rad(nav.heading_deg), XY_COLORS.vehicle, "#111");
       this.vehicleDrawn = { x: nav.x_m, y: nav.y_m, heading_deg: nav.heading_deg, px, py };
-      if (this.state.fleet.size > 0) this.drawName(g, px, py, this.state.conn.vehicle, XY_COLORS.vehicle);
+      if (this.state.fleet.size > 0) drawName(g, px, py, this.state.conn.vehicle, XY_COLORS.vehicle);
     } else {
       this.vehicleDrawn = null;
     }
-    this.drawFixes(g);
+    drawFixes(this, g);
     this.drawLegend(g);
     return true;
   }
@@ -434,46 +435,6 @@ export class XYView {
     g.lineWidth = fill ? 1.2 : 1.6;
     g.stroke();
     return [cx, cy];
-  }
-
-  // A fleet's other vehicles: their tracks dimmed, their hulls at their nav/state poses, named.
-  drawFleet(g) {
-    this.fleetDrawn = {};
-    for (const [name, v] of this.state.fleet.vehicles) {
-      if (name === this.state.conn.vehicle) continue;
-      if (this.layers.truth) this.drawTrack(g, v.truthTrack, XY_COLORS.otherTruth);
-      if (this.layers.sensed) this.drawTrack(g, v.navTrack, XY_COLORS.other);
-      if (!v.nav) continue;
-      const [px, py] = this.drawHull(g, v.nav.x_m, v.nav.y_m, rad(v.nav.heading_deg), XY_COLORS.other, "#111");
-      this.drawName(g, px, py, name, XY_COLORS.other);
-      this.fleetDrawn[name] = { x: v.nav.x_m, y: v.nav.y_m, heading_deg: v.nav.heading_deg, px, py };
-    }
-  }
-
-  // Each vehicle's last acoustic fix at the surface station: a cross in its colour.
-  drawFixes(g) {
-    this.fixesDrawn = {};
-    for (const [name, v] of this.state.fleet.vehicles) {
-      if (!v.fix) continue;
-      const [px, py] = this.toCanvas(v.fix.x_m, v.fix.y_m);
-      g.strokeStyle = name === this.state.conn.vehicle ? XY_COLORS.vehicle : XY_COLORS.other;
-      g.lineWidth = 2;
-      g.beginPath();
-      g.moveTo(px - 6, py - 6);
-      g.lineTo(px + 6, py + 6);
-      g.moveTo(px + 6, py - 6);
-      g.lineTo(px - 6, py + 6);
-      g.stroke();
-      this.fixesDrawn[name] = { x: v.fix.x_m, y: v.fix.y_m, px, py };
-    }
-  }
-
-  drawName(g, px, py, name, color) {
-    g.font = "bold 12px system-ui, sans-serif";
-    g.fillStyle = "#0a1119";
-    g.fillText(name, px + 13, py - 9);
-    g.fillStyle = color;
-    g.fillText(name, px + 12, py - 10);
   }
 
   drawLegend(g) {

@@ -63,8 +63,11 @@ void configure(const Settings& settings);
 const Settings& settings();
 
 // The identity a participant of that name authenticates as: the process's fixed one if set, else
-// the name up to an '@' ("lockstep@onboard" -> "lockstep").
+// identity_name(participant_name).
 std::string identity_of(const std::string& participant_name);
+// A participant's own identity: its name up to an '@' ("lockstep@onboard" -> "lockstep"), a
+// fleet's vehicle's '/' as '.' ("alpha/navigation" -> "alpha.navigation": a file name).
+std::string identity_name(const std::string& participant_name);
 
 // Adds the DDS-Security properties for `participant_name` to `qos` when security is on. Throws
 // std::runtime_error naming the identity and the keystore when the identity has no files there.
