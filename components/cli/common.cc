@@ -127,7 +127,8 @@ const TopicInfo* find_topic(const std::string& command, const std::string& name)
   if (info == nullptr) {
     std::vector<std::string> names;
     for (const auto& t : topics::all()) names.emplace_back(t.name);
-    std::cerr << "devre " << command << ": unknown topic '" << name << "' (allowed: " << join(names) << ")\n";
+    std::cerr << "devre " << command << ": unknown topic '" << name << "' (allowed: " << join(names)
+              << "; in a fleet, a vehicle's own as VEHICLE/TOPIC but for the shared system/* and sim/clock)\n";
   }
   return info;
 }
