@@ -106,6 +106,9 @@ TEST_F(FleetFile, BadVehiclesAreOneLineErrorsAtTheirKey) {
                       "deploy: {sites: {sim: {host: localhost, components: []}}}\n");
   EXPECT_NE(e.find(":5:"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown site 'onboard' (allowed: sim)"), std::string::npos) << e;
+  e = error_of(head + "vehicles:\n  alpha:\n    site: onboard\n    components: {clock: {}}\n");
+  EXPECT_NE(e.find(":5:"), std::string::npos) << e;
+  EXPECT_NE(e.find("no deploy.sites to put 'onboard' in"), std::string::npos) << e;
   e = error_of(head + "vehicles:\n  alpha:\n    start: {position_m: [0, 0]}\n    components: {clock: {}}\n");
   EXPECT_NE(e.find(":5:"), std::string::npos) << e;
   e = error_of(head + "components:\n  acoustic:\n    modems: {a: {vehicle: alpha}, s: {position_m: [0, 0, 0]}}\n");

@@ -133,7 +133,13 @@ std::shared_ptr<Scenario> Scenario::load(const std::filesystem::path& file, cons
     s->instances_.push_back(std::move(keeper));
     s->implicit_.push_back(kSourcesKind);
   }
-  if (auto d = root.find("deploy")) s->load_deploy(*d);
+  if (auto d = root.find("deploy")) {
+    s->load_deploy(*d);
+  } else {
+    for (const auto& v : s->vehicles_) {  // a vehicle's site names one of deploy.sites
+      if (!v.site.empty()) v.node.fail("site", "the scenario has no deploy.sites to put '" + v.site + "' in");
+    }
+  }
   for (auto& inst : s->instances_) inst.scenario = s.get();
   // The faults, checked whole now (each device reads its own when it configures).
   if (auto f = root.find("faults")) faults::read_faults(*f, faults::scenario_devices(*s));

@@ -66,22 +66,21 @@ void ExecutionComponent::activate(Context& ctx) {
   autostarted_ = !autostart_;
 }
 
-void ExecutionComponent::send(Context& ctx, const std::string& to, std::vector<std::uint8_t> payload) {
+void ExecutionComponent::send(const std::string& to, std::vector<std::uint8_t> payload) {
   comms::AcousticPacket p;
   p.from_modem(modem_);
   p.to_modem(to);
   p.payload(std::move(payload));
   acoustic_out_.write(p);
-  (void)ctx;
 }
 
 void ExecutionComponent::apply(Context& ctx, const execution_core::Step& step) {
   for (const auto& m : step.sends) {
-    send(ctx, m.to, {m.text.begin(), m.text.end()});
+    send(m.to, {m.text.begin(), m.text.end()});
     spdlog::info("{}: sent '{}' to {}", ctx.name(), m.text, m.to);
   }
   if (step.report_due && nav_) {
-    send(ctx, executor_->mission().report_to,
+    send(executor_->mission().report_to,
          comms_core::encode(comms_core::PositionReport{nav_->x_m(), nav_->y_m(), nav_->depth_m()}));
   }
   for (const auto& e : step.ended) {

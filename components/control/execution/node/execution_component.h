@@ -35,7 +35,7 @@ class ExecutionComponent final : public Component {
 
  private:
   void apply(Context& ctx, const execution_core::Step& step);
-  void send(Context& ctx, const std::string& to, std::vector<std::uint8_t> payload);
+  void send(const std::string& to, std::vector<std::uint8_t> payload);
 
   bool autostart_ = true, autostarted_ = false;
   std::optional<execution_core::Mission> mission_;
