@@ -31,9 +31,10 @@ Action add_echo(CLI::App& app) {
     if (info == nullptr) return 2;
     const introspect::Type* type = introspect::TypeLibrary::embedded().find(info->type_name);
     if (type == nullptr) throw std::logic_error("type " + std::string(info->type_name) + " missing from the IDL");
-    if (!o->bus.apply_security(nullptr, "", security::kObserver)) return 2;
-    Participant p(o->bus.resolve_domain(nullptr), "devre-echo", o->bus.resolve_network(nullptr));
-    Wakeup wakeup;
+    const auto tool = o->bus.tool_session("devre-echo", security::kObserver);
+    if (!tool) return 2;
+    Participant& p = tool->participant();
+    Wakeup& wakeup = tool->wakeup();
     Reader<RawSample> reader = p.raw_reader(*info, 1024, &wakeup, /*best_effort=*/true);
     using clock = std::chrono::steady_clock;
     const auto deadline = o->timeout_s > 0 ? clock::now() + std::chrono::milliseconds(static_cast<long>(o->timeout_s * 1000))

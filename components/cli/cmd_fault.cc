@@ -16,33 +16,6 @@
 namespace devre::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-Clock::time_point after(double s) { return Clock::now() + std::chrono::milliseconds(static_cast<long>(s * 1000)); }
-
-// Waits until `done` or the deadline, draining the readers on each wake-up.
-template <typename Done>
-bool wait_for(Wakeup& wakeup, Clock::time_point deadline, Done&& done) {
-  while (Clock::now() < deadline) {
-    if (done()) return true;
-    wakeup.wait_until(std::min(deadline, Clock::now() + std::chrono::milliseconds(100)));
-  }
-  return done();
-}
-
-// Publishes `sample` once the writer has matched a reader (and that reader's side has had time
-// to match it too), then waits for the readers' acknowledgement.
-template <typename T>
-bool publish(Writer<T>& writer, T& sample, std::int64_t stamp_ns) {
-  const auto deadline = after(3.0);
-  while (writer.matched() == 0 && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  if (writer.matched() == 0) return false;
-  std::this_thread::sleep_for(std::chrono::milliseconds(kReaderSideMatch));
-  writer.write_stamped(sample, stamp_ns);
-  writer.dds()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
-  return true;
-}
-
 std::string seconds(std::int64_t ns) { return format_number(std::round(ns_to_s(ns) * 1000.0) / 1000.0) + " s"; }
 
 }  // namespace
@@ -78,12 +51,11 @@ Action add_fault(CLI::App& app) {
       "console site and the others. Faults and their parameters: docs/SAFETY.md. Exit 2: unknown device or\n"
       "kind, a bad parameter, an overlap.");
   return [o] {
-    if (!o->bus.apply_security(nullptr, "", security::kOperator)) return 2;
-    Participant p(o->bus.resolve_domain(nullptr), "devre-fault", o->bus.resolve_network(nullptr));
-    Wakeup wakeup;
-    auto faults_in = p.reader(topics::kFaults, 16, &wakeup);
-    auto health_in = p.reader(topics::kHealth, 256, &wakeup);
-    auto clock_in = p.reader(topics::kSimClock, 64, &wakeup);
+    const auto tool = o->bus.tool_session("devre-fault", security::kOperator);
+    if (!tool) return 2;
+    auto faults_in = tool->reader(topics::kFaults, 16);
+    auto health_in = tool->reader(topics::kHealth, 256);
+    auto clock_in = tool->reader(topics::kSimClock, 64);
     std::optional<system::FaultList> list;
     std::optional<system::Clock> clock;
     std::map<std::string, std::string> kinds;  // running component -> its kind
@@ -99,7 +71,7 @@ Action add_fault(CLI::App& app) {
       for (auto& c : clock_in.take()) clock = std::move(c);
     };
     // Heartbeats come once a second: wait for the device's, or for the whole wait.
-    wait_for(wakeup, after(o->wait_s), [&] {
+    tool->wait_for(o->wait_s, [&] {
       drain();
       // A site is a device once a second site is heard of (its link joins it to another).
       return list && clock && (kinds.count(o->device) > 0 || (sites.count(o->device) > 0 && sites.size() >= 2));
@@ -111,7 +83,7 @@ Action add_fault(CLI::App& app) {
     }
     if (!list || !clock) {
       std::cerr << "devre fault: no " << (!list ? topics::kFaults.info.name : topics::kSimClock.info.name) << " within "
-                << o->wait_s << " s (is a scenario with sensors running on domain " << p.domain_id() << "?)\n";
+                << o->wait_s << " s (is a scenario with sensors running on domain " << tool->domain_id() << "?)\n";
       return 1;
     }
     if (kinds.empty()) {
@@ -199,10 +171,10 @@ Action add_fault(CLI::App& app) {
       next.faults().push_back(faults::to_entry(f, "devre fault"));
       next.change("devre fault: " + faults::describe(f));
     }
-    auto writer = p.writer(topics::kFaults, {common::SOURCE_REAL, "devre-fault"});
+    auto writer = tool->writer(topics::kFaults);
     // Newer than the list in force, and not ahead of the run's clock (readers refuse that).
     const std::int64_t stamp = std::max(list->header().stamp_ns() + 1, clock->epoch_ns() + now_ns);
-    if (!publish(writer, next, stamp)) {
+    if (!publish_matched(writer, next, stamp)) {
       std::cerr << "devre fault: no reader of " << topics::kFaults.info.name << " matched\n";
       return 1;
     }
@@ -227,11 +199,10 @@ Action add_safety(CLI::App& app) {
              "(safety/status). reset: asks it back to OK (safety/request); refused while a rule holds, and it says\n"
              "which. Rules and levels: docs/SAFETY.md.");
   return [o] {
-    if (!o->bus.apply_security(nullptr, "", security::kOperator)) return 2;
-    Participant p(o->bus.resolve_domain(nullptr), "devre-safety", o->bus.resolve_network(nullptr));
-    Wakeup wakeup;
-    auto status_in = p.reader(topics::kSafetyStatus, 16, &wakeup);
-    auto health_in = p.reader(topics::kHealth, 256, &wakeup);
+    const auto tool = o->bus.tool_session("devre-safety", security::kOperator);
+    if (!tool) return 2;
+    auto status_in = tool->reader(topics::kSafetyStatus, 16);
+    auto health_in = tool->reader(topics::kHealth, 256);
     std::optional<safety::SafetyStatus> status;
     std::optional<system::Health> health;  // the supervisor's
     const auto drain = [&] {
@@ -242,13 +213,13 @@ Action add_safety(CLI::App& app) {
     };
     // The status is latched; the supervisor's heartbeat (its count of rejected requests, the
     // baseline a refusal is told by) comes once a second: a reset waits for both.
-    wait_for(wakeup, after(o->wait_s), [&] {
+    tool->wait_for(o->wait_s, [&] {
       drain();
       return status.has_value() && (o->action == "status" || health.has_value());
     });
     if (!status) {
       std::cerr << "devre safety: no " << topics::kSafetyStatus.info.name << " within " << o->wait_s
-                << " s (does the scenario on domain " << p.domain_id() << " have a safety component?)\n";
+                << " s (does the scenario on domain " << tool->domain_id() << " have a safety component?)\n";
       return 1;
     }
     const char* names[] = {"OK", "WARN", "ABORT", "EMERGENCY"};
@@ -269,16 +240,16 @@ Action add_safety(CLI::App& app) {
     }
     const unsigned before = status->resets();
     const std::uint64_t rejected_before = health->rejected();
-    auto writer = p.writer(topics::kSafetyRequest, {common::SOURCE_REAL, "devre-safety"});
+    auto writer = tool->writer(topics::kSafetyRequest);
     safety::SafetyRequest r;
     r.kind(safety::SAFETY_RESET);
     r.reason(o->reason);
-    if (!publish(writer, r, status->header().stamp_ns())) {
+    if (!publish_matched(writer, r, status->header().stamp_ns())) {
       std::cerr << "devre safety: the supervisor does not read " << topics::kSafetyRequest.info.name << '\n';
       return 1;
     }
     // Accepted: a status with one more reset. Refused: the supervisor counts the request rejected.
-    const bool answered = wait_for(wakeup, after(o->wait_s), [&] {
+    const bool answered = tool->wait_for(o->wait_s, [&] {
       drain();
       return status->resets() > before || health->rejected() > rejected_before;
     });

@@ -59,9 +59,10 @@ Action add_latency(CLI::App& app) {
         return 2;
       }
     }
-    if (!o->bus.apply_security(nullptr, "", security::kObserver)) return 2;
-    Participant p(o->bus.resolve_domain(nullptr), "devre-latency", o->bus.resolve_network(nullptr));
-    Wakeup wakeup;
+    const auto tool = o->bus.tool_session("devre-latency", security::kObserver);
+    if (!tool) return 2;
+    Participant& p = tool->participant();
+    Wakeup& wakeup = tool->wakeup();
     Reader<RawSample> to_in = p.raw_reader(*to, 4096, &wakeup, /*best_effort=*/true);
     Reader<RawSample> from_in;
     if (from != nullptr) from_in = p.raw_reader(*from, 4096, &wakeup, /*best_effort=*/true);

@@ -117,10 +117,11 @@ Action add_pub(CLI::App& app) {
       std::cerr << "devre pub: " << info->name << ": " << e.what() << '\n';
       return 2;
     }
-    if (!o->bus.apply_security(nullptr, "", security::kOperator)) return 2;
     // Named for what it is, not after --from: a participant's name travels in clear in discovery,
     // even secured; what its samples say (header.source_id) is encrypted with them.
-    Participant p(o->bus.resolve_domain(nullptr), "devre-pub", o->bus.resolve_network(nullptr));
+    const auto tool = o->bus.tool_session("devre-pub", security::kOperator);
+    if (!tool) return 2;
+    Participant& p = tool->participant();
     auto* writer = p.raw_writer(*info);
     // Give discovery a moment so that the first samples are not lost.
     eprosima::fastdds::dds::PublicationMatchedStatus matched;

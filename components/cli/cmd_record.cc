@@ -118,9 +118,10 @@ Action add_record(CLI::App& app) {
     ro.chunk_bytes = o->chunk_kb << 10;
     ForeignTopics foreign;
     const std::regex include(o->topics), exclude(o->exclude.empty() ? "$^" : o->exclude);
-    if (!o->bus.apply_security(nullptr, "", security::kObserver)) return 2;
-    Participant p(o->bus.resolve_domain(nullptr), "devre-record", o->bus.resolve_network(nullptr), nullptr, &foreign);
-    Wakeup wakeup;
+    const auto tool = o->bus.tool_session("devre-record", security::kObserver, &foreign);
+    if (!tool) return 2;
+    Participant& p = tool->participant();
+    Wakeup& wakeup = tool->wakeup();
     recorder::Recording rec(p, chosen, &wakeup);
     // The middleware's threads (created with the participant) keep the real-time priority: they
     // stamp arrivals. This thread compresses and writes chunks: at that priority it would take a
@@ -306,8 +307,9 @@ Action add_replay(CLI::App& app) {
       return 1;
     }
     realtime_priority(o->priority, "replay");
-    if (!o->bus.apply_security(nullptr, "", security::kPlayer)) return 2;
-    Participant p(o->bus.resolve_domain(nullptr), "devre-replay", o->bus.resolve_network(nullptr));
+    const auto tool = o->bus.tool_session("devre-replay", security::kPlayer);
+    if (!tool) return 2;
+    Participant& p = tool->participant();
     recorder::Replayer player(p, data, /*tracked=*/false);
     using clock = std::chrono::steady_clock;
     const auto wait_end = clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(o->wait_s));

@@ -22,29 +22,26 @@ Action add_source(CLI::App& app) {
   app.footer("Reads the selection in force on system/sources, changes one device, and publishes the new\n"
              "selection; every publisher of that device obeys it within one sample period.");
   return [o] {
-    if (!o->bus.apply_security(nullptr, "", security::kOperator)) return 2;
-    Participant p(o->bus.resolve_domain(nullptr), "devre-source", o->bus.resolve_network(nullptr));
-    Wakeup wakeup;
-    auto reader = p.reader(topics::kSources, 16, &wakeup);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<long>(o->wait_s * 1000));
+    const auto tool = o->bus.tool_session("devre-source", security::kOperator);
+    if (!tool) return 2;
+    auto reader = tool->reader(topics::kSources, 16);
     std::optional<system::SourceSelection> current;
-    while (std::chrono::steady_clock::now() < deadline) {
-      wakeup.wait_until(std::min(deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(100)));
+    const auto drain = [&] {
       for (auto& s : reader.take()) {
-        if (!current || s.header().stamp_ns() > current->header().stamp_ns()) current = s;
+        if (!current || s.header().stamp_ns() > current->header().stamp_ns()) current = std::move(s);
       }
+    };
+    if (tool->wait_for(o->wait_s, [&] {
+          drain();
+          return current.has_value();
+        })) {
       // Latched samples of every writer arrive together; give the others a moment after the first.
-      if (current) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(200));
-        for (auto& s : reader.take()) {
-          if (s.header().stamp_ns() > current->header().stamp_ns()) current = s;
-        }
-        break;
-      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      drain();
     }
     if (!current) {
       std::cerr << "devre source: no selection on " << topics::kSources.info.name << " within " << o->wait_s
-                << " s (is a scenario with sensors running on domain " << p.domain_id() << "?)\n";
+                << " s (is a scenario with sensors running on domain " << tool->domain_id() << "?)\n";
       return 1;
     }
     bool found = false;
@@ -61,14 +58,12 @@ Action add_source(CLI::App& app) {
       return 2;
     }
     current->mode("custom");
-    auto writer = p.writer(topics::kSources, {common::SOURCE_REAL, "devre-source"});
-    // Wait for the readers the selection must reach (the keeper at least) before writing.
-    const auto match_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
-    while (writer.matched() == 0 && std::chrono::steady_clock::now() < match_deadline) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    auto writer = tool->writer(topics::kSources);
+    // The readers the selection must reach (the keeper at least) before writing.
+    if (!publish_matched(writer, *current)) {
+      std::cerr << "devre source: nothing reads " << topics::kSources.info.name << " on domain " << tool->domain_id() << '\n';
+      return 1;
     }
-    writer.write(*current);
-    writer.dds()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
     std::cout << o->device << " -> " << o->mode << '\n';
     return 0;
   };

@@ -125,8 +125,8 @@ Action add_topics(CLI::App& app) {
   return [o] {
     DiscoveryTable table;
     {
-      if (!o->bus.apply_security(nullptr, "", security::kObserver)) return 2;
-      Participant p(o->bus.resolve_domain(nullptr), "devre-topics", o->bus.resolve_network(nullptr), nullptr, &table);
+      const auto tool = o->bus.tool_session("devre-topics", security::kObserver, &table);
+      if (!tool) return 2;
       if (StopSignal::wait_for(std::chrono::milliseconds(static_cast<long>(o->wait_s * 1000))) != 0) return 0;
       table.print(std::cout);
     }

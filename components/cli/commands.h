@@ -5,8 +5,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
 #include <functional>
+#include <memory>
+#include <optional>
 #include <string>
+#include <thread>
 
 #include "devre/runtime/bus.h"
 #include "devre/runtime/scenario.h"
@@ -61,7 +65,68 @@ struct BusOptions {
   // `tool_identity` is what a tool authenticates as without --identity ("" for a host of
   // components, whose participants are each their component). False after saying why on stderr.
   bool apply_security(const Scenario* scenario, const std::string& site, const std::string& tool_identity) const;
+  // A tool's session named `name` on the bus of these options, outside a scenario; where the run
+  // is secured it authenticates as `tool_identity` (security::kOperator, kObserver or kPlayer).
+  // `listener` as Participant's. nullptr after saying why on stderr.
+  std::unique_ptr<class ToolSession> tool_session(const std::string& name, const std::string& tool_identity,
+                                                  eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr) const;
 };
+
+// A command's participant on a running scenario's bus: its readers wake one waiter, its writers
+// are a real source named after the command.
+class ToolSession {
+ public:
+  ToolSession(std::unique_ptr<Participant> participant, std::string name)
+      : participant_(std::move(participant)), name_(std::move(name)) {}
+  Participant& participant() { return *participant_; }
+  Wakeup& wakeup() { return wakeup_; }
+  int domain_id() const { return participant_->domain_id(); }
+  template <typename T, typename P>
+  Reader<T> reader(const Topic<T, P>& topic, std::size_t capacity) {
+    return participant_->reader(topic, capacity, &wakeup_);
+  }
+  template <typename T, typename P>
+  Writer<T> writer(const Topic<T, P>& topic) {
+    return participant_->writer(topic, {common::SOURCE_REAL, name_});
+  }
+  // Calls `done` at each wake-up (and at least every 100 ms) until it is true or `wait_s` has
+  // passed; its last answer.
+  template <typename Done>
+  bool wait_for(double wait_s, Done&& done) {
+    using Clock = std::chrono::steady_clock;
+    const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long>(wait_s * 1000));
+    while (Clock::now() < deadline) {
+      if (done()) return true;
+      wakeup_.wait_until(std::min(deadline, Clock::now() + std::chrono::milliseconds(100)));
+    }
+    return done();
+  }
+
+ private:
+  std::unique_ptr<Participant> participant_;
+  std::string name_;
+  Wakeup wakeup_;
+};
+
+// Publishes one sample (stamped `stamp_ns`, else now) once the writer has matched a reader within
+// 3 s and that reader's side has had time to match it too, then waits for the readers'
+// acknowledgement. False when no reader matched.
+template <typename T>
+bool publish_matched(Writer<T>& writer, T& sample, std::optional<std::int64_t> stamp_ns = std::nullopt) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  while (writer.matched() == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (writer.matched() == 0) return false;
+  std::this_thread::sleep_for(std::chrono::milliseconds(kReaderSideMatch));
+  if (stamp_ns) {
+    writer.write_stamped(sample, *stamp_ns);
+  } else {
+    writer.write(sample);
+  }
+  writer.dds()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
+  return true;
+}
 
 // Options of the commands that host components (run, node).
 struct ClockFlags {

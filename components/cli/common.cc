@@ -64,6 +64,13 @@ bool BusOptions::apply_security(const Scenario* scenario, const std::string& sit
   return true;
 }
 
+std::unique_ptr<ToolSession> BusOptions::tool_session(const std::string& name, const std::string& tool_identity,
+                                                      eprosima::fastdds::dds::DomainParticipantListener* listener) const {
+  if (!apply_security(nullptr, "", tool_identity)) return nullptr;
+  return std::make_unique<ToolSession>(
+      std::make_unique<Participant>(resolve_domain(nullptr), name, resolve_network(nullptr), nullptr, listener), name);
+}
+
 int BusOptions::resolve_domain(const Scenario* scenario) const {
   if (domain_id >= 0) return domain_id;
   if (const char* env = std::getenv("DEVRE_DOMAIN_ID"); env != nullptr && *env != '\0') {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "devre/runtime/config.h"
 
@@ -87,6 +88,16 @@ TEST(ConfigNode, ChoiceListsAllowedValues) {
   const ConfigNode c = parse("mode: fast\n");
   const std::string what = error_of([&] { c.choice("mode", {"real", "virtual"}); }).what();
   EXPECT_NE(what.find("'fast' is not allowed (allowed: real, virtual)"), std::string::npos);
+}
+
+TEST(ConfigNode, EntryFindsTheNamedOneOrListsTheTable) {
+  const std::map<std::string, int> table{{"goto", 1}, {"hover", 2}};
+  const ConfigNode c = parse("first: hover\nsecond:\n  kind: glide\n");
+  EXPECT_EQ(c.entry("first", table, "task kind")->second, 2);
+  const ConfigError e = error_of([&] { c.child("second").entry("kind", table, "task kind"); });
+  EXPECT_EQ(e.line(), 3);
+  EXPECT_EQ(e.key(), "second.kind");
+  EXPECT_NE(std::string(e.what()).find("unknown task kind 'glide' (allowed: goto, hover)"), std::string::npos) << e.what();
 }
 
 TEST(ConfigNode, ListSizeIsChecked) {

@@ -143,26 +143,16 @@ std::vector<Fault> read_faults(const ConfigNode& list, const std::map<std::strin
   for (const auto& item : list.items()) {
     if (!item.is_map()) item.fail("", "a fault is a map: {device, kind, at_s, for_s or until_s, ...}");
     Fault f;
-    f.device = item.string("device");
-    const auto dev = devices.find(f.device);
-    if (dev == devices.end()) {
-      std::vector<std::string> names;
-      for (const auto& [n, kind] : devices) names.push_back(n);
-      item.fail("device", "unknown device '" + f.device + "' (allowed: " + join(names) + ")");
-    }
+    const auto dev = item.entry("device", devices, "device");
+    f.device = dev->first;
     const Device device = device_of_kind(dev->second);
     if (device == Device::kNone) {
       item.fail("device", "'" + f.device + "' (" + dev->second +
                               ") has no fault layer: faults act on the state sensors (compass, speed, depth, "
                               "bottle), the leak detector, the thrusters and a lab site's link");
     }
-    const std::string kind = item.string("kind");
-    const auto k = kind_table().find(kind);
-    if (k == kind_table().end()) {
-      std::vector<std::string> names;
-      for (const auto& [n, infos] : kind_table()) names.push_back(n);
-      item.fail("kind", "unknown fault kind '" + kind + "' (allowed: " + join(names) + ")");
-    }
+    const auto k = item.entry("kind", kind_table(), "fault kind");
+    const std::string& kind = k->first;
     const auto info = std::find_if(k->second.begin(), k->second.end(), [&](const KindInfo& i) { return i.device == device; });
     if (info == k->second.end()) {
       item.fail("kind", "'" + kind + "' is not a fault of " + device_text(device) + " (allowed: " + join(kinds_of(device)) + ")");

@@ -266,6 +266,11 @@ std::string ConfigNode::choice(std::string_view key,
   fail(key, "'" + v + "' is not allowed (allowed: " + join(names) + ")");
 }
 
+void ConfigNode::fail_unknown(std::string_view key, std::string_view what, const std::string& name,
+                              const std::vector<std::string>& allowed) const {
+  fail(key, "unknown " + std::string(what) + " '" + name + "' (allowed: " + join(allowed) + ")");
+}
+
 std::string ConfigNode::choice_or(std::string_view key, std::string_view fallback,
                                   std::initializer_list<std::string_view> allowed) const {
   return has(key) ? choice(key, allowed) : std::string(fallback);

@@ -135,6 +135,12 @@ class Parser {
     if (peek() != t) fail(std::string("expected '") + t + "', got '" + peek() + "'");
     ++pos_;
   }
+  // Takes the next token if it is `t`.
+  bool accept(const char* t) {
+    if (peek() != t) return false;
+    ++pos_;
+    return true;
+  }
   std::string identifier() {
     const std::string& t = peek();
     if (pos_ >= tokens_.size() || tokens_[pos_].number || !(std::isalpha(static_cast<unsigned char>(t[0])) || t[0] == '_')) {
@@ -207,8 +213,7 @@ class Parser {
     if (t == "string") {
       ++pos_;
       std::size_t bound = 0;
-      if (peek() == "<") {
-        ++pos_;
+      if (accept("<")) {
         bound = number();
         expect(">");
       }
@@ -220,10 +225,7 @@ class Parser {
       expect("<");
       const Type* element = type_spec();
       std::size_t bound = 0;
-      if (peek() == ",") {
-        ++pos_;
-        bound = number();
-      }
+      if (accept(",")) bound = number();
       expect(">");
       lib_.storage_.push_back(Type{Kind::kSequence, "sequence<" + element->name + ">", {}, {}, element, bound});
       return &lib_.storage_.back();
@@ -244,20 +246,16 @@ class Parser {
   void structure() {
     ++pos_;
     const std::string name = identifier();
-    if (peek() == ";") {  // forward declaration
-      ++pos_;
-      return;
-    }
+    if (accept(";")) return;  // a forward declaration
     Type& st = declare(Kind::kStruct, name);
     expect("{");
     while (peek() != "}") {
       if (pos_ >= tokens_.size()) fail("missing '}' at end of struct " + name);
       const Type* base = type_spec();
-      for (;;) {
+      do {
         const std::string member = identifier();
         std::vector<std::size_t> dims;
-        while (peek() == "[") {
-          ++pos_;
+        while (accept("[")) {
           dims.push_back(number());
           expect("]");
         }
@@ -270,12 +268,7 @@ class Parser {
           if (m.name == member) fail("member '" + member + "' declared twice in " + name);
         }
         st.members.push_back(Member{member, type});
-        if (peek() == ",") {
-          ++pos_;
-          continue;
-        }
-        break;
-      }
+      } while (accept(","));
       expect(";");
     }
     expect("}");
@@ -286,14 +279,9 @@ class Parser {
     ++pos_;
     Type& en = declare(Kind::kEnum, identifier());
     expect("{");
-    for (;;) {
+    do {
       en.enumerators.push_back(identifier());
-      if (peek() == ",") {
-        ++pos_;
-        continue;
-      }
-      break;
-    }
+    } while (accept(","));
     expect("}");
     expect(";");
   }

@@ -156,23 +156,17 @@ bool GridTracer::setup(const Ray& ray, Setup& s) const {
   float t0 = 0.0f;
   float t1 = ray.max_range_m;
   if (dz < 0.0f) t1 = std::min(t1, -oz / dz);  // rises through the surface there
-  // Clip to the map's box [0, cols] x [0, rows] (slab test).
-  if (du != 0.0f) {
-    const float ta = (0.0f - s.ou) * s.inv_du;
-    const float tb = (static_cast<float>(cols_) - s.ou) * s.inv_du;
+  // Clip to the map's box [0, cols] x [0, rows], one slab an axis: from `o` cells along `d` cells
+  // a metre (`inv_d` = 1/d), the ray is inside [0, size) between t = -o/d and (size - o)/d.
+  const auto slab = [&](float o, float d, float inv_d, int size) {
+    if (d == 0.0f) return o >= 0.0f && o < static_cast<float>(size);
+    const float ta = (0.0f - o) * inv_d;
+    const float tb = (static_cast<float>(size) - o) * inv_d;
     t0 = std::max(t0, std::min(ta, tb));
     t1 = std::min(t1, std::max(ta, tb));
-  } else if (!(s.ou >= 0.0f && s.ou < static_cast<float>(cols_))) {
-    return false;
-  }
-  if (dv != 0.0f) {
-    const float ta = (0.0f - s.ov) * s.inv_dv;
-    const float tb = (static_cast<float>(rows_) - s.ov) * s.inv_dv;
-    t0 = std::max(t0, std::min(ta, tb));
-    t1 = std::min(t1, std::max(ta, tb));
-  } else if (!(s.ov >= 0.0f && s.ov < static_cast<float>(rows_))) {
-    return false;
-  }
+    return true;
+  };
+  if (!slab(s.ou, du, s.inv_du, cols_) || !slab(s.ov, dv, s.inv_dv, rows_)) return false;
   if (!(t0 <= t1)) return false;
   s.t0 = t0;
   s.t1 = t1;

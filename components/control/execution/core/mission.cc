@@ -141,14 +141,7 @@ Mission read_mission(const ConfigNode& root, const MissionChecks& checks) {
     if (id == kEnd || id == kAbort) s.fail("", "'" + id + "' is a transition target, not a task id");
     Task t;
     t.id = id;
-    const std::string kind = s.string("kind");
-    const auto k = kinds().find(kind);
-    if (k == kinds().end()) {
-      std::vector<std::string> allowed;
-      for (const auto& [n, _] : kinds()) allowed.push_back(n);
-      s.fail("kind", "unknown task kind '" + kind + "' (allowed: " + join(allowed) + ")");
-    }
-    t.kind = k->second;
+    t.kind = s.entry("kind", kinds(), "task kind")->second;
     s.allow_keys(keys_of(t.kind));
     t.timeout_s = s.number_or("timeout_s", 0.0, Range::between(0.0, 1e9));
     // Each value is a behaviour parameter of the contract (devre/behaviors.h): its key, its range.

@@ -7,10 +7,22 @@
 
 namespace devre::nav_core {
 
-void RateFilter::reset(double value, double value_var, double rate_var) {
+void RateFilter::reset(std::int64_t stamp_ns, double value, double value_var, double rate_var) {
   x_ << value, 0.0;
   p_ << value_var, 0.0, 0.0, rate_var;
   initialized_ = true;
+  stamp_ns_ = stamp_ns;
+}
+
+void RateFilter::predict_to(std::int64_t stamp_ns) {
+  predict(static_cast<double>(stamp_ns - stamp_ns_) * 1e-9);
+  if (stamp_ns > stamp_ns_) stamp_ns_ = stamp_ns;
+}
+
+RateFilter RateFilter::at(std::int64_t stamp_ns) const {
+  RateFilter f = *this;
+  f.predict_to(stamp_ns);
+  return f;
 }
 
 void RateFilter::predict(double dt) {
@@ -37,21 +49,15 @@ void RateFilter::update_innovation(double innovation, double r) {
 
 void HeadingFilter::update(std::int64_t stamp_ns, double heading_deg, double sigma_deg) {
   const double r = sigma_deg * sigma_deg;
-  if (!f_.initialized()) {
-    f_.reset(wrap_360_deg(heading_deg), r, 100.0);
-    stamp_ns_ = stamp_ns;
-    return;
-  }
-  f_.predict(static_cast<double>(stamp_ns - stamp_ns_) * 1e-9);
-  if (stamp_ns > stamp_ns_) stamp_ns_ = stamp_ns;
+  if (!f_.initialized()) return f_.reset(stamp_ns, wrap_360_deg(heading_deg), r, 100.0);
+  f_.predict_to(stamp_ns);
   // The innovation is the shortest way round the circle: 359 and 1 are 2 degrees apart.
   f_.update_innovation(wrap_180_deg(heading_deg - f_.value()), r);
   f_.set_value(wrap_360_deg(f_.value()));
 }
 
 HeadingFilter::Estimate HeadingFilter::at(std::int64_t stamp_ns) const {
-  RateFilter f = f_;
-  f.predict(static_cast<double>(stamp_ns - stamp_ns_) * 1e-9);
+  const RateFilter f = f_.at(stamp_ns);
   const auto& p = f.covariance();
   return {wrap_360_deg(f.value()), f.rate(), p(0, 0), p(1, 1), p(0, 1)};
 }
@@ -178,19 +184,13 @@ double ModelHeadingFilter::bias_degps2() const { return rad_to_deg(x_(2)); }
 
 void DepthFilter::update(std::int64_t stamp_ns, double depth_m, double sigma_m) {
   const double r = sigma_m * sigma_m;
-  if (!f_.initialized()) {
-    f_.reset(depth_m, r, 1.0);
-    stamp_ns_ = stamp_ns;
-    return;
-  }
-  f_.predict(static_cast<double>(stamp_ns - stamp_ns_) * 1e-9);
-  if (stamp_ns > stamp_ns_) stamp_ns_ = stamp_ns;
+  if (!f_.initialized()) return f_.reset(stamp_ns, depth_m, r, 1.0);
+  f_.predict_to(stamp_ns);
   f_.update_innovation(depth_m - f_.value(), r);
 }
 
 DepthFilter::Estimate DepthFilter::at(std::int64_t stamp_ns) const {
-  RateFilter f = f_;
-  f.predict(static_cast<double>(stamp_ns - stamp_ns_) * 1e-9);
+  const RateFilter f = f_.at(stamp_ns);
   return {f.value(), f.rate(), f.covariance()(0, 0)};
 }
 

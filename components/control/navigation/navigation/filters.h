@@ -13,14 +13,18 @@
 namespace devre::nav_core {
 
 // A constant-rate model x = [value, rate] driven by white acceleration noise of spectral density
-// q, measured in value with variance sigma^2. Predict and update run on measurement stamps.
+// q, measured in value with variance sigma^2. Predict and update run on measurement stamps: the
+// filter is as of the latest stamp it has seen, and a late measurement is fused as of then.
 class RateFilter {
  public:
   explicit RateFilter(double process_noise_density) : q_(process_noise_density) {}
   bool initialized() const { return initialized_; }
-  // Starts the filter at a first measurement.
-  void reset(double value, double value_var, double rate_var);
-  void predict(double dt_s);
+  // Starts the filter at a first measurement, taken at stamp_ns.
+  void reset(std::int64_t stamp_ns, double value, double value_var, double rate_var);
+  // Predicts to a measurement's stamp (not back from a later one).
+  void predict_to(std::int64_t stamp_ns);
+  // A copy predicted to stamp_ns, the filter unchanged.
+  RateFilter at(std::int64_t stamp_ns) const;
   // innovation = measured - predicted value (the caller wraps angles).
   void update_innovation(double innovation, double measurement_var);
   double value() const { return x_(0); }
@@ -29,8 +33,11 @@ class RateFilter {
   void set_value(double v) { x_(0) = v; }
 
  private:
+  void predict(double dt_s);
+
   double q_;
   bool initialized_ = false;
+  std::int64_t stamp_ns_ = 0;
   Eigen::Vector2d x_ = Eigen::Vector2d::Zero();
   Eigen::Matrix2d p_ = Eigen::Matrix2d::Identity();
 };
@@ -50,7 +57,6 @@ class HeadingFilter {
 
  private:
   RateFilter f_;
-  std::int64_t stamp_ns_ = 0;
 };
 
 // The vehicle's sway-yaw dynamics at surge speed u, for model-aided heading (from the vehicle
@@ -135,7 +141,6 @@ class DepthFilter {
 
  private:
   RateFilter f_;
-  std::int64_t stamp_ns_ = 0;
 };
 
 // Integrates speed through the water along the fused heading (no current known: the paper's

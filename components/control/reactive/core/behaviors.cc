@@ -16,11 +16,11 @@ const Range& range_of(const std::string& param) { return behaviors::param(param)
 BehaviorConfig read_behavior(const std::string& name, const ConfigNode& s, const std::filesystem::path& rules_dir) {
   BehaviorConfig c;
   c.name = name;
-  std::vector<std::string> kind_names;
-  for (const auto& [k, spec] : behavior_kinds()) kind_names.push_back(k);
-  c.kind = s.string_or("kind", name);
+  c.kind = s.has("kind") ? s.entry("kind", behavior_kinds(), "behaviour kind")->first : name;
   if (!behavior_kinds().count(c.kind)) {
-    s.fail(s.has("kind") ? "kind" : "", "unknown behaviour kind '" + c.kind + "' (allowed: " + join(kind_names) + ")");
+    std::vector<std::string> kind_names;
+    for (const auto& [k, spec] : behavior_kinds()) kind_names.push_back(k);
+    s.fail_unknown("", "behaviour kind", c.kind, kind_names);
   }
   const KindSpec& spec = behavior_kinds().at(c.kind);
   std::vector<std::string> keys{"kind", "rules", "priority", "dominant", "enabled"};

@@ -131,22 +131,22 @@ RuleBase RuleBase::load(const std::filesystem::path& fll, const Vocabulary& voca
   }
   fl::Engine& e = *rb.engine_;
   rb.name_ = e.getName();
-  for (std::size_t i = 0; i < e.numberOfInputVariables(); ++i) {
-    const std::string n = e.getInputVariable(i)->getName();
-    if (!vocabulary.inputs.count(n)) {
-      throw ConfigError(file, line_of_variable(lines, "InputVariable", n), 1, "InputVariable",
-                        "'" + n + "' is not an input the reactive layer feeds (allowed: " + allowed(vocabulary.inputs) + ")");
+  // Each variable the file declares must be one the reactive layer knows, in its role.
+  const auto variables = [&](const char* section, const std::vector<std::string>& names, const auto& known,
+                             const char* role, std::vector<std::string>& into) {
+    for (const std::string& n : names) {
+      if (!known.count(n)) {
+        throw ConfigError(file, line_of_variable(lines, section, n), 1, section,
+                          "'" + n + "' is not " + role + " (allowed: " + allowed(known) + ")");
+      }
+      into.push_back(n);
     }
-    rb.inputs_.push_back(n);
-  }
-  for (std::size_t i = 0; i < e.numberOfOutputVariables(); ++i) {
-    const std::string n = e.getOutputVariable(i)->getName();
-    if (!vocabulary.outputs.count(n)) {
-      throw ConfigError(file, line_of_variable(lines, "OutputVariable", n), 1, "OutputVariable",
-                        "'" + n + "' is not an output the reactive layer applies (allowed: " + allowed(vocabulary.outputs) + ")");
-    }
-    rb.outputs_.push_back(n);
-  }
+  };
+  std::vector<std::string> inputs, outputs;
+  for (const fl::InputVariable* v : e.inputVariables()) inputs.push_back(v->getName());
+  for (const fl::OutputVariable* v : e.outputVariables()) outputs.push_back(v->getName());
+  variables("InputVariable", inputs, vocabulary.inputs, "an input the reactive layer feeds", rb.inputs_);
+  variables("OutputVariable", outputs, vocabulary.outputs, "an output the reactive layer applies", rb.outputs_);
   if (rb.outputs_.empty()) throw ConfigError(file, 1, 1, "OutputVariable", "the rule base has no output variable");
   std::size_t rules = 0;
   for (std::size_t b = 0; b < e.numberOfRuleBlocks(); ++b) {

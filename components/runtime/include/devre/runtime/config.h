@@ -102,6 +102,21 @@ class ConfigNode {
   std::string choice(std::string_view key, std::initializer_list<std::string_view> allowed) const;
   std::string choice_or(std::string_view key, std::string_view fallback,
                         std::initializer_list<std::string_view> allowed) const;
+  // The entry of `table` (a map keyed by name) that the string at `key` names; for another name
+  // an error at the key: "unknown <what> 'name' (allowed: the table's names)".
+  template <class Map>
+  typename Map::const_iterator entry(std::string_view key, const Map& table, std::string_view what) const {
+    const std::string name = string(key);
+    const auto it = table.find(name);
+    if (it == table.end()) {
+      std::vector<std::string> names;
+      for (const auto& kv : table) names.push_back(kv.first);
+      fail_unknown(key, what, name, names);
+    }
+    return it;
+  }
+  [[noreturn]] void fail_unknown(std::string_view key, std::string_view what, const std::string& name,
+                                 const std::vector<std::string>& allowed) const;
   // A list of numbers of the given size (0 = any size).
   std::vector<double> numbers(std::string_view key, std::size_t size = 0, Range range = {}) const;
   std::vector<std::string> strings(std::string_view key) const;
