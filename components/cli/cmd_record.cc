@@ -55,14 +55,15 @@ void progress(const std::string& text) {
   if (tty()) std::cerr << "\r\033[K" << text << std::flush;
 }
 
-// Topics outside the contract that writers announce: recorded too (when the filters take them).
-class ForeignTopics final : public eprosima::fastdds::dds::DomainParticipantListener {
+// Topics that writers announce beyond the declared ones (a fleet's vehicles', and topics outside
+// the contract): recorded too (when the filters take them).
+class DiscoveredTopics final : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
   void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     if (info.status != eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER) return;
     const std::string topic = info.info.topicName().to_string();
-    if (topics::find_named(topic) != nullptr) return;
+    if (topics::find(topic) != nullptr) return;
     std::lock_guard<std::mutex> lock(mutex_);
     if (seen_.insert(topic).second) pending_.emplace_back(topic, info.info.typeName().to_string());
   }
@@ -116,9 +117,9 @@ Action add_record(CLI::App& app) {
     ro.path = o->out.empty() ? default_record_path() : o->out;
     ro.compression = *mcap::parse_compression(o->compression);
     ro.chunk_bytes = o->chunk_kb << 10;
-    ForeignTopics foreign;
+    DiscoveredTopics discovered;
     const std::regex include(o->topics), exclude(o->exclude.empty() ? "$^" : o->exclude);
-    const auto tool = o->bus.tool_session("devre-record", security::kObserver, &foreign);
+    const auto tool = o->bus.tool_session("devre-record", security::kObserver, &discovered);
     if (!tool) return 2;
     Participant& p = tool->participant();
     Wakeup& wakeup = tool->wakeup();
@@ -149,8 +150,15 @@ Action add_record(CLI::App& app) {
     while (clock::now() < end) {
       if (StopSignal::wait_for(std::chrono::milliseconds(0)) != 0) break;
       wakeup.wait_until(std::min(end, clock::now() + std::chrono::milliseconds(50)));
-      for (const auto& [topic, type] : foreign.take()) {
+      for (const auto& [topic, type] : discovered.take()) {
         if (!std::regex_match(topic, include) || std::regex_match(topic, exclude)) continue;
+        const auto named = topics::resolve(topic);
+        if (named && named->info.type_name == type) {
+          rec.add(topics::find_named(topic), &wakeup);  // a fleet's vehicle's: as the declared ones
+          std::cerr << (tty() ? "\r\033[K" : "") << "devre record: also recording " << topic << " (vehicle "
+                    << named->vehicle << ")\n";
+          continue;
+        }
         rec.add_foreign(topic, type, &wakeup);  // said once its reader exists
         std::cerr << (tty() ? "\r\033[K" : "") << "devre record: also recording " << topic << " (" << type
                   << ", outside the topic contract: no schema)\n";

@@ -477,6 +477,42 @@ TEST(Recorder, ATopicOutsideTheContractIsRecordedWithoutASchema) {
   EXPECT_NE(replay.err.find("skipping lab/custom_probe"), std::string::npos) << replay.err;
 }
 
+TEST(Recorder, AFleetsVehicleTopicIsRecordedWithItsSchema) {
+  // `devre record` outside a scenario knows the declared topics only; a fleet's vehicle's (the
+  // declared name under the vehicle's) it learns from discovery and records as those.
+  const fs::path f = dir() / "vehicle.mcap";
+  test::Process rec({kDevre, "record", "-o", f.string(), "--topics", ".*nav/state", "--domain", test::domain()});
+  const auto alpha_nav = topics::of_vehicle(topics::kNavState, "alpha");
+  const std::string name(alpha_nav.info.name);
+  Participant p(std::stoi(test::domain()), "alpha-navigation");
+  auto w = p.writer(alpha_nav, {common::SOURCE_VIRTUAL, "alpha/navigation"});
+  ASSERT_TRUE(test::eventually([&] {
+    return w.matched() > 0 && rec.err().find("also recording " + name + " (vehicle alpha)") != std::string::npos;
+  }, 10s)) << rec.err();
+  for (int i = 1; i <= 20; ++i) {
+    nav::NavState s;
+    s.depth_m(0.5 * i);
+    ASSERT_TRUE(w.write_stamped(s, i * 100'000'000LL)) << "sample " << i;
+  }
+  EXPECT_TRUE(test::eventually([&] { return count_messages(f, name, true) == 20; }, 10s));
+  rec.signal(SIGINT);
+  ASSERT_TRUE(rec.wait(10s));
+  const auto info = test::run({kDevre, "info", f.string(), "--json"});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto j = nlohmann::json::parse(info.out);
+  ASSERT_TRUE(j["topics"].contains(name)) << info.out;
+  EXPECT_EQ(j["topics"][name]["messages"], 20);
+  EXPECT_EQ(j["topics"][name]["type"], std::string(topics::kNavState.info.type_name));  // the declared topic's schema
+  // Decoded with it: the depths written, in order.
+  const auto exported = test::run({kDevre, "export", f.string(), "--topic", name, "--json"});
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  std::istringstream lines(exported.out);
+  std::vector<double> depths;
+  for (std::string line; std::getline(lines, line);) depths.push_back(nlohmann::json::parse(line)["message"]["depth_m"]);
+  ASSERT_EQ(depths.size(), 20u) << exported.out;
+  for (std::size_t i = 0; i < depths.size(); ++i) EXPECT_DOUBLE_EQ(depths[i], 0.5 * static_cast<double>(i + 1));
+}
+
 TEST(Recorder, TheRecorderComponentStartsAndStopsOnCommand) {
   const fs::path scenario = dir() / "recorder_cmd.yaml";
   const fs::path out = dir() / "commanded.mcap";

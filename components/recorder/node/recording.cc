@@ -46,18 +46,23 @@ std::map<std::string, std::string> channel_metadata(const TopicInfo& topic, Part
 }
 
 Recording::Recording(Participant& bus, const std::vector<const TopicInfo*>& topics, Wakeup* wakeup) : bus_(bus) {
-  for (const TopicInfo* t : topics) {
-    // The topic's own profile: reliable topics are recorded reliably, best-effort ones match too.
-    if (!bus.typed(t->type_name)) {
-      taps_.push_back(Tap{t, bus.raw_reader(*t, kInboxSamples, wakeup), {}, -1});
-    } else if (t->name == topics::kHealth.info.name) {
-      taps_.push_back(Tap{t, {}, typed_as_raw(bus, topics::kHealth), -1});
-    } else if (t->name == topics::kRecorderCommand.info.name) {
-      taps_.push_back(Tap{t, {}, typed_as_raw(bus, topics::kRecorderCommand), -1});
-    } else {
-      throw BusError("the recorder cannot record " + std::string(t->name) + ": its participant already uses " +
-                     std::string(t->type_name) + " typed");
-    }
+  for (const TopicInfo* t : topics) add(t, wakeup);
+}
+
+void Recording::add(const TopicInfo* t, Wakeup* wakeup) {
+  for (const auto& tap : taps_) {
+    if (tap.info->name == t->name) return;
+  }
+  // The topic's own profile: reliable topics are recorded reliably, best-effort ones match too.
+  if (!bus_.typed(t->type_name)) {
+    taps_.push_back(Tap{t, bus_.raw_reader(*t, kInboxSamples, wakeup), {}, -1});
+  } else if (t->name == topics::kHealth.info.name) {
+    taps_.push_back(Tap{t, {}, typed_as_raw(bus_, topics::kHealth), -1});
+  } else if (t->name == topics::kRecorderCommand.info.name) {
+    taps_.push_back(Tap{t, {}, typed_as_raw(bus_, topics::kRecorderCommand), -1});
+  } else {
+    throw BusError("the recorder cannot record " + std::string(t->name) + ": its participant already uses " +
+                   std::string(t->type_name) + " typed");
   }
 }
 

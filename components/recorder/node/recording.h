@@ -57,6 +57,9 @@ class Recording {
 
   // Opens (creates) the file. Throws mcap::McapError.
   void open(const RecordOptions& options);
+  // Adds a topic of the contract that is not among the constructor's (a vehicle's, discovered by
+  // `devre record` outside a scenario): recorded as those are. Ignored if it is already recorded.
+  void add(const TopicInfo* topic, Wakeup* wakeup);
   // Adds a topic outside the contract that discovery found (`devre record`): read raw and best
   // effort (any writer matches), written without a schema (Foxglove lists it, cannot decode it).
   // Ignored if it is already recorded.
