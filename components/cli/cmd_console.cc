@@ -1,7 +1,7 @@
 // devre console: the operator console (the web bridge) on its own, outside a scenario's
 // processes: the surface computer of a lab, or a second window on a desk.
 
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include <iostream>
 #include <nlohmann/json.hpp>

@@ -1,6 +1,6 @@
 // devre emulate: the vehicle emulator (bridge/hardware) as a command, a stand-in for GARBI's
 // electronics so that a scenario's real mode runs on a desk.
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include <algorithm>
 #include <chrono>

@@ -1,5 +1,5 @@
 #include <fcntl.h>
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 #include <unistd.h>
 
 #include <cerrno>

@@ -1,5 +1,5 @@
 #include <atomic>
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include <algorithm>
 #include <cstdlib>

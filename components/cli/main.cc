@@ -1,7 +1,7 @@
 // devre: the DEVRE command line. See `devre --help` and README.md.
 
 #include <spdlog/sinks/stdout_color_sinks.h>
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include <cstdio>
 #include <cstdlib>

@@ -1,6 +1,6 @@
 #include "device_driver.h"
 
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include <stdexcept>
 

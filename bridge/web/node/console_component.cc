@@ -1,6 +1,6 @@
 #include "console_component.h"
 
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>

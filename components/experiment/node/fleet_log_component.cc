@@ -1,7 +1,7 @@
 #include "fleet_log_component.h"
 
 #include <opencv2/imgproc.hpp>
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include <fstream>
 

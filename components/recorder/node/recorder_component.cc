@@ -1,6 +1,6 @@
 #include "recorder_component.h"
 
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include "devre/runtime/scenario.h"
 

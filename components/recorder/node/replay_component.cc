@@ -1,6 +1,6 @@
 #include "replay_component.h"
 
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include "recorder/mcap.h"
 

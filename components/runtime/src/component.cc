@@ -2,7 +2,7 @@
 
 #include "devre/runtime/scenario.h"
 
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 namespace devre {
 

@@ -2,7 +2,7 @@
 #include "devre/runtime/security.h"
 
 #include <signal.h>
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 // ticks and acknowledges each with its writers' marks.
 #include "devre/runtime/host.h"
 
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include <algorithm>
 #include <set>

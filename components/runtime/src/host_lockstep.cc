@@ -3,7 +3,7 @@
 // sites' acknowledgements (the follower: host_follower.cc).
 #include "devre/runtime/host.h"
 
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include <algorithm>
 #include <cmath>

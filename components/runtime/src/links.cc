@@ -2,7 +2,7 @@
 
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include <limits>
 #include <set>

@@ -1,6 +1,6 @@
 #include "safety_component.h"
 
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include <algorithm>
 #include <chrono>

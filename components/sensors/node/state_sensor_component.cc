@@ -1,6 +1,6 @@
 #include "state_sensor_component.h"
 
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include "devre/runtime/scenario.h"
 #include "dynamics/vehicle_params.h"

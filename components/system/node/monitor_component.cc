@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include "devre/runtime/scenario.h"
 

@@ -1,6 +1,6 @@
 #include "sources_component.h"
 
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include <algorithm>
 

@@ -1,6 +1,6 @@
 #include "lowlevel_component.h"
 
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include "devre/runtime/scenario.h"
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include <spdlog/spdlog.h>
+#include "devre/runtime/log.h"
 
 #include "devre/runtime/component.h"
 #include "devre/runtime/reader.h"
