@@ -3,6 +3,8 @@
 // samples into the inbox; take() hands the component the valid ones.
 
 #include <limits>
+#include <optional>
+#include <string_view>
 
 #include "devre/runtime/links.h"
 #include "devre/runtime/participant.h"
@@ -16,23 +18,102 @@ struct HasHeader : std::false_type {};
 template <typename T>
 struct HasHeader<T, std::void_t<decltype(std::declval<const T&>().header())>> : std::true_type {};
 
-// Receives samples in the middleware's thread and hands them over; nothing else.
+// What an inbox needs of a sample's header (a typed sample's, a raw one's as parsed): views into
+// the sample, valid while it lives.
+struct SampleKey {
+  std::int64_t stamp_ns;
+  std::string_view source_id;
+  std::uint64_t seq;
+};
 template <typename T>
-class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public InboxBase {
+SampleKey key_of(const T& sample) {
+  const auto& h = sample.header();
+  return {h.stamp_ns(), h.source_id(), h.seq()};
+}
+
+// Everything of an inbox but its samples' type, compiled once (src/inbox.cc): the state shared
+// with the middleware's thread, the link faults, the lockstep's marks, the wake-ups.
+class InboxCore : public eprosima::fastdds::dds::DataReaderListener, public InboxBase {
  public:
-  Inbox(std::string topic, std::size_t capacity, BusCounters& counters, Wakeup* wakeup)
-      : topic_(std::move(topic)), capacity_(capacity), counters_(counters), wakeup_(wakeup) {}
+  InboxCore(std::string topic, std::size_t capacity, BusCounters& counters, Wakeup* wakeup, bool tracked);
 
   // A reader on site `site` of a lab: each sample crossing a faulted link is dropped or held
   // (links.h); `clock` is the participant's (its epoch places the faults' scenario times).
-  void set_links(LinkFilter* links, std::string site, const Clock* clock) {
-    links_ = links;
-    site_ = std::move(site);
-    links_clock_ = clock;
-  }
+  void set_links(LinkFilter* links, std::string site, const Clock* clock);
   // A driving input of its component (participant.h, Drive): arrivals are noted and reported.
   void set_drive(Drive* drive) { drive_ = drive; }
   Drive* drive() const { return drive_; }
+  // Raw samples note the lockstep clock's time at arrival (thread-safe clocks only).
+  void set_tick_clock(const Clock* clock) { tick_clock_ = clock; }
+
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override;
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override;
+  bool wait_marks(const Marks& marks, std::chrono::steady_clock::time_point deadline, std::string* missing) override;
+
+  const std::string& topic() const override { return topic_; }
+  bool tracked() const override { return tracked_; }
+  std::uint64_t received() const;
+  std::size_t matched() const override { return matched_.load(std::memory_order_relaxed); }
+  void reset_matched() override { matched_.store(0, std::memory_order_relaxed); }
+  std::uint64_t deadline_missed() const { return deadline_missed_.load(std::memory_order_relaxed); }
+  std::uint64_t liveliness_lost() const { return liveliness_lost_.load(std::memory_order_relaxed); }
+  std::int32_t alive_writers() const { return alive_writers_.load(std::memory_order_relaxed); }
+
+ protected:
+  using TopicMarks = Marks::mapped_type;
+  static constexpr std::int64_t kAtOnce = std::numeric_limits<std::int64_t>::min();  // not held
+  static constexpr std::int64_t kDropped = kAtOnce + 1;                              // lost on a link
+
+  // Under the lock, a sample that arrived: when it is due (kAtOnce, a delayed link's time), or
+  // kDropped when its link lost it (counted, and its sequence noted: nobody waits for it).
+  std::int64_t admit(const SampleKey& key);
+  // Under the lock, a sample queued: its writer's newest sequence number.
+  void note(const SampleKey& key);
+  // Under the lock, the oldest sample dropped for a full inbox (`held`: a delayed link held it).
+  void overflowed(bool held);
+  // After a batch: wakes the waiters (or steps a data-triggered component here).
+  void announce(bool any, bool queued);
+  // The marks of this topic, or nullptr.
+  const TopicMarks* marks_of(const Marks* marks) const;
+  // Whether a sample due at `due_ns` waits past `now_ns` (a delayed link) or past the marks.
+  static bool later(std::int64_t due_ns, std::int64_t now_ns, const TopicMarks* marks, const SampleKey* key);
+  // The order of samples by (stamp, source, seq), ties in arrival order; nullopt if already so.
+  static std::optional<std::vector<std::size_t>> order(const std::vector<SampleKey>& keys);
+
+  const std::size_t capacity_;
+  BusCounters& counters_;
+  mutable std::mutex mutex_;
+  std::size_t held_ = 0;  // queued samples a delayed link holds (the rest go at once)
+  std::uint64_t received_ = 0;
+  const Clock* tick_clock_ = nullptr;
+
+ private:
+  const std::string topic_;
+  const bool tracked_;
+  Wakeup* wakeup_;
+  std::condition_variable arrived_;
+  LinkFilter* links_ = nullptr;
+  Drive* drive_ = nullptr;
+  std::string site_;
+  const Clock* links_clock_ = nullptr;
+  std::map<std::string, std::uint64_t, std::less<>> max_seq_;  // per writer (source_id)
+  std::atomic<std::size_t> matched_{0};
+  std::atomic<std::uint64_t> deadline_missed_{0};
+  std::atomic<std::uint64_t> liveliness_lost_{0};
+  std::atomic<std::int32_t> alive_writers_{0};
+};
+
+// Receives samples in the middleware's thread and hands them over; nothing else. The part that
+// depends on the samples' type: their queue.
+template <typename T>
+class Inbox final : public InboxCore {
+ public:
+  Inbox(std::string topic, std::size_t capacity, BusCounters& counters, Wakeup* wakeup)
+      : InboxCore(std::move(topic), capacity, counters, wakeup, HasHeader<T>::value) {}
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     T sample;
@@ -44,69 +125,28 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
       std::lock_guard<std::mutex> lock(mutex_);
       std::int64_t due_ns = kAtOnce;
       if constexpr (HasHeader<T>::value) {
-        if (links_ != nullptr) {
-          const auto& h = sample.header();
-          const auto verdict = links_->judge(topic_, h.source_id(), site_, h.stamp_ns(), links_clock_->epoch_ns());
-          if (verdict.drop) {
-            // Lost on the link, yet arrived as far as the lockstep is concerned: nobody waits for it.
-            auto& top = max_seq_[h.source_id()];
-            top = std::max<std::uint64_t>(top, h.seq());
-            counters_.link_dropped.fetch_add(1, std::memory_order_relaxed);
-            any = true;
-            continue;
-          }
-          if (verdict.due_ns != 0) {
-            due_ns = verdict.due_ns;
-            ++held_;
-            counters_.link_delayed.fetch_add(1, std::memory_order_relaxed);
-          }
+        due_ns = admit(key_of(sample));
+        if (due_ns == kDropped) {
+          any = true;
+          continue;
         }
       }
       if (queue_.size() >= capacity_) {
-        if (queue_.front().due_ns != kAtOnce) --held_;
+        overflowed(queue_.front().due_ns != kAtOnce);
         queue_.pop_front();
-        counters_.inbox_overflow.fetch_add(1, std::memory_order_relaxed);
       }
       if constexpr (std::is_same_v<T, RawSample>) {
         sample.source_timestamp_ns = info.source_timestamp.to_ns();
         sample.received = std::chrono::steady_clock::now();
         sample.received_tick_ns = tick_clock_ != nullptr ? tick_clock_->now_ns() : -1;
       }
-      if constexpr (HasHeader<T>::value) {
-        auto& top = max_seq_[sample.header().source_id()];
-        top = std::max<std::uint64_t>(top, sample.header().seq());
-      }
+      if constexpr (HasHeader<T>::value) note(key_of(sample));
       queue_.push_back({std::move(sample), due_ns, std::chrono::steady_clock::now()});
       ++received_;
       any = true;
       queued = true;
     }
-    if (any) {
-      arrived_.notify_all();
-      // A driving sample of a data-triggered component steps it here (Drive::arrived), not its thread.
-      const bool steps_here = queued && drive_ != nullptr && drive_->triggers();
-      if (wakeup_ != nullptr && !steps_here) wakeup_->notify();
-      if (steps_here) drive_->arrived();
-    }
-  }
-
-  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
-                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
-    counters_.deadline_missed.fetch_add(1, std::memory_order_relaxed);
-    deadline_missed_.fetch_add(1, std::memory_order_relaxed);
-    if (wakeup_ != nullptr) wakeup_->notify();
-  }
-
-  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
-                             const eprosima::fastdds::dds::LivelinessChangedStatus& status) override {
-    alive_writers_.store(status.alive_count, std::memory_order_relaxed);
-    if (status.not_alive_count_change > 0) liveliness_lost_.fetch_add(1, std::memory_order_relaxed);
-    if (wakeup_ != nullptr) wakeup_->notify();
-  }
-
-  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
-                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
-    matched_.store(static_cast<std::size_t>(status.current_count), std::memory_order_relaxed);
+    announce(any, queued);
   }
 
   // Everything received, or with `marks` only what the marks cover (samples of writers the marks
@@ -120,11 +160,7 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
     std::chrono::steady_clock::time_point last{};
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      const std::map<std::string, std::uint64_t, std::less<>>* topic_marks = nullptr;
-      if (marks != nullptr && HasHeader<T>::value) {
-        const auto it = marks->find(topic_);
-        if (it != marks->end()) topic_marks = &it->second;
-      }
+      const TopicMarks* topic_marks = HasHeader<T>::value ? marks_of(marks) : nullptr;
       if (topic_marks == nullptr && held_ == 0) {
         out.reserve(queue_.size());
         for (auto& entry : queue_) {
@@ -135,14 +171,14 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
       } else {
         std::deque<Entry> keep;
         for (auto& entry : queue_) {
-          bool later = entry.due_ns > now_ns;
+          bool wait = false;
           if constexpr (HasHeader<T>::value) {
-            if (!later && topic_marks != nullptr) {
-              const auto m = topic_marks->find(entry.sample.header().source_id());
-              later = m != topic_marks->end() && entry.sample.header().seq() > m->second;
-            }
+            const SampleKey key = key_of(entry.sample);
+            wait = later(entry.due_ns, now_ns, topic_marks, &key);
+          } else {
+            wait = later(entry.due_ns, now_ns, nullptr, nullptr);
           }
-          if (later) {
+          if (wait) {
             keep.push_back(std::move(entry));
           } else {
             last = std::max(last, entry.arrived);
@@ -155,86 +191,27 @@ class Inbox final : public eprosima::fastdds::dds::DataReaderListener, public In
       }
     }
     if constexpr (HasHeader<T>::value) {
-      std::stable_sort(out.begin(), out.end(), [](const T& a, const T& b) {
-        const auto& ha = a.header();
-        const auto& hb = b.header();
-        if (ha.stamp_ns() != hb.stamp_ns()) return ha.stamp_ns() < hb.stamp_ns();
-        if (ha.source_id() != hb.source_id()) return ha.source_id() < hb.source_id();
-        return ha.seq() < hb.seq();
-      });
+      std::vector<SampleKey> keys;
+      keys.reserve(out.size());
+      for (const T& s : out) keys.push_back(key_of(s));
+      if (const auto by = order(keys)) {
+        std::vector<T> sorted;
+        sorted.reserve(out.size());
+        for (const std::size_t i : *by) sorted.push_back(std::move(out[i]));
+        out.swap(sorted);
+      }
     }
     if (newest != nullptr) *newest = last;
     return out;
   }
 
-  bool wait_marks(const Marks& marks, std::chrono::steady_clock::time_point deadline, std::string* missing) override {
-    if constexpr (!HasHeader<T>::value) {
-      return true;
-    } else {
-      const auto topic_marks = marks.find(topic_);
-      if (topic_marks == marks.end()) return true;
-      std::unique_lock<std::mutex> lock(mutex_);
-      for (const auto& mark : topic_marks->second) {
-        const std::uint64_t seq = mark.second;  // named, not bound: the wait's lambda captures it
-        if (seq == 0) continue;
-        const std::string key(mark.first);
-        const bool ok = arrived_.wait_until(lock, deadline, [&] {
-          const auto it = max_seq_.find(key);
-          return it != max_seq_.end() && it->second >= seq;
-        });
-        if (!ok) {
-          const auto it = max_seq_.find(key);
-          if (missing != nullptr) {
-            *missing = topic_ + ": sample " + std::to_string(seq) + " of " + key + " never arrived (last " +
-                       std::to_string(it == max_seq_.end() ? 0 : it->second) + ")";
-          }
-          return false;
-        }
-      }
-      return true;
-    }
-  }
-
-  const std::string& topic() const override { return topic_; }
-  bool tracked() const override { return HasHeader<T>::value; }
-  // Raw samples note the lockstep clock's time at arrival (thread-safe clocks only).
-  void set_tick_clock(const Clock* clock) { tick_clock_ = clock; }
-  std::uint64_t received() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return received_;
-  }
-  std::size_t matched() const override { return matched_.load(std::memory_order_relaxed); }
-  void reset_matched() override { matched_.store(0, std::memory_order_relaxed); }
-  std::uint64_t deadline_missed() const { return deadline_missed_.load(std::memory_order_relaxed); }
-  std::uint64_t liveliness_lost() const { return liveliness_lost_.load(std::memory_order_relaxed); }
-  std::int32_t alive_writers() const { return alive_writers_.load(std::memory_order_relaxed); }
-
  private:
-  const std::string topic_;
-  const std::size_t capacity_;
-  BusCounters& counters_;
-  Wakeup* wakeup_;
-  mutable std::mutex mutex_;
-  std::condition_variable arrived_;
-  static constexpr std::int64_t kAtOnce = std::numeric_limits<std::int64_t>::min();
   struct Entry {
     T sample;
     std::int64_t due_ns;  // kAtOnce, or held by a delayed link until then
     std::chrono::steady_clock::time_point arrived;
   };
   std::deque<Entry> queue_;
-  std::size_t held_ = 0;  // entries a delayed link holds (the rest go at once)
-  const Clock* tick_clock_ = nullptr;
-  LinkFilter* links_ = nullptr;
-  Drive* drive_ = nullptr;
-  std::string site_;
-  const Clock* links_clock_ = nullptr;
-  std::map<std::string, std::uint64_t, std::less<>> max_seq_;  // per writer (source_id)
-  std::uint64_t received_ = 0;
-  std::atomic<std::size_t> matched_{0};
-  std::atomic<std::uint64_t> deadline_missed_{0};
-  std::atomic<std::uint64_t> liveliness_lost_{0};
-  std::atomic<std::int32_t> alive_writers_{0};
 };
 
 }  // namespace detail

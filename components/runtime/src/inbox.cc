@@ -1,0 +1,131 @@
+// The part of every reader's inbox that does not depend on its samples' type (reader.h).
+
+#include <algorithm>
+#include <numeric>
+
+#include "devre/runtime/reader.h"
+
+namespace devre::detail {
+
+InboxCore::InboxCore(std::string topic, std::size_t capacity, BusCounters& counters, Wakeup* wakeup, bool tracked)
+    : capacity_(capacity), counters_(counters), topic_(std::move(topic)), tracked_(tracked), wakeup_(wakeup) {}
+
+void InboxCore::set_links(LinkFilter* links, std::string site, const Clock* clock) {
+  links_ = links;
+  site_ = std::move(site);
+  links_clock_ = clock;
+}
+
+std::int64_t InboxCore::admit(const SampleKey& key) {
+  if (links_ == nullptr) return kAtOnce;
+  const auto verdict = links_->judge(topic_, key.source_id, site_, key.stamp_ns, links_clock_->epoch_ns());
+  if (verdict.drop) {
+    // Lost on the link, yet arrived as far as the lockstep is concerned: nobody waits for it.
+    note(key);
+    counters_.link_dropped.fetch_add(1, std::memory_order_relaxed);
+    return kDropped;
+  }
+  if (verdict.due_ns == 0) return kAtOnce;
+  ++held_;
+  counters_.link_delayed.fetch_add(1, std::memory_order_relaxed);
+  return verdict.due_ns;
+}
+
+void InboxCore::note(const SampleKey& key) {
+  auto it = max_seq_.find(key.source_id);
+  if (it == max_seq_.end()) it = max_seq_.emplace(std::string(key.source_id), 0).first;
+  it->second = std::max<std::uint64_t>(it->second, key.seq);
+}
+
+void InboxCore::overflowed(bool held) {
+  if (held) --held_;
+  counters_.inbox_overflow.fetch_add(1, std::memory_order_relaxed);
+}
+
+void InboxCore::announce(bool any, bool queued) {
+  if (!any) return;
+  arrived_.notify_all();
+  // A driving sample of a data-triggered component steps it here (Drive::arrived), not its thread.
+  const bool steps_here = queued && drive_ != nullptr && drive_->triggers();
+  if (wakeup_ != nullptr && !steps_here) wakeup_->notify();
+  if (steps_here) drive_->arrived();
+}
+
+const InboxCore::TopicMarks* InboxCore::marks_of(const Marks* marks) const {
+  if (marks == nullptr) return nullptr;
+  const auto it = marks->find(topic_);
+  return it != marks->end() ? &it->second : nullptr;
+}
+
+bool InboxCore::later(std::int64_t due_ns, std::int64_t now_ns, const TopicMarks* marks, const SampleKey* key) {
+  if (due_ns > now_ns) return true;
+  if (marks == nullptr || key == nullptr) return false;
+  const auto m = marks->find(key->source_id);
+  return m != marks->end() && key->seq > m->second;
+}
+
+std::optional<std::vector<std::size_t>> InboxCore::order(const std::vector<SampleKey>& keys) {
+  const auto before = [&](std::size_t a, std::size_t b) {
+    const SampleKey& ka = keys[a];
+    const SampleKey& kb = keys[b];
+    if (ka.stamp_ns != kb.stamp_ns) return ka.stamp_ns < kb.stamp_ns;
+    if (ka.source_id != kb.source_id) return ka.source_id < kb.source_id;
+    return ka.seq < kb.seq;
+  };
+  std::vector<std::size_t> by(keys.size());
+  std::iota(by.begin(), by.end(), std::size_t{0});
+  if (std::is_sorted(by.begin(), by.end(), before)) return std::nullopt;
+  std::stable_sort(by.begin(), by.end(), before);
+  return by;
+}
+
+void InboxCore::on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+                                             const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) {
+  counters_.deadline_missed.fetch_add(1, std::memory_order_relaxed);
+  deadline_missed_.fetch_add(1, std::memory_order_relaxed);
+  if (wakeup_ != nullptr) wakeup_->notify();
+}
+
+void InboxCore::on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                                      const eprosima::fastdds::dds::LivelinessChangedStatus& status) {
+  alive_writers_.store(status.alive_count, std::memory_order_relaxed);
+  if (status.not_alive_count_change > 0) liveliness_lost_.fetch_add(1, std::memory_order_relaxed);
+  if (wakeup_ != nullptr) wakeup_->notify();
+}
+
+void InboxCore::on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                                        const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) {
+  matched_.store(static_cast<std::size_t>(status.current_count), std::memory_order_relaxed);
+}
+
+std::uint64_t InboxCore::received() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return received_;
+}
+
+bool InboxCore::wait_marks(const Marks& marks, std::chrono::steady_clock::time_point deadline, std::string* missing) {
+  if (!tracked_) return true;
+  const auto topic_marks = marks.find(topic_);
+  if (topic_marks == marks.end()) return true;
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (const auto& mark : topic_marks->second) {
+    const std::uint64_t seq = mark.second;  // named, not bound: the wait's lambda captures it
+    if (seq == 0) continue;
+    const std::string key(mark.first);
+    const bool ok = arrived_.wait_until(lock, deadline, [&] {
+      const auto it = max_seq_.find(key);
+      return it != max_seq_.end() && it->second >= seq;
+    });
+    if (!ok) {
+      const auto it = max_seq_.find(key);
+      if (missing != nullptr) {
+        *missing = topic_ + ": sample " + std::to_string(seq) + " of " + key + " never arrived (last " +
+                   std::to_string(it == max_seq_.end() ? 0 : it->second) + ")";
+      }
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace devre::detail
