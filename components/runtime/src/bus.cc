@@ -225,21 +225,6 @@ std::string Participant::creation_failed(const std::string& what, std::uint64_t 
   return why.empty() ? what : what + " (identity " + security::identity_of(name_) + " refused: " + why + ")";
 }
 
-Reader<RawSample> Participant::raw_reader(const TopicInfo& declared, std::size_t capacity, Wakeup* wakeup,
-                                          bool best_effort) {
-  const TopicInfo info = scoped(declared);
-  auto* t = topic(info, eprosima::fastdds::dds::TypeSupport(new RawPubSubType(std::string(info.type_name))));
-  auto inbox = std::make_unique<detail::Inbox<RawSample>>(std::string(info.name), capacity, counters_, wakeup);
-  if (lockstep_) inbox->set_tick_clock(clock_);
-  if (links_) inbox->set_links(links_.get(), site_, clock_);
-  const std::uint64_t refused = security::refusals().count;
-  auto* r = subscriber_->create_datareader(t, reader_qos(info, best_effort), inbox.get(),
-                                           eprosima::fastdds::dds::StatusMask::all());
-  if (r == nullptr) throw BusError(creation_failed("cannot create raw reader for " + std::string(info.name), refused));
-  track_reader(inbox.get(), inbox.get(), r, info);
-  return Reader<RawSample>(*this, std::move(inbox));
-}
-
 namespace {
 
 // An endpoint outside its kind's ports is refused, whatever its QoS.

@@ -42,22 +42,11 @@ Writer<T> Participant::writer(const Topic<T, P>& declared, WriterIdentity identi
 
 template <typename T, typename P>
 Reader<T> Participant::reader(const Topic<T, P>& declared, std::size_t capacity, Wakeup* wakeup) {
-  const Topic<T, P> topic_decl{scoped(declared.info)};
-  auto* t = topic(topic_decl.info, eprosima::fastdds::dds::TypeSupport(new P()));
+  const TopicInfo info = scoped(declared.info);
   // In lockstep nothing may be dropped while a tick's samples wait to be taken.
   if (lockstep_) capacity = std::max<std::size_t>(capacity, 1 << 16);
-  auto inbox = std::make_unique<detail::Inbox<T>>(std::string(topic_decl.info.name), capacity, counters_, wakeup);
-  if (links_) inbox->set_links(links_.get(), site_, clock_);
-  if (drive_.drives(topic_decl.info.name)) inbox->set_drive(&drive_);
-  const std::uint64_t refused = security::refusals().count;
-  auto* r = subscriber_->create_datareader(t, reader_qos(topic_decl.info), inbox.get(),
-                                           eprosima::fastdds::dds::StatusMask::all());
-  if (r == nullptr) {
-    throw BusError(creation_failed("cannot create reader for " + std::string(topic_decl.info.name) + " with profile " +
-                                       std::string(topic_decl.info.profile),
-                                   refused));
-  }
-  track_reader(inbox.get(), inbox.get(), r, topic_decl.info);
+  auto inbox = std::make_unique<detail::Inbox<T>>(std::string(info.name), capacity, counters_, wakeup);
+  open_reader(info, eprosima::fastdds::dds::TypeSupport(new P()), *inbox, /*raw=*/false);
   return Reader<T>(*this, std::move(inbox));
 }
 

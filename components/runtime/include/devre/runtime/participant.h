@@ -93,6 +93,7 @@ class InboxBase {
   virtual bool wait_marks(const Marks& marks, std::chrono::steady_clock::time_point deadline,
                           std::string* missing) = 0;
 };
+class InboxCore;
 }  // namespace detail
 
 // Wakes a component's loop when a sample arrives on a reader that asks for it.
@@ -290,6 +291,10 @@ class Participant {
                                           eprosima::fastdds::dds::DataWriter* writer);
   void track_reader(detail::InboxBase* inbox, eprosima::fastdds::dds::DataReaderListener* listener,
                     eprosima::fastdds::dds::DataReader* reader, const TopicInfo& info);
+  // Creates the DDS reader of a (scoped) topic that `inbox` listens to, and tracks it: what every
+  // reader<T>() and raw_reader() does whatever the type. Throws BusError.
+  void open_reader(const TopicInfo& info, eprosima::fastdds::dds::TypeSupport type, detail::InboxCore& inbox,
+                   bool raw, bool best_effort = false);
   // Deletes the DDS entity of a writer or reader and forgets it.
   void forget_writer(const std::shared_ptr<WriterSeq>& writer);
   void forget_reader(detail::InboxBase* inbox);

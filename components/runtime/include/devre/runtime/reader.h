@@ -31,7 +31,7 @@ SampleKey key_of(const T& sample) {
   return {h.stamp_ns(), h.source_id(), h.seq()};
 }
 
-// Everything of an inbox but its samples' type, compiled once (src/inbox.cc): the state shared
+// Everything of an inbox but its samples' type, compiled once (src/reader.cc): the state shared
 // with the middleware's thread, the link faults, the lockstep's marks, the wake-ups.
 class InboxCore : public eprosima::fastdds::dds::DataReaderListener, public InboxBase {
  public:

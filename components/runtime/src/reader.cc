@@ -1,11 +1,41 @@
-// The part of every reader's inbox that does not depend on its samples' type (reader.h).
+// What every reader is whatever its samples' type (reader.h): the inbox's core and the creation
+// of its DDS reader.
 
 #include <algorithm>
 #include <numeric>
 
-#include "devre/runtime/reader.h"
+#include "devre/runtime/bus.h"
+#include "devre/runtime/security.h"
 
-namespace devre::detail {
+namespace devre {
+
+Reader<RawSample> Participant::raw_reader(const TopicInfo& declared, std::size_t capacity, Wakeup* wakeup,
+                                          bool best_effort) {
+  const TopicInfo info = scoped(declared);
+  auto inbox = std::make_unique<detail::Inbox<RawSample>>(std::string(info.name), capacity, counters_, wakeup);
+  if (lockstep_) inbox->set_tick_clock(clock_);
+  open_reader(info, eprosima::fastdds::dds::TypeSupport(new RawPubSubType(std::string(info.type_name))), *inbox,
+              /*raw=*/true, best_effort);
+  return Reader<RawSample>(*this, std::move(inbox));
+}
+
+void Participant::open_reader(const TopicInfo& info, eprosima::fastdds::dds::TypeSupport type, detail::InboxCore& inbox,
+                              bool raw, bool best_effort) {
+  auto* t = topic(info, type);
+  if (links_) inbox.set_links(links_.get(), site_, clock_);
+  if (!raw && drive_.drives(info.name)) inbox.set_drive(&drive_);
+  const std::uint64_t refused = security::refusals().count;
+  auto* r = subscriber_->create_datareader(t, reader_qos(info, best_effort), &inbox, eprosima::fastdds::dds::StatusMask::all());
+  if (r == nullptr) {
+    throw BusError(creation_failed(raw ? "cannot create raw reader for " + std::string(info.name)
+                                       : "cannot create reader for " + std::string(info.name) + " with profile " +
+                                             std::string(info.profile),
+                                   refused));
+  }
+  track_reader(&inbox, &inbox, r, info);
+}
+
+namespace detail {
 
 InboxCore::InboxCore(std::string topic, std::size_t capacity, BusCounters& counters, Wakeup* wakeup, bool tracked)
     : capacity_(capacity), counters_(counters), topic_(std::move(topic)), tracked_(tracked), wakeup_(wakeup) {}
@@ -128,4 +158,5 @@ bool InboxCore::wait_marks(const Marks& marks, std::chrono::steady_clock::time_p
   return true;
 }
 
-}  // namespace devre::detail
+}  // namespace detail
+}  // namespace devre
