@@ -10,6 +10,7 @@
 #     g1         no unity build, line tables only (-g1)
 #     current    the project's defaults (unity build, -g1)
 #     clang      the defaults, compiled by clang instead of GCC
+#     at:REV     the defaults, at revision REV (one change against its parent: at:HEAD~1 at:HEAD)
 # Environment: JOBS (default: the number of cores).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -25,7 +26,8 @@ flags() {
     g1) echo "-DCMAKE_UNITY_BUILD=OFF" ;;
     current) echo "" ;;
     clang) echo "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++" ;;
-    *) echo "bench_build: unknown variant '$1' (baseline, g1, current, clang)" >&2; exit 2 ;;
+    at:*) echo "" ;;
+    *) echo "bench_build: unknown variant '$1' (baseline, g1, current, clang, at:REV)" >&2; exit 2 ;;
   esac
 }
 
@@ -34,6 +36,7 @@ for v in "$@"; do
   f=$(flags "$v")
   rm -rf "$WORK/src"
   git clone -q "$ROOT" "$WORK/src"
+  case "$v" in at:*) git -C "$WORK/src" checkout -q "$(git -C "$ROOT" rev-parse "${v#at:}")" ;; esac
   # The console's page needs its npm packages: the ones of this checkout, not downloaded again.
   [ -d "$ROOT/bridge/web/console/node_modules" ] && ln -s "$ROOT/bridge/web/console/node_modules" "$WORK/src/bridge/web/console/node_modules"
   /usr/bin/time -f "%e" -o "$WORK/t_cfg" sh -c "cmake -S '$WORK/src' -B '$WORK/src/build' -DDEVRE_BUILD_TESTS=OFF $f >/dev/null"
