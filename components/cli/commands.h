@@ -103,9 +103,9 @@ class ToolSession {
   }
 
  private:
+  Wakeup wakeup_;  // first: it outlives the participant whose readers notify it
   std::unique_ptr<Participant> participant_;
   std::string name_;
-  Wakeup wakeup_;
 };
 
 // Publishes one sample (stamped `stamp_ns`, else now) once the writer has matched a reader within

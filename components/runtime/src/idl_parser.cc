@@ -131,15 +131,14 @@ class Parser {
     const int line = pos_ < tokens_.size() ? tokens_[pos_].line : (tokens_.empty() ? 1 : tokens_.back().line);
     throw IdlError(std::string(file_) + ":" + std::to_string(line) + ": " + what);
   }
-  void expect(const char* t) {
-    if (peek() != t) fail(std::string("expected '") + t + "', got '" + peek() + "'");
-    ++pos_;
-  }
   // Takes the next token if it is `t`.
   bool accept(const char* t) {
     if (peek() != t) return false;
     ++pos_;
     return true;
+  }
+  void expect(const char* t) {
+    if (!accept(t)) fail(std::string("expected '") + t + "', got '" + peek() + "'");
   }
   std::string identifier() {
     const std::string& t = peek();
