@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -370,8 +369,8 @@ Action add_diff(CLI::App& app) {
     mcap::DiffResult result;
     try {
       result = mcap::diff_recordings(o->a, o->b, d);
-    } catch (const std::regex_error& e) {
-      std::cerr << "devre diff: --topics '" << o->topics << "' is not a regular expression: " << e.what() << '\n';
+    } catch (const PatternError& e) {
+      std::cerr << "devre diff: " << e.what() << '\n';
       return 2;
     } catch (const std::exception& e) {
       return file_error("diff", e);

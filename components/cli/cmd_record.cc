@@ -16,7 +16,6 @@
 
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <mutex>
-#include <regex>
 #include <set>
 
 #include "commands.h"
@@ -103,9 +102,11 @@ Action add_record(CLI::App& app) {
   return [o] {
     realtime_priority(o->priority, "record");
     std::vector<const TopicInfo*> chosen;
+    std::optional<recorder::TopicChoice> choice;
     try {
+      choice.emplace(o->topics, o->exclude);
       chosen = recorder::select_topics(o->topics, o->exclude);
-    } catch (const std::invalid_argument& e) {
+    } catch (const PatternError& e) {
       std::cerr << "devre record: " << e.what() << '\n';
       return 2;
     }
@@ -118,7 +119,6 @@ Action add_record(CLI::App& app) {
     ro.compression = *mcap::parse_compression(o->compression);
     ro.chunk_bytes = o->chunk_kb << 10;
     DiscoveredTopics discovered;
-    const std::regex include(o->topics), exclude(o->exclude.empty() ? "$^" : o->exclude);
     const auto tool = o->bus.tool_session("devre-record", security::kObserver, &discovered);
     if (!tool) return 2;
     Participant& p = tool->participant();
@@ -151,7 +151,7 @@ Action add_record(CLI::App& app) {
       if (StopSignal::wait_for(std::chrono::milliseconds(0)) != 0) break;
       wakeup.wait_until(std::min(end, clock::now() + std::chrono::milliseconds(50)));
       for (const auto& [topic, type] : discovered.take()) {
-        if (!std::regex_match(topic, include) || std::regex_match(topic, exclude)) continue;
+        if (!(*choice)(topic)) continue;
         const auto named = topics::resolve(topic);
         if (named && named->info.type_name == type) {
           rec.add(topics::find_named(topic), &wakeup);  // a fleet's vehicle's: as the declared ones

@@ -1,6 +1,6 @@
-# Configuration files (YAML with file:line:key errors): no DDS, so that every core library can
-# read its section without linking Fast DDS.
-add_library(devre_config STATIC src/config.cc src/install.cc src/latency.cc)
+# Configuration files (YAML with file:line:key errors) and regular expressions (pattern.h): no
+# DDS, so that every core library can read its section without linking Fast DDS.
+add_library(devre_config STATIC src/config.cc src/install.cc src/latency.cc src/pattern.cc)
 target_include_directories(devre_config PUBLIC include)
 target_link_libraries(devre_config PUBLIC yaml-cpp PRIVATE devre_warnings)
 

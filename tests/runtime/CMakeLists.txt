@@ -1,7 +1,7 @@
 add_library(devre_test_support STATIC ${CMAKE_SOURCE_DIR}/tests/support/process.cc)
 target_include_directories(devre_test_support PUBLIC ${CMAKE_SOURCE_DIR}/tests/support)
 
-devre_add_test(config_test SOURCES config_test.cc LIBS devre_runtime)
+devre_add_test(config_test SOURCES config_test.cc pattern_test.cc LIBS devre_runtime)
 devre_add_test(latency_test SOURCES latency_test.cc LIBS devre_config)
 devre_add_test(scenario_test SOURCES scenario_test.cc LIBS devre_components devre_test_support)
 devre_add_test(contract_test DOMAIN 13 SOURCES contract_test.cc LIBS devre_runtime devre_test_support)

@@ -122,11 +122,10 @@ void ConsoleComponent::configure(const ComponentConfig& config) {
       static_cast<std::size_t>(s.integer_or("max_frame_kb", 1024, Range::between(1, 64 * 1024))) << 10;
   const char* env = std::getenv("DEVRE_CONSOLE_TOKEN");
   token_ = s.string_or("token", env != nullptr ? env : "");
-  publish_text_ = s.string_or("publish", default_publish());
   try {
-    publish_ = std::regex(publish_text_, std::regex::ECMAScript);
-  } catch (const std::regex_error& e) {
-    s.fail("publish", "'" + publish_text_ + "' is not a regular expression: " + e.what());
+    publish_.emplace(s.string_or("publish", default_publish()));
+  } catch (const PatternError& e) {
+    s.fail("publish", e.what());
   }
   // A fleet's: every vehicle's topics too (topics::of_fleet); `publish` and `topics` match the
   // declared names (hmi/teleop is every vehicle's).
@@ -134,21 +133,21 @@ void ConsoleComponent::configure(const ComponentConfig& config) {
   if (const Ports* ports = this->ports()) {
     for (const auto& t : topics::all()) {
       const std::string name(t.name);
-      if (std::regex_match(name, publish_) && !ports->allows_write(name)) {
-        s.fail("publish", "'" + publish_text_ + "' lets clients publish " + name +
+      if (publish_->matches(name) && !ports->allows_write(name)) {
+        s.fail("publish", "'" + publish_->expression() + "' lets clients publish " + name +
                               ", which is not one of the operator's topics (" + default_publish() + ")");
       }
     }
   }
   const std::string topics = s.string_or("topics", ".*");
   try {
-    const std::regex re(topics, std::regex::ECMAScript);
+    const Pattern re(topics);
     topics_.clear();
     for (const TopicInfo* t : topics::of_fleet(fleet_)) {
-      if (std::regex_match(std::string(topics::declared_name(t->name)), re)) topics_.push_back(t);
+      if (re.matches(topics::declared_name(t->name))) topics_.push_back(t);
     }
-  } catch (const std::regex_error& e) {
-    s.fail("topics", "'" + topics + "' is not a regular expression: " + e.what());
+  } catch (const PatternError& e) {
+    s.fail("topics", e.what());
   }
   if (topics_.empty()) s.fail("topics", "matches no topic");
   if (!web::is_loopback(server_options_.address) && token_.empty()) token_ = random_token();
@@ -223,7 +222,7 @@ void ConsoleComponent::activate(Context& ctx) {
   // would miss it while discovery runs.
   writers_.clear();
   for (const TopicInfo* t : topics::of_fleet(fleet_)) {
-    if (!std::regex_match(std::string(topics::declared_name(t->name)), publish_) || ctx.bus().typed(t->type_name)) continue;
+    if (!publish_->matches(topics::declared_name(t->name)) || ctx.bus().typed(t->type_name)) continue;
     Out out;
     out.dds = ctx.bus().raw_writer(*t);
     out.seq = ctx.bus().track_writer(*t, name_, true, out.dds);
@@ -338,7 +337,7 @@ void ConsoleComponent::handle_text(Context& ctx, web::ConnectionId id, Client& c
     for (const auto& c : a->channels) {
       const TopicInfo* topic = topics::find_named(c.topic);
       if (topic == nullptr || writers_.find(c.topic) == writers_.end()) {
-        refuse(ctx, id, "advertise", "advertise: '" + c.topic + "' is not a topic clients may publish (" + publish_text_ + ")");
+        refuse(ctx, id, "advertise", "advertise: '" + c.topic + "' is not a topic clients may publish (" + publish_->expression() + ")");
         continue;
       }
       if (c.encoding != "cdr") {
@@ -407,7 +406,7 @@ void ConsoleComponent::handle(Context& ctx, Event& e) {
       std::vector<std::string> caps = {"time"};
       if (c.may_publish) caps.insert(caps.begin(), "clientPublish");
       server_->send_text(e.id, web::server_info_json("devre " + name_, caps, std::to_string(e.id),
-                                                     {{"publish_topics", publish_text_}}));
+                                                     {{"publish_topics", publish_->expression()}}));
       if (!c.may_publish && !token_.empty()) {
         server_->send_text(e.id, web::status_json(web::StatusLevel::kWarning,
                                                   "watching only: publishing needs the console's token (?token=...)"));

@@ -30,12 +30,12 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <regex>
 #include <string>
 #include <vector>
 
 #include "devre/runtime/node.h"
 #include "devre/runtime/introspect.h"
+#include "devre/runtime/pattern.h"
 #include "devre/runtime/raw.h"
 #include "web/protocol.h"
 #include "web/server.h"
@@ -108,8 +108,7 @@ class ConsoleComponent final : public Component, private web::ServerHandler {
   std::string name_;
   web::ServerOptions server_options_;
   std::string token_;
-  std::regex publish_;
-  std::string publish_text_;
+  std::optional<Pattern> publish_;  // set by configure()
   std::vector<const TopicInfo*> topics_;
   std::vector<std::string> fleet_;  // the scenario's vehicles (none: one vehicle)
   // Answers of /api/ (made in configure(), read on the I/O thread).

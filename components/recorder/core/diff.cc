@@ -6,10 +6,10 @@
 #include <iomanip>
 #include <map>
 #include <optional>
-#include <regex>
 #include <sstream>
 #include <utility>
 
+#include "devre/runtime/pattern.h"
 #include "recorder/decoded.h"
 
 namespace devre::mcap {
@@ -40,12 +40,12 @@ void leaves(const nlohmann::ordered_json& v, const std::string& prefix,
   }
 }
 
-Topics load(const std::string& path, const std::regex& include) {
+Topics load(const std::string& path, const Pattern& include) {
   Topics out;
   Decoders d(path);
   Reader::scan(path, callbacks(d, [&](const Message& m) {
                  const std::string& topic = d.channel_of(m.channel_id).topic;
-                 if (!std::regex_match(topic, include)) return;
+                 if (!include.matches(topic)) return;
                  Sample s;
                  const std::int64_t first = static_cast<std::int64_t>(d.first_ns());
                  s.rel_ns = static_cast<std::int64_t>(m.log_time_ns) - first;
@@ -138,7 +138,7 @@ std::size_t DiffResult::differing_topics() const {
 }
 
 DiffResult diff_recordings(const std::string& path_a, const std::string& path_b, const DiffOptions& o) {
-  const std::regex include(o.topics, std::regex::ECMAScript);
+  const Pattern include(o.topics, "--topics");  // throws PatternError
   std::set<std::string> ignore = o.ignore;
   if (!o.compare_source) ignore.insert("header.source");
   Topics a = load(path_a, include), b = load(path_b, include);

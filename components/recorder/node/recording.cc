@@ -6,21 +6,15 @@
 
 namespace devre::recorder {
 
+TopicChoice::TopicChoice(const std::string& include, const std::string& exclude)
+    : include_(include.empty() ? ".*" : include, "--topics"), exclude_(exclude.empty() ? "$^" : exclude, "--exclude") {}
+
 std::vector<const TopicInfo*> select_topics(const std::string& include, const std::string& exclude,
                                             const std::vector<std::string>& vehicles) {
-  auto compile = [](const std::string& text, const char* what) {
-    try {
-      return std::regex(text, std::regex::ECMAScript);
-    } catch (const std::regex_error& e) {
-      throw std::invalid_argument(std::string(what) + " '" + text + "' is not a regular expression: " + e.what());
-    }
-  };
-  const std::regex in = compile(include.empty() ? ".*" : include, "--topics");
-  const std::regex out = compile(exclude.empty() ? "$^" : exclude, "--exclude");
+  const TopicChoice chosen_by(include, exclude);
   std::vector<const TopicInfo*> chosen;
   for (const TopicInfo* t : topics::of_fleet(vehicles)) {
-    const std::string name(t->name);
-    if (std::regex_match(name, in) && !std::regex_match(name, out)) chosen.push_back(t);
+    if (chosen_by(t->name)) chosen.push_back(t);
   }
   return chosen;
 }

@@ -19,11 +19,11 @@
 #include <cstdint>
 #include <map>
 #include <memory>
-#include <regex>
 #include <string>
 #include <vector>
 
 #include "devre/runtime/bus.h"
+#include "devre/runtime/pattern.h"
 #include "recorder/mcap.h"
 
 namespace devre::recorder {
@@ -37,9 +37,19 @@ struct RecordOptions {
   double flush_s = 1.0;
 };
 
-// The registry's topics whose names match `include` and not `exclude`. Throws
-// std::invalid_argument naming a bad expression.
-// Of every topic of a run with these vehicles (topics::of_fleet; none: the topics as declared).
+// The topic names `include` matches (all when empty) and `exclude` does not (none when empty), as
+// --topics and --exclude choose them. Throws PatternError naming the option of a bad expression.
+class TopicChoice {
+ public:
+  TopicChoice(const std::string& include, const std::string& exclude);
+  bool operator()(std::string_view name) const { return include_.matches(name) && !exclude_.matches(name); }
+
+ private:
+  Pattern include_, exclude_;
+};
+
+// The registry's topics that TopicChoice(include, exclude) chooses, of every topic of a run with
+// these vehicles (topics::of_fleet; none: the topics as declared). Throws PatternError.
 std::vector<const TopicInfo*> select_topics(const std::string& include, const std::string& exclude,
                                             const std::vector<std::string>& vehicles = {});
 

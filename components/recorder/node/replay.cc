@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <limits>
-#include <regex>
 
+#include "devre/runtime/pattern.h"
 #include "recorder/decoded.h"
 #include "recorder/mcap.h"
 
@@ -20,12 +20,7 @@ void mark_replayed(std::vector<std::uint8_t>& bytes, std::int64_t stamp_ns, std:
 }
 
 ReplayData ReplayData::load(const std::string& path, const ReplayOptions& options) {
-  std::regex include;
-  try {
-    include = std::regex(options.topics.empty() ? ".*" : options.topics, std::regex::ECMAScript);
-  } catch (const std::regex_error& e) {
-    throw std::invalid_argument("--topics '" + options.topics + "' is not a regular expression: " + e.what());
-  }
+  const Pattern include(options.topics.empty() ? ".*" : options.topics, "--topics");  // throws PatternError
   for (const auto& [from, to] : options.remap) {
     const TopicInfo* target = topics::find_named(to);
     if (target == nullptr) throw std::invalid_argument("--remap " + from + ":" + to + ": no topic " + to);
@@ -43,7 +38,7 @@ ReplayData ReplayData::load(const std::string& path, const ReplayOptions& option
   cb.on_channel = [&](const mcap::Channel& c) {
     decoders.channel(c);
     channel_topic[c.id] = c.topic;
-    if (!std::regex_match(c.topic, include)) return;
+    if (!include.matches(c.topic)) return;
     const auto remapped = options.remap.find(c.topic);
     const std::string name = remapped == options.remap.end() ? c.topic : remapped->second;
     const TopicInfo* info = topics::find_named(name);

@@ -40,7 +40,7 @@ struct DiffResult {
   std::size_t differing_topics() const;
 };
 
-// Throws std::regex_error for a bad `topics` expression and std::runtime_error (one line, naming
+// Throws PatternError for a bad `topics` expression and std::runtime_error (one line, naming
 // the file) for a file that cannot be read or decoded.
 DiffResult diff_recordings(const std::string& a, const std::string& b, const DiffOptions& options);
 

@@ -17,10 +17,11 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+
+#include "devre/runtime/pattern.h"
 
 namespace devre::security {
 namespace {
@@ -81,10 +82,9 @@ bool is_refusal(const Log::Entry& e) {
 
 // Fast DDS's text without its source position: "... (./src/cpp/security/x.cpp:12)" -> "...".
 std::string clean(std::string line) {
-  static const std::regex position(R"(\s*\(\./src/[^()]*:[0-9]+\))");
-  static const std::regex spaces(R"(\s+)");
-  line = std::regex_replace(line, position, "");
-  line = std::regex_replace(line, spaces, " ");
+  static const Pattern position(R"(\s*\(\./src/[^()]*:[0-9]+\))");
+  static const Pattern spaces(R"(\s+)");
+  line = spaces.replace_all(position.replace_all(line, ""), " ");
   while (!line.empty() && line.back() == ' ') line.pop_back();
   return line;
 }

@@ -4,7 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
-#include <regex>
+#include "devre/runtime/pattern.h"
 
 namespace devre {
 namespace {
@@ -32,26 +32,25 @@ ShmCleanReport clean_stale_shm(const std::filesystem::path& dir) {
   if (!std::filesystem::is_directory(dir, ec)) return report;
   // Segments: fastrtps_<16 hex>, lock fastrtps_<16 hex>_el.
   // Ports: fastrtps_port<N>, mutex sem.fastrtps_port<N>_mutex, lock fastrtps_port<N>_el or _sl.
-  static const std::regex kSegmentLock("^fastrtps_([0-9a-f]{16})_el$");
-  static const std::regex kPortLock("^fastrtps_port([0-9]{1,5})_(el|sl)$");
+  static const Pattern kSegmentLock("^fastrtps_([0-9a-f]{16})_el$");
+  static const Pattern kPortLock("^fastrtps_port([0-9]{1,5})_(el|sl)$");
   std::vector<std::filesystem::path> entries;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) entries.push_back(e.path());
   for (const auto& path : entries) {
     const std::string name = path.filename().string();
-    std::smatch m;
-    if (std::regex_match(name, m, kSegmentLock)) {
+    if (const auto m = kSegmentLock.match(name)) {
       if (is_locked(path)) {
         ++report.in_use;
         continue;
       }
-      remove_file(dir / ("fastrtps_" + m[1].str()), report);
+      remove_file(dir / ("fastrtps_" + (*m)[1]), report);
       remove_file(path, report);
-    } else if (std::regex_match(name, m, kPortLock)) {
+    } else if (const auto p = kPortLock.match(name)) {
       if (is_locked(path)) {
         ++report.in_use;
         continue;
       }
-      const std::string port = "fastrtps_port" + m[1].str();
+      const std::string port = "fastrtps_port" + (*p)[1];
       remove_file(dir / port, report);
       remove_file(dir / ("sem." + port + "_mutex"), report);
       remove_file(path, report);

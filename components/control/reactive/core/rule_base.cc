@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <regex>
 #include <stdexcept>
 
 #include "devre/runtime/config.h"
+#include "devre/runtime/pattern.h"
 
 namespace devre::reactive_core {
 namespace {
@@ -38,10 +38,9 @@ std::string key_of(const std::string& line) {
 
 // The first line (1-based) holding one of the <tokens> of a fuzzylite message, or 1.
 int line_of_tokens(const std::vector<std::string>& lines, const std::string& message) {
-  static const std::regex token("<([^<>]+)>");
+  static const Pattern token("<([^<>]+)>");
   std::vector<std::string> wanted;
-  for (auto it = std::sregex_iterator(message.begin(), message.end(), token); it != std::sregex_iterator(); ++it) {
-    const std::string t = (*it)[1];
+  for (const std::string& t : token.find_all(message, 1)) {
     wanted.push_back(t);
     const auto colon = t.find(':');
     if (colon != std::string::npos) wanted.push_back(t.substr(0, colon));
@@ -55,9 +54,9 @@ int line_of_tokens(const std::vector<std::string>& lines, const std::string& mes
 }
 
 int line_of_variable(const std::vector<std::string>& lines, const char* kind, const std::string& name) {
-  const std::regex re(std::string("^\\s*") + kind + ":\\s*" + name + "\\s*$");
+  const Pattern re(std::string("^\\s*") + kind + ":\\s*" + name + "\\s*$");
   for (std::size_t i = 0; i < lines.size(); ++i) {
-    if (std::regex_match(lines[i], re)) return static_cast<int>(i) + 1;
+    if (re.matches(lines[i])) return static_cast<int>(i) + 1;
   }
   return 1;
 }
