@@ -1,5 +1,6 @@
 #include "console_component.h"
 
+#include "devre/builtin.h"
 #include "devre/runtime/log.h"
 #include <yaml-cpp/yaml.h>
 
@@ -494,5 +495,8 @@ void ConsoleComponent::shutdown() {
   writers_.clear();
   wakeup_ = nullptr;
 }
+
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::console() { return std::make_unique<ConsoleComponent>(); }
 
 }  // namespace devre

@@ -1,5 +1,6 @@
 #include "thrusters_component.h"
 
+#include "devre/builtin.h"
 #include "devre/runtime/log.h"
 
 #include <algorithm>
@@ -184,5 +185,8 @@ void ThrustersComponent::shutdown() {
   }
   driver_.reset();
 }
+
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::thrusters() { return std::make_unique<ThrustersComponent>(); }
 
 }  // namespace devre

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "devre/builtin.h"
 #include "devre/runtime/scenario.h"
 
 namespace devre {
@@ -118,5 +119,8 @@ void AcousticComponent::step(Context& ctx) {
     }
   }
 }
+
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::acoustic() { return std::make_unique<AcousticComponent>(); }
 
 }  // namespace devre

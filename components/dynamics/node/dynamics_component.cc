@@ -1,5 +1,6 @@
 #include "dynamics_component.h"
 
+#include "devre/builtin.h"
 #include "devre/runtime/log.h"
 
 #include <algorithm>
@@ -294,5 +295,8 @@ void DynamicsComponent::publish_clock(Context& ctx, std::int64_t stamp) {
 void DynamicsComponent::shutdown() {
   if (contacts_ > 0) spdlog::info("dynamics: {} contacts with the terrain", contacts_);
 }
+
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::dynamics() { return std::make_unique<DynamicsComponent>(); }
 
 }  // namespace devre

@@ -1,5 +1,6 @@
 #include "depth_log_component.h"
 
+#include "devre/builtin.h"
 #include "devre/runtime/log.h"
 
 #include <cmath>
@@ -89,5 +90,8 @@ void DepthLogComponent::shutdown() {
     spdlog::error("depth_log: cannot write {}: {}", output_dir_.string(), e.what());
   }
 }
+
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::depth_log() { return std::make_unique<DepthLogComponent>(); }
 
 }  // namespace devre

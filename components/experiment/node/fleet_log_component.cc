@@ -1,6 +1,7 @@
 #include "fleet_log_component.h"
 
 #include <opencv2/imgproc.hpp>
+#include "devre/builtin.h"
 #include "devre/runtime/log.h"
 
 #include <fstream>
@@ -139,5 +140,8 @@ void FleetLogComponent::shutdown() {
   spdlog::info("fleet_log: {} vehicles, {} acoustic fixes, contacts: {}; wrote {}", vehicles_.size(), fixes_.size(),
                contacts, (output_dir_ / png_).string());
 }
+
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::fleet_log() { return std::make_unique<FleetLogComponent>(); }
 
 }  // namespace devre

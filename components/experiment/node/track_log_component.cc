@@ -1,6 +1,7 @@
 #include "track_log_component.h"
 
 #include <opencv2/imgproc.hpp>
+#include "devre/builtin.h"
 #include "devre/runtime/log.h"
 
 #include <algorithm>
@@ -374,5 +375,8 @@ void TrackLogComponent::shutdown() {
     spdlog::error("track_log: cannot write {}: {}", output_dir_.string(), e.what());
   }
 }
+
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::track_log() { return std::make_unique<TrackLogComponent>(); }
 
 }  // namespace devre

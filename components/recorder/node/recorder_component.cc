@@ -1,5 +1,6 @@
 #include "recorder_component.h"
 
+#include "devre/builtin.h"
 #include "devre/runtime/log.h"
 
 #include "devre/runtime/scenario.h"
@@ -88,5 +89,8 @@ void RecorderComponent::deactivate(Context& ctx) { stop(ctx); }
 void RecorderComponent::shutdown() {
   recording_.reset();
 }
+
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::recorder() { return std::make_unique<RecorderComponent>(); }
 
 }  // namespace devre

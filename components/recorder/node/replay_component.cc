@@ -1,5 +1,6 @@
 #include "replay_component.h"
 
+#include "devre/builtin.h"
 #include "devre/runtime/log.h"
 
 #include "recorder/mcap.h"
@@ -62,5 +63,8 @@ void ReplayComponent::step(Context& ctx) {
 }
 
 void ReplayComponent::shutdown() { replayer_.reset(); }
+
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::replay() { return std::make_unique<ReplayComponent>(); }
 
 }  // namespace devre

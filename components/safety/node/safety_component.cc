@@ -1,5 +1,6 @@
 #include "safety_component.h"
 
+#include "devre/builtin.h"
 #include "devre/runtime/log.h"
 
 #include <algorithm>
@@ -170,5 +171,8 @@ void SafetyComponent::publish(Context& ctx) {
   st.resets(supervisor_->resets());
   status_out_.write(st);
 }
+
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::safety() { return std::make_unique<SafetyComponent>(); }
 
 }  // namespace devre

@@ -1,5 +1,6 @@
 #include "state_sensor_component.h"
 
+#include "devre/builtin.h"
 #include "devre/runtime/log.h"
 
 #include "devre/runtime/scenario.h"
@@ -298,5 +299,12 @@ void StateSensorComponent::shutdown() {
   if (driver_) driver_->stop();
   driver_.reset();
 }
+
+// The kinds' factories (devre/builtin.h).
+std::unique_ptr<Component> builtin::compass() { return std::make_unique<StateSensorComponent>(StateSensorComponent::Kind::kCompass); }
+std::unique_ptr<Component> builtin::speed() { return std::make_unique<StateSensorComponent>(StateSensorComponent::Kind::kSpeed); }
+std::unique_ptr<Component> builtin::depth() { return std::make_unique<StateSensorComponent>(StateSensorComponent::Kind::kDepth); }
+std::unique_ptr<Component> builtin::bottle() { return std::make_unique<StateSensorComponent>(StateSensorComponent::Kind::kBottle); }
+std::unique_ptr<Component> builtin::leak() { return std::make_unique<StateSensorComponent>(StateSensorComponent::Kind::kLeak); }
 
 }  // namespace devre

@@ -1,5 +1,7 @@
 #include "clock_component.h"
 
+#include "devre/builtin.h"
+
 namespace devre {
 
 void ClockComponent::configure(const ComponentConfig& config) {
@@ -18,5 +20,8 @@ void ClockComponent::step(Context& ctx) {
   c.lockstep(ctx.clock().lockstep());
   writer_.write_stamped(c, now);
 }
+
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::clock() { return std::make_unique<ClockComponent>(); }
 
 }  // namespace devre

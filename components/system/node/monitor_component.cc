@@ -1,5 +1,7 @@
 #include "monitor_component.h"
 
+#include "devre/builtin.h"
+
 #include <chrono>
 
 #include "devre/runtime/log.h"
@@ -115,5 +117,8 @@ std::vector<std::string> MonitorComponent::problems() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return problems_;
 }
+
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::monitor() { return std::make_unique<MonitorComponent>(); }
 
 }  // namespace devre

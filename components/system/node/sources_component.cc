@@ -1,5 +1,7 @@
 #include "sources_component.h"
 
+#include "devre/builtin.h"
+
 #include "devre/runtime/log.h"
 
 #include <algorithm>
@@ -87,5 +89,7 @@ void SourcesComponent::step(Context& ctx) {
   }
 }
 
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::sources() { return std::make_unique<SourcesComponent>(); }
 
 }  // namespace devre

@@ -1,5 +1,7 @@
 #include "mapper_component.h"
 
+#include "devre/builtin.h"
+
 #include "devre/runtime/log.h"
 
 #include <fstream>
@@ -230,5 +232,8 @@ void MapperComponent::shutdown() {
     spdlog::error("mapper: cannot write {}: {}", output_dir_.string(), e.what());
   }
 }
+
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::mapper() { return std::make_unique<MapperComponent>(); }
 
 }  // namespace devre

@@ -1,5 +1,7 @@
 #include "sonar_component.h"
 
+#include "devre/builtin.h"
+
 #include "devre/runtime/log.h"
 
 #include <cmath>
@@ -257,5 +259,8 @@ void SonarComponent::shutdown() {
   }
   if (glitches > 0) spdlog::info("sonar: {} echoes, {} with a multipath glitch", readings, glitches);
 }
+
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::sonar() { return std::make_unique<SonarComponent>(); }
 
 }  // namespace devre

@@ -1,5 +1,6 @@
 #include "deliberative_component.h"
 
+#include "devre/builtin.h"
 #include "devre/runtime/log.h"
 
 #include <cmath>
@@ -101,5 +102,7 @@ void DeliberativeComponent::step(Context& ctx) {
   }
 }
 
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::deliberative() { return std::make_unique<DeliberativeComponent>(); }
 
 }  // namespace devre

@@ -1,5 +1,6 @@
 #include "execution_component.h"
 
+#include "devre/builtin.h"
 #include "devre/runtime/log.h"
 
 #include <algorithm>
@@ -164,5 +165,7 @@ void ExecutionComponent::step(Context& ctx) {
   status_out_.write(st);
 }
 
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::execution() { return std::make_unique<ExecutionComponent>(); }
 
 }  // namespace devre

@@ -1,5 +1,6 @@
 #include "lowlevel_component.h"
 
+#include "devre/builtin.h"
 #include "devre/runtime/log.h"
 
 #include "devre/runtime/scenario.h"
@@ -95,5 +96,7 @@ void LowLevelComponent::deactivate(Context& ctx) {
   if (core_) command(core_->stop());  // stop before leaving
 }
 
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::lowlevel() { return std::make_unique<LowLevelComponent>(); }
 
 }  // namespace devre

@@ -1,5 +1,6 @@
 #include "navigation_component.h"
 
+#include "devre/builtin.h"
 #include "devre/runtime/log.h"
 
 #include <algorithm>
@@ -217,5 +218,7 @@ void NavigationComponent::step(Context& ctx) {
   state_out_.write_stamped(out, now);
 }
 
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::navigation() { return std::make_unique<NavigationComponent>(); }
 
 }  // namespace devre

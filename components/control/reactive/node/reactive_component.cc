@@ -1,5 +1,6 @@
 #include "reactive_component.h"
 
+#include "devre/builtin.h"
 #include "devre/runtime/log.h"
 
 #include <algorithm>
@@ -296,5 +297,8 @@ void ReactiveComponent::shutdown() {
     spdlog::info("reactive: held back {} sonar echoes as multipath glitches, {} passed", tally.held_back, tally.passed);
   }
 }
+
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::reactive() { return std::make_unique<ReactiveComponent>(); }
 
 }  // namespace devre

@@ -1,5 +1,6 @@
 #include "setpoints_component.h"
 
+#include "devre/builtin.h"
 #include "devre/runtime/scenario.h"
 #include "dynamics/vehicle_params.h"
 
@@ -36,5 +37,8 @@ void SetpointsComponent::step(Context& ctx) {
   sp.surge_mps(at.surge_mps.value_or(0.0));
   out_.write(sp);
 }
+
+// The kind's factory (devre/builtin.h).
+std::unique_ptr<Component> builtin::setpoints() { return std::make_unique<SetpointsComponent>(); }
 
 }  // namespace devre
