@@ -3,6 +3,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "devre/runtime/dds.h"
 #include "devre/runtime/security.h"
 #include "devre/runtime/host.h"
 #include "devre/runtime/introspect.h"

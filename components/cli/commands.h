@@ -81,12 +81,12 @@ class ToolSession {
   Participant& participant() { return *participant_; }
   Wakeup& wakeup() { return wakeup_; }
   int domain_id() const { return participant_->domain_id(); }
-  template <typename T, typename P>
-  Reader<T> reader(const Topic<T, P>& topic, std::size_t capacity) {
+  template <typename T>
+  Reader<T> reader(const Topic<T>& topic, std::size_t capacity) {
     return participant_->reader(topic, capacity, &wakeup_);
   }
-  template <typename T, typename P>
-  Writer<T> writer(const Topic<T, P>& topic) {
+  template <typename T>
+  Writer<T> writer(const Topic<T>& topic) {
     return participant_->writer(topic, {common::SOURCE_REAL, name_});
   }
   // Calls `done` at each wake-up (and at least every 100 ms) until it is true or `wait_s` has
@@ -124,7 +124,7 @@ bool publish_matched(Writer<T>& writer, T& sample, std::optional<std::int64_t> s
   } else {
     writer.write(sample);
   }
-  writer.dds()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
+  writer.wait_acknowledged(std::chrono::seconds(3));
   return true;
 }
 

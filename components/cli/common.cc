@@ -1,4 +1,5 @@
 #include <atomic>
+#include "devre/runtime/dds.h"
 #include "devre/runtime/log.h"
 
 #include <algorithm>

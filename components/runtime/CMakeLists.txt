@@ -23,6 +23,7 @@ target_link_libraries(devre_introspect PUBLIC nlohmann_json::nlohmann_json PRIVA
 add_library(devre_runtime STATIC
   src/bus.cc
   src/reader.cc
+  src/writer.cc
   src/participant_ids.cc
   src/participant_pool.cc
   src/lab_network.cc

@@ -10,6 +10,7 @@
 #     g1         no unity build, line tables only (-g1)
 #     current    the project's defaults (unity build, -g1)
 #     clang      the defaults, compiled by clang instead of GCC
+#     ninja      the defaults, built by Ninja instead of Make (package ninja-build)
 #     at:REV     the defaults, at revision REV (one change against its parent: at:HEAD~1 at:HEAD)
 # Environment: JOBS (default: the number of cores).
 set -euo pipefail
@@ -26,8 +27,9 @@ flags() {
     g1) echo "-DCMAKE_UNITY_BUILD=OFF" ;;
     current) echo "" ;;
     clang) echo "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++" ;;
+    ninja) echo "-G Ninja" ;;
     at:*) echo "" ;;
-    *) echo "bench_build: unknown variant '$1' (baseline, g1, current, clang, at:REV)" >&2; exit 2 ;;
+    *) echo "bench_build: unknown variant '$1' (baseline, g1, current, clang, ninja, at:REV)" >&2; exit 2 ;;
   esac
 }
 

@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "devre/runtime/dds.h"
 #include "devre/runtime/bus.h"
 
 namespace {

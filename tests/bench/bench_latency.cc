@@ -47,10 +47,15 @@
 
 #include "devre/latency.h"
 #include "devre/runtime/bus.h"
+#include "devre/runtime/dds.h"
 #include "devre/runtime/host.h"
 #include "devre/runtime/overrides.h"
 #include "devre/runtime/security.h"
 #include "registry.h"
+#include "actuatorsPubSubTypes.h"
+#include "navPubSubTypes.h"
+#include "sensorsPubSubTypes.h"
+#include "simPubSubTypes.h"
 
 namespace {
 

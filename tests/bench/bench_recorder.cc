@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "devre/runtime/bus.h"
+#include "devre/runtime/dds.h"
 #include "devre/runtime/shm.h"
 #include "recorder/mcap.h"
 #include "scheduled_writer.h"

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "devre/runtime/bus.h"
+#include "devre/runtime/dds.h"
 #include "devre/runtime/raw.h"
 #include "scheduled_writer.h"
 

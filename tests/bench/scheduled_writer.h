@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "devre/runtime/bus.h"
+#include "devre/runtime/dds.h"
 #include "devre/runtime/raw.h"
 
 namespace devre::bench {

@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "devre/runtime/bus.h"
+#include "devre/runtime/dds.h"
 #include "devre/runtime/raw.h"
 #include "devre/runtime/topics.h"
 #include "eventually.h"

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "devre/runtime/dds.h"
 #include "devre/runtime/host.h"
 #include "devre/runtime/introspect.h"
 #include "devre/runtime/shm.h"

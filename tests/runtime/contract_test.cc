@@ -8,6 +8,7 @@
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -21,6 +22,7 @@
 
 #include "devre/runtime/introspect.h"
 #include "devre/runtime/topics.h"
+#include "missionPubSubTypes.h"
 #include "process.h"
 
 namespace devre {
@@ -65,9 +67,8 @@ TEST(Contract, TopicNamesAreUniqueAndWellFormed) {
 
 TEST(Contract, DeclaredTypeNamesMatchTheGeneratedTypes) {
   for_each_typed([](const auto& topic) {
-    using PubSub = typename std::decay_t<decltype(topic)>::PubSubType;
-    PubSub type;
-    EXPECT_EQ(std::string(type.getName()), std::string(topic.info.type_name)) << topic.info.name;
+    const std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type(topic.make_type());
+    EXPECT_EQ(std::string(type->getName()), std::string(topic.info.type_name)) << topic.info.name;
   });
 }
 
@@ -170,9 +171,9 @@ TEST(Contract, TheConsolesTopicNamesAreTheRegistrys) {
 // Serializes with the generated code, decodes with the IDL-driven decoder.
 template <typename Topic>
 nlohmann::ordered_json round_trip(const Topic& topic, typename Topic::Type& sample, std::size_t* length = nullptr) {
-  typename Topic::PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)() + 64);
-  EXPECT_TRUE(type.serialize(&sample, &payload));
+  const std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type(topic.make_type());
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type->getSerializedSizeProvider(&sample)() + 64);
+  EXPECT_TRUE(type->serialize(&sample, &payload));
   if (length != nullptr) *length = payload.length;
   const introspect::Type* t = introspect::TypeLibrary::embedded().find(topic.info.type_name);
   EXPECT_NE(t, nullptr) << topic.info.type_name;
@@ -188,9 +189,9 @@ TEST(Introspection, EveryTypeDecodesAndConsumesTheWholePayload) {
     ASSERT_TRUE(j.is_object()) << topic.info.name;
     EXPECT_EQ(j["header"]["source_id"], "x") << topic.info.name;
     // A truncated payload must be reported, not read past.
-    typename std::decay_t<decltype(topic)>::PubSubType type;
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)() + 64);
-    type.serialize(&sample, &payload);
+    const std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type(topic.make_type());
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(type->getSerializedSizeProvider(&sample)() + 64);
+    type->serialize(&sample, &payload);
     const auto* t = introspect::TypeLibrary::embedded().find(topic.info.type_name);
     EXPECT_THROW(introspect::decode(*t, payload.data, payload.length - 1), introspect::DecodeError) << topic.info.name;
   });

@@ -11,19 +11,19 @@ namespace devre {
 namespace {
 
 TEST(Pattern, MatchesTheWholeTextOnly) {
-  const Pattern p("nav/.*");
-  EXPECT_TRUE(p.matches("nav/state"));
-  EXPECT_FALSE(p.matches("alpha/nav/state"));  // a vehicle's topic is not the declared one
-  EXPECT_FALSE(p.matches("sensors/compass"));
-  EXPECT_EQ(p.expression(), "nav/.*");
+  const Pattern p("probe/.*");
+  EXPECT_TRUE(p.matches("probe/one"));
+  EXPECT_FALSE(p.matches("alpha/probe/one"));  // a vehicle's name is not the declared one
+  EXPECT_FALSE(p.matches("other/one"));
+  EXPECT_EQ(p.expression(), "probe/.*");
 }
 
 TEST(Pattern, ABadExpressionIsAnErrorNamingTheOptionAndTheText) {
   try {
-    Pattern("nav/(", "--topics");
+    Pattern("probe/(", "--topics");
     FAIL() << "no PatternError thrown";
   } catch (const PatternError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("--topics 'nav/(' is not a regular expression: ", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("--topics 'probe/(' is not a regular expression: ", 0), 0u) << e.what();
   }
   try {
     Pattern("[a-");
@@ -59,11 +59,11 @@ TEST(Pattern, ReplaceAllPutsTheReplacementLiterally) {
 TEST(Pattern, ACopyOutlivesItsOriginal) {
   std::vector<Pattern> kept;
   {
-    const Pattern p("hmi/(teleop|calibration)");
+    const Pattern p("tool/(start|stop)");
     kept.push_back(p);
   }
-  EXPECT_TRUE(kept.front().matches("hmi/teleop"));
-  EXPECT_FALSE(kept.front().matches("hmi/other"));
+  EXPECT_TRUE(kept.front().matches("tool/stop"));
+  EXPECT_FALSE(kept.front().matches("tool/other"));
 }
 
 }  // namespace

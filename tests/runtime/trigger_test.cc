@@ -16,6 +16,7 @@
 #include <chrono>
 #include <vector>
 
+#include "devre/runtime/dds.h"
 #include "devre/runtime/introspect.h"
 #include "eventually.h"
 #include "lockstep_run.h"

@@ -1,6 +1,7 @@
 #include "console_component.h"
 
 #include "devre/builtin.h"
+#include "devre/runtime/dds.h"
 #include "devre/runtime/log.h"
 #include <yaml-cpp/yaml.h>
 

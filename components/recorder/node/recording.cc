@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "devre/runtime/dds.h"
 #include "devre/runtime/introspect.h"
 
 namespace devre::recorder {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "devre/runtime/dds.h"
 #include "devre/runtime/pattern.h"
 #include "recorder/decoded.h"
 #include "recorder/mcap.h"

@@ -10,6 +10,7 @@
 #include <memory>
 #include <mutex>
 
+#include "devre/runtime/dds.h"
 #include "devre/runtime/embedded.h"
 #include "devre/runtime/security.h"
 #include "participant_ids.h"

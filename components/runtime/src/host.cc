@@ -1,4 +1,6 @@
 #include "devre/runtime/host.h"
+#include "devre/runtime/dds.h"
+#include "systemPubSubTypes.h"
 #include "devre/runtime/security.h"
 
 #include <signal.h>
@@ -65,7 +67,7 @@ void ComponentHost::start() {
                                                  clock_.get());
       const auto& info = topics::kFaults.info;
       auto* t = links_bus_->topic(info, eprosima::fastdds::dds::TypeSupport(new system::FaultListPubSubType()));
-      if (links_bus_->subscriber()->create_datareader(t, links_bus_->reader_qos(info), options_.links.get(),
+      if (links_bus_->subscriber()->create_datareader(t, links_bus_->reader_qos(info), options_.links->listener(),
                                                       eprosima::fastdds::dds::StatusMask::data_available()) == nullptr) {
         throw BusError("cannot create the reader of " + std::string(info.name));
       }

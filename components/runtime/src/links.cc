@@ -1,7 +1,9 @@
 #include "devre/runtime/links.h"
 
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+
 #include "devre/runtime/log.h"
 
 #include <limits>
@@ -13,8 +15,26 @@
 
 namespace devre {
 
+class LinkFilter::Listener final : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  explicit Listener(LinkFilter& links) : links_(links) {}
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    system::FaultList list;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader->take_next_sample(&list, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) links_.follow(list);
+    }
+  }
+
+ private:
+  LinkFilter& links_;
+};
+
 LinkFilter::LinkFilter(std::map<std::string, std::string, std::less<>> site_of, std::vector<faults::Fault> faults)
-    : site_of_(std::move(site_of)), faults_(std::move(faults)), newest_stamp_ns_(std::numeric_limits<std::int64_t>::min()) {
+    : listener_(std::make_unique<Listener>(*this)),
+      site_of_(std::move(site_of)),
+      faults_(std::move(faults)),
+      newest_stamp_ns_(std::numeric_limits<std::int64_t>::min()) {
   any_.store(!faults_.empty());
 }
 
@@ -103,12 +123,8 @@ std::vector<faults::Fault> LinkFilter::faults() const {
   return faults_.faults();
 }
 
-void LinkFilter::on_data_available(eprosima::fastdds::dds::DataReader* reader) {
-  system::FaultList list;
-  eprosima::fastdds::dds::SampleInfo info;
-  while (reader->take_next_sample(&list, &info) == ReturnCode_t::RETCODE_OK) {
-    if (info.valid_data) follow(list);
-  }
-}
+LinkFilter::~LinkFilter() = default;
+
+eprosima::fastdds::dds::DataReaderListener* LinkFilter::listener() { return listener_.get(); }
 
 }  // namespace devre

@@ -1,4 +1,4 @@
-#include "devre/runtime/raw.h"
+#include "devre/runtime/raw_type.h"
 
 #include <cstring>
 

@@ -1,10 +1,18 @@
 // What every reader is whatever its samples' type (reader.h): the inbox's core and the creation
 // of its DDS reader.
 
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
 #include <algorithm>
 #include <numeric>
 
 #include "devre/runtime/bus.h"
+#include "devre/runtime/links.h"
+#include "devre/runtime/raw_type.h"
 #include "devre/runtime/security.h"
 
 namespace devre {
@@ -14,31 +22,75 @@ Reader<RawSample> Participant::raw_reader(const TopicInfo& declared, std::size_t
   const TopicInfo info = scoped(declared);
   auto inbox = std::make_unique<detail::Inbox<RawSample>>(std::string(info.name), capacity, counters_, wakeup);
   if (lockstep_) inbox->set_tick_clock(clock_);
-  open_reader(info, eprosima::fastdds::dds::TypeSupport(new RawPubSubType(std::string(info.type_name))), *inbox,
-              /*raw=*/true, best_effort);
+  open_reader(info, new RawPubSubType(std::string(info.type_name)), *inbox, /*raw=*/true, best_effort);
   return Reader<RawSample>(*this, std::move(inbox));
 }
 
-void Participant::open_reader(const TopicInfo& info, eprosima::fastdds::dds::TypeSupport type, detail::InboxCore& inbox,
-                              bool raw, bool best_effort) {
-  auto* t = topic(info, type);
+void Participant::open_reader(const TopicInfo& info, eprosima::fastdds::dds::TopicDataType* type,
+                              detail::InboxCore& inbox, bool raw, bool best_effort) {
+  auto* t = topic(info, eprosima::fastdds::dds::TypeSupport(type));
   if (links_) inbox.set_links(links_.get(), site_, clock_);
   if (!raw && drive_.drives(info.name)) inbox.set_drive(&drive_);
   const std::uint64_t refused = security::refusals().count;
-  auto* r = subscriber_->create_datareader(t, reader_qos(info, best_effort), &inbox, eprosima::fastdds::dds::StatusMask::all());
+  auto* r = subscriber_->create_datareader(t, reader_qos(info, best_effort), inbox.listener(),
+                                          eprosima::fastdds::dds::StatusMask::all());
   if (r == nullptr) {
     throw BusError(creation_failed(raw ? "cannot create raw reader for " + std::string(info.name)
                                        : "cannot create reader for " + std::string(info.name) + " with profile " +
                                              std::string(info.profile),
                                    refused));
   }
-  track_reader(&inbox, &inbox, r, info);
+  track_reader(&inbox, inbox.listener(), r, info);
 }
 
 namespace detail {
 
+// The middleware's side of an inbox: what arrives on its reader, and the reader's statuses.
+class InboxCore::Listener final : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  explicit Listener(InboxCore& inbox) : inbox_(inbox) {}
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override { inbox_.on_data_available(reader); }
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
+    inbox_.counters_.deadline_missed.fetch_add(1, std::memory_order_relaxed);
+    inbox_.deadline_missed_.fetch_add(1, std::memory_order_relaxed);
+    if (inbox_.wakeup_ != nullptr) inbox_.wakeup_->notify();
+  }
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& status) override {
+    inbox_.alive_writers_.store(status.alive_count, std::memory_order_relaxed);
+    if (status.not_alive_count_change > 0) inbox_.liveliness_lost_.fetch_add(1, std::memory_order_relaxed);
+    if (inbox_.wakeup_ != nullptr) inbox_.wakeup_->notify();
+  }
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+    inbox_.matched_.store(static_cast<std::size_t>(status.current_count), std::memory_order_relaxed);
+  }
+
+ private:
+  InboxCore& inbox_;
+};
+
 InboxCore::InboxCore(std::string topic, std::size_t capacity, BusCounters& counters, Wakeup* wakeup, bool tracked)
-    : capacity_(capacity), counters_(counters), topic_(std::move(topic)), tracked_(tracked), wakeup_(wakeup) {}
+    : capacity_(capacity),
+      counters_(counters),
+      listener_(std::make_unique<Listener>(*this)),
+      topic_(std::move(topic)),
+      tracked_(tracked),
+      wakeup_(wakeup) {}
+
+InboxCore::~InboxCore() = default;
+
+eprosima::fastdds::dds::DataReaderListener* InboxCore::listener() { return listener_.get(); }
+
+bool InboxCore::take_next(eprosima::fastdds::dds::DataReader* reader, void* sample, SampleMeta& meta) {
+  eprosima::fastdds::dds::SampleInfo info;
+  if (reader->take_next_sample(sample, &info) != ReturnCode_t::RETCODE_OK) return false;
+  meta.valid_data = info.valid_data;
+  meta.source_timestamp_ns = info.source_timestamp.to_ns();
+  return true;
+}
 
 void InboxCore::set_links(LinkFilter* links, std::string site, const Clock* clock) {
   links_ = links;
@@ -107,25 +159,6 @@ std::optional<std::vector<std::size_t>> InboxCore::order(const std::vector<Sampl
   if (std::is_sorted(by.begin(), by.end(), before)) return std::nullopt;
   std::stable_sort(by.begin(), by.end(), before);
   return by;
-}
-
-void InboxCore::on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
-                                             const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) {
-  counters_.deadline_missed.fetch_add(1, std::memory_order_relaxed);
-  deadline_missed_.fetch_add(1, std::memory_order_relaxed);
-  if (wakeup_ != nullptr) wakeup_->notify();
-}
-
-void InboxCore::on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
-                                      const eprosima::fastdds::dds::LivelinessChangedStatus& status) {
-  alive_writers_.store(status.alive_count, std::memory_order_relaxed);
-  if (status.not_alive_count_change > 0) liveliness_lost_.fetch_add(1, std::memory_order_relaxed);
-  if (wakeup_ != nullptr) wakeup_->notify();
-}
-
-void InboxCore::on_subscription_matched(eprosima::fastdds::dds::DataReader*,
-                                        const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) {
-  matched_.store(static_cast<std::size_t>(status.current_count), std::memory_order_relaxed);
 }
 
 std::uint64_t InboxCore::received() const {

@@ -6,90 +6,106 @@
 #include <set>
 #include <string>
 
+#include "actuatorsPubSubTypes.h"
+#include "commsPubSubTypes.h"
+#include "controlPubSubTypes.h"
+#include "missionPubSubTypes.h"
+#include "navPubSubTypes.h"
+#include "safetyPubSubTypes.h"
+#include "sensorsPubSubTypes.h"
+#include "simPubSubTypes.h"
+#include "systemPubSubTypes.h"
+#include "worldPubSubTypes.h"
+
 namespace devre::topics {
 
 namespace {
 // One topic for the whole run, never a vehicle's own.
 constexpr bool kShared = true;
+// The type support of generated type P (Topic::make_type).
+template <typename P>
+eprosima::fastdds::dds::TopicDataType* make() {
+  return new P();
+}
 }  // namespace
 
 // clang-format off
 // The one place where topic names are written.
-const Topic<sim::State, sim::StatePubSubType> kSimState{
+const Topic<sim::State> kSimState{
     {"sim/state", "devre::sim::State", qos::kState,
-     "simulator truth: pose, velocity and acceleration (eq. 1-5)"}};
-const Topic<sim::AppliedThrusters, sim::AppliedThrustersPubSubType> kSimThrusters{
+     "simulator truth: pose, velocity and acceleration (eq. 1-5)"}, make<sim::StatePubSubType>};
+const Topic<sim::AppliedThrusters> kSimThrusters{
     {"sim/thrusters", "devre::sim::AppliedThrusters", qos::kState,
-     "propeller speeds applied by the virtual actuators"}};
-const Topic<sim::Contact, sim::ContactPubSubType> kSimContact{
-    {"sim/contact", "devre::sim::Contact", qos::kEvent, "the hull met the world's terrain and was stopped there"}};
-const Topic<system::Clock, system::ClockPubSubType> kSimClock{
-    {"sim/clock", "devre::system::Clock", qos::kState, "scenario clock", kShared}};
-const Topic<sensors::Heading, sensors::HeadingPubSubType> kCompass{
-    {"sensors/compass", "devre::sensors::Heading", qos::kSensor, "compass headings (compass1, compass2)"}};
-const Topic<sensors::WaterSpeed, sensors::WaterSpeedPubSubType> kWaterSpeed{
-    {"sensors/water_speed", "devre::sensors::WaterSpeed", qos::kSensor, "water-speed sensors (speed1, speed2)"}};
-const Topic<sensors::Pressure, sensors::PressurePubSubType> kDepthPressure{
-    {"sensors/depth", "devre::sensors::Pressure", qos::kSensor, "depth sensor pressure"}};
-const Topic<sensors::BottlePressure, sensors::BottlePressurePubSubType> kBottlePressure{
-    {"sensors/bottle", "devre::sensors::BottlePressure", qos::kSensor, "air-bottle pressure"}};
-const Topic<sensors::SonarRange, sensors::SonarRangePubSubType> kSonar{
-    {"sensors/sonar", "devre::sensors::SonarRange", qos::kSensor, "sonar transducer ranges"}};
-const Topic<actuators::ThrusterCommand, actuators::ThrusterCommandPubSubType> kThrusterCommand{
+     "propeller speeds applied by the virtual actuators"}, make<sim::AppliedThrustersPubSubType>};
+const Topic<sim::Contact> kSimContact{
+    {"sim/contact", "devre::sim::Contact", qos::kEvent, "the hull met the world's terrain and was stopped there"}, make<sim::ContactPubSubType>};
+const Topic<system::Clock> kSimClock{
+    {"sim/clock", "devre::system::Clock", qos::kState, "scenario clock", kShared}, make<system::ClockPubSubType>};
+const Topic<sensors::Heading> kCompass{
+    {"sensors/compass", "devre::sensors::Heading", qos::kSensor, "compass headings (compass1, compass2)"}, make<sensors::HeadingPubSubType>};
+const Topic<sensors::WaterSpeed> kWaterSpeed{
+    {"sensors/water_speed", "devre::sensors::WaterSpeed", qos::kSensor, "water-speed sensors (speed1, speed2)"}, make<sensors::WaterSpeedPubSubType>};
+const Topic<sensors::Pressure> kDepthPressure{
+    {"sensors/depth", "devre::sensors::Pressure", qos::kSensor, "depth sensor pressure"}, make<sensors::PressurePubSubType>};
+const Topic<sensors::BottlePressure> kBottlePressure{
+    {"sensors/bottle", "devre::sensors::BottlePressure", qos::kSensor, "air-bottle pressure"}, make<sensors::BottlePressurePubSubType>};
+const Topic<sensors::SonarRange> kSonar{
+    {"sensors/sonar", "devre::sensors::SonarRange", qos::kSensor, "sonar transducer ranges"}, make<sensors::SonarRangePubSubType>};
+const Topic<actuators::ThrusterCommand> kThrusterCommand{
     {"actuators/thrusters", "devre::actuators::ThrusterCommand", qos::kSafety,
-     "propeller speed set points from the low-level controller"}};
-const Topic<nav::NavState, nav::NavStatePubSubType> kNavState{
-    {"nav/state", "devre::nav::NavState", qos::kState, "navigation estimate with covariance"}};
-const Topic<nav::Calibration, nav::CalibrationPubSubType> kNavCalibration{
-    {"nav/calibration", "devre::nav::Calibration", qos::kLatched, "calibration in force"}};
-const Topic<control::Setpoint, control::SetpointPubSubType> kSetpoint{
+     "propeller speed set points from the low-level controller"}, make<actuators::ThrusterCommandPubSubType>};
+const Topic<nav::NavState> kNavState{
+    {"nav/state", "devre::nav::NavState", qos::kState, "navigation estimate with covariance"}, make<nav::NavStatePubSubType>};
+const Topic<nav::Calibration> kNavCalibration{
+    {"nav/calibration", "devre::nav::Calibration", qos::kLatched, "calibration in force"}, make<nav::CalibrationPubSubType>};
+const Topic<control::Setpoint> kSetpoint{
     {"control/setpoint", "devre::control::Setpoint", qos::kCommand,
-     "coordinated set point for the low-level controller"}};
-const Topic<control::BehaviorCommand, control::BehaviorCommandPubSubType> kBehaviors{
+     "coordinated set point for the low-level controller"}, make<control::SetpointPubSubType>};
+const Topic<control::BehaviorCommand> kBehaviors{
     {"control/behaviors", "devre::control::BehaviorCommand", qos::kLatched,
-     "behaviours to turn on or off"}};
-const Topic<control::BehaviorStatus, control::BehaviorStatusPubSubType> kBehaviorStatus{
+     "behaviours to turn on or off"}, make<control::BehaviorCommandPubSubType>};
+const Topic<control::BehaviorStatus> kBehaviorStatus{
     {"control/behavior_status", "devre::control::BehaviorStatus", qos::kState,
-     "activation and output of each behaviour"}};
-const Topic<mission::MissionPlan, mission::MissionPlanPubSubType> kMissionPlan{
-    {"mission/plan", "devre::mission::MissionPlan", qos::kLatched, "the plan in force"}};
-const Topic<mission::MissionStatus, mission::MissionStatusPubSubType> kMissionStatus{
-    {"mission/status", "devre::mission::MissionStatus", qos::kLatched, "plan execution status"}};
-const Topic<mission::MissionEvent, mission::MissionEventPubSubType> kMissionEvents{
-    {"mission/events", "devre::mission::MissionEvent", qos::kEvent, "monitor and timer events"}};
-const Topic<mission::MissionRequest, mission::MissionRequestPubSubType> kMissionRequest{
-    {"mission/request", "devre::mission::MissionRequest", qos::kCommand, "requests to the planner"}};
-const Topic<world::LocalMap, world::LocalMapPubSubType> kLocalMap{
-    {"map/local", "devre::world::LocalMap", qos::kState, "local occupancy map from sonar"}};
-const Topic<control::Teleop, control::TeleopPubSubType> kTeleop{
-    {"hmi/teleop", "devre::control::Teleop", qos::kSafety, "joystick teleoperation"}};
-const Topic<nav::Calibration, nav::CalibrationPubSubType> kCalibrationCommand{
-    {"hmi/calibration", "devre::nav::Calibration", qos::kCommand, "calibration commands"}};
-const Topic<system::SourceSelection, system::SourceSelectionPubSubType> kSources{
+     "activation and output of each behaviour"}, make<control::BehaviorStatusPubSubType>};
+const Topic<mission::MissionPlan> kMissionPlan{
+    {"mission/plan", "devre::mission::MissionPlan", qos::kLatched, "the plan in force"}, make<mission::MissionPlanPubSubType>};
+const Topic<mission::MissionStatus> kMissionStatus{
+    {"mission/status", "devre::mission::MissionStatus", qos::kLatched, "plan execution status"}, make<mission::MissionStatusPubSubType>};
+const Topic<mission::MissionEvent> kMissionEvents{
+    {"mission/events", "devre::mission::MissionEvent", qos::kEvent, "monitor and timer events"}, make<mission::MissionEventPubSubType>};
+const Topic<mission::MissionRequest> kMissionRequest{
+    {"mission/request", "devre::mission::MissionRequest", qos::kCommand, "requests to the planner"}, make<mission::MissionRequestPubSubType>};
+const Topic<world::LocalMap> kLocalMap{
+    {"map/local", "devre::world::LocalMap", qos::kState, "local occupancy map from sonar"}, make<world::LocalMapPubSubType>};
+const Topic<control::Teleop> kTeleop{
+    {"hmi/teleop", "devre::control::Teleop", qos::kSafety, "joystick teleoperation"}, make<control::TeleopPubSubType>};
+const Topic<nav::Calibration> kCalibrationCommand{
+    {"hmi/calibration", "devre::nav::Calibration", qos::kCommand, "calibration commands"}, make<nav::CalibrationPubSubType>};
+const Topic<system::SourceSelection> kSources{
     {"system/sources", "devre::system::SourceSelection", qos::kLatched,
-     "real / virtual / off selection per sensor and actuator", kShared}};
-const Topic<system::Health, system::HealthPubSubType> kHealth{
-    {"system/health", "devre::system::Health", qos::kEvent, "component heartbeats", kShared}};
-const Topic<system::LockstepAck, system::LockstepAckPubSubType> kLockstep{
+     "real / virtual / off selection per sensor and actuator", kShared}, make<system::SourceSelectionPubSubType>};
+const Topic<system::Health> kHealth{
+    {"system/health", "devre::system::Health", qos::kEvent, "component heartbeats", kShared}, make<system::HealthPubSubType>};
+const Topic<system::LockstepAck> kLockstep{
     {"system/lockstep", "devre::system::LockstepAck", qos::kEvent,
-     "each site's answer to the lockstep clock (tick done, ready, fault)", kShared}};
-const Topic<system::RecorderCommand, system::RecorderCommandPubSubType> kRecorderCommand{
-    {"system/recorder", "devre::system::RecorderCommand", qos::kLatched, "start or stop a recorder (the logging switch)", kShared}};
-const Topic<system::FaultList, system::FaultListPubSubType> kFaults{
+     "each site's answer to the lockstep clock (tick done, ready, fault)", kShared}, make<system::LockstepAckPubSubType>};
+const Topic<system::RecorderCommand> kRecorderCommand{
+    {"system/recorder", "devre::system::RecorderCommand", qos::kLatched, "start or stop a recorder (the logging switch)", kShared}, make<system::RecorderCommandPubSubType>};
+const Topic<system::FaultList> kFaults{
     {"system/faults", "devre::system::FaultList", qos::kLatched,
-     "the run's faults, scheduled, in force and ended (the scenario's and devre fault's)", kShared}};
-const Topic<sensors::Leak, sensors::LeakPubSubType> kLeak{
-    {"sensors/leak", "devre::sensors::Leak", qos::kSensor, "water-ingress detector inside the hull"}};
-const Topic<safety::SafetyStatus, safety::SafetyStatusPubSubType> kSafetyStatus{
+     "the run's faults, scheduled, in force and ended (the scenario's and devre fault's)", kShared}, make<system::FaultListPubSubType>};
+const Topic<sensors::Leak> kLeak{
+    {"sensors/leak", "devre::sensors::Leak", qos::kSensor, "water-ingress detector inside the hull"}, make<sensors::LeakPubSubType>};
+const Topic<safety::SafetyStatus> kSafetyStatus{
     {"safety/status", "devre::safety::SafetyStatus", qos::kState,
-     "the safety supervisor's level and the rules that tripped"}};
-const Topic<safety::SafetyRequest, safety::SafetyRequestPubSubType> kSafetyRequest{
-    {"safety/request", "devre::safety::SafetyRequest", qos::kCommand, "the operator's reset of the safety supervisor"}};
-const Topic<comms::AcousticPacket, comms::AcousticPacketPubSubType> kAcousticTx{
-    {"comms/acoustic_tx", "devre::comms::AcousticPacket", qos::kEvent, "a packet handed to an acoustic modem to send"}};
-const Topic<comms::AcousticReception, comms::AcousticReceptionPubSubType> kAcousticRx{
+     "the safety supervisor's level and the rules that tripped"}, make<safety::SafetyStatusPubSubType>};
+const Topic<safety::SafetyRequest> kSafetyRequest{
+    {"safety/request", "devre::safety::SafetyRequest", qos::kCommand, "the operator's reset of the safety supervisor"}, make<safety::SafetyRequestPubSubType>};
+const Topic<comms::AcousticPacket> kAcousticTx{
+    {"comms/acoustic_tx", "devre::comms::AcousticPacket", qos::kEvent, "a packet handed to an acoustic modem to send"}, make<comms::AcousticPacketPubSubType>};
+const Topic<comms::AcousticReception> kAcousticRx{
     {"comms/acoustic_rx", "devre::comms::AcousticReception", qos::kEvent,
-     "a packet an acoustic modem received through the water (delayed, or lost and never here)"}};
+     "a packet an acoustic modem received through the water (delayed, or lost and never here)"}, make<comms::AcousticReceptionPubSubType>};
 // clang-format on
 
 const std::vector<TopicInfo>& all() {

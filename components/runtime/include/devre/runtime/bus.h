@@ -25,52 +25,54 @@
 
 namespace devre {
 
-template <typename T, typename P>
-Writer<T> Participant::writer(const Topic<T, P>& declared, WriterIdentity identity, bool tracked) {
-  const Topic<T, P> topic_decl{scoped(declared.info)};
-  auto* t = topic(topic_decl.info, eprosima::fastdds::dds::TypeSupport(new P()));
-  const std::uint64_t refused = security::refusals().count;
-  auto* w = publisher_->create_datawriter(t, writer_qos(topic_decl.info));
-  if (w == nullptr) {
-    throw BusError(creation_failed("cannot create writer for " + std::string(topic_decl.info.name) + " with profile " +
-                                       std::string(topic_decl.info.profile),
-                                   refused));
-  }
-  auto seq = track_writer(topic_decl.info, identity.source_id, tracked, w);
+template <typename T>
+Writer<T> Participant::writer(const Topic<T>& declared, WriterIdentity identity, bool tracked) {
+  auto seq = open_writer(scoped(declared.info), declared.make_type, identity.source_id, tracked);
   return Writer<T>(*this, std::move(identity), std::move(seq));
 }
 
-template <typename T, typename P>
-Reader<T> Participant::reader(const Topic<T, P>& declared, std::size_t capacity, Wakeup* wakeup) {
+template <typename T>
+Reader<T> Participant::reader(const Topic<T>& declared, std::size_t capacity, Wakeup* wakeup) {
   const TopicInfo info = scoped(declared.info);
   // In lockstep nothing may be dropped while a tick's samples wait to be taken.
   if (lockstep_) capacity = std::max<std::size_t>(capacity, 1 << 16);
   auto inbox = std::make_unique<detail::Inbox<T>>(std::string(info.name), capacity, counters_, wakeup);
-  open_reader(info, eprosima::fastdds::dds::TypeSupport(new P()), *inbox, /*raw=*/false);
+  open_reader(info, declared.make_type(), *inbox, /*raw=*/false);
   return Reader<T>(*this, std::move(inbox));
 }
+
+namespace detail {
+// A generated type's samples serialized again as plain CDR (typed_as_raw), compiled once
+// (src/bus.cc). Its type support is made once: a generated one computes the type's bound in its
+// constructor, which for system::Health (a sequence of device links) cost more than the
+// serialisation of a poll.
+class TypedToRaw {
+ public:
+  explicit TypedToRaw(TypeFactory make_type);
+  ~TypedToRaw();
+  // `sample` (an object of the type) serialized, with its header parsed; false if it does not
+  // serialize.
+  bool convert(void* sample, RawSample& raw);
+
+ private:
+  std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type_;
+};
+}  // namespace detail
 
 // Reads a topic that this participant uses typed and hands its samples over serialized again
 // (plain CDR, as on the wire), for the tools that take every topic as bytes (the recorder, the
 // web bridge) on a participant that already has the type typed (its host's heartbeats, its own
 // commands): one participant registers a type one way only.
-template <typename T, typename P>
-std::function<std::vector<RawSample>()> typed_as_raw(Participant& bus, const Topic<T, P>& topic,
+template <typename T>
+std::function<std::vector<RawSample>()> typed_as_raw(Participant& bus, const Topic<T>& topic,
                                                      std::size_t capacity = 4096, Wakeup* wakeup = nullptr) {
   auto reader = std::make_shared<Reader<T>>(bus.reader(topic, capacity, wakeup));
-  // Made once: a generated type support computes the type's bound in its constructor, which for
-  // system::Health (a sequence of device links) cost more than the serialisation of a poll.
-  auto type = std::make_shared<P>();
-  return [reader, type] {
+  auto to_raw = std::make_shared<detail::TypedToRaw>(topic.make_type);
+  return [reader, to_raw] {
     std::vector<RawSample> out;
     for (auto& s : reader->take()) {
-      eprosima::fastrtps::rtps::SerializedPayload_t payload(type->getSerializedSizeProvider(&s)());
-      if (!type->serialize(&s, &payload)) continue;
       RawSample raw;
-      raw.bytes.assign(payload.data, payload.data + payload.length);
-      raw.header_.parse(raw.bytes);
-      raw.received = std::chrono::steady_clock::now();
-      out.push_back(std::move(raw));
+      if (to_raw->convert(&s, raw)) out.push_back(std::move(raw));
     }
     return out;
   };

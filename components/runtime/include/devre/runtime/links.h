@@ -12,8 +12,6 @@
 // fault lists themselves (system/faults), which end the fault; and the samples of participants
 // no site hosts (`devre pub`, `devre fault`), which are the lab's operator, not its links.
 
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-
 #include <atomic>
 #include <cstdint>
 #include <map>
@@ -26,15 +24,20 @@
 #include "faults/faults.h"
 #include "system.h"
 
+namespace eprosima::fastdds::dds {
+class DataReaderListener;
+}  // namespace eprosima::fastdds::dds
+
 namespace devre {
 
 class Scenario;
 
-class LinkFilter final : public eprosima::fastdds::dds::DataReaderListener {
+class LinkFilter final {
  public:
   // `site_of`: component instance -> its site; `faults`: the scenario's link faults (scenario
   // times).
   LinkFilter(std::map<std::string, std::string, std::less<>> site_of, std::vector<faults::Fault> faults);
+  ~LinkFilter();
   // The scenario's sites and link faults; nullptr for a scenario with fewer than two sites (no links).
   static std::shared_ptr<LinkFilter> of(const Scenario& scenario);
 
@@ -50,10 +53,13 @@ class LinkFilter final : public eprosima::fastdds::dds::DataReaderListener {
   std::uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
   std::uint64_t delayed() const { return delayed_.load(std::memory_order_relaxed); }
 
-  // As the listener of a system/faults reader (ComponentHost makes one per process).
-  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+  // The listener of a system/faults reader (ComponentHost makes one per process): follow()s
+  // every list that arrives.
+  eprosima::fastdds::dds::DataReaderListener* listener();
 
  private:
+  class Listener;
+  std::unique_ptr<Listener> listener_;
   const std::map<std::string, std::string, std::less<>> site_of_;
   mutable std::mutex mutex_;
   faults::LinkFaults faults_;

@@ -2,17 +2,6 @@
 // The participant of a component (bus.h has the whole picture): the counters, the lockstep marks,
 // the wake-up a reader gives its component, and the Participant that owns the DDS entities.
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
-
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
@@ -34,6 +23,22 @@
 #include "devre/runtime/security.h"
 #include "devre/runtime/topics.h"
 #include "devre/runtime/validate.h"
+
+// The middleware's classes this header names: their headers are compiled where they are used
+// (src/, and the tools that speak to Fast DDS themselves), not in every component.
+namespace eprosima::fastdds::dds {
+class DataReader;
+class DataReaderListener;
+class DataReaderQos;
+class DataWriter;
+class DataWriterQos;
+class DomainParticipant;
+class DomainParticipantListener;
+class Publisher;
+class Subscriber;
+class Topic;
+class TypeSupport;
+}  // namespace eprosima::fastdds::dds
 
 namespace devre {
 
@@ -183,11 +188,11 @@ class Participant {
   Participant& operator=(const Participant&) = delete;
 
   // `tracked` false: a writer outside lockstep (heartbeats), never waited for.
-  template <typename T, typename P>
-  Writer<T> writer(const Topic<T, P>& topic, WriterIdentity identity, bool tracked = true);
+  template <typename T>
+  Writer<T> writer(const Topic<T>& topic, WriterIdentity identity, bool tracked = true);
   // `capacity` bounds the inbox; the oldest sample is dropped (and counted) when full.
-  template <typename T, typename P>
-  Reader<T> reader(const Topic<T, P>& topic, std::size_t capacity = 64, Wakeup* wakeup = nullptr);
+  template <typename T>
+  Reader<T> reader(const Topic<T>& topic, std::size_t capacity = 64, Wakeup* wakeup = nullptr);
   // A writer of serialized samples (RawSample) of any declared topic; deleted with the
   // participant. Its samples must carry their own header (see introspect::encode).
   eprosima::fastdds::dds::DataWriter* raw_writer(const TopicInfo& topic);
@@ -291,9 +296,14 @@ class Participant {
                                           eprosima::fastdds::dds::DataWriter* writer);
   void track_reader(detail::InboxBase* inbox, eprosima::fastdds::dds::DataReaderListener* listener,
                     eprosima::fastdds::dds::DataReader* reader, const TopicInfo& info);
-  // Creates the DDS reader of a (scoped) topic that `inbox` listens to, and tracks it: what every
-  // reader<T>() and raw_reader() does whatever the type. Throws BusError.
-  void open_reader(const TopicInfo& info, eprosima::fastdds::dds::TypeSupport type, detail::InboxCore& inbox,
+  // Creates the DDS writer of a (scoped) topic of the type `make_type` makes, and tracks it: what
+  // every writer<T>() does whatever the type. Throws BusError.
+  std::shared_ptr<WriterSeq> open_writer(const TopicInfo& info, TypeFactory make_type, const std::string& source_id,
+                                         bool tracked);
+  // Creates the DDS reader of a (scoped) topic of type `type` (owned from here on) that `inbox`
+  // listens to, and tracks it: what every reader<T>() and raw_reader() does whatever the type.
+  // Throws BusError.
+  void open_reader(const TopicInfo& info, eprosima::fastdds::dds::TopicDataType* type, detail::InboxCore& inbox,
                    bool raw, bool best_effort = false);
   // Deletes the DDS entity of a writer or reader and forgets it.
   void forget_writer(const std::shared_ptr<WriterSeq>& writer);

@@ -1,10 +1,8 @@
 #pragma once
 // Topics handled as bytes: a TopicDataType registered under a topic's IDL type name whose
-// samples are the serialized payload itself (encapsulation header included). Readers of this
-// type match writers of the generated type, because matching is by type name. Used by tools
-// that treat every topic alike: echo, record, replay, the web bridge.
-
-#include <fastdds/dds/topic/TopicDataType.hpp>
+// samples are the serialized payload itself (encapsulation header included; the type:
+// raw_type.h). Readers of this type match writers of the generated type, because matching is by
+// type name. Used by tools that treat every topic alike: echo, record, replay, the web bridge.
 
 #include <chrono>
 #include <cstdint>
@@ -47,19 +45,6 @@ struct RawSample {
   // written at (delivery happens inside write()). -1 otherwise.
   std::int64_t received_tick_ns = -1;
   const RawHeader& header() const { return header_; }
-};
-
-class RawPubSubType final : public eprosima::fastdds::dds::TopicDataType {
- public:
-  // `max_size` bounds the payload preallocated per sample; larger samples reallocate.
-  explicit RawPubSubType(const std::string& type_name, std::uint32_t max_size = 64 * 1024);
-
-  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override;
-  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override;
-  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override;
-  void* createData() override;
-  void deleteData(void* data) override;
-  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5) override;
 };
 
 }  // namespace devre

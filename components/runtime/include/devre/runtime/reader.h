@@ -6,7 +6,6 @@
 #include <optional>
 #include <string_view>
 
-#include "devre/runtime/links.h"
 #include "devre/runtime/participant.h"
 
 namespace devre {
@@ -31,11 +30,23 @@ SampleKey key_of(const T& sample) {
   return {h.stamp_ns(), h.source_id(), h.seq()};
 }
 
-// Everything of an inbox but its samples' type, compiled once (src/reader.cc): the state shared
-// with the middleware's thread, the link faults, the lockstep's marks, the wake-ups.
-class InboxCore : public eprosima::fastdds::dds::DataReaderListener, public InboxBase {
+// What the middleware says of a sample taken (its SampleInfo).
+struct SampleMeta {
+  bool valid_data = false;
+  std::int64_t source_timestamp_ns = 0;  // the writer's clock
+};
+
+// Everything of an inbox but its samples' type, compiled once (src/reader.cc): the middleware's
+// listener, the state shared with the middleware's thread, the link faults, the lockstep's marks,
+// the wake-ups.
+class InboxCore : public InboxBase {
  public:
   InboxCore(std::string topic, std::size_t capacity, BusCounters& counters, Wakeup* wakeup, bool tracked);
+  ~InboxCore() override;
+
+  // The listener of this inbox's DDS reader: its samples to on_data_available(), its statuses
+  // (deadline, liveliness, matches) to the counters below.
+  eprosima::fastdds::dds::DataReaderListener* listener();
 
   // A reader on site `site` of a lab: each sample crossing a faulted link is dropped or held
   // (links.h); `clock` is the participant's (its epoch places the faults' scenario times).
@@ -46,12 +57,6 @@ class InboxCore : public eprosima::fastdds::dds::DataReaderListener, public Inbo
   // Raw samples note the lockstep clock's time at arrival (thread-safe clocks only).
   void set_tick_clock(const Clock* clock) { tick_clock_ = clock; }
 
-  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
-                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override;
-  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
-                             const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
-  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
-                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override;
   bool wait_marks(const Marks& marks, std::chrono::steady_clock::time_point deadline, std::string* missing) override;
 
   const std::string& topic() const override { return topic_; }
@@ -64,6 +69,12 @@ class InboxCore : public eprosima::fastdds::dds::DataReaderListener, public Inbo
   std::int32_t alive_writers() const { return alive_writers_.load(std::memory_order_relaxed); }
 
  protected:
+  // In the middleware's thread: samples wait on `reader`.
+  virtual void on_data_available(eprosima::fastdds::dds::DataReader* reader) = 0;
+  // Takes the next sample of `reader` into `sample` (an object of the reader's type) and what the
+  // middleware says of it into `meta`; false when none is left.
+  static bool take_next(eprosima::fastdds::dds::DataReader* reader, void* sample, SampleMeta& meta);
+
   using TopicMarks = Marks::mapped_type;
   static constexpr std::int64_t kAtOnce = std::numeric_limits<std::int64_t>::min();  // not held
   static constexpr std::int64_t kDropped = kAtOnce + 1;                              // lost on a link
@@ -92,6 +103,8 @@ class InboxCore : public eprosima::fastdds::dds::DataReaderListener, public Inbo
   const Clock* tick_clock_ = nullptr;
 
  private:
+  class Listener;
+  std::unique_ptr<Listener> listener_;
   const std::string topic_;
   const bool tracked_;
   Wakeup* wakeup_;
@@ -117,11 +130,11 @@ class Inbox final : public InboxCore {
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     T sample;
-    eprosima::fastdds::dds::SampleInfo info;
+    SampleMeta meta;
     bool any = false;
     bool queued = false;
-    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
+    while (take_next(reader, &sample, meta)) {
+      if (!meta.valid_data) continue;
       std::lock_guard<std::mutex> lock(mutex_);
       std::int64_t due_ns = kAtOnce;
       if constexpr (HasHeader<T>::value) {
@@ -136,7 +149,7 @@ class Inbox final : public InboxCore {
         queue_.pop_front();
       }
       if constexpr (std::is_same_v<T, RawSample>) {
-        sample.source_timestamp_ns = info.source_timestamp.to_ns();
+        sample.source_timestamp_ns = meta.source_timestamp_ns;
         sample.received = std::chrono::steady_clock::now();
         sample.received_tick_ns = tick_clock_ != nullptr ? tick_clock_->now_ns() : -1;
       }

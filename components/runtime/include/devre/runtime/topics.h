@@ -10,25 +10,19 @@
 #include <vector>
 
 #include "actuators.h"
-#include "actuatorsPubSubTypes.h"
 #include "comms.h"
-#include "commsPubSubTypes.h"
 #include "control.h"
-#include "controlPubSubTypes.h"
 #include "mission.h"
-#include "missionPubSubTypes.h"
 #include "nav.h"
-#include "navPubSubTypes.h"
 #include "safety.h"
-#include "safetyPubSubTypes.h"
 #include "sensors.h"
-#include "sensorsPubSubTypes.h"
 #include "sim.h"
-#include "simPubSubTypes.h"
 #include "system.h"
-#include "systemPubSubTypes.h"
 #include "world.h"
-#include "worldPubSubTypes.h"
+
+namespace eprosima::fastdds::dds {
+class TopicDataType;
+}  // namespace eprosima::fastdds::dds
 
 namespace devre {
 
@@ -53,58 +47,62 @@ struct TopicInfo {
   bool shared = false;
 };
 
-// A typed topic handle.
-template <typename T, typename PubSubT>
+// Makes the generated type support of a topic's type (a new object the caller owns).
+using TypeFactory = eprosima::fastdds::dds::TopicDataType* (*)();
+
+// A typed topic handle. Its type support is made in src/topics.cc, the one unit that compiles the
+// generated PubSubTypes (and Fast DDS's TopicDataType): a component sees only the plain types.
+template <typename T>
 struct Topic {
   using Type = T;
-  using PubSubType = PubSubT;
   TopicInfo info;
+  TypeFactory make_type = nullptr;
 };
 
 namespace topics {
 
 // clang-format off
 // Simulator (MMVVE)
-extern const Topic<sim::State, sim::StatePubSubType>                          kSimState;
-extern const Topic<sim::AppliedThrusters, sim::AppliedThrustersPubSubType>    kSimThrusters;
-extern const Topic<sim::Contact, sim::ContactPubSubType>                      kSimContact;
-extern const Topic<system::Clock, system::ClockPubSubType>                    kSimClock;
+extern const Topic<sim::State>                 kSimState;
+extern const Topic<sim::AppliedThrusters>      kSimThrusters;
+extern const Topic<sim::Contact>               kSimContact;
+extern const Topic<system::Clock>              kSimClock;
 // Sensors, real or virtual
-extern const Topic<sensors::Heading, sensors::HeadingPubSubType>              kCompass;
-extern const Topic<sensors::WaterSpeed, sensors::WaterSpeedPubSubType>        kWaterSpeed;
-extern const Topic<sensors::Pressure, sensors::PressurePubSubType>            kDepthPressure;
-extern const Topic<sensors::BottlePressure, sensors::BottlePressurePubSubType> kBottlePressure;
-extern const Topic<sensors::SonarRange, sensors::SonarRangePubSubType>        kSonar;
+extern const Topic<sensors::Heading>           kCompass;
+extern const Topic<sensors::WaterSpeed>        kWaterSpeed;
+extern const Topic<sensors::Pressure>          kDepthPressure;
+extern const Topic<sensors::BottlePressure>    kBottlePressure;
+extern const Topic<sensors::SonarRange>        kSonar;
 // Actuators
-extern const Topic<actuators::ThrusterCommand, actuators::ThrusterCommandPubSubType> kThrusterCommand;
+extern const Topic<actuators::ThrusterCommand> kThrusterCommand;
 // Navigation (sensor subsystem)
-extern const Topic<nav::NavState, nav::NavStatePubSubType>                    kNavState;
-extern const Topic<nav::Calibration, nav::CalibrationPubSubType>              kNavCalibration;
+extern const Topic<nav::NavState>              kNavState;
+extern const Topic<nav::Calibration>           kNavCalibration;
 // Control layers
-extern const Topic<control::Setpoint, control::SetpointPubSubType>            kSetpoint;
-extern const Topic<control::BehaviorCommand, control::BehaviorCommandPubSubType> kBehaviors;
-extern const Topic<control::BehaviorStatus, control::BehaviorStatusPubSubType> kBehaviorStatus;
-extern const Topic<mission::MissionPlan, mission::MissionPlanPubSubType>      kMissionPlan;
-extern const Topic<mission::MissionStatus, mission::MissionStatusPubSubType>  kMissionStatus;
-extern const Topic<mission::MissionEvent, mission::MissionEventPubSubType>    kMissionEvents;
-extern const Topic<mission::MissionRequest, mission::MissionRequestPubSubType> kMissionRequest;
+extern const Topic<control::Setpoint>          kSetpoint;
+extern const Topic<control::BehaviorCommand>   kBehaviors;
+extern const Topic<control::BehaviorStatus>    kBehaviorStatus;
+extern const Topic<mission::MissionPlan>       kMissionPlan;
+extern const Topic<mission::MissionStatus>     kMissionStatus;
+extern const Topic<mission::MissionEvent>      kMissionEvents;
+extern const Topic<mission::MissionRequest>    kMissionRequest;
 // World
-extern const Topic<world::LocalMap, world::LocalMapPubSubType>                kLocalMap;
+extern const Topic<world::LocalMap>            kLocalMap;
 // Operator console (HMI)
-extern const Topic<control::Teleop, control::TeleopPubSubType>                kTeleop;
-extern const Topic<nav::Calibration, nav::CalibrationPubSubType>              kCalibrationCommand;
+extern const Topic<control::Teleop>            kTeleop;
+extern const Topic<nav::Calibration>           kCalibrationCommand;
 // System
-extern const Topic<system::SourceSelection, system::SourceSelectionPubSubType> kSources;
-extern const Topic<system::Health, system::HealthPubSubType>                  kHealth;
-extern const Topic<system::LockstepAck, system::LockstepAckPubSubType>        kLockstep;
-extern const Topic<system::RecorderCommand, system::RecorderCommandPubSubType> kRecorderCommand;
-extern const Topic<system::FaultList, system::FaultListPubSubType>            kFaults;
-extern const Topic<sensors::Leak, sensors::LeakPubSubType>                    kLeak;
-extern const Topic<safety::SafetyStatus, safety::SafetyStatusPubSubType>      kSafetyStatus;
-extern const Topic<safety::SafetyRequest, safety::SafetyRequestPubSubType>    kSafetyRequest;
+extern const Topic<system::SourceSelection>    kSources;
+extern const Topic<system::Health>             kHealth;
+extern const Topic<system::LockstepAck>        kLockstep;
+extern const Topic<system::RecorderCommand>    kRecorderCommand;
+extern const Topic<system::FaultList>          kFaults;
+extern const Topic<sensors::Leak>              kLeak;
+extern const Topic<safety::SafetyStatus>       kSafetyStatus;
+extern const Topic<safety::SafetyRequest>      kSafetyRequest;
 // Acoustic communication
-extern const Topic<comms::AcousticPacket, comms::AcousticPacketPubSubType>    kAcousticTx;
-extern const Topic<comms::AcousticReception, comms::AcousticReceptionPubSubType> kAcousticRx;
+extern const Topic<comms::AcousticPacket>      kAcousticTx;
+extern const Topic<comms::AcousticReception>   kAcousticRx;
 // clang-format on
 
 // Every topic above, in declaration order.
@@ -120,9 +118,9 @@ const TopicInfo* find(std::string_view name);
 // The topic `info` of `vehicle`; the topic itself when it is shared, `vehicle` is empty or `info`
 // is already a vehicle's.
 TopicInfo of_vehicle(const TopicInfo& info, std::string_view vehicle);
-template <typename T, typename P>
-Topic<T, P> of_vehicle(const Topic<T, P>& topic, std::string_view vehicle) {
-  return Topic<T, P>{of_vehicle(topic.info, vehicle)};
+template <typename T>
+Topic<T> of_vehicle(const Topic<T>& topic, std::string_view vehicle) {
+  return Topic<T>{of_vehicle(topic.info, vehicle), topic.make_type};
 }
 // A name as a user gives it (nav/state, alpha/nav/state): the topic (with that name), its
 // vehicle ("" for none) and its declaration; nullopt when it names no topic.

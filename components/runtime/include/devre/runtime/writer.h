@@ -1,9 +1,18 @@
 #pragma once
 // A typed writer (bus.h has the whole picture): it stamps every sample's header.
 
+#include <chrono>
+
 #include "devre/runtime/participant.h"
 
 namespace devre {
+
+namespace detail {
+// What a Writer<T> asks of its DDS writer whatever T, compiled once (src/bus.cc).
+bool write(eprosima::fastdds::dds::DataWriter* writer, void* sample);
+std::size_t matched_readers(eprosima::fastdds::dds::DataWriter* writer);
+bool wait_acknowledged(eprosima::fastdds::dds::DataWriter* writer, std::chrono::milliseconds timeout);
+}  // namespace detail
 
 template <typename T>
 class Writer {
@@ -36,7 +45,7 @@ class Writer {
     h.source(identity_.source);
     h.source_id(identity_.source_id);
     h.origin_ns(seq_->tracked ? participant_->drive().on_write(stamp_ns) : stamp_ns);
-    const bool ok = seq_->dds.load(std::memory_order_acquire)->write(&sample);
+    const bool ok = detail::write(seq_->dds.load(std::memory_order_acquire), &sample);
     if (ok) {
       seq_->seq.store(seq, std::memory_order_release);  // the mark moves only past a written sample
       participant_->counters().samples_out.fetch_add(1, std::memory_order_relaxed);
@@ -63,20 +72,14 @@ class Writer {
   std::shared_ptr<WriterSeq> seq_;
 };
 
-
 template <typename T>
 std::size_t Writer<T>::matched() const {
-  eprosima::fastdds::dds::PublicationMatchedStatus status;
-  seq_->dds.load()->get_publication_matched_status(status);
-  return static_cast<std::size_t>(status.current_count);
+  return detail::matched_readers(seq_->dds.load());
 }
 
 template <typename T>
 bool Writer<T>::wait_acknowledged(std::chrono::milliseconds timeout) {
-  if (seq_ == nullptr) return true;
-  eprosima::fastrtps::Duration_t d(static_cast<std::int32_t>(timeout.count() / 1000),
-                                   static_cast<std::uint32_t>((timeout.count() % 1000) * 1000000));
-  return seq_->dds.load()->wait_for_acknowledgments(d) == ReturnCode_t::RETCODE_OK;
+  return seq_ == nullptr || detail::wait_acknowledged(seq_->dds.load(), timeout);
 }
 
 }  // namespace devre
