@@ -1,5 +1,4 @@
 #include <atomic>
-#include "devre/runtime/dds.h"
 #include "devre/runtime/log.h"
 
 #include <algorithm>
@@ -7,6 +6,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "devre/runtime/dds.h"
 #include "devre/runtime/host.h"
 #include "devre/runtime/install.h"
 #include "devre/runtime/security.h"

@@ -1,7 +1,4 @@
 #include "devre/runtime/host.h"
-#include "devre/runtime/dds.h"
-#include "systemPubSubTypes.h"
-#include "devre/runtime/security.h"
 
 #include <signal.h>
 #include "devre/runtime/log.h"
@@ -12,8 +9,11 @@
 #include <stdexcept>
 
 #include "devre/latency.h"
+#include "devre/runtime/dds.h"
+#include "devre/runtime/security.h"
 #include "host_internal.h"
 #include "participant_ids.h"
+#include "systemPubSubTypes.h"
 
 namespace devre {
 
