@@ -105,7 +105,7 @@ Action add_record(CLI::App& app) {
     std::optional<recorder::TopicChoice> choice;
     try {
       choice.emplace(o->topics, o->exclude);
-      chosen = recorder::select_topics(o->topics, o->exclude);
+      chosen = recorder::select_topics(*choice);
     } catch (const PatternError& e) {
       std::cerr << "devre record: " << e.what() << '\n';
       return 2;

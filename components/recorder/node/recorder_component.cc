@@ -21,7 +21,7 @@ void RecorderComponent::configure(const ComponentConfig& config) {
   record_at_start_ = s.boolean_or("record", true);
   try {
     // A fleet's: each vehicle's topics too.
-    topics_ = recorder::select_topics(options_.topics, options_.exclude,
+    topics_ = recorder::select_topics(recorder::TopicChoice(options_.topics, options_.exclude),
                                       config.scenario != nullptr ? config.scenario->vehicle_names() : std::vector<std::string>{});
   } catch (const std::invalid_argument& e) {
     s.fail(s.has("exclude") && std::string(e.what()).rfind("--exclude", 0) == 0 ? "exclude" : "topics", e.what());

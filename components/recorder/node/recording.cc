@@ -10,12 +10,10 @@ namespace devre::recorder {
 TopicChoice::TopicChoice(const std::string& include, const std::string& exclude)
     : include_(include.empty() ? ".*" : include, "--topics"), exclude_(exclude.empty() ? "$^" : exclude, "--exclude") {}
 
-std::vector<const TopicInfo*> select_topics(const std::string& include, const std::string& exclude,
-                                            const std::vector<std::string>& vehicles) {
-  const TopicChoice chosen_by(include, exclude);
+std::vector<const TopicInfo*> select_topics(const TopicChoice& choice, const std::vector<std::string>& vehicles) {
   std::vector<const TopicInfo*> chosen;
   for (const TopicInfo* t : topics::of_fleet(vehicles)) {
-    if (chosen_by(t->name)) chosen.push_back(t);
+    if (choice(t->name)) chosen.push_back(t);
   }
   return chosen;
 }

@@ -48,10 +48,9 @@ class TopicChoice {
   Pattern include_, exclude_;
 };
 
-// The registry's topics that TopicChoice(include, exclude) chooses, of every topic of a run with
-// these vehicles (topics::of_fleet; none: the topics as declared). Throws PatternError.
-std::vector<const TopicInfo*> select_topics(const std::string& include, const std::string& exclude,
-                                            const std::vector<std::string>& vehicles = {});
+// The registry's topics that `choice` chooses, of every topic of a run with these vehicles
+// (topics::of_fleet; none: the topics as declared).
+std::vector<const TopicInfo*> select_topics(const TopicChoice& choice, const std::vector<std::string>& vehicles = {});
 
 // The channel metadata the recorder writes for a topic: its QoS profile and what it means.
 std::map<std::string, std::string> channel_metadata(const TopicInfo& topic, Participant& bus);
