@@ -43,7 +43,7 @@ Reader<T> Participant::reader(const Topic<T>& declared, std::size_t capacity, Wa
 
 namespace detail {
 // A generated type's samples serialized again as plain CDR (typed_as_raw), compiled once
-// (src/bus.cc). Its type support is made once: a generated one computes the type's bound in its
+// (src/writer.cc). Its type support is made once: a generated one computes the type's bound in its
 // constructor, which for system::Health (a sequence of device links) cost more than the
 // serialisation of a poll.
 class TypedToRaw {
