@@ -3,11 +3,11 @@
 #        Boost.Beast (server.h), no DDS;
 # node/: the `console` component: every topic to the clients, the clients' commands to the bus;
 # console/: the page it serves (JavaScript, npm packages; bundled by esbuild into the build tree).
-# The server's three Beast units (server.cc, and its sessions over TCP and over TLS) are compiled
-# apart, side by side (core/server_session.h).
-add_library(devre_web_core STATIC core/protocol.cc core/server.cc core/server_http.cc core/server_https.cc core/http_text.cc)
+# The server's Beast units (server.cc, its sessions, the TCP and TLS layers under them) are
+# compiled apart, side by side (core/server_session.h, core/any_stream.h).
+add_library(devre_web_core STATIC core/protocol.cc core/server.cc core/server_session.cc core/any_stream.cc core/http_text.cc)
 # GCC 12 flags a null dereference inside Asio's scheduler once it is inlined (not in our code).
-set_source_files_properties(core/server.cc core/server_http.cc core/server_https.cc PROPERTIES
+set_source_files_properties(core/server.cc core/server_session.cc core/any_stream.cc PROPERTIES
   COMPILE_OPTIONS -Wno-null-dereference SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(devre_web_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(OpenSSL REQUIRED COMPONENTS SSL Crypto)

@@ -1,4 +1,12 @@
+// The server (web/server.h): its acceptor, TLS context and I/O thread; the connections are
+// server_session.cc.
 #include "server_session.h"
+
+#include <boost/asio/post.hpp>
+
+#include <chrono>
+#include <thread>
+#include <vector>
 
 namespace devre::web {
 
@@ -6,9 +14,9 @@ void Server::Impl::accept() {
   acceptor.async_accept([this](beast::error_code ec, tcp::socket socket) {
     if (stopping.load()) return;
     if (!ec && tls) {
-      detail::start_https(std::move(socket), *this, *tls);
+      detail::start_session(detail::AnyStream(std::move(socket), *tls), *this);
     } else if (!ec) {
-      detail::start_http(std::move(socket), *this);
+      detail::start_session(detail::AnyStream(std::move(socket)), *this);
     }
     accept();
   });
