@@ -18,13 +18,21 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
-# Unity builds: each library's sources compiled as batches of 8 in one translation unit, so the
-# Fast DDS, Eigen, CLI11, nlohmann-json and spdlog headers and their templates are compiled once
-# per batch rather than once per file: the devre executable from scratch in 3.5 min instead of
-# 9 on two cores (docs/BENCHMARKS.md, "Build"). Off with -DCMAKE_UNITY_BUILD=OFF.
+# Unity builds: each library's sources compiled as one translation unit, so the Fast DDS, Eigen,
+# CLI11, nlohmann-json and spdlog headers and the inline code and templates they bring are
+# compiled once per library rather than once per file: the devre executable from scratch in
+# under 3 min instead of 9 on two cores (docs/BENCHMARKS.md, "Build"). One unit, not batches of
+# 8: the CLI's 20 sources compile in 31 s as one unit, in 56 s as three. Off with
+# -DCMAKE_UNITY_BUILD=OFF.
 if(NOT DEFINED CMAKE_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
 endif()
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 0)
+
+# A static library's sources are compiled as soon as the headers they include exist (the IDL's
+# generated code, the version stamp), not after every library it links: the compile is not held
+# in a chain of libraries, and both cores stay busy to the end of a build.
+set(CMAKE_OPTIMIZE_DEPENDENCIES ON)
 
 option(DEVRE_BUILD_TESTS "Build the test suite" ON)
 option(DEVRE_BUILD_BENCHMARKS "Build the benchmarks under tests/bench" ON)
