@@ -4,7 +4,5 @@ add_library(devre_actuators_core STATIC core/propellers.cc)
 target_include_directories(devre_actuators_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(devre_actuators_core PRIVATE devre_warnings)
 
-add_library(devre_actuators STATIC node/thrusters_component.cc)
-target_include_directories(devre_actuators PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
-target_link_libraries(devre_actuators PUBLIC devre_runtime devre_actuators_core devre_dynamics_core devre_faults_core devre_hardware
-  PRIVATE spdlog::spdlog devre_warnings)
+devre_component_sources(node/thrusters_component.cc
+  LINKS devre_actuators_core devre_dynamics_core devre_faults_core devre_hardware)

@@ -5,6 +5,5 @@ target_include_directories(devre_comms_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(devre_comms_core PUBLIC devre_config PRIVATE devre_warnings)
 
 # The acoustic component: the channel on the bus (comms/acoustic_tx in, comms/acoustic_rx out).
-add_library(devre_comms STATIC node/acoustic_component.cc)
-target_include_directories(devre_comms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
-target_link_libraries(devre_comms PUBLIC devre_runtime devre_comms_core PRIVATE devre_warnings)
+devre_component_sources(node/acoustic_component.cc
+  LINKS devre_comms_core)

@@ -11,6 +11,5 @@ add_library(devre_mcap STATIC core/mcap_writer.cc core/mcap_reader.cc core/mcap_
 target_include_directories(devre_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(devre_mcap PUBLIC devre_introspect devre_config PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB devre_warnings)
 
-add_library(devre_recorder STATIC node/recording.cc node/replay.cc node/recorder_component.cc node/replay_component.cc)
-target_include_directories(devre_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
-target_link_libraries(devre_recorder PUBLIC devre_runtime devre_mcap PRIVATE spdlog::spdlog devre_warnings)
+devre_component_sources(node/recording.cc node/replay.cc node/recorder_component.cc node/replay_component.cc
+  LINKS devre_mcap)

@@ -4,6 +4,5 @@ add_library(devre_system_core STATIC core/heartbeat_table.cc)
 target_include_directories(devre_system_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(devre_system_core PRIVATE devre_warnings)
 
-add_library(devre_system STATIC node/clock_component.cc node/monitor_component.cc node/sources_component.cc)
-target_include_directories(devre_system PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
-target_link_libraries(devre_system PUBLIC devre_runtime devre_system_core PRIVATE spdlog::spdlog devre_warnings)
+devre_component_sources(node/clock_component.cc node/monitor_component.cc node/sources_component.cc
+  LINKS devre_system_core)

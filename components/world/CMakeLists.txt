@@ -21,8 +21,5 @@ add_executable(devre_make_worlds tools/make_worlds.cc)
 target_link_libraries(devre_make_worlds PRIVATE devre_world_core devre_warnings)
 
 # The world service's components: sonar (the virtual sonar) and mapper (the local map).
-add_library(devre_world_nodes STATIC
-  node/sonar_component.cc
-  node/mapper_component.cc)
-target_include_directories(devre_world_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
-target_link_libraries(devre_world_nodes PUBLIC devre_world_core devre_other_vehicles devre_runtime PRIVATE spdlog::spdlog devre_warnings)
+devre_component_sources(node/sonar_component.cc node/mapper_component.cc
+  LINKS devre_world_core)

@@ -4,7 +4,5 @@ add_library(devre_execution_core STATIC core/mission.cc core/executor.cc core/pl
 target_include_directories(devre_execution_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(devre_execution_core PUBLIC devre_config devre_behaviors PRIVATE devre_warnings)
 
-add_library(devre_execution STATIC node/execution_component.cc node/deliberative_component.cc node/plan_idl.cc
-  node/scenario_mission.cc)
-target_include_directories(devre_execution PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
-target_link_libraries(devre_execution PUBLIC devre_runtime devre_execution_core PRIVATE devre_world_core devre_dynamics_core devre_comms_core spdlog::spdlog devre_warnings)
+devre_component_sources(node/execution_component.cc node/deliberative_component.cc node/plan_idl.cc node/scenario_mission.cc
+  LINKS devre_execution_core devre_world_core devre_dynamics_core devre_comms_core)

@@ -4,6 +4,5 @@ add_library(devre_lowlevel_core STATIC core/controller.cc core/low_level.cc)
 target_include_directories(devre_lowlevel_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(devre_lowlevel_core PUBLIC Eigen3::Eigen devre_config devre_dynamics_core PRIVATE devre_warnings)
 
-add_library(devre_lowlevel STATIC node/lowlevel_component.cc)
-target_include_directories(devre_lowlevel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
-target_link_libraries(devre_lowlevel PUBLIC devre_runtime devre_lowlevel_core PRIVATE spdlog::spdlog devre_warnings)
+devre_component_sources(node/lowlevel_component.cc
+  LINKS devre_lowlevel_core)

@@ -4,6 +4,5 @@ add_library(devre_reactive_core STATIC core/rule_base.cc core/coordinator.cc cor
 target_include_directories(devre_reactive_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(devre_reactive_core PUBLIC devre_config devre_behaviors PRIVATE PkgConfig::FUZZYLITE devre_warnings)
 
-add_library(devre_reactive STATIC node/reactive_component.cc)
-target_include_directories(devre_reactive PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
-target_link_libraries(devre_reactive PUBLIC devre_runtime devre_reactive_core devre_sensors_core PRIVATE spdlog::spdlog devre_warnings)
+devre_component_sources(node/reactive_component.cc
+  LINKS devre_reactive_core devre_sensors_core)

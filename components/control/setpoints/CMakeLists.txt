@@ -4,6 +4,5 @@ add_library(devre_setpoints_core STATIC core/schedule.cc)
 target_include_directories(devre_setpoints_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(devre_setpoints_core PUBLIC devre_config PRIVATE devre_warnings)
 
-add_library(devre_setpoints STATIC node/setpoints_component.cc)
-target_include_directories(devre_setpoints PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
-target_link_libraries(devre_setpoints PUBLIC devre_runtime devre_setpoints_core PRIVATE devre_dynamics_core devre_warnings)
+devre_component_sources(node/setpoints_component.cc
+  LINKS devre_setpoints_core devre_dynamics_core)
