@@ -9,8 +9,8 @@
 # dependencies, so the next build re-runs CMake first): no build step generates a header, so no
 # library's compile waits for one, and a build starts compiling everything at once. One run for
 # all the files: they include each other, so a change to any of them regenerates them all anyway,
-# and a run is mostly the Java runtime's start (one run of the 11 files takes 4 s and 7.5 s of CPU,
-# eleven runs 19 s of CPU).
+# and a run is mostly the Java runtime's start (one run of the 11 files takes 3 s, eleven runs 19 s
+# of CPU).
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
 
 function(devre_generate_idl target)
@@ -40,8 +40,11 @@ function(devre_generate_idl target)
   if(missing OR NOT generated STREQUAL key)
     list(LENGTH idl_files count)
     message(STATUS "fastddsgen: the type support of ${count} IDL files")
+    # The Java runtime's quick start (its first compiler tier only, the serial collector): a
+    # generator's run is short, 2.9 s instead of 4.0.
     execute_process(
-      COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -d ${out_dir} -I ${idl_dir} ${idl_files}
+      COMMAND ${CMAKE_COMMAND} -E env "JAVA_TOOL_OPTIONS=-XX:TieredStopAtLevel=1 -XX:+UseSerialGC"
+              ${FASTDDSGEN_EXECUTABLE} -replace -d ${out_dir} -I ${idl_dir} ${idl_files}
       OUTPUT_FILE ${out_dir}/fastddsgen.log ERROR_FILE ${out_dir}/fastddsgen.log
       RESULT_VARIABLE rc)
     if(NOT rc EQUAL 0)
