@@ -88,10 +88,7 @@ class AnyStream {
   auto async_read_some(const MutableBuffers& buffers, ReadHandler&& handler) {
     return boost::asio::async_initiate<ReadHandler, void(boost::beast::error_code, std::size_t)>(
         [this, &buffers](auto&& h) {
-          read_buffers_.clear();
-          for (auto it = boost::asio::buffer_sequence_begin(buffers); it != boost::asio::buffer_sequence_end(buffers); ++it) {
-            read_buffers_.emplace_back(*it);
-          }
+          read_buffers_.assign(boost::asio::buffer_sequence_begin(buffers), boost::asio::buffer_sequence_end(buffers));
           start_read(IoCompletion(std::forward<decltype(h)>(h)));
         },
         handler);
@@ -101,10 +98,7 @@ class AnyStream {
   auto async_write_some(const ConstBuffers& buffers, WriteHandler&& handler) {
     return boost::asio::async_initiate<WriteHandler, void(boost::beast::error_code, std::size_t)>(
         [this, &buffers](auto&& h) {
-          write_buffers_.clear();
-          for (auto it = boost::asio::buffer_sequence_begin(buffers); it != boost::asio::buffer_sequence_end(buffers); ++it) {
-            write_buffers_.emplace_back(*it);
-          }
+          write_buffers_.assign(boost::asio::buffer_sequence_begin(buffers), boost::asio::buffer_sequence_end(buffers));
           start_write(IoCompletion(std::forward<decltype(h)>(h)));
         },
         handler);
